@@ -1,0 +1,38 @@
+# bitlab: two commands for a new user (see README.md)
+#   make reproduce   install the pinned environment, execute every notebook, regenerate figures/ and results/
+#   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.bitlab-installed
+
+.PHONY: install reproduce test test-fast lab bench kernel clean
+
+$(STAMP): requirements.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+install: $(STAMP)
+
+reproduce: $(STAMP)
+	$(BIN)/bitlab reproduce
+
+test: $(STAMP)
+	$(BIN)/python -m pytest tests notebooks --nbval -p no:cacheprovider
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest tests -p no:cacheprovider
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=notebooks
+
+kernel: $(STAMP)
+	$(BIN)/python -m ipykernel install --user --name bitlab --display-name "Python (bitlab)"
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
+
+clean:
+	rm -rf $(VENV) results/.tmp

@@ -1,0 +1,112 @@
+"""Damping models of section 2.2.5, all expressed as modal damping ratios.
+
+* :class:`ConstantDamping` -- one ratio for every mode (section 5.5 uses 1 %);
+* :class:`RayleighDamping` -- C = alpha M + beta K, eq. (2-1), fitted to two modes;
+* :class:`PowerLawDamping` -- zeta = a f^b with f in Hz, eq. (2-2).
+
+Every model gives ``ratios(omega)`` for the modal path and ``matrix(model)`` for
+the state-space path (the physical C, eq. 3-15 inverted for mass-normalised modes:
+``C = M Phi diag(2 zeta omega) Phi^T M``; for Rayleigh damping that equals alpha M + beta K).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .validation import check_positive, check_real
+
+
+def _check_ratios(zeta: np.ndarray, where: str) -> np.ndarray:
+    if not np.all(np.isfinite(zeta)) or np.any(zeta <= 0.0) or np.any(zeta >= 1.0):
+        bad = zeta[~((zeta > 0) & (zeta < 1))][0] if np.any(~((zeta > 0) & (zeta < 1))) else np.nan
+        raise ValueError(f"{where} gives a modal damping ratio of {bad!r}; allowed: (0, 1) "
+                         "(the impulse responses of chapter 3 are for underdamped modes)")
+    return zeta
+
+
+class DampingModel:
+    """Base class: subclasses define :meth:`ratios`."""
+
+    def ratios(self, omega: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def matrix(self, model) -> np.ndarray:
+        """Physical damping matrix C (N s/m) of a :class:`bitlab.modal.ModalModel` (all modes)."""
+        z = self.ratios(model.omega)
+        Mphi = model.M @ model.shapes
+        return Mphi @ np.diag(2.0 * z * model.omega) @ Mphi.T
+
+
+@dataclass(frozen=True)
+class ConstantDamping(DampingModel):
+    """The same ratio ``zeta`` (0 < zeta < 1) for every mode."""
+
+    zeta: float = 0.01
+
+    def __post_init__(self):
+        check_real("damping_ratio", self.zeta, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+
+    def ratios(self, omega):
+        return np.full(np.shape(omega), float(self.zeta))
+
+
+@dataclass(frozen=True)
+class RayleighDamping(DampingModel):
+    """C = alpha M + beta K (eq. 2-1); modal ratio zeta = alpha / (2 omega) + beta omega / 2."""
+
+    alpha: float
+    beta: float
+
+    def __post_init__(self):
+        check_real("alpha", self.alpha, lo=0.0)
+        check_real("beta", self.beta, lo=0.0)
+        if self.alpha == 0.0 and self.beta == 0.0:
+            raise ValueError("alpha = 0 and beta = 0 give no damping; allowed: alpha, beta >= 0, not both 0")
+
+    @classmethod
+    def fit(cls, f1_hz: float, f2_hz: float, zeta1: float = 0.01, zeta2: float | None = None) -> "RayleighDamping":
+        """Coefficients that give ``zeta1`` at ``f1_hz`` and ``zeta2`` (default zeta1) at ``f2_hz``."""
+        f1 = check_positive("f1_hz", f1_hz)
+        f2 = check_positive("f2_hz", f2_hz)
+        if f1 == f2:
+            raise ValueError(f"f1_hz = f2_hz = {f1!r}; allowed: two different frequencies")
+        z1 = check_real("zeta1", zeta1, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        z2 = z1 if zeta2 is None else check_real("zeta2", zeta2, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        w1, w2 = 2 * np.pi * f1, 2 * np.pi * f2
+        a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
+        alpha, beta = np.linalg.solve(a, [z1, z2])
+        if alpha < 0 or beta < 0:
+            raise ValueError(f"zeta1 = {z1!r} at {f1!r} Hz and zeta2 = {z2!r} at {f2!r} Hz need a negative "
+                             "Rayleigh coefficient; allowed: ratios that give alpha, beta >= 0")
+        return cls(float(alpha), float(beta))
+
+    def ratios(self, omega):
+        omega = np.asarray(omega, dtype=float)
+        return _check_ratios(self.alpha / (2.0 * omega) + self.beta * omega / 2.0, "RayleighDamping")
+
+    def matrix(self, model):
+        return self.alpha * model.M + self.beta * model.K
+
+
+@dataclass(frozen=True)
+class PowerLawDamping(DampingModel):
+    """zeta = a f^b with f the natural frequency in Hz (eq. 2-2, Spanos et al. 1997; Payne 1992)."""
+
+    a: float
+    b: float
+
+    def __post_init__(self):
+        check_positive("a", self.a)
+        check_real("b", self.b)
+
+    def ratios(self, omega):
+        f = np.asarray(omega, dtype=float) / (2 * np.pi)
+        return _check_ratios(self.a * f**self.b, "PowerLawDamping")
+
+
+def as_damping(damping) -> DampingModel:
+    """Accept a :class:`DampingModel` or a number (a constant ratio)."""
+    if isinstance(damping, DampingModel):
+        return damping
+    return ConstantDamping(check_real("damping_ratio", damping, lo=0.0, hi=1.0, lo_open=True, hi_open=True))

@@ -1,0 +1,260 @@
+"""Exact periodic vibratory energy of a drillstring under a cone row's impulse train.
+
+This is the thesis's objective (sections 5.3 and 5.5): the RMS, over one cone
+revolution, of the total energy E(t) = KE + PE (eqs. 3-20..3-22) in the
+steady-state response to a row of unit impulses at the bit (section 4.5).
+
+Method (no time stepping). With mass-normalised modes and modal damping the
+energy is a sum of modal energies, E = sum_i (qdot_i^2 + omega_i^2 q_i^2) / 2.
+Write each modal coordinate as q_i = 2 Re z_i with the phasor z_i(t) = z_i(0)
+exp(lambda_i t), lambda_i = -zeta_i omega_i + j omega_di. An impulse f at the bit
+changes the modal velocity by phi_i,bit f and the phasor by
+dz_i = phi_i,bit f / (2 j omega_di). The steady state just after the first impulse is
+the sum of the geometric series over all past revolutions,
+z_i = dz_i sum_j exp(lambda_i D_j) / (1 - exp(lambda_i T)), with D_j the delay of
+impulse j, every delay in [0, T). Between impulses
+
+    E(s) = sum_i Re(a_i z_i^2 e^{2 lambda_i s}) + 2 omega_i^2 |z_i|^2 e^{-2 zeta_i omega_i s},
+
+a_i = lambda_i^2 + omega_i^2: a sum of 3n exponentials c_m exp(mu_m s). Hence both
+integrals over an interval of length tau are closed-form,
+
+    int E   = sum_m c_m (e^{mu_m tau} - 1) / mu_m,
+    int E^2 = sum_{m,m'} c_m c_m' (e^{(mu_m + mu_m') tau} - 1) / (mu_m + mu_m'),
+
+and, since e^{(mu_m + mu_m') tau} = e^{mu_m tau} e^{mu_m' tau}, the double sum is two
+quadratic forms with one fixed matrix H = 1 / (mu_m + mu_m'): (c u)^T H (c u) - c^T H c.
+RMS = sqrt(sum int E^2 / T), exact up to rounding (tests check it to 1e-9 against
+an independent state-space solution with composite Gauss-Legendre quadrature).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .damping import as_damping
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, validate_row,
+                         validate_rows)
+from .validation import check_choice, check_int, check_real
+
+MODES = ("lateral", "axial", "torsional")
+
+
+@dataclass(frozen=True)
+class EnergyCurve:
+    """Total energy sampled on ``t`` (s): ``energy`` (J). ``period_s`` is the cone period."""
+
+    t: np.ndarray
+    energy: np.ndarray
+    period_s: float
+
+
+@dataclass(frozen=True)
+class BuildUp:
+    """Per-revolution RMS and mean of the total energy from rest (J).
+
+    ``t_end[r]`` is the end time of revolution r (s); ``rms[r]``, ``mean[r]`` are the
+    RMS and mean of E over that revolution; ``steady_rms`` is the exact limit.
+    """
+
+    t_end: np.ndarray
+    rms: np.ndarray
+    mean: np.ndarray
+    steady_rms: float
+    period_s: float
+
+    def revolutions_to_within(self, rel_tol: float) -> int:
+        """First revolution (1-based count) after which the RMS stays within ``rel_tol`` of steady state."""
+        err = np.abs(self.rms / self.steady_rms - 1.0)
+        bad = np.flatnonzero(err > rel_tol)
+        return int(bad[-1] + 2) if bad.size else 1
+
+
+class PeriodicEnergy:
+    """Closed-form steady-state energy of one drillstring vibration mode.
+
+    Parameters
+    ----------
+    modal : :class:`bitlab.modal.ModalModel` (every mode is used)
+    damping : modal damping ratio (float) or a :class:`bitlab.damping.DampingModel`
+    impulse : magnitude of each impulse (N s, or N m s for torsion), default 1
+    dof : loaded DOF (default: the bit)
+    """
+
+    def __init__(self, modal, damping=0.01, impulse: float = 1.0, dof: int | None = None):
+        self.modal = modal
+        self.damping = as_damping(damping)
+        self.impulse = check_real("impulse", impulse)
+        zeta = self.damping.ratios(modal.omega)
+        w = modal.omega
+        self.zeta = zeta
+        self.sigma = zeta * w
+        self.omega_d = w * np.sqrt(1.0 - zeta**2)
+        self.lam = -self.sigma + 1j * self.omega_d
+        if dof is None and modal.bit_dof is None:
+            raise ValueError("dof = None: the bit DOF is constrained in this model; allowed: a free DOF index")
+        d = modal.bit_dof if dof is None else check_int("dof", dof, lo=0, hi=modal.K.shape[0] - 1)
+        self.dz = modal.shapes[d] * self.impulse / (2j * self.omega_d)
+        self.a = self.lam**2 + w**2
+        self.b = 2.0 * w**2
+        self.mu = np.concatenate([2 * self.lam, np.conj(2 * self.lam), (-2 * self.sigma).astype(complex)])
+        self.H = 1.0 / (self.mu[:, None] + self.mu[None, :])
+        self.inv_mu = 1.0 / self.mu
+        self.n = len(w)
+
+    # ------------------------------------------------------------- core
+    def _states(self, angles_sorted: np.ndarray, period: float):
+        """Phasors just after each impulse (B, N, n) and the decay factors over each gap."""
+        t = angles_sorted / 360.0 * period                                  # (B, N)
+        tau = np.diff(np.concatenate([t, t[:, :1] + period], axis=1), axis=1)  # (B, N), last wraps
+        delay0 = np.where(np.arange(t.shape[1]) == 0, 0.0, period - (t - t[:, :1]))  # delays of impulse j at t_0
+        lam = self.lam
+        geo = self.dz / (1.0 - np.exp(lam * period))
+        z = np.empty(t.shape + (self.n,), dtype=complex)
+        z[:, 0] = geo * np.exp(lam * delay0[:, :, None]).sum(axis=1)
+        w = np.exp(lam * tau[:, :, None])                                    # (B, N, n)
+        for k in range(1, t.shape[1]):
+            z[:, k] = z[:, k - 1] * w[:, k - 1] + self.dz
+        return z, w, tau
+
+    def _coefficients(self, z):
+        z2 = z * z
+        h = 0.5 * self.a * z2
+        return np.concatenate([h, np.conj(h), (self.b * (z.real**2 + z.imag**2)).astype(complex)], axis=-1)
+
+    def _integrals(self, z, w):
+        """int E and int E^2 over each interval: arrays (B, N)."""
+        c = self._coefficients(z)                                            # (B, N, 3n)
+        w2 = w * w
+        u = np.concatenate([w2, np.conj(w2), (w.real**2 + w.imag**2).astype(complex)], axis=-1)
+        cu = c * u
+        shape = c.shape
+        cu2 = cu.reshape(-1, shape[-1])
+        c2 = c.reshape(-1, shape[-1])
+        i2 = np.einsum("km,km->k", cu2 @ self.H, cu2) - np.einsum("km,km->k", c2 @ self.H, c2)
+        i1 = ((cu - c) * self.inv_mu).sum(axis=-1)
+        return i1.real, i2.real.reshape(shape[:-1])
+
+    def _prepare(self, patterns_deg, rpm, cone_to_bit_ratio, validate):
+        period = cone_period_s(rpm, cone_to_bit_ratio)
+        if validate:
+            p = validate_rows(patterns_deg, 0.0)
+        else:
+            p = np.sort(np.atleast_2d(np.asarray(patterns_deg, dtype=float)), axis=1)
+        return p, period
+
+    def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                  *, validate: bool = True) -> np.ndarray:
+        """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N))."""
+        p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
+        z, w, _ = self._states(p, period)
+        _, i2 = self._integrals(z, w)
+        return np.sqrt(np.maximum(i2.sum(axis=1), 0.0) / period)
+
+    def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                   *, validate: bool = True) -> np.ndarray:
+        """Steady-state mean total energy over a revolution (J), per row."""
+        p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
+        z, w, _ = self._states(p, period)
+        i1, _ = self._integrals(z, w)
+        return i1.sum(axis=1) / period
+
+    def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
+        """Steady-state RMS of total energy for one row (J)."""
+        return float(self.rms_batch(np.asarray(angles_deg, dtype=float)[None, :], rpm, cone_to_bit_ratio)[0])
+
+    def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
+        """Steady-state mean total energy for one row (J)."""
+        return float(self.mean_batch(np.asarray(angles_deg, dtype=float)[None, :], rpm, cone_to_bit_ratio)[0])
+
+    # ------------------------------------------------------------- curves
+    def steady_curve(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                     samples: int = 2000) -> EnergyCurve:
+        """E(t) over one steady-state revolution, starting at the first impulse, sampled exactly."""
+        check_int("samples", samples, lo=2)
+        a = validate_row(angles_deg, 0.0)[None, :]
+        period = cone_period_s(rpm, cone_to_bit_ratio)
+        z, _, _ = self._states(a, period)
+        t_imp = (a[0] - a[0, 0]) / 360.0 * period
+        t = np.linspace(0.0, period, samples, endpoint=False)
+        k = np.searchsorted(t_imp, t, side="right") - 1
+        s = t - t_imp[k]
+        c = self._coefficients(z[0])[k]                                      # (S, 3n)
+        e = (c * np.exp(np.outer(s, self.mu))).sum(axis=1).real
+        return EnergyCurve(t, e, period)
+
+    def build_up(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                 revolutions: int = 200) -> BuildUp:
+        """Per-revolution RMS of E from rest (the curves of figures 5-4..5-9).
+
+        Revolution r spans [r T, (r+1) T) measured from the first impulse. By
+        superposition the response from rest is the steady state minus the free decay
+        of the steady state's phasor just before the first impulse, so every
+        revolution is closed-form too.
+        """
+        r_count = check_int("revolutions", revolutions, lo=1, hi=100000)
+        a = validate_row(angles_deg, 0.0)[None, :]
+        period = cone_period_s(rpm, cone_to_bit_ratio)
+        z_ss, w, _ = self._states(a, period)
+        z_before0 = z_ss[0, 0] - self.dz                                    # steady phasor just before impulse 0
+        t_rel = (a[0] - a[0, 0]) / 360.0 * period                           # (N,)
+        r = np.arange(r_count)[:, None, None]
+        z = z_ss[0][None] - np.exp(self.lam * (r * period + t_rel[None, :, None])) * z_before0  # (R, N, n)
+        ww = np.broadcast_to(w[0][None], z.shape)
+        i1, i2 = self._integrals(z, ww)
+        rms = np.sqrt(np.maximum(i2.sum(axis=1), 0.0) / period)
+        mean = i1.sum(axis=1) / period
+        steady = float(self.rms_batch(a, rpm, cone_to_bit_ratio)[0])
+        return BuildUp((np.arange(r_count) + 1) * period, rms, mean, steady, period)
+
+
+@lru_cache(maxsize=128)
+def energy_model(string, mode: str, damping=0.01, impulse: float = 1.0) -> PeriodicEnergy:
+    """Cached :class:`PeriodicEnergy` for a drillstring and mode."""
+    check_choice("mode", mode, MODES)
+    return PeriodicEnergy(string.modal(mode), damping, impulse)
+
+
+def _damping_key(damping_ratio):
+    if isinstance(damping_ratio, (int, float)) and not isinstance(damping_ratio, bool):
+        return float(check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True))
+    return as_damping(damping_ratio)
+
+
+def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=0.01,
+               cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+               min_gap_deg: float = 0.0) -> float:
+    """Steady-state RMS of total vibratory energy (J) of ``string`` in ``mode``.
+
+    Parameters
+    ----------
+    string : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
+    mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
+    angles_deg : insert angles of one cone row (degrees, in [0, 360))
+    rpm : bit speed (rev/min), > 0
+    damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
+    cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.excitation`)
+    min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
+        distinct angles; the optimisers use 9 degrees)
+    """
+    check_choice("mode", mode, MODES)
+    a = validate_row(angles_deg, min_gap_deg)
+    model = energy_model(string, mode, _damping_key(damping_ratio))
+    return model.rms(a, rpm, cone_to_bit_ratio)
+
+
+def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=0.01,
+                     cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                     min_gap_deg: float = 0.0) -> np.ndarray:
+    """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
+    check_choice("mode", mode, MODES)
+    p = validate_rows(patterns_deg, min_gap_deg)
+    model = energy_model(string, mode, _damping_key(damping_ratio))
+    return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
+
+
+def reduction_pct(energy: float, baseline: float) -> float:
+    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0)."""
+    return 100.0 * (1.0 - energy / baseline)

@@ -1,0 +1,106 @@
+"""Independent time-domain references for the closed-form energy of :mod:`bitlab.energy`.
+
+Nothing here uses the modal phasors: the state space of eq. (3-27) is built in
+physical coordinates with the physical damping matrix, impulses are state jumps
+``x -> x + B f`` and the free motion between impulses is the exact matrix
+exponential. Two references:
+
+* :func:`steady_rms_state_space` -- the periodic steady state found directly as
+  the fixed point of the one-revolution map (a linear solve with the monodromy
+  matrix), and int E^2 by composite Gauss-Legendre quadrature on each interval;
+* :func:`rms_lsim` -- ``scipy.signal.lsim`` time stepping from rest with each
+  impulse as a one-sample rectangular pulse of the same area, run for a number of
+  revolutions; first-order accurate in the time step (it is the slow baseline
+  the benchmark compares against).
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
+from .response import state_space
+from .validation import check_int, check_positive
+
+
+def _intervals(angles_deg, rpm, ratio):
+    a = validate_row(angles_deg, 0.0)
+    period = cone_period_s(rpm, ratio)
+    t = (a - a[0]) / 360.0 * period
+    tau = np.diff(np.append(t, period))
+    return period, tau
+
+
+def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
+                           cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                           panels_per_oscillation: float = 2.0, nodes: int = 10):
+    """Steady-state RMS and mean of E (J) by exact discretisation and quadrature.
+
+    Each inter-impulse interval is split into equal panels, at least
+    ``panels_per_oscillation`` per period of the fastest energy oscillation
+    (2 omega_max), each integrated with ``nodes``-point Gauss-Legendre.
+    Returns ``(rms, mean)``.
+    """
+    check_positive("panels_per_oscillation", panels_per_oscillation)
+    check_int("nodes", nodes, lo=2, hi=64)
+    ss = state_space(modal, damping)
+    period, tau = _intervals(angles_deg, rpm, cone_to_bit_ratio)
+    n2 = ss.A.shape[0]
+    b = ss.B[:, 0]
+    # one-revolution affine map x_before0 -> x_before0 (next revolution)
+    props = [scipy.linalg.expm(ss.A * tk) for tk in tau]
+    P = np.eye(n2)
+    c = np.zeros(n2)
+    for Ek in props:
+        c = Ek @ (c + b)
+        P = Ek @ P
+    x_before0 = np.linalg.solve(np.eye(n2) - P, c)
+    gx, gw = np.polynomial.legendre.leggauss(nodes)
+    w_max = modal.omega.max()
+    x = x_before0
+    i1 = i2 = 0.0
+    for tk, Ek in zip(tau, props):
+        x = x + b
+        panels = max(1, int(np.ceil(panels_per_oscillation * tk * 2 * w_max / (2 * np.pi))))
+        h = tk / panels
+        step = scipy.linalg.expm(ss.A * h)
+        node_maps = [scipy.linalg.expm(ss.A * (0.5 * h * (g + 1.0))) for g in gx]
+        xs = x.copy()
+        for _ in range(panels):
+            pts = np.array([Mj @ xs for Mj in node_maps])
+            ke, pe = ss.energies(pts)
+            e = ke + pe
+            i1 += 0.5 * h * np.dot(gw, e)
+            i2 += 0.5 * h * np.dot(gw, e * e)
+            xs = step @ xs
+        x = Ek @ x
+    return float(np.sqrt(i2 / period)), float(i1 / period)
+
+
+def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+             dt: float = 1e-4, revolutions: int = 100):
+    """RMS of E over the last of ``revolutions`` revolutions simulated from rest with ``scipy.signal.lsim``.
+
+    The time step ``dt`` is adjusted down so a revolution holds a whole number of
+    steps; each impulse is a one-step pulse of height 1/dt on the nearest sample.
+    Returns ``(rms, per_revolution_rms)``.
+    """
+    check_positive("dt", dt)
+    r_count = check_int("revolutions", revolutions, lo=1)
+    ss = state_space(modal, damping)
+    period, _ = _intervals(angles_deg, rpm, cone_to_bit_ratio)
+    a = validate_row(angles_deg, 0.0)
+    steps = int(np.ceil(period / dt))
+    h = period / steps
+    u_rev = np.zeros(steps)
+    idx = np.round((a - a[0]) / 360.0 * steps).astype(int) % steps
+    np.add.at(u_rev, idx, 1.0 / h)
+    u = np.tile(u_rev, r_count)
+    t = np.arange(u.size) * h
+    sys = scipy.signal.StateSpace(ss.A, ss.B, np.eye(ss.A.shape[0]), np.zeros((ss.A.shape[0], 1)))
+    _, _, xs = scipy.signal.lsim(sys, u, t, interp=False)
+    ke, pe = ss.energies(xs)
+    e = (ke + pe).reshape(r_count, steps)
+    per_rev = np.sqrt((e**2).mean(axis=1))
+    return float(per_rev[-1]), per_rev

@@ -1,0 +1,29 @@
+"""Published numbers of the thesis, read from ``data/thesis/`` (see its PROVENANCE.md)."""
+from __future__ import annotations
+
+import pandas as pd
+
+from . import paths
+
+
+def table_path(table: str):
+    """The CSV of thesis table ``table`` (e.g. ``"6-1"``); ``ValueError`` if none."""
+    matches = sorted(paths.THESIS_DATA.glob(f"table_{table}_*.csv"))
+    if not matches:
+        known = sorted(p.name.split("_")[1] for p in paths.THESIS_DATA.glob("table_*.csv"))
+        raise ValueError(f"table = {table!r} is not transcribed; allowed: {known}")
+    return matches[0]
+
+
+def load_table(table: str) -> pd.DataFrame:
+    """Thesis table ``table`` as a DataFrame, exactly as transcribed."""
+    return pd.read_csv(table_path(table))
+
+
+def natural_frequencies(mode: str) -> pd.Series:
+    """Published natural frequencies of the 16-element model (Tables 6-1, 6-4, 6-7), Hz by mode number."""
+    table = {"lateral": "6-1", "torsional": "6-4", "axial": "6-7"}
+    if mode not in table:
+        raise ValueError(f"mode = {mode!r} is not one of {sorted(table)}")
+    df = load_table(table[mode])
+    return df.set_index("mode")["new_model_hz"]

@@ -1,0 +1,64 @@
+"""Unit conversions between the thesis's units and SI, in one place.
+
+bitlab computes in SI (m, kg, s, N, Pa, K). The thesis reports bearing data in
+inch, lbf, ft-lbf, psi and degrees Fahrenheit; these constants and functions are
+the only place those units are converted. Exact definitions (NIST SP 811).
+"""
+from __future__ import annotations
+
+INCH_M = 0.0254                     #: 1 inch in metres (exact)
+FOOT_M = 0.3048                     #: 1 foot in metres (exact)
+LBF_N = 4.4482216152605             #: 1 pound-force in newtons (exact)
+FT_LBF_NM = LBF_N * FOOT_M          #: 1 foot pound-force in newton metres
+PSI_PA = LBF_N / INCH_M**2          #: 1 psi in pascals
+RPM_HZ = 1.0 / 60.0                 #: 1 rev/min in rev/s
+
+
+def inch_to_m(x):
+    """Inches to metres."""
+    return x * INCH_M
+
+
+def m_to_inch(x):
+    """Metres to inches."""
+    return x / INCH_M
+
+
+def lbf_to_n(x):
+    """Pound-force to newtons."""
+    return x * LBF_N
+
+
+def n_to_lbf(x):
+    """Newtons to pound-force."""
+    return x / LBF_N
+
+
+def ftlbf_to_nm(x):
+    """Foot pound-force (torque) to newton metres."""
+    return x * FT_LBF_NM
+
+
+def nm_to_ftlbf(x):
+    """Newton metres to foot pound-force."""
+    return x / FT_LBF_NM
+
+
+def psi_to_pa(x):
+    """Pounds per square inch to pascals."""
+    return x * PSI_PA
+
+
+def pa_to_psi(x):
+    """Pascals to pounds per square inch."""
+    return x / PSI_PA
+
+
+def fahrenheit_to_celsius(x):
+    """Degrees Fahrenheit to degrees Celsius."""
+    return (x - 32.0) * 5.0 / 9.0
+
+
+def celsius_to_fahrenheit(x):
+    """Degrees Celsius to degrees Fahrenheit."""
+    return x * 9.0 / 5.0 + 32.0
