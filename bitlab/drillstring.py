@@ -353,7 +353,7 @@ def thesis_drillstring(n_elements: int = 16) -> Drillstring:
     return Drillstring((seg,), (16.8, 31.2), "clamped", name=f"thesis model ({n_elements} elements)")
 
 
-def chevallier_bha() -> Drillstring:
+def chevallier_bha(element_length_m: float = 0.48) -> Drillstring:
     """Chevallier's BHA (section 4.3, Table 4-1), as bitlab resolves it.
 
     Table 4-1 lists 16 drill-pipe and 64 drill-collar elements "of 2.4 m", which
@@ -364,8 +364,12 @@ def chevallier_bha() -> Drillstring:
     length, not the "one third" of the text) sit at the top, without axial force,
     and the 64 collar elements below carry the 10 kN compression. Chevallier's
     fluid added mass is not printed in the thesis and is left out.
+
+    ``element_length_m=2.4`` gives the literal reading of Table 4-1 (192 m; the
+    stabilisers then fall on nodes 7 and 13), kept to show it cannot be the model
+    behind Table 6-1 (notebook 04).
     """
-    le = 38.4 / 80
+    le = check_positive("element_length_m", element_length_m)
     pipe = Segment(16 * le, PIPE_OD_M, BORE_M, 16, STEEL, 0.0, "drill pipe")
     collar = Segment(64 * le, COLLAR_OD_M, BORE_M, 64, STEEL, WOB_COMPRESSION_N, "drill collar")
     return Drillstring((pipe, collar), (16.8, 31.2), "clamped", name="Chevallier BHA (80 elements)")

@@ -10,8 +10,8 @@ exponential. Two references:
   matrix), and int E^2 by composite Gauss-Legendre quadrature on each interval;
 * :func:`rms_lsim` -- ``scipy.signal.lsim`` time stepping from rest with each
   impulse as a one-sample rectangular pulse of the same area, run for a number of
-  revolutions; first-order accurate in the time step (it is the slow baseline
-  the benchmark compares against).
+  revolutions; its error falls as dt^2 on the thesis model (tests measure the
+  order); it is the slow baseline the benchmark compares against.
 """
 from __future__ import annotations
 
