@@ -111,3 +111,13 @@ def impulse_times_s(angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_C
     """Impulse times within one cone revolution, t_k = theta_k / 360 * T (s), sorted."""
     a = validate_row(angles_deg, 0.0)
     return a / 360.0 * cone_period_s(rpm, cone_to_bit_ratio)
+
+
+def resonance_rpm(n_inserts: int, natural_frequencies_hz, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                  harmonic: int = 1) -> np.ndarray:
+    """Bit speeds (rpm) at which the even row's ``harmonic``-th insert-passing harmonic meets each natural frequency."""
+    n = check_int("n_inserts", n_inserts, lo=1)
+    h = check_int("harmonic", harmonic, lo=1)
+    k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+    f = np.asarray(natural_frequencies_hz, dtype=float)
+    return 60.0 * f / (n * h * k)

@@ -104,3 +104,24 @@ def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: flo
     e = (ke + pe).reshape(r_count, steps)
     per_rev = np.sqrt((e**2).mean(axis=1))
     return float(per_rev[-1]), per_rev
+
+
+def method_comparison(string, mode: str, angles_deg, rpm: float, damping=0.01,
+                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, lsim_dt: float = 2.5e-5,
+                      lsim_revolutions: int = 30) -> dict:
+    """Steady RMS from the closed form and the state-space reference; revolution ``lsim_revolutions``
+    from rest by the closed-form build-up and by lsim. Relative differences included."""
+    from .energy import PeriodicEnergy
+
+    modal = string.modal(mode)
+    e = PeriodicEnergy(modal, damping)
+    closed = e.rms(angles_deg, rpm, cone_to_bit_ratio)
+    ss, _ = steady_rms_state_space(modal, angles_deg, rpm, damping, cone_to_bit_ratio)
+    b = e.build_up(angles_deg, rpm, cone_to_bit_ratio, revolutions=lsim_revolutions)
+    _, per_rev = rms_lsim(modal, angles_deg, rpm, damping, cone_to_bit_ratio, dt=lsim_dt,
+                          revolutions=lsim_revolutions)
+    return {"steady closed form (J)": closed, "steady state-space quadrature (J)": ss,
+            "steady rel. diff": ss / closed - 1,
+            f"rev {lsim_revolutions} closed form (J)": float(b.rms[-1]),
+            f"rev {lsim_revolutions} lsim dt={lsim_dt:g} s (J)": float(per_rev[-1]),
+            "lsim rel. diff": float(per_rev[-1] / b.rms[-1] - 1)}

@@ -99,3 +99,15 @@ def test_bad_damping_ratio(bad):
 def test_rayleigh_that_overdamps_is_refused(thesis):
     with pytest.raises(ValueError, match=r"\(0, 1\)"):
         RayleighDamping(0.0, 1.0).ratios(thesis.modal("axial").omega)
+
+
+def test_zv_shaper_cancels_its_mode_and_not_others():
+    from bitlab.shaping import residual_vibration, zv_shaper
+    t, a = zv_shaper(10.0, 0.05)
+    assert a.sum() == pytest.approx(1.0)
+    assert residual_vibration(t, a, 10.0, 0.05) < 1e-12
+    assert residual_vibration([0.0], [1.0], 10.0, 0.05) == pytest.approx(1.0)
+    # undamped ZV: two half impulses half a period apart; at 20 Hz they add again
+    t0, a0 = zv_shaper(10.0, 0.0)
+    assert np.allclose(a0, 0.5) and t0[1] == pytest.approx(0.05)
+    assert residual_vibration(t0, a0, 20.0, 0.0) == pytest.approx(1.0)
