@@ -38,7 +38,7 @@ def bench_energy():
     t_single = median_time(lambda: bitlab.energy_rms(string, "lateral", row, rpm))
     t_core = median_time(lambda: model.rms_batch(row[None, :], rpm, validate=False))
     batch = np.sort(np.random.default_rng(0).uniform(0, 360, (1000, 20)), axis=1)
-    t_batch = median_time(lambda: model.rms_batch(batch, rpm, validate=False), repeats=10) / len(batch)
+    t_batch = median_time(lambda: model.rms_batch(batch, rpm, validate=False), repeats=10, warmup=1) / len(batch)
     exact = model.rms(row, rpm)
     build = model.build_up(row, rpm, revolutions=3000)
     revs = build.revolutions_to_within(1e-3)

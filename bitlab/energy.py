@@ -100,42 +100,125 @@ class PeriodicEnergy:
         self.a = self.lam**2 + w**2
         self.b = 2.0 * w**2
         self.mu = np.concatenate([2 * self.lam, np.conj(2 * self.lam), (-2 * self.sigma).astype(complex)])
-        self.H = 1.0 / (self.mu[:, None] + self.mu[None, :])
-        self.inv_mu = 1.0 / self.mu
         self.n = len(w)
+        # E(s) = sum_i Re(P_i e^{2 lam_i s}) + Q_i e^{-2 sigma_i s} with P = a z^2, Q = b |z|^2. The
+        # integral of E^2 from s to infinity is the real quadratic form
+        #   Phi(P, Q) = 1/2 Re(P^T H1 P + P^T H2 conj(P)) + 2 Re(P^T H3 Q) + Q^T H4 Q
+        # (Re A Re B = Re(AB + A conj B) / 2), with H = -1 / (sum of the two exponents).
+        lam2, sig2 = 2 * self.lam, 2 * self.sigma
+        h1 = -1.0 / (lam2[:, None] + lam2[None, :])
+        h2 = -1.0 / (lam2[:, None] + np.conj(lam2)[None, :])
+        h3 = -1.0 / (lam2[:, None] - sig2[None, :])
+        self.H_complex = np.concatenate([0.5 * h1, 0.5 * h2, 2.0 * h3], axis=1)   # (n, 3n)
+        self.H4 = 1.0 / (sig2[:, None] + sig2[None, :])                            # real (n, n)
+        self.inv_2lam = 1.0 / lam2
+        self.inv_2sig = 1.0 / sig2
 
     # ------------------------------------------------------------- core
     def _states(self, angles_sorted: np.ndarray, period: float):
         """Phasors just after each impulse (B, N, n) and the decay factors over each gap."""
         t = angles_sorted / 360.0 * period                                  # (B, N)
         tau = np.diff(np.concatenate([t, t[:, :1] + period], axis=1), axis=1)  # (B, N), last wraps
-        delay0 = np.where(np.arange(t.shape[1]) == 0, 0.0, period - (t - t[:, :1]))  # delays of impulse j at t_0
         lam = self.lam
         geo = self.dz / (1.0 - np.exp(lam * period))
-        z = np.empty(t.shape + (self.n,), dtype=complex)
-        z[:, 0] = geo * np.exp(lam * delay0[:, :, None]).sum(axis=1)
         w = np.exp(lam * tau[:, :, None])                                    # (B, N, n)
+        # delay of impulse j >= 1 seen at t_0 is sum_{k >= j} tau_k: a reverse cumulative product of w
+        back = np.cumprod(w[:, ::-1], axis=1)[:, ::-1]                        # back[:, j] = prod_{k>=j} w_k
+        z = np.empty(t.shape + (self.n,), dtype=complex)
+        z[:, 0] = geo * (1.0 + back[:, 1:].sum(axis=1))
         for k in range(1, t.shape[1]):
             z[:, k] = z[:, k - 1] * w[:, k - 1] + self.dz
         return z, w, tau
 
+    def _phi(self, P, Q):
+        """int_s^inf E^2 for coefficient rows P (complex, (K, n)) and Q (real, (K, n))."""
+        Y = P @ self.H_complex                                             # (K, 3n)
+        n = self.n
+        val = (Y[:, :n] * P).real.sum(axis=1) + (Y[:, n:2 * n] * np.conj(P)).real.sum(axis=1) \
+            + (Y[:, 2 * n:].real * Q).sum(axis=1) + ((Q @ self.H4) * Q).sum(axis=1)
+        return val
+
+    def _integrals(self, z, w, need_mean: bool = True):
+        """int E and int E^2 over each interval: arrays (B, N) (int E is None unless ``need_mean``)."""
+        shape = z.shape[:-1]
+        n = self.n
+        zz = z.reshape(-1, n)
+        ww = w.reshape(-1, n)
+        P0 = self.a * zz * zz
+        Q0 = self.b * (zz.real**2 + zz.imag**2)
+        w2 = ww * ww
+        P1 = P0 * w2
+        Q1 = Q0 * (ww.real**2 + ww.imag**2)
+        K = P0.shape[0]
+        phi = self._phi(np.concatenate([P0, P1]), np.concatenate([Q0, Q1]))
+        i2 = phi[:K] - phi[K:]
+        if not need_mean:
+            return None, i2.reshape(shape)
+        i1 = ((P1 - P0) * self.inv_2lam).real.sum(axis=1) - ((Q1 - Q0) * self.inv_2sig).sum(axis=1)
+        return i1.reshape(shape), i2.reshape(shape)
+
     def _coefficients(self, z):
-        z2 = z * z
-        h = 0.5 * self.a * z2
+        """Complex coefficients c_m of E(s) = sum_m c_m exp(mu_m s) for phasors z (..., n) -> (..., 3n)."""
+        h = 0.5 * self.a * z * z
         return np.concatenate([h, np.conj(h), (self.b * (z.real**2 + z.imag**2)).astype(complex)], axis=-1)
 
-    def _integrals(self, z, w):
-        """int E and int E^2 over each interval: arrays (B, N)."""
-        c = self._coefficients(z)                                            # (B, N, 3n)
-        w2 = w * w
-        u = np.concatenate([w2, np.conj(w2), (w.real**2 + w.imag**2).astype(complex)], axis=-1)
-        cu = c * u
-        shape = c.shape
-        cu2 = cu.reshape(-1, shape[-1])
-        c2 = c.reshape(-1, shape[-1])
-        i2 = np.einsum("km,km->k", cu2 @ self.H, cu2) - np.einsum("km,km->k", c2 @ self.H, c2)
-        i1 = ((cu - c) * self.inv_mu).sum(axis=-1)
-        return i1.real, i2.real.reshape(shape[:-1])
+    def _phi_grad(self, z):
+        """Phi(z) = int_s^inf E^2 for phasors z (K, n) and its Wirtinger gradient dPhi/dz (K, n).
+
+        dPhi = 2 Re(sum_i G_i dz_i). With P = a z^2 and Q = b |z|^2:
+        dphi/dP = H1 P / 2 + H2 conj(P) / 2 + H3 Q and dphi/dQ = 2 Re(H3^T P) + 2 H4 Q.
+        """
+        n = self.n
+        P = self.a * z * z
+        Q = self.b * (z.real**2 + z.imag**2)
+        Y = P @ self.H_complex
+        QH4 = Q @ self.H4
+        val = (Y[:, :n] * P).real.sum(axis=1) + (Y[:, n:2 * n] * np.conj(P)).real.sum(axis=1) \
+            + (Y[:, 2 * n:].real * Q).sum(axis=1) + (QH4 * Q).sum(axis=1)
+        dP = Y[:, :n] + np.conj(Y[:, n:2 * n]) + Q @ (0.5 * self.H_complex[:, 2 * n:].T)
+        dQ = Y[:, 2 * n:].real + 2.0 * QH4
+        return val, dP * (2.0 * self.a * z) + dQ * (self.b * np.conj(z))
+
+    def rms_and_gradient(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+        """Steady RMS (B,) and its exact gradient with respect to every angle (B, N), J per degree.
+
+        Rows must be sorted ascending. The gradient is the adjoint of the phasor
+        recursion (backward pass through z_k = z_{k-1} w_{k-1} + dz and the periodic
+        start z_0 = dz S / D), so it costs about two evaluations whatever N is.
+        """
+        p = np.atleast_2d(np.asarray(patterns_deg, dtype=float))
+        period = cone_period_s(rpm, cone_to_bit_ratio)
+        B, N = p.shape
+        n = self.n
+        lam = self.lam
+        z, w, tau = self._states(p, period)
+        zw = z * w
+        v0, g0 = self._phi_grad(z.reshape(-1, n))
+        v1, g1 = self._phi_grad(zw.reshape(-1, n))
+        J = (v0 - v1).reshape(B, N).sum(axis=1)
+        g0 = g0.reshape(B, N, n)
+        g1 = g1.reshape(B, N, n)
+        direct = g0 - g1 * w                                   # dJ/dz_k through the interval integrals
+        dJ_dtau = -2.0 * (g1 * z * lam * w).real.sum(axis=2)    # dJ/dtau_k through the end coefficients
+        gbar = np.empty_like(direct)
+        gbar[:, N - 1] = direct[:, N - 1]
+        for k in range(N - 2, -1, -1):
+            gbar[:, k] = direct[:, k] + gbar[:, k + 1] * w[:, k]
+        # recursion z_k = z_{k-1} w_{k-1} + dz
+        dJ_dtau[:, :N - 1] += 2.0 * (gbar[:, 1:] * z[:, :N - 1] * lam * w[:, :N - 1]).real.sum(axis=2)
+        # periodic start z_0 = dz S / D, S = 1 + sum_{j>=1} B_j, B_j = prod_{k>=j} w_k, D = 1 - prod_k w_k
+        back = np.cumprod(w[:, ::-1], axis=1)[:, ::-1]
+        S = 1.0 + back[:, 1:].sum(axis=1)
+        WT = back[:, 0]
+        D = 1.0 - WT
+        cumB = np.concatenate([np.zeros((B, 1, n)), np.cumsum(back[:, 1:], axis=1)], axis=1)  # sum_{j=1}^{m} B_j
+        dz0 = (self.dz / D)[:, None, :] * lam * (cumB + (S * WT / D)[:, None, :])
+        dJ_dtau += 2.0 * (gbar[:, :1] * dz0).real.sum(axis=2)
+        rms = np.sqrt(np.maximum(J, 0.0) / period)
+        # tau_k = t_{k+1} - t_k (tau_{N-1} = T + t_0 - t_{N-1}); t = theta T / 360
+        dJ_dt = np.roll(dJ_dtau, 1, axis=1) - dJ_dtau
+        grad = dJ_dt * (period / 360.0) / (2.0 * period * np.where(rms > 0, rms, 1.0))[:, None]
+        return rms, grad
 
     def _prepare(self, patterns_deg, rpm, cone_to_bit_ratio, validate):
         period = cone_period_s(rpm, cone_to_bit_ratio)
@@ -150,7 +233,7 @@ class PeriodicEnergy:
         """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N))."""
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
         z, w, _ = self._states(p, period)
-        _, i2 = self._integrals(z, w)
+        _, i2 = self._integrals(z, w, need_mean=False)
         return np.sqrt(np.maximum(i2.sum(axis=1), 0.0) / period)
 
     def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,

@@ -1,0 +1,187 @@
+"""The 24 optimisation cases of thesis chapter 6 and their published results.
+
+Tables 6-2, 6-3, 6-5, 6-6, 6-8, 6-9 (one speed each of 60, 90, 150 rpm) and 6-10,
+6-11 (the mean over 60, 75, 90 rpm), for the lateral, torsional and axial modes
+and rows of 6 and 20 inserts. The published patterns, reductions and cross-speed
+changes are read from ``data/thesis/table_6-2-to-6-11_*.csv``.
+
+Baseline. The thesis's reductions are against the *evenly spaced* row: the
+"Original" column printed in the 20-insert tables (132, 146, 183, 201, 272, 290,
+309, 327 degrees among multiples of 18) is, position by position, the 150 rpm
+lateral optimum of Table 6-3 rounded to whole degrees, copied into all four
+tables; notebook 06 shows the published reductions fit the even baseline better.
+"""
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from . import paths
+from .drillstring import thesis_drillstring
+from .energy import energy_model
+from .excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
+from .optimise import optimise_row
+
+SINGLE_SPEEDS = (60.0, 90.0, 150.0)
+RANGE_SPEEDS = (60.0, 75.0, 90.0)
+_TABLES = {("lateral", 6): "6-2", ("lateral", 20): "6-3", ("torsional", 6): "6-5", ("torsional", 20): "6-6",
+           ("axial", 6): "6-8", ("axial", 20): "6-9"}
+
+
+@dataclass(frozen=True)
+class Case:
+    """One chapter-6 optimisation: ``pattern`` is "60", "90", "150" or "60-75-90"."""
+
+    table: str
+    mode: str
+    n_inserts: int
+    pattern: str
+
+    @property
+    def rpms(self) -> tuple:
+        return RANGE_SPEEDS if self.pattern == "60-75-90" else (float(self.pattern),)
+
+    @property
+    def label(self) -> str:
+        speed = "60/75/90 rpm" if self.pattern == "60-75-90" else f"{self.pattern} rpm"
+        return f"{self.mode}, {self.n_inserts} inserts, {speed}"
+
+
+def cases() -> list:
+    """The 24 cases in the thesis's order (modes x {6, 20} x {60, 90, 150, 60-75-90})."""
+    out = []
+    for mode in ("lateral", "torsional", "axial"):
+        for n in (6, 20):
+            for r in SINGLE_SPEEDS:
+                out.append(Case(_TABLES[(mode, n)], mode, n, f"{r:g}"))
+    for n, tab in ((6, "6-10"), (20, "6-11")):
+        for mode in ("lateral", "torsional", "axial"):
+            out.append(Case(tab, mode, n, "60-75-90"))
+    return out
+
+
+def _read(name):
+    return pd.read_csv(paths.THESIS_DATA / name, dtype={"pattern": str, "table": str})
+
+
+def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
+    """Published angles (degrees) of ``case`` (or of its table's ``column``, e.g. "original")."""
+    df = _read("table_6-2-to-6-11_patterns.csv")
+    col = column or case.pattern
+    mode_ok = (df["mode"] == case.mode) | (df["mode"] == "all") if column == "original" else (df["mode"] == case.mode)
+    if column == "original" and case.pattern != "60-75-90":
+        mode_ok = df["mode"] == case.mode
+    sel = df[(df["table"] == case.table) & (df["pattern"] == col) & mode_ok].sort_values("insert")
+    if len(sel) != case.n_inserts:
+        raise ValueError(f"no published column {col!r} for {case}")
+    return sel["angle_deg"].to_numpy(dtype=float)
+
+
+def thesis_reduction(case: Case) -> float:
+    """The reduction (%) the thesis claims for ``case``."""
+    df = _read("table_6-2-to-6-11_reductions.csv")
+    sel = df[(df["table"] == case.table) & (df["mode"] == case.mode) & (df["pattern"] == case.pattern)]
+    return float(sel["claimed_reduction_pct"].iloc[0])
+
+
+def thesis_cross_speed(case: Case) -> dict:
+    """Published "Change in Total Absorbed Energy" (%) of the case's pattern at each listed speed."""
+    df = _read("table_6-2-to-6-11_cross_speed.csv")
+    sel = df[(df["table"] == case.table) & (df["mode"] == case.mode) & (df["pattern"] == case.pattern)]
+    return {float(r): (None if pd.isna(v) else float(v)) for r, v in zip(sel["evaluated_rpm"], sel["change_pct"])}
+
+
+def evaluate_pattern(case: Case, angles, string=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+                     damping_ratio: float = 0.01, baseline=None) -> float:
+    """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective."""
+    string = string or thesis_drillstring()
+    m = energy_model(string, case.mode, damping_ratio)
+    base = even_row(case.n_inserts) if baseline is None else np.asarray(baseline, dtype=float)
+    e = np.mean([m.rms(np.asarray(angles, dtype=float), r, cone_to_bit_ratio) for r in case.rpms])
+    e0 = np.mean([m.rms(base, r, cone_to_bit_ratio) for r in case.rpms])
+    return float(100.0 * (1.0 - e / e0))
+
+
+def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: float = 0.01,
+                        cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
+    """% change in RMS energy of ``angles`` against the even row at each speed."""
+    string = string or thesis_drillstring()
+    m = energy_model(string, case.mode, damping_ratio)
+    a = np.asarray(angles, dtype=float)
+    return {float(r): float(100.0 * (m.rms(a, r, cone_to_bit_ratio) / m.rms(even_row(case.n_inserts), r, cone_to_bit_ratio) - 1.0))
+            for r in speeds}
+
+
+def _run(args):
+    case, method, seed, budget = args
+    res = optimise_row(thesis_drillstring(), case.mode, case.n_inserts, list(case.rpms), method=method,
+                       seed=seed, budget=budget)
+    return case, res
+
+
+def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers: int = 2, budget: str = "normal"):
+    """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}."""
+    case_list = list(case_list or cases())
+    jobs = [(c, method, seed, budget) for c in case_list]
+    if workers <= 1:
+        results = [_run(j) for j in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(_run, jobs))
+    return dict(results)
+
+
+def rounding_spread(case: Case, angles, half_width_deg: float = 0.5, samples: int = 200, seed: int = 0):
+    """Reductions (%) of ``angles`` with every angle but the first moved by U(-w, w) degrees:
+    how much the thesis's rounding to whole degrees can move a published reduction."""
+    rng = np.random.default_rng(seed)
+    a = np.asarray(angles, dtype=float)
+    out = []
+    for _ in range(samples):
+        b = a.copy()
+        b[1:] += rng.uniform(-half_width_deg, half_width_deg, a.size - 1)
+        out.append(evaluate_pattern(case, np.sort(b)))
+    return np.array(out)
+
+
+def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40, damping_ratio: float = 0.01,
+                           cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
+    """Reduction (%) against the even row as a time-stepped simulation with step ``dt`` would report it
+    (``scipy.signal.lsim`` from rest, impulses on the nearest sample, RMS of the last revolution)."""
+    from .reference import rms_lsim
+
+    modal = thesis_drillstring().modal(case.mode)
+    e = np.mean([rms_lsim(modal, angles, r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0] for r in case.rpms])
+    e0 = np.mean([rms_lsim(modal, even_row(case.n_inserts), r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0]
+                  for r in case.rpms])
+    return float(100.0 * (1.0 - e / e0))
+
+
+def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1, 2), budget: str = "quick"):
+    """Best reduction (%) versus objective evaluations for each method and seed: {(method, seed): (evals, reduction)}."""
+    out = {}
+    for method in methods:
+        for seed in seeds:
+            r = optimise_row(thesis_drillstring(), case.mode, case.n_inserts, list(case.rpms), method=method,
+                             seed=seed, budget=budget)
+            ev = np.array([h[0] for h in r.history], dtype=float)
+            best = np.array([h[1] for h in r.history])
+            out[(method, seed)] = (ev, 100.0 * (1.0 - best / r.even_energy_j))
+    return out
+
+
+def results_table(optima: dict) -> pd.DataFrame:
+    """One row per case: the thesis's claim, its pattern in bitlab's model, bitlab's optimum."""
+    rows = []
+    for case, res in optima.items():
+        th = evaluate_pattern(case, thesis_pattern(case))
+        claim = thesis_reduction(case)
+        rows.append({"table": case.table, "mode": case.mode, "inserts": case.n_inserts, "speeds": case.pattern,
+                     "thesis claim (%)": claim, "thesis pattern in bitlab (%)": round(th, 1),
+                     "bitlab optimum (%)": round(res.reduction_pct, 1),
+                     "optimum - thesis pattern": round(res.reduction_pct - th, 1),
+                     "optimum - claim": round(res.reduction_pct - claim, 1)})
+    return pd.DataFrame(rows)
