@@ -15,7 +15,7 @@ import numpy as np
 import bitlab
 from bitlab.energy import energy_model
 from bitlab.excitation import even_row
-from bitlab.reference import rms_lsim
+from bitlab.reference import lsim_steady_state_cost
 
 
 def median_time(fn, repeats: int = 200, warmup: int = 5) -> float:
@@ -39,31 +39,43 @@ def bench_energy():
     t_core = median_time(lambda: model.rms_batch(row[None, :], rpm, validate=False))
     batch = np.sort(np.random.default_rng(0).uniform(0, 360, (1000, 20)), axis=1)
     t_batch = median_time(lambda: model.rms_batch(batch, rpm, validate=False), repeats=10, warmup=1) / len(batch)
-    exact = model.rms(row, rpm)
-    build = model.build_up(row, rpm, revolutions=3000)
-    revs = build.revolutions_to_within(1e-3)
-    # the largest time step whose discretisation error is below 0.05 % (half the budget)
-    probe = 30
-    dt = 2e-4
-    while True:
-        _, per = rms_lsim(string.modal("lateral"), row, rpm, dt=dt, revolutions=probe)
-        if abs(per[-1] / build.rms[probe - 1] - 1) < 5e-4:
-            break
-        dt /= 2
-    t0 = time.perf_counter()
-    lsim_rms, _ = rms_lsim(string.modal("lateral"), row, rpm, dt=dt, revolutions=revs)
-    t_lsim = time.perf_counter() - t0
+    t_lsim, dt, revs, err = lsim_steady_state_cost(string, "lateral", row, rpm)
     print("== energy (issue 3): lateral thesis model, 30 modes, 20-insert even row, 150 rpm")
     print(f"energy_rms (public call, validated)     median {t_single * 1e3:8.3f} ms   (target <= 0.5 ms)")
     print(f"PeriodicEnergy.rms_batch, one row       median {t_core * 1e3:8.3f} ms")
     print(f"PeriodicEnergy.rms_batch, 1000-row batch       {t_batch * 1e3:8.4f} ms per row")
     print(f"lsim baseline: dt = {dt:.3g} s, {revs} revolutions ({revs * 0.2:.0f} s simulated) to reach 0.1 %: "
-          f"{t_lsim:.2f} s, RMS error {abs(lsim_rms / exact - 1):.2e}")
+          f"{t_lsim:.2f} s, RMS error {err:.2e}")
     print(f"speed-up closed form vs lsim: {t_lsim / t_single:,.0f} x (public call), "
           f"{t_lsim / t_core:,.0f} x (core)   (target >= 10,000 x)")
 
 
-SECTIONS = {"energy": bench_energy}
+def bench_chapter6():
+    """Issue 4: all 24 chapter-6 optimisations with the default method, against the thesis-method estimate."""
+    from bitlab import chapter6 as c6
+    from bitlab.optimise import GaOptions
+
+    cases = c6.cases()
+    t0 = time.perf_counter()
+    optima = c6.optimise_cases(cases, method="best", seed=0, workers=2)
+    wall = time.perf_counter() - t0
+    evals = sum(r.evaluations for r in optima.values())
+    string = bitlab.thesis_drillstring()
+    o = GaOptions()
+    ga_evals = o.population_size + o.generations * (o.population_size - o.elite_count)
+    cost = {}
+    for mode in ("lateral", "torsional", "axial"):
+        cost[mode] = lsim_steady_state_cost(string, mode, even_row(20), 90.0)[0]
+    thesis_estimate = sum(ga_evals * cost[c.mode] * len(c.rpms) for c in cases)
+    print("== chapter 6 (issue 4): 24 optimisations, method='best', seed 0, 2 worker processes")
+    print(f"wall time {wall:.1f} s (target <= 120 s); {evals:,} objective evaluations in all")
+    print("one time-stepped (lsim) evaluation to 0.1 % at 90 rpm, 20 inserts: " +
+          ", ".join(f"{m} {t:.2f} s" for m, t in cost.items()))
+    print(f"thesis-method estimate: {ga_evals} GA evaluations x that cost per speed, summed over the 24 cases = "
+          f"{thesis_estimate / 3600:.1f} h; ratio to bitlab: {thesis_estimate / wall:,.0f} x")
+
+
+SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6}
 
 
 def main(argv):

@@ -64,3 +64,26 @@ def use_style():
     """A light, consistent style for every notebook figure."""
     matplotlib.rcParams.update({"figure.dpi": 90, "axes.grid": True, "grid.alpha": 0.3,
                                 "font.size": 9, "savefig.dpi": 110})
+
+
+def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):
+    """Inserts of a cone row on a polar axis (``ax`` made with ``projection="polar"``)."""
+    a = np.deg2rad(np.asarray(angles_deg, dtype=float))
+    ax.plot(np.r_[a, a[:1]], np.full(a.size + 1, radius), "-", color=color, lw=0.6, alpha=0.5)
+    ax.plot(a, np.full(a.size, radius), "o", color=color, ms=4, label=label)
+    ax.set_rticks([])
+    ax.set_ylim(0, radius * 1.15)
+    return ax
+
+
+def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = 2.0):
+    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles)."""
+    from .excitation import cone_period_s
+    revs = max(2, int(seconds / cone_period_s(rpm, cone_to_bit_ratio)))
+    for name, angles in rows.items():
+        b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)
+        ax.plot(b.t_end, b.rms, label=f"{name}: {b.steady_rms:.3g} J")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("RMS of total energy (J)")
+    ax.legend(fontsize=7)
+    return ax

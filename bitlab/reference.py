@@ -32,6 +32,26 @@ def _intervals(angles_deg, rpm, ratio):
     return period, tau
 
 
+def _steady_state_before_first(ss, props):
+    """Fixed point of the one-revolution affine map x -> E_{N-1}(...E_0(x + B)... + B)."""
+    n2 = ss.A.shape[0]
+    b = ss.B[:, 0]
+    P = np.eye(n2)
+    c = np.zeros(n2)
+    for Ek in props:
+        c = Ek @ (c + b)
+        P = Ek @ P
+    return np.linalg.solve(np.eye(n2) - P, c)
+
+
+def steady_state_initial(modal, angles_deg, rpm: float, damping=0.01,
+                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
+    """Exact steady-state [x; xdot] just before the first impulse (physical coordinates)."""
+    ss = state_space(modal, damping)
+    _, tau = _intervals(angles_deg, rpm, cone_to_bit_ratio)
+    return _steady_state_before_first(ss, [scipy.linalg.expm(ss.A * tk) for tk in tau])
+
+
 def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                            panels_per_oscillation: float = 2.0, nodes: int = 10):
@@ -46,16 +66,9 @@ def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
     check_int("nodes", nodes, lo=2, hi=64)
     ss = state_space(modal, damping)
     period, tau = _intervals(angles_deg, rpm, cone_to_bit_ratio)
-    n2 = ss.A.shape[0]
     b = ss.B[:, 0]
-    # one-revolution affine map x_before0 -> x_before0 (next revolution)
     props = [scipy.linalg.expm(ss.A * tk) for tk in tau]
-    P = np.eye(n2)
-    c = np.zeros(n2)
-    for Ek in props:
-        c = Ek @ (c + b)
-        P = Ek @ P
-    x_before0 = np.linalg.solve(np.eye(n2) - P, c)
+    x_before0 = _steady_state_before_first(ss, props)
     gx, gw = np.polynomial.legendre.leggauss(nodes)
     w_max = modal.omega.max()
     x = x_before0
@@ -79,12 +92,12 @@ def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
 
 
 def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-             dt: float = 1e-4, revolutions: int = 100):
+             dt: float = 1e-4, revolutions: int = 100, x0=None):
     """RMS of E over the last of ``revolutions`` revolutions simulated from rest with ``scipy.signal.lsim``.
 
     The time step ``dt`` is adjusted down so a revolution holds a whole number of
     steps; each impulse is a one-step pulse of height 1/dt on the nearest sample.
-    Returns ``(rms, per_revolution_rms)``.
+    ``x0`` is the initial state (default: rest). Returns ``(rms, per_revolution_rms)``.
     """
     check_positive("dt", dt)
     r_count = check_int("revolutions", revolutions, lo=1)
@@ -99,7 +112,7 @@ def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: flo
     u = np.tile(u_rev, r_count)
     t = np.arange(u.size) * h
     sys = scipy.signal.StateSpace(ss.A, ss.B, np.eye(ss.A.shape[0]), np.zeros((ss.A.shape[0], 1)))
-    _, _, xs = scipy.signal.lsim(sys, u, t, interp=False)
+    _, _, xs = scipy.signal.lsim(sys, u, t, X0=x0, interp=False)
     ke, pe = ss.energies(xs)
     e = (ke + pe).reshape(r_count, steps)
     per_rev = np.sqrt((e**2).mean(axis=1))
@@ -125,3 +138,31 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=0.01,
             f"rev {lsim_revolutions} closed form (J)": float(b.rms[-1]),
             f"rev {lsim_revolutions} lsim dt={lsim_dt:g} s (J)": float(per_rev[-1]),
             "lsim rel. diff": float(per_rev[-1] / b.rms[-1] - 1)}
+
+
+def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=0.01, rel_tol: float = 1e-3,
+                           cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+    """Wall time (s) of one lsim evaluation of the steady RMS to ``rel_tol``: the number of revolutions
+    the transient needs (from the closed-form build-up) to fall below rel_tol / 2, at the largest time
+    step (halving from 0.2 ms) whose discretisation error alone, measured from the exact steady state,
+    is below rel_tol / 2. Returns ``(seconds, dt, revolutions, rel_error)``."""
+    import time
+
+    from .energy import PeriodicEnergy
+
+    modal = string.modal(mode)
+    e = PeriodicEnergy(modal, damping)
+    exact = e.rms(angles_deg, rpm, cone_to_bit_ratio)
+    build = e.build_up(angles_deg, rpm, cone_to_bit_ratio, revolutions=5000)
+    revs = max(build.revolutions_to_within(rel_tol / 2), 2)
+    # discretisation error alone: start lsim on the exact steady state and run two revolutions
+    x0 = steady_state_initial(modal, angles_deg, rpm, damping, cone_to_bit_ratio)
+    dt = 2e-4
+    while dt > 1e-7:
+        r, _ = rms_lsim(modal, angles_deg, rpm, damping, cone_to_bit_ratio, dt, 2, x0=x0)
+        if abs(r / exact - 1) < rel_tol / 2:
+            break
+        dt /= 2
+    t0 = time.perf_counter()
+    r, _ = rms_lsim(modal, angles_deg, rpm, damping, cone_to_bit_ratio, dt, revs)
+    return time.perf_counter() - t0, dt, revs, abs(r / exact - 1)

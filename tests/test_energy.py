@@ -129,3 +129,18 @@ def test_bad_input(thesis, kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         energy_rms(**args)
+
+
+def test_modal_steady_state_equals_state_space_fixed_point(thesis):
+    """The geometric-series phasors, mapped to physical coordinates, are the fixed point of the
+    state-space one-revolution map."""
+    from bitlab.reference import steady_state_initial
+    mod = thesis.modal("lateral")
+    e = PeriodicEnergy(mod, 0.01)
+    a = np.sort(UNEVEN6)
+    z, _, _ = e._states(a[None, :], 60.0 / (90.0 * 2.0))
+    zb = z[0, 0] - e.dz                       # just before the first impulse
+    q, qd = 2 * zb.real, 2 * (e.lam * zb).real
+    x_modal = np.concatenate([mod.shapes @ q, mod.shapes @ qd])
+    x_ss = steady_state_initial(mod, a, 90.0, 0.01)
+    assert np.allclose(x_modal, x_ss, rtol=1e-9, atol=1e-9 * np.abs(x_ss).max())

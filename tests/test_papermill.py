@@ -1,0 +1,40 @@
+"""The chapter-5 notebook as a papermill-parameterised run."""
+import json
+
+import numpy as np
+import papermill
+import pytest
+
+import bitlab
+from bitlab import paths
+
+NB = paths.NOTEBOOKS / "05-excitation-objective-and-optimisation.ipynb"
+
+
+def test_papermill_run_with_other_parameters_writes_a_checked_result(tmp_path):
+    params = dict(mode="torsional", n_inserts=6, rpm=[60.0, 90.0], method="polish", seed=4, budget="quick",
+                  min_gap_deg=12.0, result_dir=str(tmp_path))
+    papermill.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, cwd=str(paths.NOTEBOOKS),
+                               kernel_name="python3", progress_bar=False)
+    files = list(tmp_path.glob("*.json"))
+    assert len(files) == 1
+    rec = json.loads(files[0].read_text())
+    assert rec["parameters"]["mode"] == "torsional" and rec["parameters"]["rpm"] == [60.0, 90.0]
+    assert rec["parameters"]["min_gap_deg"] == 12.0
+    assert rec["provenance"]["bitlab_version"] == bitlab.__version__
+    assert len(rec["provenance"]["git_revision"]) >= 7
+    res = rec["result"]
+    angles = np.array(res["angles_deg"])
+    assert angles[0] == 0.0 and np.all(np.diff(np.r_[angles, 360.0]) >= 12.0 - 1e-7)
+    # the recorded reduction is what bitlab computes for the recorded row, independently of the notebook
+    s = bitlab.thesis_drillstring()
+    e = np.mean([bitlab.energy_rms(s, "torsional", angles, r) for r in (60.0, 90.0)])
+    e0 = np.mean([bitlab.energy_rms(s, "torsional", bitlab.even_row(6), r) for r in (60.0, 90.0)])
+    assert res["reduction_pct"] == pytest.approx(100 * (1 - e / e0), rel=1e-9)
+    assert res["reduction_pct"] > 0
+
+
+def test_papermill_bad_parameter_is_a_clear_error(tmp_path):
+    with pytest.raises(papermill.PapermillExecutionError, match=r"rpm = -5"):
+        papermill.execute_notebook(str(NB), str(tmp_path / "bad.ipynb"), parameters=dict(rpm=-5.0),
+                                   cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
