@@ -1,0 +1,388 @@
+"""Tapered roller bearing ratings (thesis chapters 7-8, appendix A; ISO 281, ISO 76).
+
+Two levels:
+
+* standard-level functions taking the ISO inputs directly, SI in (m, N), newtons out:
+  :func:`fc_factor`, :func:`dynamic_rating_n` (eq. 8-6), :func:`static_rating_n` (eq. 8-8),
+  :func:`equivalent_dynamic_load_n` (eq. 8-9, Table 7-1), :func:`equivalent_static_load_n` (Table 7-2),
+  :func:`life_mrev` (Table 8-2, eq. 8-5), :func:`stribeck_radial_roller_load_n` (eq. 8-3),
+  :func:`axial_roller_load_n` (eq. 8-4), :func:`hertz_line_contact` (eqs. 8-1, 8-2);
+* :class:`TaperedRollerBearing`, built from the thesis's design parameters (Table 8-3) with the
+  appendix-A geometry, giving capacities, life and static safety factor.
+
+Contact angle. For a tapered roller bearing ISO takes the nominal contact angle of the
+outer raceway, here the cup half-angle alpha_o; the roller diameter D_we is the mean roller
+diameter D_m = (D_max + D_min) / 2 of Table 7-3. :class:`RatingAssumptions` lets a reader
+switch each choice (and the thesis's own reading, see notebook 08).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import pandas as pd
+
+from . import paths
+from .excitation import DEFAULT_CONE_TO_BIT_RATIO
+from .validation import check_choice, check_int, check_nonnegative, check_positive, check_real
+
+B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
+LIFE_EXPONENT_ROLLER = 10.0 / 3.0
+STEEL_E_PA = 207e9
+STEEL_NU = 0.3
+ISO76_STRESS_PA = 4000e6     #: contact stress that ISO 76's static rating corresponds to
+M_TO_MM = 1000.0
+
+
+@lru_cache(maxsize=1)
+def _fc_table():
+    df = pd.read_csv(paths.DATA / "reference" / "iso281_fc_radial_roller.csv")
+    return df["gamma"].to_numpy(), df["f_c"].to_numpy()
+
+
+def fc_factor(gamma: float) -> float:
+    """ISO 281 Table 9 factor f_c (N, mm) for radial roller bearings, linearly interpolated.
+
+    ``gamma`` = D_we cos(alpha) / D_pw (eq. 8-7) must lie in the table's range [0.01, 0.30].
+    """
+    g, fc = _fc_table()
+    x = check_real("gamma", gamma, lo=float(g[0]), hi=float(g[-1]))
+    return float(np.interp(x, g, fc))
+
+
+def _angle(name, deg):
+    return check_real(name, deg, lo=0.0, hi=90.0, lo_open=True, hi_open=True)
+
+
+def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rollers: int, diameter_m: float,
+                     pitch_diameter_m: float, b_m: float = B_M_TAPERED, cos_alpha_in_length: bool = True) -> float:
+    """Basic dynamic radial load rating, eq. (8-6) / ISO 281 (N).
+
+    C_r = b_m f_c (i L_we cos alpha)^(7/9) Z^(3/4) D_we^(29/27), lengths in mm. With
+    ``cos_alpha_in_length=False`` the cos(alpha) inside the length term is left out (the
+    reading that reproduces the thesis's Table 8-5, notebook 08).
+    """
+    i = check_int("rows", rows, lo=1)
+    L = check_positive("length_m", length_m) * M_TO_MM
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    z = check_int("rollers", rollers, lo=1)
+    D = check_positive("diameter_m", diameter_m) * M_TO_MM
+    dpw = check_positive("pitch_diameter_m", pitch_diameter_m) * M_TO_MM
+    bm = check_positive("b_m", b_m)
+    gamma = D * np.cos(a) / dpw
+    length_term = i * L * (np.cos(a) if cos_alpha_in_length else 1.0)
+    return float(bm * fc_factor(gamma) * length_term ** (7.0 / 9.0) * z**0.75 * D ** (29.0 / 27.0))
+
+
+def static_rating_n(rows: int, length_m: float, contact_angle_deg: float, rollers: int, diameter_m: float,
+                    pitch_diameter_m: float) -> float:
+    """Basic static radial load rating, eq. (8-8) / ISO 76 (N): 44 (1 - gamma) i Z L_we D_we cos alpha."""
+    i = check_int("rows", rows, lo=1)
+    L = check_positive("length_m", length_m) * M_TO_MM
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    z = check_int("rollers", rollers, lo=1)
+    D = check_positive("diameter_m", diameter_m) * M_TO_MM
+    dpw = check_positive("pitch_diameter_m", pitch_diameter_m) * M_TO_MM
+    gamma = D * np.cos(a) / dpw
+    if not 0.0 < gamma < 1.0:
+        raise ValueError(f"gamma = D cos(alpha) / d_m = {gamma:.4g} is outside (0, 1)")
+    return float(44.0 * (1.0 - gamma) * i * z * L * D * np.cos(a))
+
+
+def _loads(radial_n, axial_n):
+    return check_nonnegative("radial_n", radial_n), check_nonnegative("axial_n", axial_n)
+
+
+def equivalent_dynamic_load_n(radial_n: float, axial_n: float, contact_angle_deg: float) -> float:
+    """Dynamic equivalent load of a single-row tapered bearing, eq. (8-9) with Table 7-1 (N).
+
+    e = 1.5 tan(alpha); F_a/F_r <= e: P = F_r; otherwise P = 0.4 F_r + 0.4 cot(alpha) F_a.
+    """
+    fr, fa = _loads(radial_n, axial_n)
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    e = 1.5 * np.tan(a)
+    if fr > 0 and fa / fr <= e:
+        return fr
+    if fr == 0 and fa == 0:
+        return 0.0
+    return float(0.4 * fr + 0.4 / np.tan(a) * fa)
+
+
+def equivalent_static_load_n(radial_n: float, axial_n: float, contact_angle_deg: float) -> float:
+    """Static equivalent load, Table 7-2 (N): max(F_r, 0.5 F_r + 0.22 cot(alpha) F_a)."""
+    fr, fa = _loads(radial_n, axial_n)
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    return float(max(fr, 0.5 * fr + 0.22 / np.tan(a) * fa))
+
+
+def life_mrev(capacity_n: float, load_n: float, exponent: float = LIFE_EXPONENT_ROLLER) -> float:
+    """Basic rating life L10 = (C / P)^(10/3) in millions of revolutions (Table 8-2; eq. 8-5)."""
+    c = check_positive("capacity_n", capacity_n)
+    p = check_nonnegative("load_n", load_n)
+    if p == 0:
+        return float("inf")
+    return float((c / p) ** check_positive("exponent", exponent))
+
+
+def life_ratio(load_1_n: float, load_2_n: float, exponent: float = LIFE_EXPONENT_ROLLER) -> float:
+    """Eq. (8-5): L1 / L2 = (Q2 / Q1)^n for two loads on the same bearing."""
+    return float((check_positive("load_2_n", load_2_n) / check_positive("load_1_n", load_1_n)) ** exponent)
+
+
+def stribeck_radial_roller_load_n(radial_n: float, rollers: int, contact_angle_deg: float) -> float:
+    """Largest roller load under a radial load (Stribeck), eq. (8-3): Q_max = 5 F_r / (Z cos alpha) (N)."""
+    fr = check_nonnegative("radial_n", radial_n)
+    z = check_int("rollers", rollers, lo=1)
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    return float(5.0 * fr / (z * np.cos(a)))
+
+
+def axial_roller_load_n(axial_n: float, rollers: int, contact_angle_deg: float) -> float:
+    """Roller load under a pure axial load shared evenly, eq. (8-4): Q = F_a / (Z sin alpha) (N)."""
+    fa = check_nonnegative("axial_n", axial_n)
+    z = check_int("rollers", rollers, lo=1)
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    return float(fa / (z * np.sin(a)))
+
+
+@dataclass(frozen=True)
+class LineContact:
+    """Hertz line contact: half-width ``b_m`` (m), peak pressure ``sigma_max_pa`` (eq. 8-2), and the
+    nominal line-load stress of eq. (8-1) for comparison, ``sigma_nominal_pa`` = 2 Q / (pi l ...)."""
+
+    b_m: float
+    sigma_max_pa: float
+    equivalent_radius_m: float
+    load_n: float
+    length_m: float
+
+
+def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius_2_m: float = float("inf"),
+                       e1_pa: float = STEEL_E_PA, nu1: float = STEEL_NU, e2_pa: float = STEEL_E_PA,
+                       nu2: float = STEEL_NU) -> LineContact:
+    """Line contact of two cylinders (radius_2 = inf: a flat; negative: concave), eq. (8-2).
+
+    b = sqrt(4 Q R / (pi l E*)), 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2, 1/R = 1/R1 + 1/R2,
+    sigma_max = 2 Q / (pi b l).
+    """
+    q = check_nonnegative("load_n", load_n)
+    l = check_positive("length_m", length_m)
+    r1 = check_positive("radius_1_m", radius_1_m)
+    r2 = float(radius_2_m)
+    if r2 == 0 or np.isnan(r2):
+        raise ValueError(f"radius_2_m = {radius_2_m!r}; allowed: non-zero (inf for a flat, negative for concave)")
+    inv_r = 1.0 / r1 + (0.0 if np.isinf(r2) else 1.0 / r2)
+    if inv_r <= 0:
+        raise ValueError("radius_1_m and radius_2_m give a non-convex contact (1/R <= 0)")
+    R = 1.0 / inv_r
+    e_star = 1.0 / ((1 - nu1**2) / check_positive("e1_pa", e1_pa) + (1 - nu2**2) / check_positive("e2_pa", e2_pa))
+    b = np.sqrt(4.0 * q * R / (np.pi * l * e_star))
+    sigma = 2.0 * q / (np.pi * b * l) if q > 0 else 0.0
+    return LineContact(float(b), float(sigma), float(R), q, l)
+
+
+@dataclass(frozen=True)
+class RatingAssumptions:
+    """The choices a rating needs that the thesis does not state.
+
+    ``b_m``: ISO 281 rating factor (1.1 for tapered; 1.0 = ANSI f_cm without it);
+    ``cos_alpha_in_length``: ISO's (i L cos alpha)^(7/9) (True) or (i L)^(7/9) (False, the thesis's reading);
+    ``roller_diameter``: "mean" (D_m, Table 7-3) or "max" (D_max);
+    ``contact_angle``: "cup" (alpha_o, ISO's outer raceway) or "cone" (alpha_i).
+    """
+
+    b_m: float = B_M_TAPERED
+    cos_alpha_in_length: bool = True
+    roller_diameter: str = "mean"
+    contact_angle: str = "cup"
+
+    def __post_init__(self):
+        check_positive("b_m", self.b_m)
+        check_choice("roller_diameter", self.roller_diameter, ("mean", "max", "min"))
+        check_choice("contact_angle", self.contact_angle, ("cup", "cone", "mean"))
+
+
+ISO = RatingAssumptions()
+THESIS_READING = RatingAssumptions(cos_alpha_in_length=False)
+
+
+@dataclass(frozen=True)
+class TaperedRollerBearing:
+    """A tapered roller bearing from the thesis's design parameters (Table 8-3), SI.
+
+    Parameters
+    ----------
+    mean_diameter_m : bearing mean diameter d_m (m)
+    cone_angle_deg : half-angle of the cone (inner raceway), alpha_i, in (0, 90)
+    cup_angle_deg : half-angle of the cup (outer raceway), alpha_o, in (alpha_i, 90)
+    roller_length_m : roller length l_t (m)
+    roller_min_diameter_m : small-end roller diameter D_min (m)
+    rollers : number of rollers Z per row, at most :attr:`max_rollers` (appendix A)
+    rows : number of rows i
+    assumptions : :class:`RatingAssumptions` (default ISO 281 / ISO 76)
+    """
+
+    mean_diameter_m: float
+    cone_angle_deg: float
+    cup_angle_deg: float
+    roller_length_m: float
+    roller_min_diameter_m: float
+    rollers: int
+    rows: int = 1
+    assumptions: RatingAssumptions = field(default=ISO)
+    name: str = ""
+
+    def __post_init__(self):
+        check_positive("mean_diameter_m", self.mean_diameter_m)
+        _angle("cone_angle_deg", self.cone_angle_deg)
+        _angle("cup_angle_deg", self.cup_angle_deg)
+        if self.cup_angle_deg <= self.cone_angle_deg:
+            raise ValueError(f"cup_angle_deg = {self.cup_angle_deg!r} must exceed cone_angle_deg = "
+                             f"{self.cone_angle_deg!r}; allowed: ({self.cone_angle_deg!r}, 90)")
+        check_positive("roller_length_m", self.roller_length_m)
+        check_positive("roller_min_diameter_m", self.roller_min_diameter_m)
+        check_int("rollers", self.rollers, lo=1)
+        check_int("rows", self.rows, lo=1)
+        if self.r_min_m <= 0:
+            raise ValueError(f"roller_length_m = {self.roller_length_m!r} is too long for mean_diameter_m = "
+                             f"{self.mean_diameter_m!r} (R_min <= 0)")
+        zmax = self.max_rollers
+        if self.rollers > zmax:
+            raise ValueError(f"rollers = {self.rollers} do not fit: allowed at most {zmax} "
+                             f"(Z = 2 pi R_max / D_max = {2 * np.pi * self.r_max_m / self.d_max_roller_m:.2f}, appendix A)")
+        g = self.gamma
+        lo, hi = _fc_table()[0][[0, -1]]
+        if not lo <= g <= hi:
+            raise ValueError(f"gamma = {g:.4f} is outside the ISO 281 table range [{lo:g}, {hi:g}] "
+                             "(change the roller diameter or the mean diameter)")
+
+    # ---- appendix A geometry
+    @property
+    def half_sum_rad(self) -> float:
+        return np.deg2rad(0.5 * (self.cup_angle_deg + self.cone_angle_deg))
+
+    @property
+    def roller_angle_deg(self) -> float:
+        """alpha_R = alpha_o - alpha_i."""
+        return self.cup_angle_deg - self.cone_angle_deg
+
+    @property
+    def apex_distance_m(self) -> float:
+        """w_1 of tan((alpha_o + alpha_i)/2) = 0.5 d_m / w_1: distance from the bearing plane to the common apex."""
+        return 0.5 * self.mean_diameter_m / np.tan(self.half_sum_rad)
+
+    @property
+    def d_max_roller_m(self) -> float:
+        """D_max = 2 l_t tan(alpha_R / 2) + D_min."""
+        return 2 * self.roller_length_m * np.tan(np.deg2rad(self.roller_angle_deg / 2)) + self.roller_min_diameter_m
+
+    @property
+    def d_mean_roller_m(self) -> float:
+        """D_m = (D_max + D_min) / 2 (Table 7-3)."""
+        return 0.5 * (self.d_max_roller_m + self.roller_min_diameter_m)
+
+    @property
+    def r_max_m(self) -> float:
+        """R_max = (0.5 d_m + l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
+        return (0.5 * self.mean_diameter_m + self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
+            / np.cos(self.half_sum_rad)
+
+    @property
+    def r_min_m(self) -> float:
+        """R_min = (0.5 d_m - l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
+        return (0.5 * self.mean_diameter_m - self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
+            / np.cos(self.half_sum_rad)
+
+    @property
+    def outer_r_max_m(self) -> float:
+        """R'_max = R_max + D_max / 2."""
+        return self.r_max_m + self.d_max_roller_m / 2
+
+    @property
+    def outer_r_min_m(self) -> float:
+        """R'_min = R_min + D_min / 2."""
+        return self.r_min_m + self.roller_min_diameter_m / 2
+
+    @property
+    def envelope_radius_max_m(self) -> float:
+        """d'_max = R'_max cos((alpha_o + alpha_i)/2): the bearing's largest radius, what the cone cavity must hold."""
+        return self.outer_r_max_m * np.cos(self.half_sum_rad)
+
+    @property
+    def envelope_radius_min_m(self) -> float:
+        """d'_min = R'_min cos((alpha_o + alpha_i)/2)."""
+        return self.outer_r_min_m * np.cos(self.half_sum_rad)
+
+    @property
+    def max_rollers(self) -> int:
+        """Largest roller count that fits, floor(2 pi R_max / D_max) (appendix A)."""
+        return int(np.floor(2 * np.pi * self.r_max_m / self.d_max_roller_m + 1e-9))
+
+    # ---- rating inputs under the assumptions
+    @property
+    def contact_angle_deg(self) -> float:
+        c = self.assumptions.contact_angle
+        return {"cup": self.cup_angle_deg, "cone": self.cone_angle_deg,
+                "mean": 0.5 * (self.cup_angle_deg + self.cone_angle_deg)}[c]
+
+    @property
+    def rating_diameter_m(self) -> float:
+        r = self.assumptions.roller_diameter
+        return {"mean": self.d_mean_roller_m, "max": self.d_max_roller_m, "min": self.roller_min_diameter_m}[r]
+
+    @property
+    def gamma(self) -> float:
+        """gamma = D cos(alpha) / d_m (eqs. 8-7, 8-11 with the cup angle)."""
+        return self.rating_diameter_m * np.cos(np.deg2rad(self.contact_angle_deg)) / self.mean_diameter_m
+
+    def with_assumptions(self, assumptions: RatingAssumptions) -> "TaperedRollerBearing":
+        return TaperedRollerBearing(self.mean_diameter_m, self.cone_angle_deg, self.cup_angle_deg,
+                                    self.roller_length_m, self.roller_min_diameter_m, self.rollers, self.rows,
+                                    assumptions, self.name)
+
+    # ---- ratings
+    def dynamic_capacity_n(self) -> float:
+        a = self.assumptions
+        return dynamic_rating_n(self.rows, self.roller_length_m, self.contact_angle_deg, self.rollers,
+                                self.rating_diameter_m, self.mean_diameter_m, a.b_m, a.cos_alpha_in_length)
+
+    def static_capacity_n(self) -> float:
+        return static_rating_n(self.rows, self.roller_length_m, self.contact_angle_deg, self.rollers,
+                               self.rating_diameter_m, self.mean_diameter_m)
+
+    def equivalent_dynamic_load_n(self, radial_n: float, axial_n: float) -> float:
+        return equivalent_dynamic_load_n(radial_n, axial_n, self.contact_angle_deg)
+
+    def equivalent_static_load_n(self, radial_n: float, axial_n: float) -> float:
+        return equivalent_static_load_n(radial_n, axial_n, self.contact_angle_deg)
+
+    def life_mrev(self, radial_n: float, axial_n: float) -> float:
+        """L10 life (million revolutions of the cone) under the given loads (N)."""
+        return life_mrev(self.dynamic_capacity_n(), self.equivalent_dynamic_load_n(radial_n, axial_n))
+
+    def life_hours(self, radial_n: float, axial_n: float, bit_rpm: float,
+                   cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
+        """L10 life in hours at a bit speed; the cone turns ``cone_to_bit_ratio`` times per bit revolution."""
+        rpm = check_positive("bit_rpm", bit_rpm) * check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+        return self.life_mrev(radial_n, axial_n) * 1e6 / (60.0 * rpm)
+
+    def static_safety_factor(self, radial_n: float, axial_n: float) -> float:
+        """S_0 = C_0 / P_0."""
+        p0 = self.equivalent_static_load_n(radial_n, axial_n)
+        return float("inf") if p0 == 0 else self.static_capacity_n() / p0
+
+    def max_roller_load_n(self, radial_n: float) -> float:
+        """Stribeck's largest roller load, eq. (8-3)."""
+        return stribeck_radial_roller_load_n(radial_n, self.rollers, self.contact_angle_deg)
+
+    def contact_stress(self, roller_load_n: float, raceway: str = "inner") -> LineContact:
+        """Hertz contact of the most loaded roller on the inner or outer raceway.
+
+        Equivalent radius: R = D (1 - gamma) / 2 on the inner and D (1 + gamma) / 2 on the outer raceway.
+        """
+        check_choice("raceway", raceway, ("inner", "outer"))
+        D = self.rating_diameter_m
+        g = self.gamma
+        r_eq = D * (1 - g) / 2 if raceway == "inner" else D * (1 + g) / 2
+        return hertz_line_contact(roller_load_n, self.roller_length_m, r_eq)

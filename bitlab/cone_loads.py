@@ -1,0 +1,131 @@
+"""Loads on the cone bearings from weight on bit and rotary torque (thesis section 8.3).
+
+Weight on bit (eqs. 9-1..9-3 as printed): the WOB is shared by three cones and two
+bearings per cone, and each share is projected on the cone axis, which is tilted
+``cone_orientation_deg`` (56 degrees, Table 8-1) from the horizontal:
+radial = F sin(theta), axial = F cos(theta).
+
+Rotary torque (eqs. 9-4..9-7): the torque along the cone axis is constant, so the
+rock forces at the points i of the cone's contact line satisfy F_i r_i = T_c with r_i
+the distance from the cone axis; the bit torque they balance is T = sum_i F_i X_i with
+X_i the distance from the bit axis. The mean forces of points (1, 2) and (3, 4) load the
+front and back bearings. The cone geometry (r_i, X_i) is not printed (figure 8-3 is
+missing), so it is an explicit input here; :func:`fit_torque_geometry` finds one that
+reproduces the thesis's 7725 and 4575 lbf.
+
+Combination (eqs. 9-8..9-11): the torque force is perpendicular to the WOB's radial
+component, so each bearing's radial load is their vector sum; the axial load is the
+WOB's axial component.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from .validation import check_int, check_positive, check_real
+
+
+@dataclass(frozen=True)
+class WobSplit:
+    per_bearing_n: float
+    radial_n: float
+    axial_n: float
+
+
+def wob_split(total_wob_n: float, cones: int = 3, bearings_per_cone: int = 2,
+              cone_orientation_deg: float = 56.0) -> WobSplit:
+    """Eqs. (9-1)..(9-3): the share of the WOB on one bearing and its radial and axial components (N)."""
+    w = check_positive("total_wob_n", total_wob_n)
+    c = check_int("cones", cones, lo=1)
+    b = check_int("bearings_per_cone", bearings_per_cone, lo=1)
+    th = np.deg2rad(check_real("cone_orientation_deg", cone_orientation_deg, lo=0.0, hi=90.0))
+    f = w / (c * b)
+    return WobSplit(f, f * np.sin(th), f * np.cos(th))
+
+
+@dataclass(frozen=True)
+class TorqueSplit:
+    cone_torque_nm: float
+    point_forces_n: np.ndarray
+    front_n: float      # mean of points 1 and 2 (near the cone's apex: small r)
+    back_n: float       # mean of points 3 and 4
+
+
+def torque_split(bit_torque_nm: float, r_m, x_m, cones: int = 3) -> TorqueSplit:
+    """Eqs. (9-4)..(9-7) for four contact points with distances ``r_m`` from the cone axis and ``x_m``
+    from the bit axis (m). ``cones`` share the bit torque (the thesis's safety assumption that the
+    whole rotary torque reaches the bit)."""
+    T = check_positive("bit_torque_nm", bit_torque_nm) / check_int("cones", cones, lo=1)
+    r = np.asarray(r_m, dtype=float)
+    x = np.asarray(x_m, dtype=float)
+    if r.shape != (4,) or x.shape != (4,):
+        raise ValueError(f"r_m and x_m must each hold 4 distances; got shapes {r.shape} and {x.shape}")
+    if np.any(~np.isfinite(r)) or np.any(r <= 0):
+        raise ValueError(f"r_m = {r.tolist()} must be finite and > 0 (m)")
+    if np.any(~np.isfinite(x)) or np.any(x <= 0):
+        raise ValueError(f"x_m = {x.tolist()} must be finite and > 0 (m)")
+    tc = T / np.sum(x / r)
+    f = tc / r
+    return TorqueSplit(float(tc), f, float(0.5 * (f[0] + f[1])), float(0.5 * (f[2] + f[3])))
+
+
+@dataclass(frozen=True)
+class TorqueGeometry:
+    """Four contact points equally spaced along the cone from ``x1_m`` to the gauge ``x4_m`` (distances from
+    the bit axis) with cone radii in the ratio 1 : 1 + d : 1 + 2d : 1 + 3d (``r1_m`` the smallest)."""
+
+    x1_m: float
+    x4_m: float
+    r1_m: float
+    d: float
+
+    @property
+    def x_m(self) -> np.ndarray:
+        return self.x1_m + (self.x4_m - self.x1_m) * np.arange(4) / 3.0
+
+    @property
+    def r_m(self) -> np.ndarray:
+        return self.r1_m * (1.0 + self.d * np.arange(4))
+
+
+def fit_torque_geometry(bit_torque_nm: float, front_n: float, back_n: float, gauge_radius_m: float,
+                        r1_m: float = 0.0254, cones: int = 3) -> TorqueGeometry:
+    """A :class:`TorqueGeometry` whose :func:`torque_split` gives the ``front_n`` and ``back_n`` forces.
+
+    The radii ratio fixes front/back (the scale of r cancels); the spread of X along the bit radius
+    fixes their size. Raises ``ValueError`` if no point inside the bit radius can do it.
+    """
+    ratio = check_positive("front_n", front_n) / check_positive("back_n", back_n)
+    R = check_positive("gauge_radius_m", gauge_radius_m)
+    if ratio <= 1.0:
+        raise ValueError(f"front_n / back_n = {ratio:.4g}; allowed: > 1 (the front points are nearer the cone axis)")
+    f = lambda d: (1 + 1 / (1 + d)) / (1 / (1 + 2 * d) + 1 / (1 + 3 * d)) - ratio
+    hi = 1e6
+    if f(hi) < 0:
+        raise ValueError(f"front_n / back_n = {ratio:.4g} is above what four points can give ({f(hi) + ratio:.4g})")
+    d = scipy.optimize.brentq(f, 1e-12, hi, xtol=1e-14)
+
+    def g(x1):
+        geo = TorqueGeometry(x1, R, r1_m, d)
+        return torque_split(bit_torque_nm, geo.r_m, geo.x_m, cones).front_n - front_n
+
+    lo_x = 1e-6 * R
+    if g(lo_x) < 0 or g(R) > 0:
+        raise ValueError(f"no contact line inside the bit radius {R:g} m gives front_n = {front_n:g} N with "
+                         f"bit_torque_nm = {bit_torque_nm:g} shared by {cones} cones")
+    x1 = scipy.optimize.brentq(g, lo_x, R, xtol=1e-14)
+    return TorqueGeometry(float(x1), R, r1_m, float(d))
+
+
+@dataclass(frozen=True)
+class BearingLoads:
+    radial_n: float
+    axial_n: float
+
+
+def combine(wob: WobSplit, torque_force_n: float) -> BearingLoads:
+    """Eqs. (9-8)..(9-11): radial = sqrt(WOB radial^2 + torque force^2), axial = WOB axial (N)."""
+    t = check_real("torque_force_n", torque_force_n, lo=0.0)
+    return BearingLoads(float(np.hypot(wob.radial_n, t)), wob.axial_n)

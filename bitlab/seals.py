@@ -1,0 +1,75 @@
+"""Seal selection from the thesis's seal catalogue (Tables 9-4 and 9-5, section 9.9).
+
+Two seals: a Parker 2-239 O-ring with a back-up ring (to 5,000 psi) and an S-profile
+seal for high pressure and temperature (to 20,000 psi), each with elastomers rated
+to a maximum temperature. :func:`select_seal` returns the lowest-rated seal that holds
+the pressure and the elastomers that hold the temperature, or refuses with the limit
+that is exceeded. SI in (Pa, deg C); psi and deg F at the edges through :mod:`bitlab.units`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pandas as pd
+
+from . import paths
+from .units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
+from .validation import check_real
+
+
+def catalogue() -> pd.DataFrame:
+    """The seals (one row each) with their maximum pressure in psi and Pa."""
+    df = pd.read_csv(paths.THESIS_DATA / "table_9-4-9-5_seals.csv")
+    df["max_pressure_pa"] = psi_to_pa(df["max_pressure_psi"])
+    return df
+
+
+def elastomers() -> pd.DataFrame:
+    """Elastomers per seal with their maximum temperature in F and C."""
+    df = pd.read_csv(paths.THESIS_DATA / "table_9-4-9-5_elastomers.csv")
+    df["max_temperature_c"] = fahrenheit_to_celsius(df["max_temperature_f"])
+    return df
+
+
+@dataclass(frozen=True)
+class SealChoice:
+    seal: str
+    max_pressure_psi: float
+    elastomers: tuple          # (name, max temperature F) that hold the temperature, best first
+    pressure_margin: float     # rated / applied pressure
+    temperature_margin_c: float  # best elastomer's limit minus the applied temperature
+
+
+def select_seal(pressure_pa: float, temperature_c: float) -> SealChoice:
+    """The seal and elastomers for an application at ``pressure_pa`` (gauge, Pa) and ``temperature_c`` (C).
+
+    Raises ``ValueError`` naming the exceeded limit: above 20,000 psi no seal of the
+    catalogue holds; above 400 F no elastomer does.
+    """
+    p = check_real("pressure_pa", pressure_pa, lo=0.0)
+    t = check_real("temperature_c", temperature_c, lo=-273.15)
+    seals = catalogue().sort_values("max_pressure_psi")
+    ok = seals[seals["max_pressure_pa"] >= p]
+    if ok.empty:
+        top = seals["max_pressure_psi"].max()
+        raise ValueError(f"pressure_pa = {p:.6g} Pa ({pa_to_psi(p):,.0f} psi) exceeds every seal of Tables 9-4/9-5; "
+                         f"allowed: <= {top:,.0f} psi ({psi_to_pa(top):.4g} Pa)")
+    el = elastomers()
+    for _, s in ok.iterrows():
+        cand = el[(el["seal"] == s["seal"]) & (el["max_temperature_c"] >= t)].sort_values("max_temperature_f",
+                                                                                          ascending=False)
+        if not cand.empty:
+            return SealChoice(s["seal"], float(s["max_pressure_psi"]),
+                              tuple((r.elastomer, float(r.max_temperature_f)) for r in cand.itertuples()),
+                              float(s["max_pressure_pa"] / p) if p > 0 else float("inf"),
+                              float(cand["max_temperature_c"].max() - t))
+    tmax = el["max_temperature_f"].max()
+    raise ValueError(f"temperature_c = {t:g} C ({celsius_to_fahrenheit(t):.0f} F) exceeds every elastomer of the "
+                     f"seals that hold {pa_to_psi(p):,.0f} psi; allowed: <= {tmax:.0f} F "
+                     f"({fahrenheit_to_celsius(tmax):.1f} C)")
+
+
+def select_seal_psi_f(pressure_psi: float, temperature_f: float) -> SealChoice:
+    """:func:`select_seal` in the thesis's units (psi, F)."""
+    return select_seal(psi_to_pa(check_real("pressure_psi", pressure_psi, lo=0.0)),
+                       fahrenheit_to_celsius(check_real("temperature_f", temperature_f, lo=-459.67)))
