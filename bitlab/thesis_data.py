@@ -27,3 +27,8 @@ def natural_frequencies(mode: str) -> pd.Series:
         raise ValueError(f"mode = {mode!r} is not one of {sorted(table)}")
     df = load_table(table[mode])
     return df.set_index("mode")["new_model_hz"]
+
+
+def bearing_load_equations() -> pd.DataFrame:
+    """The loads printed as eqs. (9-1)..(9-11) in lbf, indexed by equation number."""
+    return pd.read_csv(paths.THESIS_DATA / "eq_9-1-to-9-11_bearing_loads.csv", dtype={"equation": str}).set_index("equation")
