@@ -75,7 +75,37 @@ def bench_chapter6():
           f"{thesis_estimate / 3600:.1f} h; ratio to bitlab: {thesis_estimate / wall:,.0f} x")
 
 
-SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6}
+def bench_sweep():
+    """Issue 7: papermill per-run overhead against the notebook's own compute; 16-run sweep, 2 workers vs 1."""
+    import json
+    import tempfile
+    from pathlib import Path
+
+    from bitlab import sweep
+
+    grid = {"mode": ["lateral", "axial", "torsional", "lateral"][:2], "n_inserts": [6, 20], "rpm": [60, 90, 120, 150]}
+    fixed = {"method": "ga", "budget": "quick"}
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        one = sweep.sweep_notebook("05", {"rpm": [75]}, fixed, workers=1, out=Path(tmp) / "single", progress=False)
+        t_single = time.perf_counter() - t0
+        run_dir = next(p for p in (one.out_dir).iterdir() if p.is_dir())
+        nbjson = json.loads(next(run_dir.glob("05-*.ipynb")).read_text())
+        compute = sum(c.get("metadata", {}).get("papermill", {}).get("duration") or 0.0 for c in nbjson["cells"])
+        print("== sweep (issue 7): notebook 05, method ga, quick budget")
+        print(f"one papermill run: {t_single:.1f} s wall, of which cells {compute:.1f} s; "
+              f"overhead {t_single - compute:.1f} s ({100 * (t_single - compute) / t_single:.0f} % of the run)")
+        times = {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            s = sweep.sweep_notebook("05", grid, fixed, workers=workers, out=Path(tmp) / f"w{workers}", progress=False)
+            times[workers] = time.perf_counter() - t0
+            assert s.ok == 16, (s.ok, s.failed)
+        print(f"16-run sweep: 1 worker {times[1]:.1f} s, 2 workers {times[2]:.1f} s; speed-up "
+              f"{times[1] / times[2]:.2f} x (target >= 1.7 x)")
+
+
+SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6, "sweep": bench_sweep}
 
 
 def main(argv):

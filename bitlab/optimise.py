@@ -53,13 +53,19 @@ METHODS = ("best", "de", "ga", "polish")
 
 
 def _check_rpms(rpm):
-    values = np.atleast_1d(np.asarray(rpm, dtype=float)) if not isinstance(rpm, (int, float)) else np.array([float(rpm)])
-    if values.ndim != 1 or values.size == 0:
+    """One speed or a non-empty list of speeds (rpm), each finite and > 0; returns a tuple of floats."""
+    items = list(rpm) if isinstance(rpm, (list, tuple, np.ndarray)) else [rpm]
+    if len(items) == 0:
         raise ValueError(f"rpm = {rpm!r} must be one speed or a non-empty list of speeds")
-    for v in values:
-        if not np.isfinite(v) or v <= 0:
-            raise ValueError(f"rpm = {rpm!r} contains {v!r}; allowed: finite speeds > 0 rpm")
-    return tuple(float(v) for v in values)
+    out = []
+    for v in items:
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"rpm = {rpm!r} contains {v!r}, which is not a number; allowed: finite speeds > 0 rpm")
+        f = float(v)
+        if not np.isfinite(f) or f <= 0:
+            raise ValueError(f"rpm = {rpm!r} contains {f!r}; allowed: finite speeds > 0 rpm")
+        out.append(f)
+    return tuple(out)
 
 
 class RowObjective:
