@@ -32,7 +32,8 @@ def sdof_impulse_response(t, mass_kg: float, stiffness_npm: float, damping_ratio
     t = np.asarray(t, dtype=float)
     wn = np.sqrt(k / m)
     wd = wn * np.sqrt(1.0 - z * z)
-    x = f * np.exp(-z * wn * t) * np.sin(wd * t) / (m * wd)
+    tt = np.maximum(t, 0.0)                     # no overflow for t < 0, where the response is 0
+    x = f * np.exp(-z * wn * tt) * np.sin(wd * tt) / (m * wd)
     return np.where(t >= 0.0, x, 0.0)
 
 
@@ -42,7 +43,8 @@ def sdof_impulse_velocity(t, mass_kg: float, stiffness_npm: float, damping_ratio
     t = np.asarray(t, dtype=float)
     wn = np.sqrt(k / m)
     wd = wn * np.sqrt(1.0 - z * z)
-    v = f / m * np.exp(-z * wn * t) * (np.cos(wd * t) - z * wn / wd * np.sin(wd * t))
+    tt = np.maximum(t, 0.0)
+    v = f / m * np.exp(-z * wn * tt) * (np.cos(wd * tt) - z * wn / wd * np.sin(wd * tt))
     return np.where(t >= 0.0, v, 0.0)
 
 

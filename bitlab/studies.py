@@ -1,0 +1,240 @@
+"""The future work of thesis section 11.1.2, computed.
+
+* speed maps: RMS energy over a continuous range of bit speeds, and optimisation over a speed band;
+* manufacturing tolerance: rounding to whole degrees, random angle errors, and a tolerance-robust
+  optimisation (the mean energy over a fixed, seeded set of angle errors);
+* mesh convergence of the objective and of the optimum;
+* a whole bit: three cones with several rows each, their impulse trains superposed with phase
+  offsets; and several vibration modes weighted into one objective;
+* sensitivity to the damping ratio.
+
+The composite objectives are sums of terms w_t * mean_s E_t(angles + delta_s) / E_t(even row), each
+with its exact adjoint gradient, optimised by SLSQP from several starts under the gap constraints.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .drillstring import thesis_drillstring
+from .energy import energy_model
+from .excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
+from .optimise import RowObjective, RowOptimum, _polish_one, _repair, _Tracker
+from .validation import check_int, check_positive, check_real
+
+
+# ---------------------------------------------------------------------- composite objective
+@dataclass(frozen=True)
+class Term:
+    """One part of a composite objective: the RMS energy of ``mode`` at ``rpm`` with ``weight``."""
+
+    mode: str
+    rpm: float
+    weight: float = 1.0
+    damping_ratio: float = 0.01
+
+
+class CompositeObjective(RowObjective):
+    """Sum of weighted, even-row-normalised energies, each averaged over angle perturbations.
+
+    ``perturbations`` (S, N) are added to the row's angles (column 0 must be zero); None means none.
+    The value of the even row is sum(weights) when there are no perturbations.
+    """
+
+    def __init__(self, string, n_inserts: int, terms, perturbations=None, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+        self.string = string
+        self.terms = list(terms)
+        if not self.terms:
+            raise ValueError("terms = [] is empty; allowed: at least one Term")
+        n = check_int("n_inserts", n_inserts, lo=2)
+        self.delta = np.zeros((1, n)) if perturbations is None else np.atleast_2d(np.asarray(perturbations, float))
+        if self.delta.shape[1] != n or np.any(self.delta[:, 0] != 0):
+            raise ValueError(f"perturbations must have shape (S, {n}) with a zero first column")
+        self.models = [energy_model(string, t.mode, t.damping_ratio) for t in self.terms]
+        self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+        self.norm = [float(m.rms_batch(even_row(n)[None, :], t.rpm, self.ratio, validate=False)[0])
+                     for m, t in zip(self.models, self.terms)]
+        super().__init__(string, self.terms[0].mode, n, [t.rpm for t in self.terms], self.terms[0].damping_ratio,
+                         cone_to_bit_ratio, min_gap_deg)
+
+    def value_and_gradient(self, angles):
+        a = np.atleast_2d(np.asarray(angles, dtype=float))
+        B, N = a.shape
+        S = self.delta.shape[0]
+        rows = (a[:, None, :] + self.delta[None, :, :]).reshape(B * S, N)
+        self.evaluations += B * S * len(self.terms)
+        val = np.zeros(B)
+        grad = np.zeros_like(a)
+        for m, t, e0 in zip(self.models, self.terms, self.norm):
+            v, g = m.rms_and_gradient(rows, t.rpm, self.ratio)
+            val += t.weight / e0 * v.reshape(B, S).mean(axis=1)
+            grad += t.weight / e0 * g.reshape(B, S, N).mean(axis=1)
+        return val, grad
+
+    def __call__(self, angles, count: bool = True):
+        a = np.atleast_2d(np.asarray(angles, dtype=float))
+        B, N = a.shape
+        S = self.delta.shape[0]
+        rows = (a[:, None, :] + self.delta[None, :, :]).reshape(B * S, N)
+        if count:
+            self.evaluations += B * S * len(self.terms)
+        val = np.zeros(B)
+        for m, t, e0 in zip(self.models, self.terms, self.norm):
+            v = m.rms_batch(rows, t.rpm, self.ratio, validate=False)
+            val += t.weight / e0 * v.reshape(B, S).mean(axis=1)
+        return val
+
+
+def optimise_composite(obj: CompositeObjective, starts=(), random_starts: int = 8, seed: int = 0,
+                       maxiter: int = 200) -> RowOptimum:
+    """SLSQP with the exact gradient from the given starts, the even row (perturbed) and random feasible rows."""
+    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    track = _Tracker(obj)
+    n = obj.n
+    pool = [np.asarray(s, dtype=float) for s in starts]
+    pool.append(_repair(obj, even_row(n) + np.r_[0.0, rng.normal(0, 0.05, n - 1)]))
+    pool += list(obj.random_feasible(rng, random_starts))
+    for s in pool:
+        s = s if obj.feasible(s[None, :])[0] else _repair(obj, np.sort(s))
+        _polish_one(track, s, maxiter=maxiter)
+    even_value = float(obj(even_row(n)[None, :], count=False)[0])
+    return RowOptimum(track.best_x, track.best, even_value, 100 * (1 - track.best / even_value), obj.mode, n,
+                      obj.rpms, "composite", seed, obj.gap, obj.ratio, obj.damping, obj.evaluations, track.history)
+
+
+# ---------------------------------------------------------------------- speed maps
+def speed_map(string, mode: str, rows: dict, rpm, damping_ratio: float = 0.01,
+              cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> pd.DataFrame:
+    """RMS energy (J) of each named row at every speed of ``rpm`` (one column per row)."""
+    m = energy_model(string, mode, damping_ratio)
+    rpm = np.asarray(rpm, dtype=float)
+    out = {"rpm": rpm}
+    for name, angles in rows.items():
+        a = np.asarray(angles, dtype=float)[None, :]
+        out[name] = np.array([m.rms_batch(a, r, cone_to_bit_ratio, validate=False)[0] for r in rpm])
+    return pd.DataFrame(out).set_index("rpm")
+
+
+def resonance_speeds(string, mode: str, n_inserts: int, rpm_range, harmonics=(1, 2),
+                     cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> list:
+    """(rpm, mode number, harmonic) where an even row's impulse rate (or harmonic) meets a natural frequency."""
+    f = string.natural_frequencies(mode)
+    lo, hi = rpm_range
+    out = []
+    for h in harmonics:
+        for k, r in enumerate(resonance_rpm(n_inserts, f, cone_to_bit_ratio, h)):
+            if lo <= r <= hi:
+                out.append((float(r), k + 1, h))
+    return sorted(out)
+
+
+def band_objective(string, mode: str, n_inserts: int, rpm_lo: float, rpm_hi: float, points: int = 16,
+                   min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
+    """Mean normalised energy over ``points`` equally spaced speeds of the band (a quadrature of its average)."""
+    lo = check_positive("rpm_lo", rpm_lo)
+    hi = check_real("rpm_hi", rpm_hi, lo=lo, lo_open=True)
+    p = check_int("points", points, lo=2)
+    speeds = np.linspace(lo, hi, p)
+    return CompositeObjective(string, n_inserts, [Term(mode, float(r), 1.0 / p) for r in speeds], None, min_gap_deg)
+
+
+# ---------------------------------------------------------------------- tolerance
+def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int = 0) -> np.ndarray:
+    """Seeded uniform angle errors in [-w, w] (S, N), the first insert (the reference) exact."""
+    w = check_real("half_width_deg", half_width_deg, lo=0.0)
+    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    d = rng.uniform(-w, w, size=(check_int("samples", samples, lo=1), check_int("n_inserts", n_inserts, lo=2)))
+    d[:, 0] = 0.0
+    return d
+
+
+def tolerance_reductions(string, mode: str, angles, rpm: float, errors: np.ndarray, damping_ratio: float = 0.01,
+                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
+    """Reduction (%) against the even row of ``angles + errors[s]`` for every error sample."""
+    m = energy_model(string, mode, damping_ratio)
+    a = np.asarray(angles, dtype=float)
+    rows = np.sort(a[None, :] + errors, axis=1)
+    e = m.rms_batch(rows, rpm, cone_to_bit_ratio, validate=False)
+    e0 = m.rms(even_row(a.size), rpm, cone_to_bit_ratio)
+    return 100.0 * (1.0 - e / e0)
+
+
+def robust_optimum(string, mode: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
+                   seed: int = 0, starts=(), random_starts: int = 6) -> RowOptimum:
+    """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``."""
+    delta = angle_errors(n_inserts, half_width_deg, samples, seed)
+    obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm))], delta,
+                             min_gap_deg=DEFAULT_MIN_GAP_DEG)
+    return optimise_composite(obj, starts, random_starts, seed)
+
+
+# ---------------------------------------------------------------------- whole bit
+def whole_bit_angles(rows_per_cone, cone_phases_deg=(0.0, 120.0, 240.0)) -> np.ndarray:
+    """All impulse angles (degrees of cone rotation) of a bit whose identical cones carry ``rows_per_cone``
+    (a list of rows, each a list of angles), the cones offset by ``cone_phases_deg``."""
+    angs = [np.mod(np.asarray(r, dtype=float) + ph, 360.0) for ph in cone_phases_deg for r in rows_per_cone]
+    return np.sort(np.concatenate(angs))
+
+
+def whole_bit_energy(string, mode: str, rows_per_cone, rpm: float, phase_samples: int = 32, seed: int = 0,
+                     damping_ratio: float = 0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+    """Mean and spread of the whole bit's RMS energy over random cone phases (cones roll independently):
+    (mean J, 5th percentile, 95th percentile)."""
+    m = energy_model(string, mode, damping_ratio)
+    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    vals = []
+    for _ in range(check_int("phase_samples", phase_samples, lo=1)):
+        ph = np.r_[0.0, rng.uniform(0, 360, 2)]
+        vals.append(m.rms_batch(whole_bit_angles(rows_per_cone, ph)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
+    vals = np.array(vals)
+    return float(vals.mean()), float(np.percentile(vals, 5)), float(np.percentile(vals, 95))
+
+
+def multi_mode_objective(string, n_inserts: int, rpm: float, weights=None,
+                         min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
+    """Weighted sum of the lateral, torsional and axial energies, each normalised by its even row."""
+    weights = weights or {"lateral": 1 / 3, "torsional": 1 / 3, "axial": 1 / 3}
+    return CompositeObjective(string, n_inserts, [Term(m, float(rpm), float(w)) for m, w in weights.items()], None,
+                              min_gap_deg)
+
+
+# ---------------------------------------------------------------------- mesh and damping
+def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), starts=(), seed: int = 0,
+               random_starts: int = 4) -> pd.DataFrame:
+    """Objective and optimum on refined meshes: even-row energy, the reduction of the 16-element optimum on each
+    mesh, the reduction of a re-optimised row, and how far its angles moved from the 16-element optimum."""
+    rows = []
+    base = None
+    for n_el in meshes:
+        s = thesis_drillstring(n_el)
+        obj = CompositeObjective(s, n_inserts, [Term(mode, float(rpm))])
+        seeds = list(starts) + ([base.angles_deg] if base is not None else [])
+        opt = optimise_composite(obj, seeds, random_starts, seed)
+        if base is None:
+            base = opt
+        m = energy_model(s, mode, 0.01)
+        e0 = m.rms(even_row(n_inserts), rpm)
+        rows.append({"elements": n_el, "modes": len(s.natural_frequencies(mode)), "even energy (J)": e0,
+                     "16-element optimum, reduction (%)": 100 * (1 - m.rms(base.angles_deg, rpm) / e0),
+                     "re-optimised, reduction (%)": opt.reduction_pct,
+                     "max angle change vs 16 elements (deg)": float(np.abs(opt.angles_deg - base.angles_deg).max())})
+    return pd.DataFrame(rows).set_index("elements")
+
+
+def damping_study(string, mode: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
+                  reoptimise: bool = True, seed: int = 0) -> pd.DataFrame:
+    """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio."""
+    rows = []
+    for z in ratios:
+        m = energy_model(string, mode, float(z))
+        e0 = m.rms(even_row(n_inserts), rpm)
+        row = {"damping ratio": z, "even energy (J)": e0,
+               "1 % optimum, reduction (%)": 100 * (1 - m.rms(np.asarray(angles, float), rpm) / e0)}
+        if reoptimise:
+            obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm), 1.0, float(z))])
+            row["re-optimised, reduction (%)"] = optimise_composite(obj, [angles], 3, seed).reduction_pct
+        rows.append(row)
+    return pd.DataFrame(rows).set_index("damping ratio")
