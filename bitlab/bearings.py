@@ -55,6 +55,17 @@ def _angle(name, deg):
     return check_real(name, deg, lo=0.0, hi=90.0, lo_open=True, hi_open=True)
 
 
+def _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m):
+    """Checked ISO inputs in the standard's units: i, L_we (mm), alpha (rad), Z, D_we (mm), gamma."""
+    i = check_int("rows", rows, lo=1)
+    L = check_positive("length_m", length_m) * M_TO_MM
+    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
+    z = check_int("rollers", rollers, lo=1)
+    D = check_positive("diameter_m", diameter_m) * M_TO_MM
+    dpw = check_positive("pitch_diameter_m", pitch_diameter_m) * M_TO_MM
+    return i, L, a, z, D, D * np.cos(a) / dpw
+
+
 def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rollers: int, diameter_m: float,
                      pitch_diameter_m: float, b_m: float = B_M_TAPERED, cos_alpha_in_length: bool = True) -> float:
     """Basic dynamic radial load rating, eq. (8-6) / ISO 281 (N).
@@ -63,14 +74,8 @@ def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rolle
     ``cos_alpha_in_length=False`` the cos(alpha) inside the length term is left out (the
     reading that reproduces the thesis's Table 8-5, notebook 08).
     """
-    i = check_int("rows", rows, lo=1)
-    L = check_positive("length_m", length_m) * M_TO_MM
-    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
-    z = check_int("rollers", rollers, lo=1)
-    D = check_positive("diameter_m", diameter_m) * M_TO_MM
-    dpw = check_positive("pitch_diameter_m", pitch_diameter_m) * M_TO_MM
+    i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     bm = check_positive("b_m", b_m)
-    gamma = D * np.cos(a) / dpw
     length_term = i * L * (np.cos(a) if cos_alpha_in_length else 1.0)
     return float(bm * fc_factor(gamma) * length_term ** (7.0 / 9.0) * z**0.75 * D ** (29.0 / 27.0))
 
@@ -78,13 +83,7 @@ def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rolle
 def static_rating_n(rows: int, length_m: float, contact_angle_deg: float, rollers: int, diameter_m: float,
                     pitch_diameter_m: float) -> float:
     """Basic static radial load rating, eq. (8-8) / ISO 76 (N): 44 (1 - gamma) i Z L_we D_we cos alpha."""
-    i = check_int("rows", rows, lo=1)
-    L = check_positive("length_m", length_m) * M_TO_MM
-    a = np.deg2rad(_angle("contact_angle_deg", contact_angle_deg))
-    z = check_int("rollers", rollers, lo=1)
-    D = check_positive("diameter_m", diameter_m) * M_TO_MM
-    dpw = check_positive("pitch_diameter_m", pitch_diameter_m) * M_TO_MM
-    gamma = D * np.cos(a) / dpw
+    i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     if not 0.0 < gamma < 1.0:
         raise ValueError(f"gamma = D cos(alpha) / d_m = {gamma:.4g} is outside (0, 1)")
     return float(44.0 * (1.0 - gamma) * i * z * L * D * np.cos(a))

@@ -37,6 +37,17 @@ def beam_elastic_stiffness(length_m: float, ei_nm2: float) -> np.ndarray:
     ])
 
 
+def _second_order_matrix(l: float) -> np.ndarray:
+    """The matrix shared by the geometric stiffness and the rotary inertia, times l:
+    both are (scalar / l) * this (Przemieniecki 1968)."""
+    return np.array([
+        [6.0 / 5.0, l / 10.0, -6.0 / 5.0, l / 10.0],
+        [l / 10.0, 2.0 * l * l / 15.0, -l / 10.0, -l * l / 30.0],
+        [-6.0 / 5.0, -l / 10.0, 6.0 / 5.0, -l / 10.0],
+        [l / 10.0, -l * l / 30.0, -l / 10.0, 2.0 * l * l / 15.0],
+    ])
+
+
 def beam_geometric_stiffness(length_m: float, axial_force_n: float) -> np.ndarray:
     """Geometric (axial-load) stiffness, the ``P`` part of eq. (3-1).
 
@@ -45,12 +56,7 @@ def beam_geometric_stiffness(length_m: float, axial_force_n: float) -> np.ndarra
     """
     l = check_positive("length_m", length_m)
     p = check_real("axial_force_n", axial_force_n)
-    return p / l * np.array([
-        [6.0 / 5.0, l / 10.0, -6.0 / 5.0, l / 10.0],
-        [l / 10.0, 2.0 * l * l / 15.0, -l / 10.0, -l * l / 30.0],
-        [-6.0 / 5.0, -l / 10.0, 6.0 / 5.0, -l / 10.0],
-        [l / 10.0, -l * l / 30.0, -l / 10.0, 2.0 * l * l / 15.0],
-    ])
+    return p / l * _second_order_matrix(l)
 
 
 def beam_stiffness(length_m: float, ei_nm2: float, axial_force_n: float = 0.0) -> np.ndarray:
@@ -77,12 +83,7 @@ def beam_rotary_inertia_mass(length_m: float, rho_i_kgm: float) -> np.ndarray:
     """
     l = check_positive("length_m", length_m)
     r = check_nonnegative("rho_i_kgm", rho_i_kgm)
-    return r / l * np.array([
-        [6.0 / 5.0, l / 10.0, -6.0 / 5.0, l / 10.0],
-        [l / 10.0, 2.0 * l * l / 15.0, -l / 10.0, -l * l / 30.0],
-        [-6.0 / 5.0, -l / 10.0, 6.0 / 5.0, -l / 10.0],
-        [l / 10.0, -l * l / 30.0, -l / 10.0, 2.0 * l * l / 15.0],
-    ])
+    return r / l * _second_order_matrix(l)
 
 
 def beam_mass(length_m: float, total_mass_kg: float, rho_i_kgm: float = 0.0) -> np.ndarray:
