@@ -6,6 +6,12 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.bitlab-installed
 
+# One BLAS thread everywhere: multistart optimisations are sensitive to round-off, and OpenBLAS results
+# depend on its thread count, so notebooks must run with the same setting that produced their outputs.
+export OPENBLAS_NUM_THREADS = 1
+export OMP_NUM_THREADS = 1
+export MKL_NUM_THREADS = 1
+
 .PHONY: install reproduce test test-fast lab bench kernel clean
 
 $(STAMP): requirements.lock pyproject.toml

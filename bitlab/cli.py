@@ -23,9 +23,20 @@ def numbered_notebooks():
     return sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]-*.ipynb"))
 
 
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def pin_blas_threads() -> None:
+    """One BLAS thread for the kernels we start (the stored notebook outputs were made that way)."""
+    import os
+    for var in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(var, "1")
+
+
 def cmd_reproduce(args, parser) -> int:
     import papermill
 
+    pin_blas_threads()
     books = numbered_notebooks()
     if args.only:
         books = [b for b in books if any(b.name.startswith(o) for o in args.only)]

@@ -155,8 +155,8 @@ def run_notebook(spec: RunSpec) -> dict:
         rec["skipped"] = True
         return rec
     run_dir.mkdir(parents=True, exist_ok=True)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from .cli import pin_blas_threads
+    pin_blas_threads()
     nb = Path(spec.notebook)
     params = dict(spec.params)
     if spec.pass_result_dir:
