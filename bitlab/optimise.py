@@ -357,8 +357,7 @@ def _run_ga(track: _Tracker, seed: int, opts: GaOptions = GaOptions()):
             mask = rng.random(obj.n) < 0.5
             child = np.where(mask, p1, p2)
             child[0] = 0.0
-            child_sorted = child
-            if not (np.all(np.diff(child) > 0) and obj.feasible(child_sorted[None, :])[0]):
+            if not obj.feasible(child[None, :])[0]:      # feasible() also requires ascending angles
                 a = rng.random()
                 child = p1 + a * (p2 - p1)
             kids.append(child)
@@ -382,9 +381,10 @@ def _run_ga(track: _Tracker, seed: int, opts: GaOptions = GaOptions()):
         scores = np.concatenate([scores[order[:n_elite]], kid_scores])
         best_hist.append(float(scores.min()))
         if gen >= opts.stall_generations:
+            # MATLAB's stall test: the average relative change of the best value over the last
+            # StallGenLimit generations is at most TolFun
             old = best_hist[-opts.stall_generations - 1]
-            if abs(old - best_hist[-1]) <= opts.tol_fun * max(1.0, abs(old)) * 1.0 and \
-                    abs(old - best_hist[-1]) / max(abs(old), 1e-300) <= opts.tol_fun:
+            if (old - best_hist[-1]) / max(abs(old), 1e-300) / opts.stall_generations <= opts.tol_fun:
                 break
     return pop[int(np.argmin(scores))]
 

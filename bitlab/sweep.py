@@ -303,7 +303,12 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
         if todo:
             futures = [executor.submit(run_notebook, s) for s in todo]
             for fut in executor.as_completed(futures):
-                rec = fut.result()
+                try:
+                    rec = fut.result()
+                except KeyboardInterrupt:
+                    raise
+                except Exception:          # a killed worker: that run stays unfinished and is retried on a rerun
+                    rec = {"status": "failed"}
                 if rec.get("status") == "ok":
                     ok += 1
                 else:
