@@ -147,8 +147,8 @@ def axial_roller_load_n(axial_n: float, rollers: int, contact_angle_deg: float) 
 
 @dataclass(frozen=True)
 class LineContact:
-    """Hertz line contact: half-width ``b_m`` (m), peak pressure ``sigma_max_pa`` (eq. 8-2), and the
-    nominal line-load stress of eq. (8-1) for comparison, ``sigma_nominal_pa`` = 2 Q / (pi l ...)."""
+    """Hertz line contact: half-width ``b_m`` (m), peak pressure ``sigma_max_pa`` (eq. 8-2), equivalent radius
+    (m), load (N) and contact length (m)."""
 
     b_m: float
     sigma_max_pa: float

@@ -71,9 +71,8 @@ def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
     """Published angles (degrees) of ``case`` (or of its table's ``column``, e.g. "original")."""
     df = _read("table_6-2-to-6-11_patterns.csv")
     col = column or case.pattern
-    mode_ok = (df["mode"] == case.mode) | (df["mode"] == "all") if column == "original" else (df["mode"] == case.mode)
-    if column == "original" and case.pattern != "60-75-90":
-        mode_ok = df["mode"] == case.mode
+    # the "original" column of Tables 6-10 and 6-11 is shared by the three modes (mode "all")
+    mode_ok = df["mode"].isin([case.mode, "all"])
     sel = df[(df["table"] == case.table) & (df["pattern"] == col) & mode_ok].sort_values("insert")
     if len(sel) != case.n_inserts:
         raise ValueError(f"no published column {col!r} for {case}")

@@ -119,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="execute every numbered notebook in order (papermill, in place)")
     rep.add_argument("--only", nargs="+", metavar="NN", help="only notebooks whose name starts with these prefixes")
     rep.add_argument("--kernel", default="python3", help="Jupyter kernel name (default: python3)")
-    rep.set_defaults(func=cmd_reproduce)
+    rep.set_defaults(func=cmd_reproduce, parser=rep)
 
     sw = sub.add_parser("sweep", help="run a notebook over a parameter grid with papermill",
                         description="Run NOTEBOOK (a path, a file name or a number such as 05) for every combination "
@@ -132,7 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
                     help="run on dask.distributed: 'local' for a LocalCluster or a scheduler address (needs bitlab[dask])")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
-    sw.set_defaults(func=cmd_sweep)
+    sw.set_defaults(func=cmd_sweep, parser=sw)
 
     op = sub.add_parser("optimise", help="optimise one insert row of the thesis drillstring")
     op.add_argument("--mode", required=True, choices=["lateral", "axial", "torsional"])
@@ -146,15 +146,14 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--budget", default="normal", choices=["normal", "quick"])
     op.add_argument("--cross", type=float, nargs="+", help="speeds for the cross-speed table (default 60 90 150)")
     op.add_argument("--json", action="store_true", help="machine-readable output")
-    op.set_defaults(func=cmd_optimise)
+    op.set_defaults(func=cmd_optimise, parser=op)
     return parser
 
 
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    sub = {a.dest: a for a in parser._actions if isinstance(a, argparse._SubParsersAction)}["command"]
-    return args.func(args, sub.choices[args.command])
+    return args.func(args, args.parser)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,6 +11,7 @@ from .bearing_design import REQUIRED_HOURS, thesis_bearings, thesis_loads
 from .drillstring import chevallier_bha, thesis_drillstring
 from .excitation import insert_passing_frequency_hz
 from .thesis_data import load_table, natural_frequencies
+from .units import n_to_lbf
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 
@@ -75,8 +76,8 @@ def claims_table(chapter6_table: pd.DataFrame | None = None) -> pd.DataFrame:
         "a copied column; bitlab reports every reduction against the even row")
     loads = thesis_loads()
     add("Eqs. 9-1 ... 9-11: bearing loads", "8650 / 4950 lbf back, 10655 / 4950 lbf front",
-        f"{loads['back'].radial_n / 4.4482216:.0f} / {loads['back'].axial_n / 4.4482216:.0f} lbf back, "
-        f"{loads['front'].radial_n / 4.4482216:.0f} / {loads['front'].axial_n / 4.4482216:.0f} lbf front", REPRODUCED,
+        f"{n_to_lbf(loads['back'].radial_n):.0f} / {n_to_lbf(loads['back'].axial_n):.0f} lbf back, "
+        f"{n_to_lbf(loads['front'].radial_n):.0f} / {n_to_lbf(loads['front'].axial_n):.0f} lbf front", REPRODUCED,
         "the torque split needs a cone geometry the thesis does not print; bitlab documents one that fits")
     ref = load_table("8-5").set_index("bearing")
     iso, th = thesis_bearings(br.ISO), thesis_bearings(br.THESIS_READING)

@@ -81,8 +81,6 @@ def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: 
             nxt = order[(k + 1) % a.size]
             raise ValueError(f"{name}: the gap from {order[k]:g} to {nxt:g} degrees is {gaps[k]:g} degrees, below "
                              f"min_gap_deg = {g:g}; allowed: every cyclic gap >= {g:g} degrees")
-    elif g > 360.0:
-        raise ValueError(f"min_gap_deg = {g:g} is above 360")
     return order
 
 

@@ -198,22 +198,16 @@ class _Tracker:
 
 
 # ---------------------------------------------------------------------- differential evolution
-def _run_de(track: _Tracker, rng_seed: int, maxiter: int, popsize: int, init_rows=None):
+def _run_de(track: _Tracker, rng_seed: int, maxiter: int, popsize: int):
     obj = track.obj
     dim = obj.n - 1
 
     def f(u):  # u: (dim, S) when vectorised
         return track(obj.angles_from_unit(u.T))
 
-    init = "sobol"
-    if init_rows is not None:
-        rng = np.random.default_rng(rng_seed)
-        pop = rng.random((popsize * dim, dim))
-        pop[: len(init_rows)] = obj.unit_from_angles(init_rows)
-        init = np.clip(pop, 0, 1)
     res = scipy.optimize.differential_evolution(
         f, [(0.0, 1.0)] * dim, maxiter=maxiter, popsize=popsize, tol=1e-8, atol=0.0, seed=rng_seed,
-        polish=False, vectorized=True, updating="deferred", init=init, mutation=(0.5, 1.0), recombination=0.9)
+        polish=False, vectorized=True, updating="deferred", init="sobol", mutation=(0.5, 1.0), recombination=0.9)
     return res
 
 

@@ -179,4 +179,6 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
         qdd = phi_b * impulse_ns / wd * e * ((zeta**2 * w**2 - wd**2) * np.sin(wd * ss) - 2 * zeta * w * wd * np.cos(wd * ss))
         acc[m] += qdd @ phi_b
     rng = np.random.default_rng(seed)
-    return t, acc + rng.normal(0.0, noise_rms, size=t.size) if noise_rms > 0 else acc
+    if noise_rms > 0:
+        acc = acc + rng.normal(0.0, noise_rms, size=t.size)
+    return t, acc

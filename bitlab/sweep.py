@@ -387,10 +387,10 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
         ex = make_executor(workers, scheduler)
         try:
             futs = [ex.submit(_call, j) for j in jobs]
-            index = {f: i for i, f in enumerate(futs)} if not scheduler else {f.key: i for i, f in enumerate(futs)}
+            index = {f: i for i, f in enumerate(futs)}       # concurrent and dask futures are both hashable
             out = [None] * len(jobs)
             for f in tqdm(ex.as_completed(futs), total=len(futs), disable=not progress):
-                out[index[f] if not scheduler else index[f.key]] = f.result()
+                out[index[f]] = f.result()
         finally:
             ex.shutdown()
     return pd.DataFrame(out)
