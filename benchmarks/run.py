@@ -13,9 +13,9 @@ import time
 import numpy as np
 
 import bitlab
-from bitlab.energy import energy_model
-from bitlab.excitation import even_row
-from bitlab.reference import lsim_steady_state_cost
+from bitlab.vibration.energy import energy_model
+from bitlab.vibration.excitation import even_row
+from bitlab.vibration.time_domain import lsim_steady_state_cost
 
 
 def median_time(fn, repeats: int = 200, warmup: int = 5) -> float:
@@ -52,8 +52,8 @@ def bench_energy():
 
 def bench_chapter6():
     """Issue 4: all 24 chapter-6 optimisations with the default method, against the thesis-method estimate."""
-    from bitlab import chapter6 as c6
-    from bitlab.optimise import GaOptions
+    from bitlab.thesis import chapter6 as c6
+    from bitlab.patterns.search import GaOptions
 
     cases = c6.cases()
     t0 = time.perf_counter()
@@ -81,7 +81,7 @@ def bench_sweep():
     import tempfile
     from pathlib import Path
 
-    from bitlab import sweep
+    from bitlab.runs import sweep
 
     grid = {"mode": ["lateral", "axial", "torsional", "lateral"][:2], "n_inserts": [6, 20], "rpm": [60, 90, 120, 150]}
     fixed = {"method": "ga", "budget": "quick"}

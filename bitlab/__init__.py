@@ -1,7 +1,11 @@
 """bitlab: a computational compendium of the thesis *Innovations in Rotary Drill
 Bit Design to Reduce Vibration and Improve Durability*.
 
-The public calls later chapters and tests rely on are re-exported here:
+The package is built in floors (``ARCHITECTURE.md``): helpers on floor 0, the FE drillstring
+(:mod:`bitlab.fe`), vibration (:mod:`bitlab.vibration`) and bearings (:mod:`bitlab.bearings`),
+insert-pattern search (:mod:`bitlab.patterns`) and the rig (:mod:`bitlab.rig`), the reproduction of the
+thesis (:mod:`bitlab.thesis`) and the user's doors (:mod:`bitlab.runs`). The calls most readers need are
+re-exported here:
 
 * the drillstring FE model: :class:`Drillstring`, :class:`Segment`, :func:`thesis_drillstring`,
   :func:`chevallier_bha` (chapters 3-4);
@@ -10,15 +14,14 @@ The public calls later chapters and tests rely on are re-exported here:
 * the insert-pattern optimisation: :func:`optimise_row` (chapters 5-6);
 * the cone bearings: :class:`TaperedRollerBearing` (chapters 7-9).
 """
-from .bearings import RatingAssumptions, TaperedRollerBearing
-from .drillstring import (Drillstring, Material, RigidBody, Segment, STEEL, chevallier_bha,
-                          thesis_drillstring)
-from .energy import PeriodicEnergy, energy_rms, energy_rms_batch
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
-from .modal import ModalModel
-from .optimise import RowOptimum, optimise_row
-
-__version__ = "0.1.0"
+from .bearings.rating import RatingAssumptions, TaperedRollerBearing
+from .fe.drillstring import (Drillstring, Material, RigidBody, Segment, STEEL, chevallier_bha,
+                             thesis_drillstring)
+from .fe.modal import ModalModel
+from .patterns.search import RowOptimum, optimise_row
+from .version import __version__
+from .vibration.energy import PeriodicEnergy, energy_rms, energy_rms_batch
+from .vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 
 __all__ = ["Drillstring", "Material", "RigidBody", "Segment", "STEEL", "ModalModel", "PeriodicEnergy",
            "DEFAULT_CONE_TO_BIT_RATIO", "chevallier_bha", "energy_rms", "energy_rms_batch", "even_row",

@@ -78,7 +78,7 @@ def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = 2.0):
     """Per-revolution RMS of total energy from rest for each named row (dict name -> angles)."""
-    from .excitation import cone_period_s
+    from .vibration.excitation import cone_period_s
     revs = max(2, int(seconds / cone_period_s(rpm, cone_to_bit_ratio)))
     for name, angles in rows.items():
         b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)

@@ -8,7 +8,8 @@ import tempfile
 from importlib import metadata
 from pathlib import Path
 
-from . import __version__, paths
+from . import paths
+from .version import __version__
 
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "papermill", "nbval")
 

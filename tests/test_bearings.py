@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from bitlab import bearings as br
-from bitlab import cone_loads as cl
-from bitlab import seals
-from bitlab.bearing_design import design_search, thesis_bearings, thesis_loads
-from bitlab.thesis_data import load_table
+from bitlab.bearings import rating as br
+from bitlab.bearings import cone_loads as cl
+from bitlab.bearings import seals
+from bitlab.bearings.design import design_search, thesis_bearings, thesis_loads
+from bitlab.data import load_table
 from bitlab.units import ftlbf_to_nm, inch_to_m, lbf_to_n, m_to_inch, n_to_lbf, psi_to_pa
 
 

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab import analytic as an
-from bitlab import thesis_data
-from bitlab.drillstring import STEEL, Drillstring, RigidBody, Segment
+from bitlab.fe import analytic as an
+from bitlab import data as thesis_data
+from bitlab.fe.drillstring import STEEL, Drillstring, RigidBody, Segment
 
 OD, ID = 0.203, 0.071
 A = np.pi / 4 * (OD**2 - ID**2)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from bitlab import elements as el
+from bitlab.fe import elements as el
 
 
 def test_beam_stiffness_entries_eq_3_1():

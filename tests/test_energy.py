@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab import analytic as an
-from bitlab.damping import RayleighDamping
-from bitlab.energy import PeriodicEnergy, energy_model, energy_rms, energy_rms_batch
-from bitlab.excitation import even_row
-from bitlab.reference import rms_lsim, steady_rms_state_space
-from bitlab.response import impulse_response_modal
+from bitlab.fe import analytic as an
+from bitlab.vibration.damping import RayleighDamping
+from bitlab.vibration.energy import PeriodicEnergy, energy_model, energy_rms, energy_rms_batch
+from bitlab.vibration.excitation import even_row
+from bitlab.vibration.time_domain import rms_lsim, steady_rms_state_space
+from bitlab.vibration.response import impulse_response_modal
 
 UNEVEN6 = np.array([0.0, 57.0, 121.0, 185.0, 248.0, 306.0])   # Table 6-2, 60 rpm column
 
@@ -134,7 +134,7 @@ def test_bad_input(thesis, kwargs, match):
 def test_modal_steady_state_equals_state_space_fixed_point(thesis):
     """The geometric-series phasors, mapped to physical coordinates, are the fixed point of the
     state-space one-revolution map."""
-    from bitlab.reference import steady_state_initial
+    from bitlab.vibration.time_domain import steady_state_initial
     mod = thesis.modal("lateral")
     e = PeriodicEnergy(mod, 0.01)
     a = np.sort(UNEVEN6)

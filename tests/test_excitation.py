@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from bitlab import excitation as ex
+from bitlab.vibration import excitation as ex
 
 
 def test_cone_period_default_ratio_reproduces_chapter_11_and_table_8_5():

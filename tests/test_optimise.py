@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab.energy import energy_model
-from bitlab.excitation import cyclic_gaps_deg, even_row
-from bitlab.optimise import (GaOptions, RowObjective, _rank_expectation, _stochastic_uniform, fd_gradient,
+from bitlab.vibration.energy import energy_model
+from bitlab.vibration.excitation import cyclic_gaps_deg, even_row
+from bitlab.patterns.search import (GaOptions, RowObjective, _rank_expectation, _stochastic_uniform, fd_gradient,
                              optimise_row)
 
 

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab.damping import ConstantDamping, PowerLawDamping, RayleighDamping, as_damping
-from bitlab.drillstring import Drillstring, Segment
-from bitlab.response import (impulse_response_modal, impulse_response_state_space, sdof_impulse_response,
+from bitlab.vibration.damping import ConstantDamping, PowerLawDamping, RayleighDamping, as_damping
+from bitlab.fe.drillstring import Drillstring, Segment
+from bitlab.vibration.response import (impulse_response_modal, impulse_response_state_space, sdof_impulse_response,
                              sdof_impulse_velocity, state_space)
 
 
@@ -69,7 +69,7 @@ def test_rayleigh_fit_and_matrix(thesis):
     c_modal = mod.shapes.T @ d.matrix(mod) @ mod.shapes
     assert np.allclose(c_modal, np.diag(2 * z * mod.omega), atol=1e-9 * c_modal.max())
     # the generic modal construction of C gives the same matrix
-    from bitlab.damping import DampingModel
+    from bitlab.vibration.damping import DampingModel
     assert np.allclose(DampingModel.matrix(d, mod), d.matrix(mod), rtol=1e-8, atol=1e-8 * np.abs(d.matrix(mod)).max())
 
 
@@ -102,7 +102,7 @@ def test_rayleigh_that_overdamps_is_refused(thesis):
 
 
 def test_zv_shaper_cancels_its_mode_and_not_others():
-    from bitlab.shaping import residual_vibration, zv_shaper
+    from bitlab.vibration.shaping import residual_vibration, zv_shaper
     t, a = zv_shaper(10.0, 0.05)
     assert a.sum() == pytest.approx(1.0)
     assert residual_vibration(t, a, 10.0, 0.05) < 1e-12

@@ -2,8 +2,10 @@
 import numpy as np
 import pytest
 
-from bitlab import rig, rig_signal as rs
-from bitlab.excitation import even_row
+from bitlab.rig import plan as rig
+
+from bitlab.rig import records as rs
+from bitlab.vibration.excitation import even_row
 
 
 def test_success_run_formula_and_its_inverse():
@@ -60,12 +62,12 @@ def test_virtual_record_is_seeded_and_matches_the_sdof_response():
     a2 = rs.virtual_record(even_row(6), 220.0, duration_s=0.5, fs=2000.0, noise_rms=1.0, seed=5)[1]
     assert np.array_equal(a1, a2)
     # one insert, one mode: m a = -c v - k x with x, v of eq. 3-10 (an SDOF oscillator between impulses)
-    from bitlab.drillstring import Drillstring, RigidBody, Segment
+    from bitlab.fe.drillstring import Drillstring, RigidBody, Segment
     s = Drillstring((Segment(1.0, 0.1, 0.05, 1),), rigid_bodies=(RigidBody(1.0, mass_kg=200.0),))
     t, acc = rs.virtual_record([0.0], 6.0, duration_s=0.2, fs=20000.0, string=s, damping=0.05, settle_s=0.0)
     m = s.modal("axial")
     k, mass = m.K[0, 0], m.M[0, 0]
-    from bitlab.response import sdof_impulse_response, sdof_impulse_velocity
+    from bitlab.vibration.response import sdof_impulse_response, sdof_impulse_velocity
     period = 60.0 / 6.0
     x = sdof_impulse_response(t, mass, k, 0.05) + sdof_impulse_response(t - period, mass, k, 0.05)
     v = sdof_impulse_velocity(t, mass, k, 0.05)

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab import studies as st
-from bitlab.excitation import even_row
+from bitlab.thesis import studies as st
+from bitlab.vibration.excitation import even_row
 
 
 def test_composite_objective_gradient_and_normalisation(thesis):
@@ -62,7 +62,8 @@ def test_damping_study_shrinks_the_benefit(thesis):
 
 def test_claims_table_verdicts():
     import pandas as pd
-    from bitlab import conclusions, paths
+    from bitlab import paths
+    from bitlab.thesis import claims as conclusions
     t = pd.read_csv(paths.RESULTS / "chapter6_reductions.csv", dtype={"table": str, "speeds": str})
     c = conclusions.claims_table(t)
     assert set(c["verdict"]) <= {conclusions.REPRODUCED, conclusions.PARTLY, conclusions.NOT}

@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 import bitlab
-from bitlab import cli, sweep
+from bitlab.runs import cli
+from bitlab.runs import sweep
 
 
 def tiny_notebook(path):

@@ -21,10 +21,10 @@ import numpy as np
 import scipy.optimize
 
 from . import cone_loads
-from .bearings import ISO, RatingAssumptions, TaperedRollerBearing
-from .thesis_data import load_table
-from .units import ftlbf_to_nm, inch_to_m, lbf_to_n
-from .validation import check_positive
+from .rating import ISO, RatingAssumptions, TaperedRollerBearing
+from ..data import load_table
+from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
+from ..checks import check_positive
 
 REQUIRED_HOURS = 200.0      # section 8.2
 THESIS_BIT_RPM = 110.0      # Table 8-5

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import check_positive, check_real
+from ..checks import check_positive, check_real
 
 
 def zv_shaper(frequency_hz: float, damping_ratio: float):

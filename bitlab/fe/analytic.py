@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.optimize
 
-from .validation import check_int, check_positive, check_real
+from ..checks import check_int, check_positive, check_real
 
 
 def rod_fixed_free_frequencies_hz(length_m: float, modulus_pa: float, density_kgm3: float, n: int = 5) -> np.ndarray:

@@ -4,8 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import analytic, thesis_data
-from .drillstring import chevallier_bha, thesis_drillstring
+from ..fe import analytic
+
+from .. import data as thesis_data
+from ..fe.drillstring import chevallier_bha, thesis_drillstring
 
 
 def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "Hz", decimals: int = 3) -> pd.DataFrame:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import check_int, check_positive, check_real
+from ..checks import check_int, check_positive, check_real
 
 #: Default cone revolutions per bit revolution (D/d); see the module docstring.
 DEFAULT_CONE_TO_BIT_RATIO = 2.0

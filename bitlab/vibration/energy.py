@@ -37,7 +37,7 @@ import numpy as np
 from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, validate_row,
                          validate_rows)
-from .validation import check_choice, check_int, check_real
+from ..checks import check_choice, check_int, check_real
 
 MODES = ("lateral", "axial", "torsional")
 
@@ -318,7 +318,7 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=0.01,
     angles_deg : insert angles of one cone row (degrees, in [0, 360))
     rpm : bit speed (rev/min), > 0
     damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
-    cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.excitation`)
+    cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
     """

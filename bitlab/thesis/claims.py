@@ -4,14 +4,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import bearings as br
+from ..bearings import rating as br
 from . import chapter6 as c6
 from . import compare
-from .bearing_design import REQUIRED_HOURS, thesis_bearings, thesis_loads
-from .drillstring import chevallier_bha, thesis_drillstring
-from .excitation import insert_passing_frequency_hz
-from .thesis_data import load_table, natural_frequencies
-from .units import n_to_lbf
+from ..bearings.design import REQUIRED_HOURS, thesis_bearings, thesis_loads
+from ..fe.drillstring import chevallier_bha, thesis_drillstring
+from ..vibration.excitation import insert_passing_frequency_hz
+from ..data import load_table, natural_frequencies
+from ..units import n_to_lbf
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 

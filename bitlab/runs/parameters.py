@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import re
 
-from .energy import MODES
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG
-from .optimise import METHODS, _check_rpms
-from .validation import check_choice, check_int, check_real
+from ..vibration.energy import MODES
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG
+from ..patterns.search import METHODS, _check_rpms
+from ..checks import check_choice, check_int, check_real
 
 
 def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,

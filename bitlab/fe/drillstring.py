@@ -21,7 +21,7 @@ from functools import cached_property
 import numpy as np
 
 from . import elements as el
-from .validation import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
 
 MODES = ("lateral", "axial", "torsional")
 TOP_CONDITIONS = ("clamped", "pinned")

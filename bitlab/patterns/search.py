@@ -3,7 +3,7 @@
 Design variables: the angles of one row's N inserts with the first at 0 degrees
 (the energy does not change when the whole row turns). Constraint (section 5.4):
 every cyclic gap between neighbours >= ``min_gap_deg`` (9 degrees). Objective:
-the steady-state RMS of total energy (:mod:`bitlab.energy`), or for a list of
+the steady-state RMS of total energy (:mod:`bitlab.vibration.energy`), or for a list of
 speeds the mean of the RMS values at those speeds (section 6.3). Reductions are
 against the evenly spaced row under the same objective.
 
@@ -32,7 +32,7 @@ Methods (all seeded and deterministic):
 ``"polish"``
     SLSQP from several starts on the angles with the gap constraints as linear
     inequalities and the exact gradient of the closed form
-    (:meth:`bitlab.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the
+    (:meth:`bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the
     phasor recursion; checked against central differences in the tests).
 ``"best"`` (default)
     differential evolution, then SLSQP polish of the best distinct members of
@@ -45,9 +45,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from .energy import MODES, _damping_key, energy_model
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, validate_row
-from .validation import check_choice, check_int, check_positive, check_real
+from ..vibration.energy import MODES, _damping_key, energy_model
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, validate_row
+from ..checks import check_choice, check_int, check_positive, check_real
 
 METHODS = ("best", "de", "ga", "polish")
 

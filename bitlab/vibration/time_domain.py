@@ -1,4 +1,4 @@
-"""Independent time-domain references for the closed-form energy of :mod:`bitlab.energy`.
+"""Independent time-domain references for the closed-form energy of :mod:`bitlab.vibration.energy`.
 
 Nothing here uses the modal phasors: the state space of eq. (3-27) is built in
 physical coordinates with the physical damping matrix, impulses are state jumps
@@ -21,7 +21,7 @@ import scipy.signal
 
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
 from .response import state_space
-from .validation import check_int, check_positive
+from ..checks import check_int, check_positive
 
 
 def _intervals(angles_deg, rpm, ratio):

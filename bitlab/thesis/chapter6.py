@@ -19,11 +19,11 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import paths
-from .drillstring import thesis_drillstring
-from .energy import energy_model
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
-from .optimise import optimise_row
+from .. import paths
+from ..fe.drillstring import thesis_drillstring
+from ..vibration.energy import energy_model
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
+from ..patterns.search import optimise_row
 
 SINGLE_SPEEDS = (60.0, 90.0, 150.0)
 RANGE_SPEEDS = (60.0, 75.0, 90.0)
@@ -150,7 +150,7 @@ def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
     """Reduction (%) against the even row as a time-stepped simulation with step ``dt`` would report it
     (``scipy.signal.lsim`` from rest, impulses on the nearest sample, RMS of the last revolution)."""
-    from .reference import rms_lsim
+    from ..vibration.time_domain import rms_lsim
 
     modal = thesis_drillstring().modal(case.mode)
     e = np.mean([rms_lsim(modal, angles, r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0] for r in case.rpms])

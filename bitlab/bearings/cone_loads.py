@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from .validation import check_int, check_positive, check_real
+from ..checks import check_int, check_positive, check_real
 
 
 @dataclass(frozen=True)

@@ -18,11 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .drillstring import thesis_drillstring
-from .energy import energy_model
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
-from .optimise import RowObjective, RowOptimum, _polish_one, _repair, _Tracker
-from .validation import check_int, check_positive, check_real
+from ..fe.drillstring import thesis_drillstring
+from ..vibration.energy import energy_model
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
+from ..patterns.search import RowObjective, RowOptimum, _polish_one, _repair, _Tracker
+from ..checks import check_int, check_positive, check_real
 
 
 # ---------------------------------------------------------------------- composite objective

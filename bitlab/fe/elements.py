@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import check_nonnegative, check_positive, check_real
+from ..checks import check_nonnegative, check_positive, check_real
 
 
 def beam_elastic_stiffness(length_m: float, ei_nm2: float) -> np.ndarray:

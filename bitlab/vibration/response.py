@@ -17,7 +17,7 @@ import numpy as np
 import scipy.linalg
 
 from .damping import as_damping
-from .validation import check_positive, check_real
+from ..checks import check_positive, check_real
 
 
 def sdof_impulse_response(t, mass_kg: float, stiffness_npm: float, damping_ratio: float, impulse: float = 1.0):

@@ -23,9 +23,9 @@ from functools import lru_cache
 import numpy as np
 import pandas as pd
 
-from . import paths
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO
-from .validation import check_choice, check_int, check_nonnegative, check_positive, check_real
+from .. import paths
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO
+from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
 
 B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
 LIFE_EXPONENT_ROLLER = 10.0 / 3.0

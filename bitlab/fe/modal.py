@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .validation import check_int
+from ..checks import check_int
 
 
 @dataclass(frozen=True)

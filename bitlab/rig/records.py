@@ -18,10 +18,10 @@ import numpy as np
 import pandas as pd
 import scipy.signal
 
-from .damping import as_damping
-from .excitation import cone_period_s, validate_row
-from .provenance import write_text_atomic
-from .validation import check_int, check_positive, check_real
+from ..vibration.damping import as_damping
+from ..vibration.excitation import cone_period_s, validate_row
+from ..provenance import write_text_atomic
+from ..checks import check_int, check_positive, check_real
 
 UNIFORM_TOL = 1e-6
 
@@ -148,7 +148,7 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     sampled at ``fs`` after ``settle_s`` seconds of running, plus Gaussian noise of RMS
     ``noise_rms`` from ``numpy.random.default_rng(seed)``. Returns (t, acceleration).
     """
-    from .rig import rig_structure
+    from .plan import rig_structure
 
     a = validate_row(angles_deg, 0.0)
     rpm = check_positive("cone_rpm", cone_rpm)

@@ -20,7 +20,7 @@ Virtual rig. :func:`rig_structure` models the rig's pressing column as an axial 
 the 3 1/2 inch steel pipe of Table 10-1 (schedule 40: 4.0 in outside, 0.226 in wall), 1.2 m
 long (assumed), clamped at the cylinder head, with the cone, hooking arm and shafts as a lumped
 mass at the bottom. The cone's inserts strike the drum base once per cone revolution each,
-so the same impulse-train model as the drillstring drives it (:mod:`bitlab.rig_signal`).
+so the same impulse-train model as the drillstring drives it (:mod:`bitlab.rig.records`).
 """
 from __future__ import annotations
 
@@ -28,9 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .drillstring import Drillstring, RigidBody, Segment, STEEL
-from .units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
-from .validation import check_int, check_positive, check_real
+from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
+from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
+from ..checks import check_int, check_positive, check_real
 
 WEIBULL_SLOPE_BEARINGS = 1.5
 LIFE_EXPONENT = 10.0 / 3.0

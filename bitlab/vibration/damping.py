@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import check_positive, check_real
+from ..checks import check_positive, check_real
 
 
 def _check_ratios(zeta: np.ndarray, where: str) -> np.ndarray:

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from . import paths
-from .units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
-from .validation import check_real
+from .. import paths
+from ..units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
+from ..checks import check_real
 
 
 def catalogue() -> pd.DataFrame:

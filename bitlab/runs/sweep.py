@@ -32,7 +32,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import paths, provenance
+from .. import paths
+
+from .. import provenance
 from .parameters import optimisation_parameters, slug
 
 PROVENANCE_FILE = "provenance.json"
@@ -331,8 +333,8 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
 
 # ---------------------------------------------------------------------- pure-Python sweeps
 def _task_optimise(params: dict) -> dict:
-    from .drillstring import thesis_drillstring
-    from .optimise import optimise_row
+    from ..fe.drillstring import thesis_drillstring
+    from ..patterns.search import optimise_row
 
     p = optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
     r = optimise_row(thesis_drillstring(), p["mode"], p["n_inserts"], p["rpm"], method=p["method"], seed=p["seed"],
@@ -343,9 +345,9 @@ def _task_optimise(params: dict) -> dict:
 
 
 def _task_energy(params: dict) -> dict:
-    from .drillstring import thesis_drillstring
-    from .energy import energy_rms
-    from .excitation import even_row
+    from ..fe.drillstring import thesis_drillstring
+    from ..vibration.energy import energy_rms
+    from ..vibration.excitation import even_row
 
     p = dict(params)
     angles = p.pop("angles_deg", None)

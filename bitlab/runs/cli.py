@@ -3,7 +3,7 @@
 * ``bitlab reproduce`` executes every numbered notebook in order with papermill, in place,
   regenerating ``figures/`` and ``results/``;
 * ``bitlab sweep NOTEBOOK --grid rpm=60,75,90 n_inserts=6,20`` runs a parameter grid through
-  papermill (see :mod:`bitlab.sweep`);
+  papermill (see :mod:`bitlab.runs.sweep`);
 * ``bitlab optimise --mode lateral --inserts 20 --rpm 150`` optimises one insert row.
 
 Bad arguments exit with status 2 and a message naming the argument.
@@ -15,7 +15,7 @@ import json
 import sys
 import time
 
-from . import paths
+from .. import paths
 
 
 def numbered_notebooks():
@@ -85,9 +85,9 @@ def cmd_sweep(args, parser) -> int:
 
 
 def cmd_optimise(args, parser) -> int:
-    from .chapter6 import cross_speed_changes
-    from .drillstring import thesis_drillstring
-    from .optimise import optimise_row
+    from ..thesis.chapter6 import cross_speed_changes
+    from ..fe.drillstring import thesis_drillstring
+    from ..patterns.search import optimise_row
 
     rpm = args.rpm[0] if len(args.rpm) == 1 else list(args.rpm)
     string = thesis_drillstring()

@@ -1,0 +1,1 @@
+"""Floor 5: the user's doors: papermill parameters, sweeps and the ``bitlab`` command line."""
