@@ -53,7 +53,7 @@ def bench_energy():
 def bench_chapter6():
     """Issue 4: all 24 chapter-6 optimisations with the default method, against the thesis-method estimate."""
     from bitlab.thesis import chapter6 as c6
-    from bitlab.patterns.search import GaOptions
+    from bitlab.patterns.ga import GaOptions
 
     cases = c6.cases()
     t0 = time.perf_counter()

@@ -15,8 +15,8 @@ re-exported here:
 * the cone bearings: :class:`TaperedRollerBearing` (chapters 7-9).
 """
 from .bearings.rating import RatingAssumptions, TaperedRollerBearing
-from .fe.drillstring import (Drillstring, Material, RigidBody, Segment, STEEL, chevallier_bha,
-                             thesis_drillstring)
+from .fe.drillstring import Drillstring, Material, RigidBody, Segment, STEEL
+from .fe.models import chevallier_bha, thesis_drillstring
 from .fe.modal import ModalModel
 from .patterns.search import RowOptimum, optimise_row
 from .version import __version__

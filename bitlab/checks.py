@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from numbers import Integral, Real
 
+__all__ = ["check_choice", "check_int", "check_nonnegative", "check_positive", "check_real"]
+
 
 def _fmt(value) -> str:
     return repr(value)

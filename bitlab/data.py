@@ -1,9 +1,14 @@
-"""Published numbers of the thesis, read from ``data/thesis/`` (see its PROVENANCE.md)."""
+"""Published numbers of the thesis, read from ``data/thesis/`` (see its PROVENANCE.md).
+
+The one reader of transcribed tables: every module and notebook takes thesis numbers through here.
+"""
 from __future__ import annotations
 
 import pandas as pd
 
 from . import paths
+
+__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "table_path"]
 
 
 def table_path(table: str):
@@ -32,3 +37,23 @@ def natural_frequencies(mode: str) -> pd.Series:
 def bearing_load_equations() -> pd.DataFrame:
     """The loads printed as eqs. (9-1)..(9-11) in lbf, indexed by equation number."""
     return pd.read_csv(paths.THESIS_DATA / "eq_9-1-to-9-11_bearing_loads.csv", dtype={"equation": str}).set_index("equation")
+
+
+def operating_point() -> dict:
+    """Scalar settings stated in the thesis text (``operating_point.csv``): {quantity: float}.
+
+    ``min_gap_deg`` (section 5.4), ``damping_ratio`` (5.5), ``required_life_h`` (8.2) and
+    ``bearing_bit_rpm`` (Table 8-5).
+    """
+    df = pd.read_csv(paths.THESIS_DATA / "operating_point.csv")
+    return {r.quantity: float(r.value) for r in df.itertuples()}
+
+
+def bit_specification(quantity: str, bound: str = "high") -> float:
+    """One value of Table 8-1 in its printed unit (``bound`` "low" or "high")."""
+    df = load_table("8-1").set_index("quantity")
+    if quantity not in df.index:
+        raise ValueError(f"quantity = {quantity!r} is not in Table 8-1; allowed: {sorted(df.index)}")
+    if bound not in ("low", "high"):
+        raise ValueError(f"bound = {bound!r}; allowed: 'low' or 'high'")
+    return float(df.loc[quantity, bound])

@@ -2,11 +2,20 @@
 
 Every path in bitlab goes through this module, so notebooks (which nbval runs in
 ``notebooks/``), papermill runs (which run in the caller's folder) and the tests
-all find the same ``data/`` and ``figures/`` whatever the working directory.
+all find the same ``data/`` whatever the working directory.
+
+Runs write only where they are told. Figures and result files go to :func:`output_dir`: the folder
+named by the environment variable ``BITLAB_OUTPUT_DIR``, else ``build/outputs/`` (ignored by git).
+``bitlab reproduce`` (``make reproduce``) alone sets it to the repository root, so that only it
+refreshes the tracked ``figures/`` and ``results/``; tests, nbval and papermill runs never touch them.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+__all__ = ["DATA", "data_file", "figure_file", "FIGURES", "NOTEBOOKS", "OUTPUT_ENV", "output_dir", "RESULTS",
+           "results_dir", "ROOT", "THESIS_DATA"]
 
 #: Repository root (the folder holding ``pyproject.toml``).
 ROOT: Path = Path(__file__).resolve().parent.parent
@@ -18,8 +27,16 @@ THESIS_DATA: Path = DATA / "thesis"
 FIGURES: Path = ROOT / "figures"
 #: The numbered chapter notebooks.
 NOTEBOOKS: Path = ROOT / "notebooks"
-#: Result tables and papermill result files.
+#: Result tables committed with the compendium (read them here; write through :func:`results_dir`).
 RESULTS: Path = ROOT / "results"
+#: Environment variable naming the folder that receives ``figures/`` and ``results/`` of a run.
+OUTPUT_ENV = "BITLAB_OUTPUT_DIR"
+
+
+def output_dir() -> Path:
+    """The folder a run writes ``figures/`` and ``results/`` into (``$BITLAB_OUTPUT_DIR`` or ``build/outputs``)."""
+    env = os.environ.get(OUTPUT_ENV, "").strip()
+    return Path(env).expanduser().resolve() if env else ROOT / "build" / "outputs"
 
 
 def data_file(*parts: str) -> Path:
@@ -31,13 +48,14 @@ def data_file(*parts: str) -> Path:
 
 
 def figure_file(name: str) -> Path:
-    """Path under ``figures/`` for a figure called ``name`` (folder created)."""
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    return FIGURES / name
+    """Path under ``<output_dir>/figures/`` for a figure called ``name`` (folder created)."""
+    folder = output_dir() / "figures"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder / name
 
 
 def results_dir(*parts: str) -> Path:
-    """A folder under ``results/`` (created)."""
-    path = RESULTS.joinpath(*parts)
+    """A folder under ``<output_dir>/results/`` (created)."""
+    path = (output_dir() / "results").joinpath(*parts)
     path.mkdir(parents=True, exist_ok=True)
     return path

@@ -7,6 +7,8 @@ import numpy as np
 
 from . import paths
 
+__all__ = ["draw_drillstring", "plot_mode_shapes", "polar_row", "save_figure", "use_style"]
+
 
 def save_figure(fig, name: str, dpi: int = 110):
     """Save ``fig`` as ``figures/<name>.png`` and return the path.
@@ -73,17 +75,4 @@ def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):
     ax.plot(a, np.full(a.size, radius), "o", color=color, ms=4, label=label)
     ax.set_rticks([])
     ax.set_ylim(0, radius * 1.15)
-    return ax
-
-
-def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = 2.0):
-    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles)."""
-    from .vibration.excitation import cone_period_s
-    revs = max(2, int(seconds / cone_period_s(rpm, cone_to_bit_ratio)))
-    for name, angles in rows.items():
-        b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)
-        ax.plot(b.t_end, b.rms, label=f"{name}: {b.steady_rms:.3g} J")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("RMS of total energy (J)")
-    ax.legend(fontsize=7)
     return ax

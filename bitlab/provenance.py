@@ -11,7 +11,18 @@ from pathlib import Path
 from . import paths
 from .version import __version__
 
+__all__ = ["BLAS_THREAD_VARIABLES", "PACKAGES", "git_revision", "package_versions", "pin_blas_threads", "stamp",
+           "write_json_atomic", "write_text_atomic"]
+
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "papermill", "nbval")
+#: Environment variables that set the BLAS thread count of a process and the kernels it starts.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def pin_blas_threads() -> None:
+    """One BLAS thread for the kernels we start, unless the caller set a count (environment.md)."""
+    for var in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(var, "1")
 
 
 def git_revision() -> str:
@@ -29,6 +40,7 @@ def git_revision() -> str:
 
 
 def package_versions() -> dict:
+    """Installed versions of the packages a result depends on ({name: version or None})."""
     out = {}
     for name in PACKAGES:
         try:

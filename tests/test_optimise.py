@@ -5,8 +5,10 @@ import pytest
 import bitlab
 from bitlab.vibration.energy import energy_model
 from bitlab.vibration.excitation import cyclic_gaps_deg, even_row
-from bitlab.patterns.search import (GaOptions, RowObjective, _rank_expectation, _stochastic_uniform, fd_gradient,
-                             optimise_row)
+from bitlab.patterns.ga import GaOptions, rank_expectation, stochastic_uniform
+from bitlab.patterns.local import fd_gradient
+from bitlab.patterns.objective import RowObjective
+from bitlab.patterns.search import optimise_row
 
 
 @pytest.mark.parametrize("mode", ["lateral", "axial", "torsional"])
@@ -48,11 +50,11 @@ def test_sorted_uniform_map_is_feasible_and_onto(thesis, rng):
 
 
 def test_rank_scaling_and_stochastic_uniform_selection():
-    e = _rank_expectation(np.array([3.0, 1.0, 2.0, 10.0]), 32)
+    e = rank_expectation(np.array([3.0, 1.0, 2.0, 10.0]), 32)
     assert e.sum() == pytest.approx(32)
     assert e[1] == pytest.approx(32 / (1 + 1 / np.sqrt(2) + 1 / np.sqrt(3) + 0.5))     # rank 1
     assert e[0] / e[1] == pytest.approx(1 / np.sqrt(3))
-    parents = _stochastic_uniform(e, 32, np.random.default_rng(0))
+    parents = stochastic_uniform(e, 32, np.random.default_rng(0))
     counts = np.bincount(parents, minlength=4)
     # SUS gives every individual floor or ceil of its expectation
     assert np.all(np.abs(counts - e) < 1.0)

@@ -3,13 +3,14 @@ import numpy as np
 import pytest
 
 import bitlab
+from bitlab.patterns.composite import CompositeObjective, Term
 from bitlab.thesis import studies as st
 from bitlab.vibration.excitation import even_row
 
 
 def test_composite_objective_gradient_and_normalisation(thesis):
     delta = st.angle_errors(6, 0.5, 4, seed=2)
-    obj = st.CompositeObjective(thesis, 6, [st.Term("axial", 60.0, 0.5), st.Term("lateral", 90.0, 0.5)], delta)
+    obj = CompositeObjective(thesis, 6, [Term("axial", 60.0, 0.5), Term("lateral", 90.0, 0.5)], delta)
     x = np.array([[0, 57, 121, 185, 248, 306.0]])
     v, g = obj.value_and_gradient(x)
     h = 1e-4
@@ -20,7 +21,7 @@ def test_composite_objective_gradient_and_normalisation(thesis):
         dn[0, j] -= h
         fd[j] = (obj(up, count=False)[0] - obj(dn, count=False)[0]) / (2 * h)
     assert np.allclose(g[0], fd, rtol=1e-5, atol=1e-7 * np.abs(fd).max())
-    plain = st.CompositeObjective(thesis, 6, [st.Term("axial", 60.0, 0.3), st.Term("lateral", 90.0, 0.7)])
+    plain = CompositeObjective(thesis, 6, [Term("axial", 60.0, 0.3), Term("lateral", 90.0, 0.7)])
     assert plain(even_row(6)[None, :], count=False)[0] == pytest.approx(1.0)
 
 
@@ -29,7 +30,7 @@ def test_robust_optimum_is_feasible_and_reports_the_mean(thesis):
     delta = st.angle_errors(6, 0.5, 4, seed=1)
     m = bitlab.energy_rms
     mean = np.mean([m(thesis, "axial", np.sort(r.angles_deg + d), 150.0) for d in delta])
-    assert r.energy_j == pytest.approx(mean / m(thesis, "axial", even_row(6), 150.0), rel=1e-9)
+    assert r.objective == pytest.approx(mean / m(thesis, "axial", even_row(6), 150.0), rel=1e-9)
     assert np.diff(np.r_[r.angles_deg, 360.0]).min() >= 9.0 - 1e-7
 
 

@@ -26,6 +26,9 @@ import scipy.optimize
 
 from ..checks import check_int, check_positive, check_real
 
+__all__ = ["BearingLoads", "combine", "fit_torque_geometry", "torque_split", "TorqueGeometry", "TorqueSplit",
+           "wob_split", "WobSplit"]
+
 
 @dataclass(frozen=True)
 class WobSplit:

@@ -22,12 +22,16 @@ import scipy.optimize
 
 from . import cone_loads
 from .rating import ISO, RatingAssumptions, TaperedRollerBearing
-from ..data import load_table
-from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 from ..checks import check_positive
+from ..data import bearing_load_equations, bit_specification, load_table
+from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
+from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
-REQUIRED_HOURS = 200.0      # section 8.2
-THESIS_BIT_RPM = 110.0      # Table 8-5
+__all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM", "design_search",
+           "thesis_bearings", "thesis_loads"]
+
+REQUIRED_HOURS = REQUIRED_LIFE_H      #: section 8.2 (from :mod:`bitlab.defaults`)
+THESIS_BIT_RPM = BEARING_BIT_RPM      #: Table 8-5 (from :mod:`bitlab.defaults`)
 
 
 def thesis_bearings(assumptions: RatingAssumptions = ISO) -> dict:
@@ -42,16 +46,21 @@ def thesis_bearings(assumptions: RatingAssumptions = ISO) -> dict:
     return out
 
 
-def thesis_loads(wob_lbf: float = 53125.0, torque_ftlbf: float = 15300.0, geometry=None) -> dict:
-    """Radial and axial loads (N) on the back and front bearings at the maximum WOB and torque of Table 8-1.
+def thesis_loads(wob_lbf: float | None = None, torque_ftlbf: float | None = None, geometry=None) -> dict:
+    """Radial and axial loads (N) on the back and front bearings (eqs. 9-8..9-11).
 
-    ``geometry`` is a :class:`bitlab.cone_loads.TorqueGeometry`; by default the one fitted to the
-    thesis's 7725 / 4575 lbf (eqs. 9-6, 9-7).
+    ``wob_lbf`` and ``torque_ftlbf`` default to the maxima of Table 8-1 (53,125 lbf, 15,300 ft-lbf);
+    ``geometry`` is a :class:`bitlab.bearings.cone_loads.TorqueGeometry`, by default the one fitted to
+    the thesis's 7725 / 4575 lbf of eqs. (9-6), (9-7) at the maximum torque.
     """
+    wob_lbf = bit_specification("total_wob_per_bit") if wob_lbf is None else wob_lbf
+    torque_ftlbf = bit_specification("rotary_torque") if torque_ftlbf is None else torque_ftlbf
     wob = cone_loads.wob_split(lbf_to_n(wob_lbf))
     if geometry is None:
-        geometry = cone_loads.fit_torque_geometry(ftlbf_to_nm(15300.0), lbf_to_n(7725.0), lbf_to_n(4575.0),
-                                                  inch_to_m(10.625 / 2))
+        eq = bearing_load_equations()["value_lbf"]
+        geometry = cone_loads.fit_torque_geometry(ftlbf_to_nm(bit_specification("rotary_torque")),
+                                                  lbf_to_n(eq["9-6"]), lbf_to_n(eq["9-7"]),
+                                                  inch_to_m(bit_specification("bit_diameter") / 2))
     t = cone_loads.torque_split(ftlbf_to_nm(torque_ftlbf), geometry.r_m, geometry.x_m)
     return {"back": cone_loads.combine(wob, t.back_n), "front": cone_loads.combine(wob, t.front_n)}
 
@@ -66,8 +75,10 @@ def _with_max_rollers(b: TaperedRollerBearing) -> TaperedRollerBearing:
                                 b.roller_min_diameter_m, b.max_rollers, b.rows, b.assumptions, b.name)
 
 
-@dataclass
+@dataclass(frozen=True)
 class DesignResult:
+    """Result of :func:`design_search`: both bearings, their lives (h at Table 8-5's speed) and S0."""
+
     back: TaperedRollerBearing
     front: TaperedRollerBearing
     front_life_h: float

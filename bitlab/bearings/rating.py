@@ -24,8 +24,14 @@ import numpy as np
 import pandas as pd
 
 from .. import paths
-from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
 from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+
+__all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
+           "equivalent_static_load_n", "fc_factor", "fc_table", "hertz_line_contact", "ISO", "ISO76_STRESS_PA",
+           "LIFE_EXPONENT_ROLLER", "life_mrev", "life_ratio", "LineContact", "M_TO_MM", "RatingAssumptions",
+           "static_rating_n", "STEEL_E_PA", "STEEL_NU", "stribeck_radial_roller_load_n",
+           "TaperedRollerBearing", "THESIS_READING"]
 
 B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
 LIFE_EXPONENT_ROLLER = 10.0 / 3.0
@@ -36,7 +42,8 @@ M_TO_MM = 1000.0
 
 
 @lru_cache(maxsize=1)
-def _fc_table():
+def fc_table():
+    """ISO 281's f_c table for radial roller bearings (``data/reference``): (gamma, f_c) arrays."""
     df = pd.read_csv(paths.DATA / "reference" / "iso281_fc_radial_roller.csv")
     return df["gamma"].to_numpy(), df["f_c"].to_numpy()
 
@@ -46,7 +53,7 @@ def fc_factor(gamma: float) -> float:
 
     ``gamma`` = D_we cos(alpha) / D_pw (eq. 8-7) must lie in the table's range [0.01, 0.30].
     """
-    g, fc = _fc_table()
+    g, fc = fc_table()
     x = check_real("gamma", gamma, lo=float(g[0]), hi=float(g[-1]))
     return float(np.interp(x, g, fc))
 
@@ -251,7 +258,7 @@ class TaperedRollerBearing:
             raise ValueError(f"rollers = {self.rollers} do not fit: allowed at most {zmax} "
                              f"(Z = 2 pi R_max / D_max = {2 * np.pi * self.r_max_m / self.d_max_roller_m:.2f}, appendix A)")
         g = self.gamma
-        lo, hi = _fc_table()[0][[0, -1]]
+        lo, hi = fc_table()[0][[0, -1]]
         if not lo <= g <= hi:
             raise ValueError(f"gamma = {g:.4f} is outside the ISO 281 table range [{lo:g}, {hi:g}] "
                              "(change the roller diameter or the mean diameter)")

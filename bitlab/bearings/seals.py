@@ -16,6 +16,8 @@ from .. import paths
 from ..units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
 from ..checks import check_real
 
+__all__ = ["catalogue", "elastomers", "SealChoice", "select_seal", "select_seal_psi_f"]
+
 
 def catalogue() -> pd.DataFrame:
     """The seals (one row each) with their maximum pressure in psi and Pa."""

@@ -16,6 +16,9 @@ import scipy.optimize
 
 from ..checks import check_int, check_positive, check_real
 
+__all__ = ["cantilever_beta_l", "cantilever_frequencies_hz", "observed_order", "one_element_rod_estimate_hz",
+           "pinned_beam_frequencies_hz", "rod_fixed_free_frequencies_hz"]
+
 
 def rod_fixed_free_frequencies_hz(length_m: float, modulus_pa: float, density_kgm3: float, n: int = 5) -> np.ndarray:
     """Exact fixed-free rod frequencies (2k - 1) c / (4 L), k = 1..n (Hz)."""

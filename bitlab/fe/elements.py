@@ -18,6 +18,11 @@ import numpy as np
 
 from ..checks import check_nonnegative, check_positive, check_real
 
+__all__ = ["added_mass_total", "axial_mass", "axial_stiffness", "beam_elastic_stiffness",
+           "beam_geometric_stiffness", "beam_mass", "beam_rotary_inertia_mass", "beam_stiffness",
+           "beam_translational_mass", "rod_mass", "rod_stiffness", "torsional_mass", "torsional_stiffness",
+           "tube_area", "tube_polar_moment", "tube_second_moment"]
+
 
 def beam_elastic_stiffness(length_m: float, ei_nm2: float) -> np.ndarray:
     """Euler-Bernoulli bending stiffness, the ``EI`` part of eq. (3-1).

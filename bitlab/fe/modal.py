@@ -15,6 +15,8 @@ import scipy.linalg
 
 from ..checks import check_int
 
+__all__ = ["ModalModel"]
+
 
 @dataclass(frozen=True)
 class ModalModel:

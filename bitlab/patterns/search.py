@@ -45,93 +45,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from ..vibration.energy import MODES, _damping_key, energy_model
-from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, validate_row
-from ..checks import check_choice, check_int, check_positive, check_real
+from ..checks import check_choice, check_int
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
+from ..vibration.excitation import even_row, validate_row
+from .ga import GaOptions, run_ga
+from .local import distinct_best, polish_from
+from .objective import RowObjective, Tracker, check_rpms
+
+__all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
 
 METHODS = ("best", "de", "ga", "polish")
-
-
-def _check_rpms(rpm):
-    """One speed or a non-empty list of speeds (rpm), each finite and > 0; returns a tuple of floats."""
-    items = list(rpm) if isinstance(rpm, (list, tuple, np.ndarray)) else [rpm]
-    if len(items) == 0:
-        raise ValueError(f"rpm = {rpm!r} must be one speed or a non-empty list of speeds")
-    out = []
-    for v in items:
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"rpm = {rpm!r} contains {v!r}, which is not a number; allowed: finite speeds > 0 rpm")
-        f = float(v)
-        if not np.isfinite(f) or f <= 0:
-            raise ValueError(f"rpm = {rpm!r} contains {f!r}; allowed: finite speeds > 0 rpm")
-        out.append(f)
-    return tuple(out)
-
-
-class RowObjective:
-    """Mean over ``rpms`` of the steady-state RMS energy of a row, with evaluation counting."""
-
-    def __init__(self, string, mode: str, n_inserts: int, rpms, damping=0.01,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
-        self.mode = check_choice("mode", mode, MODES)
-        self.n = check_int("n_inserts", n_inserts, lo=2)
-        self.rpms = _check_rpms(rpms)
-        self.gap = check_real("min_gap_deg", min_gap_deg, lo=0.0)
-        if self.n * self.gap > 360.0 + 1e-9:
-            raise ValueError(f"n_inserts * min_gap_deg = {self.n} * {self.gap:g} = {self.n * self.gap:g} degrees "
-                             "exceeds 360; allowed: n_inserts * min_gap_deg <= 360")
-        self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
-        self.damping = _damping_key(damping)
-        self.model = energy_model(string, mode, self.damping)
-        self.slack = 360.0 - self.n * self.gap
-        self.evaluations = 0
-        self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])
-
-    # ---- parametrisations
-    def angles_from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Feasible rows (B, N) from points of the unit cube (B, N-1) (sorted-uniform map)."""
-        u = np.sort(np.clip(np.atleast_2d(u), 0.0, 1.0), axis=1)
-        k = np.arange(1, self.n)
-        return np.concatenate([np.zeros((u.shape[0], 1)), k * self.gap + self.slack * u], axis=1)
-
-    def unit_from_angles(self, angles: np.ndarray) -> np.ndarray:
-        a = np.atleast_2d(angles)[:, 1:]
-        k = np.arange(1, self.n)
-        return (a - k * self.gap) / self.slack if self.slack > 0 else np.zeros_like(a)
-
-    def random_feasible(self, rng, count: int) -> np.ndarray:
-        """Rows drawn uniformly from the feasible set (uniform spacings of the slack)."""
-        return self.angles_from_unit(rng.random((count, self.n - 1)))
-
-    def feasible(self, angles: np.ndarray, tol: float = 1e-7) -> np.ndarray:
-        a = np.atleast_2d(angles)
-        ok_range = (a[:, 0] == 0.0) & np.all(np.diff(a, axis=1) > 0, axis=1) & (a[:, -1] < 360.0)
-        return ok_range & np.all(cyclic_gaps_deg(a) >= self.gap - tol, axis=1)
-
-    # ---- evaluation
-    def __call__(self, angles: np.ndarray, count: bool = True) -> np.ndarray:
-        a = np.atleast_2d(np.asarray(angles, dtype=float))
-        if count:
-            self.evaluations += a.shape[0]
-        total = np.zeros(a.shape[0])
-        for r in self.rpms:
-            total += self.model.rms_batch(a, r, self.ratio, validate=False)
-        return total / len(self.rpms)
-
-    def value_and_gradient(self, angles: np.ndarray):
-        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), J per degree."""
-        a = np.atleast_2d(np.asarray(angles, dtype=float))
-        self.evaluations += a.shape[0]
-        total = np.zeros(a.shape[0])
-        grad = np.zeros_like(a)
-        for r in self.rpms:
-            v, g = self.model.rms_and_gradient(a, r, self.ratio)
-            total += v
-            grad += g
-        return total / len(self.rpms), grad / len(self.rpms)
-
-    def at_speed(self, angles, rpm: float) -> float:
-        return float(self.model.rms_batch(np.atleast_2d(angles), rpm, self.ratio, validate=False)[0])
 
 
 @dataclass
@@ -161,13 +85,8 @@ class RowOptimum:
     def cross_speed(self, string, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed in ``rpms`` (thesis's
         "Change in Total Absorbed Energy" rows)."""
-        m = energy_model(string, self.mode, self.damping_ratio)
-        out = {}
-        for r in _check_rpms(rpms):
-            e = m.rms(self.angles_deg, r, self.cone_to_bit_ratio)
-            e0 = m.rms(even_row(self.n_inserts), r, self.cone_to_bit_ratio)
-            out[r] = 100.0 * (e / e0 - 1.0)
-        return out
+        return cross_speed_changes_pct(energy_model(string, self.mode, self.damping_ratio), self.angles_deg,
+                                       check_rpms(rpms), self.cone_to_bit_ratio)
 
     def to_dict(self) -> dict:
         return {"mode": self.mode, "n_inserts": self.n_inserts, "rpm": list(self.rpms), "method": self.method,
@@ -178,27 +97,8 @@ class RowOptimum:
                 "evaluations": self.evaluations}
 
 
-class _Tracker:
-    """Wraps the objective to record the best value against the evaluation count."""
-
-    def __init__(self, obj: RowObjective):
-        self.obj = obj
-        self.best = np.inf
-        self.best_x = None
-        self.history = []
-
-    def __call__(self, angles):
-        v = self.obj(angles)
-        k = int(np.argmin(v))
-        if v[k] < self.best:
-            self.best = float(v[k])
-            self.best_x = np.atleast_2d(angles)[k].copy()
-        self.history.append((self.obj.evaluations, self.best))
-        return v
-
-
 # ---------------------------------------------------------------------- differential evolution
-def _run_de(track: _Tracker, rng_seed: int, maxiter: int, popsize: int):
+def run_de(track: Tracker, rng_seed: int, maxiter: int, popsize: int):
     obj = track.obj
     dim = obj.n - 1
 
@@ -211,181 +111,28 @@ def _run_de(track: _Tracker, rng_seed: int, maxiter: int, popsize: int):
     return res
 
 
-# ---------------------------------------------------------------------- SLSQP polish
-def _constraint_matrix(n: int):
-    """A x >= b for x = angles of inserts 2..N: x1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g."""
-    m = n - 1
-    A = np.zeros((n, m))
-    A[0, 0] = 1.0
-    for k in range(1, m):
-        A[k, k] = 1.0
-        A[k, k - 1] = -1.0
-    A[m, m - 1] = -1.0
-    return A
-
-
-def fd_gradient(obj: RowObjective, x: np.ndarray, h: float = 1e-4) -> np.ndarray:
-    """Central-difference gradient of the objective w.r.t. angles 2..N (J/degree), one batch call.
-
-    The closed-form objective is exact to ~1e-13, so h = 1e-4 degree gives the
-    gradient to ~1e-8 relative (checked against Richardson extrapolation in the tests).
-    """
-    m = x.size
-    pts = np.repeat(x[None, :], 2 * m, axis=0)
-    idx = np.arange(m)
-    pts[idx, idx] += h
-    pts[m + idx, idx] -= h
-    rows = np.concatenate([np.zeros((2 * m, 1)), pts], axis=1)
-    v = obj(rows)
-    return (v[:m] - v[m:]) / (2 * h)
-
-
-def _polish_one(track: _Tracker, start_angles: np.ndarray, maxiter: int = 200):
-    """SLSQP from one feasible start with the exact adjoint gradient (gap constraints linear)."""
-    obj = track.obj
+def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
+    """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows."""
     n = obj.n
-    A = _constraint_matrix(n)
-    b = np.full(n, obj.gap)
-    b[-1] = obj.gap - 360.0
-    scale = obj.even_value
-    cache = {}
-
-    def evaluate(x):
-        key = x.tobytes()
-        if key not in cache:
-            row = np.concatenate([[0.0], x])[None, :]
-            v, g = obj.value_and_gradient(row)
-            if v[0] < track.best:
-                track.best, track.best_x = float(v[0]), row[0].copy()
-            track.history.append((obj.evaluations, track.best))
-            cache.clear()
-            cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
-        return cache[key]
-
-    x0 = np.asarray(start_angles, dtype=float)[1:]
-    cons = [{"type": "ineq", "fun": lambda x: A @ x - b, "jac": lambda x: A}]
-    res = scipy.optimize.minimize(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], method="SLSQP",
-                                  constraints=cons, bounds=[(obj.gap, 360.0 - obj.gap)] * (n - 1),
-                                  options={"maxiter": maxiter, "ftol": 1e-12})
-    x = np.concatenate([[0.0], res.x])
-    if not obj.feasible(x[None, :], tol=1e-9)[0]:
-        x = _repair(obj, x)
-    return x
-
-
-def _repair(obj: RowObjective, angles: np.ndarray) -> np.ndarray:
-    """Nearest-in-spirit feasible row: map to the unit cube and back (clips slight violations)."""
-    u = obj.unit_from_angles(angles[None, :])
-    return obj.angles_from_unit(u)[0]
-
-
-def _distinct_best(rows: np.ndarray, values: np.ndarray, k: int, min_dist_deg: float = 1.0) -> np.ndarray:
-    order = np.argsort(values)
-    picked = []
-    for i in order:
-        if all(np.abs(rows[i] - rows[j]).max() > min_dist_deg for j in picked):
-            picked.append(i)
-        if len(picked) == k:
-            break
-    return rows[picked]
-
-
-# ---------------------------------------------------------------------- MATLAB ga port
-@dataclass(frozen=True)
-class GaOptions:
-    """MATLAB ga settings of the thesis (Table 5-1 and gaoptimset defaults of its era)."""
-
-    population_size: int = 20
-    elite_count: int = 2
-    crossover_fraction: float = 0.8
-    generations: int = 100
-    stall_generations: int = 50
-    tol_fun: float = 1e-6
-    init_range_width: float = 1.0      # PopInitRange [0; 1]: sets the largest adaptive mutation step
-    seed_with_even_row: bool = True
-
-
-def _rank_expectation(values: np.ndarray, n_parents: int) -> np.ndarray:
-    """fitscalingrank: expectation proportional to 1/sqrt(rank), summing to n_parents."""
-    ranks = np.empty(len(values))
-    ranks[np.argsort(values, kind="stable")] = np.arange(1, len(values) + 1)
-    e = 1.0 / np.sqrt(ranks)
-    return e * n_parents / e.sum()
-
-
-def _stochastic_uniform(expectation: np.ndarray, n_parents: int, rng) -> np.ndarray:
-    """selectionstochunif: one random start, equal steps along the cumulative expectation; then shuffled."""
-    wheel = np.cumsum(expectation) / expectation.sum()
-    step = 1.0 / n_parents
-    marks = rng.random() * step + step * np.arange(n_parents)
-    parents = np.searchsorted(wheel, marks, side="right")
-    parents = np.minimum(parents, len(expectation) - 1)
-    return parents[rng.permutation(n_parents)]
-
-
-def _run_ga(track: _Tracker, seed: int, opts: GaOptions = GaOptions()):
-    obj = track.obj
     rng = np.random.default_rng(seed)
-    n_pop = opts.population_size
-    n_elite = opts.elite_count
-    n_xover = int(round(opts.crossover_fraction * (n_pop - n_elite)))
-    n_mut = n_pop - n_elite - n_xover
-    n_parents = 2 * n_xover + n_mut
-    pop = obj.random_feasible(rng, n_pop)
-    if opts.seed_with_even_row:
-        pop[0] = even_row(obj.n)
-    scores = track(pop)
-    best_hist = [float(scores.min())]
-    step = 1.0
-    dim = obj.n - 1
-    for gen in range(1, opts.generations + 1):
-        if gen > 2:
-            step = min(1.0, step * 4.0) if best_hist[-1] < best_hist[-2] else max(np.sqrt(np.finfo(float).eps), step / 4.0)
-        expectation = _rank_expectation(scores, n_parents)
-        parents = _stochastic_uniform(expectation, n_parents, rng)
-        order = np.argsort(scores, kind="stable")
-        elite = pop[order[:n_elite]]
-        kids = []
-        for c in range(n_xover):
-            p1, p2 = pop[parents[2 * c]], pop[parents[2 * c + 1]]
-            mask = rng.random(obj.n) < 0.5
-            child = np.where(mask, p1, p2)
-            child[0] = 0.0
-            if not obj.feasible(child[None, :])[0]:      # feasible() also requires ascending angles
-                a = rng.random()
-                child = p1 + a * (p2 - p1)
-            kids.append(child)
-        for c in range(n_mut):
-            parent = pop[parents[2 * n_xover + c]]
-            direction = np.zeros(obj.n)
-            i = rng.integers(dim)
-            direction[1 + i] = 1.0 if rng.random() < 0.5 else -1.0
-            length = step * opts.init_range_width
-            child = parent
-            for _ in range(30):
-                trial = parent + length * direction
-                if obj.feasible(trial[None, :])[0]:
-                    child = trial
-                    break
-                length /= 2.0
-            kids.append(child)
-        kids = np.array(kids)
-        kid_scores = track(kids)
-        pop = np.concatenate([elite, kids])
-        scores = np.concatenate([scores[order[:n_elite]], kid_scores])
-        best_hist.append(float(scores.min()))
-        if gen >= opts.stall_generations:
-            # MATLAB's stall test: the average relative change of the best value over the last
-            # StallGenLimit generations is at most TolFun
-            old = best_hist[-opts.stall_generations - 1]
-            if (old - best_hist[-1]) / max(abs(old), 1e-300) / opts.stall_generations <= opts.tol_fun:
-                break
-    return pop[int(np.argmin(scores))]
+    ga_best = run_ga(track, seed, GaOptions(generations=40 if quick else 100))
+    small = n <= 8
+    res = run_de(track, seed, maxiter=(30 if quick else 100) if small else (8 if quick else 20),
+                 popsize=(8 if quick else 15) if small else 5)
+    pop_angles = obj.angles_from_unit(res.population)
+    even_start = obj.repair(even_row(n) + np.r_[0.0, rng.normal(0.0, 0.05, n - 1)])
+    n_starts = 6 if quick else 24
+    pool = np.concatenate([pop_angles, ga_best[None, :], even_start[None, :]])
+    values = obj(pool, count=False)
+    starts = [ga_best, even_start] + list(distinct_best(pool, values, n_starts // 2))
+    starts += list(obj.random_feasible(rng, n_starts - len(starts)))
+    for s in starts:
+        polish_from(track, s, maxiter=100 if quick else 200)
 
 
 # ---------------------------------------------------------------------- public call
 def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
-                 min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=0.01,
+                 min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy.
 
@@ -410,16 +157,16 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
     obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
-    track = _Tracker(obj)
+    track = Tracker(obj)
     n = obj.n
     quick = budget == "quick"
     if obj.slack <= 1e-12:
         best = even_row(n)
         track(best[None, :])
     elif method == "ga":
-        _run_ga(track, seed)
+        run_ga(track, seed)
     elif method == "de":
-        _run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
+        run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
         rng = np.random.default_rng(seed)
         starts = np.concatenate([even_row(n)[None, :] + np.r_[0, rng.normal(0, 1e-3, n - 1)][None, :],
@@ -427,29 +174,16 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
         for s in starts:
             s = np.sort(s)
             s[0] = 0.0
-            _polish_one(track, _repair(obj, s) if not obj.feasible(s[None, :])[0] else s)
-    else:  # best: GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows
-        rng = np.random.default_rng(seed)
-        ga_best = _run_ga(track, seed, GaOptions(generations=40 if quick else 100))
-        small = n <= 8
-        res = _run_de(track, seed, maxiter=(30 if quick else 100) if small else (8 if quick else 20),
-                      popsize=(8 if quick else 15) if small else 5)
-        pop_angles = obj.angles_from_unit(res.population)
-        even_start = _repair(obj, even_row(n) + np.r_[0.0, rng.normal(0.0, 0.05, n - 1)])
-        n_starts = 6 if quick else 24
-        pool = np.concatenate([pop_angles, ga_best[None, :], even_start[None, :]])
-        values = obj(pool, count=False)
-        starts = [ga_best, even_start] + list(_distinct_best(pool, values, n_starts // 2))
-        starts += list(obj.random_feasible(rng, n_starts - len(starts)))
-        for s in starts:
-            _polish_one(track, s, maxiter=100 if quick else 200)
+            polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
+    else:
+        _search_best(obj, track, seed, quick)
     best = track.best_x
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
         raise RuntimeError("optimiser returned an infeasible row")
     validate_row(best, obj.gap - 1e-7)
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
-                      reduction_pct=100.0 * (1.0 - value / obj.even_value), mode=obj.mode, n_inserts=n,
+                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
                       history=track.history)

@@ -32,6 +32,9 @@ from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
 
+__all__ = ["demonstrated_confidence", "LIFE_EXPONENT", "rig_structure", "success_run_hours", "test_plan",
+           "TestPlan", "WEIBULL_SLOPE_BEARINGS"]
+
 WEIBULL_SLOPE_BEARINGS = 1.5
 LIFE_EXPONENT = 10.0 / 3.0
 

@@ -23,6 +23,9 @@ from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
 from ..checks import check_int, check_positive, check_real
 
+__all__ = ["order_spectrum", "read_record", "Record", "rms", "UNIFORM_TOL", "virtual_record", "welch_psd",
+           "write_record"]
+
 UNIFORM_TOL = 1e-6
 
 

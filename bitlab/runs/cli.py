@@ -16,6 +16,9 @@ import sys
 import time
 
 from .. import paths
+from ..provenance import pin_blas_threads
+
+__all__ = ["build_parser", "main", "numbered_notebooks"]
 
 
 def numbered_notebooks():
@@ -23,20 +26,13 @@ def numbered_notebooks():
     return sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]-*.ipynb"))
 
 
-BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-def pin_blas_threads() -> None:
-    """One BLAS thread for the kernels we start (the stored notebook outputs were made that way)."""
-    import os
-    for var in BLAS_THREAD_VARIABLES:
-        os.environ.setdefault(var, "1")
-
-
 def cmd_reproduce(args, parser) -> int:
+    import os
+
     import papermill
 
     pin_blas_threads()
+    os.environ.setdefault(paths.OUTPUT_ENV, str(paths.ROOT))   # only reproduce refreshes figures/ and results/
     books = numbered_notebooks()
     if args.only:
         books = [b for b in books if any(b.name.startswith(o) for o in args.only)]
@@ -55,7 +51,7 @@ def cmd_reproduce(args, parser) -> int:
             return 1
         print(f"[{i}/{len(books)}] {nb.name} done in {time.perf_counter() - start:.1f} s", flush=True)
     print(f"reproduced {len(books)} notebooks in {time.perf_counter() - total:.1f} s; "
-          f"figures in {paths.FIGURES}, tables in {paths.RESULTS}")
+          f"figures in {paths.output_dir() / 'figures'}, tables in {paths.output_dir() / 'results'}")
     return 0
 
 
@@ -86,7 +82,7 @@ def cmd_sweep(args, parser) -> int:
 
 def cmd_optimise(args, parser) -> int:
     from ..thesis.chapter6 import cross_speed_changes
-    from ..fe.drillstring import thesis_drillstring
+    from ..fe.models import thesis_drillstring
     from ..patterns.search import optimise_row
 
     rpm = args.rpm[0] if len(args.rpm) == 1 else list(args.rpm)

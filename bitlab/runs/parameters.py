@@ -3,19 +3,21 @@ from __future__ import annotations
 
 import re
 
-from ..vibration.energy import MODES
-from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG
-from ..patterns.search import METHODS, _check_rpms
 from ..checks import check_choice, check_int, check_real
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
+from ..patterns.objective import check_rpms
+from ..patterns.search import METHODS
+
+__all__ = ["optimisation_parameters", "slug"]
 
 
 def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
-                            damping_ratio=0.01, budget="normal") -> dict:
+                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal") -> dict:
     """Check the parameters of an optimisation run and return them normalised (rpm as a list)."""
-    p = {"mode": check_choice("mode", mode, MODES),
+    p = {"mode": check_choice("mode", mode, MOTIONS),
          "n_inserts": check_int("n_inserts", n_inserts, lo=2),
-         "rpm": list(_check_rpms(rpm)),
+         "rpm": list(check_rpms(rpm)),
          "method": check_choice("method", method, METHODS),
          "seed": check_int("seed", seed, lo=0),
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),

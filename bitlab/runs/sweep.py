@@ -32,10 +32,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from .. import paths
-
-from .. import provenance
+from .. import paths, provenance
 from .parameters import optimisation_parameters, slug
+
+__all__ = ["collect_table", "grid_product", "make_executor", "notebook_parameters", "parse_grid",
+           "PROVENANCE_FILE", "resolve_notebook", "run_notebook", "run_status", "RunSpec", "sweep",
+           "sweep_notebook", "SweepSummary", "TASKS", "validate_runs", "write_table"]
 
 PROVENANCE_FILE = "provenance.json"
 
@@ -157,8 +159,7 @@ def run_notebook(spec: RunSpec) -> dict:
         rec["skipped"] = True
         return rec
     run_dir.mkdir(parents=True, exist_ok=True)
-    from .cli import pin_blas_threads
-    pin_blas_threads()
+    provenance.pin_blas_threads()
     nb = Path(spec.notebook)
     params = dict(spec.params)
     if spec.pass_result_dir:
@@ -289,7 +290,7 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
     runs = [dict(fixed or {}, **combo) for combo in grid_product(grid)] if grid else [dict(fixed or {})]
     validate_runs(nb, runs)
     pass_result_dir = "result_dir" in notebook_parameters(nb)
-    base = Path(out) if out else paths.RESULTS / "sweeps"
+    base = Path(out) if out else paths.results_dir("sweeps")
     sweep_dir = base / nb.stem
     sweep_dir.mkdir(parents=True, exist_ok=True)
     specs = [RunSpec(str(nb), r, str(sweep_dir / slug(r)), pass_result_dir) for r in runs]
@@ -333,7 +334,7 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
 
 # ---------------------------------------------------------------------- pure-Python sweeps
 def _task_optimise(params: dict) -> dict:
-    from ..fe.drillstring import thesis_drillstring
+    from ..fe.models import thesis_drillstring
     from ..patterns.search import optimise_row
 
     p = optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
@@ -345,7 +346,7 @@ def _task_optimise(params: dict) -> dict:
 
 
 def _task_energy(params: dict) -> dict:
-    from ..fe.drillstring import thesis_drillstring
+    from ..fe.models import thesis_drillstring
     from ..vibration.energy import energy_rms
     from ..vibration.excitation import even_row
 

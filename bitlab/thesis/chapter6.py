@@ -20,10 +20,15 @@ import numpy as np
 import pandas as pd
 
 from .. import paths
-from ..fe.drillstring import thesis_drillstring
-from ..vibration.energy import energy_model
+from ..fe.models import thesis_drillstring
+from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 from ..patterns.search import optimise_row
+
+__all__ = ["Case", "cases", "cross_speed_changes", "evaluate_pattern", "optimise_cases", "optimiser_histories",
+           "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS", "thesis_cross_speed",
+           "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
 
 SINGLE_SPEEDS = (60.0, 90.0, 150.0)
 RANGE_SPEEDS = (60.0, 75.0, 90.0)
@@ -94,24 +99,21 @@ def thesis_cross_speed(case: Case) -> dict:
 
 
 def evaluate_pattern(case: Case, angles, string=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-                     damping_ratio: float = 0.01, baseline=None) -> float:
+                     damping_ratio: float = DEFAULT_DAMPING_RATIO, baseline=None) -> float:
     """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective."""
     string = string or thesis_drillstring()
     m = energy_model(string, case.mode, damping_ratio)
     base = even_row(case.n_inserts) if baseline is None else np.asarray(baseline, dtype=float)
     e = np.mean([m.rms(np.asarray(angles, dtype=float), r, cone_to_bit_ratio) for r in case.rpms])
     e0 = np.mean([m.rms(base, r, cone_to_bit_ratio) for r in case.rpms])
-    return float(100.0 * (1.0 - e / e0))
+    return float(reduction_pct(e, e0))
 
 
-def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: float = 0.01,
+def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: float = DEFAULT_DAMPING_RATIO,
                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
     """% change in RMS energy of ``angles`` against the even row at each speed."""
     string = string or thesis_drillstring()
-    m = energy_model(string, case.mode, damping_ratio)
-    a = np.asarray(angles, dtype=float)
-    return {float(r): float(100.0 * (m.rms(a, r, cone_to_bit_ratio) / m.rms(even_row(case.n_inserts), r, cone_to_bit_ratio) - 1.0))
-            for r in speeds}
+    return cross_speed_changes_pct(energy_model(string, case.mode, damping_ratio), angles, speeds, cone_to_bit_ratio)
 
 
 def _run(args):
@@ -146,7 +148,7 @@ def rounding_spread(case: Case, angles, half_width_deg: float = 0.5, samples: in
     return np.array(out)
 
 
-def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40, damping_ratio: float = 0.01,
+def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40, damping_ratio: float = DEFAULT_DAMPING_RATIO,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
     """Reduction (%) against the even row as a time-stepped simulation with step ``dt`` would report it
     (``scipy.signal.lsim`` from rest, impulses on the nearest sample, RMS of the last revolution)."""
@@ -156,7 +158,7 @@ def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40,
     e = np.mean([rms_lsim(modal, angles, r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0] for r in case.rpms])
     e0 = np.mean([rms_lsim(modal, even_row(case.n_inserts), r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0]
                   for r in case.rpms])
-    return float(100.0 * (1.0 - e / e0))
+    return float(reduction_pct(e, e0))
 
 
 def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1, 2), budget: str = "quick"):
@@ -168,7 +170,7 @@ def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1,
                              seed=seed, budget=budget)
             ev = np.array([h[0] for h in r.history], dtype=float)
             best = np.array([h[1] for h in r.history])
-            out[(method, seed)] = (ev, 100.0 * (1.0 - best / r.even_energy_j))
+            out[(method, seed)] = (ev, reduction_pct(best, r.even_energy_j))
     return out
 
 

@@ -8,10 +8,13 @@ from ..bearings import rating as br
 from . import chapter6 as c6
 from . import compare
 from ..bearings.design import REQUIRED_HOURS, thesis_bearings, thesis_loads
-from ..fe.drillstring import chevallier_bha, thesis_drillstring
+from ..fe.models import chevallier_bha, thesis_drillstring
 from ..vibration.excitation import insert_passing_frequency_hz
 from ..data import load_table, natural_frequencies
-from ..units import n_to_lbf
+from ..defaults import BEARING_BIT_RPM
+from ..units import m_to_inch, n_to_lbf
+
+__all__ = ["claims_table"]
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 
@@ -74,6 +77,12 @@ def claims_table(chapter6_table: pd.DataFrame | None = None) -> pd.DataFrame:
     add("Ch. 6: the 20-insert 'Original' column is the baseline", "132, 146, 183 ... among multiples of 18",
         "it is Table 6-3's 150 rpm optimum rounded; the reductions fit the even row better", NOT,
         "a copied column; bitlab reports every reduction against the even row")
+    _bearing_claims(add)
+    return pd.DataFrame(rows)
+
+
+def _bearing_claims(add) -> None:
+    """The claims of chapters 8-9 (loads, Table 8-5, the 200-hour requirement, Table 9-2)."""
     loads = thesis_loads()
     add("Eqs. 9-1 ... 9-11: bearing loads", "8650 / 4950 lbf back, 10655 / 4950 lbf front",
         f"{n_to_lbf(loads['back'].radial_n):.0f} / {n_to_lbf(loads['back'].axial_n):.0f} lbf back, "
@@ -89,12 +98,11 @@ def claims_table(chapter6_table: pd.DataFrame | None = None) -> pd.DataFrame:
         "reproduced only if the rating omits ISO 281's cos(alpha) in (i l cos alpha)^(7/9)")
     s0 = [iso[k].static_safety_factor(loads[k].radial_n, loads[k].axial_n) for k in ("back", "front")]
     add("Table 8-5: static safety factors 2.8 and 1.2", "2.8, 1.2", f"{s0[0]:.2f}, {s0[1]:.2f}", REPRODUCED, "ISO 76 as printed")
-    h = iso["front"].life_hours(loads["front"].radial_n, loads["front"].axial_n, 110.0)
+    h = iso["front"].life_hours(loads["front"].radial_n, loads["front"].axial_n, BEARING_BIT_RPM)
     add("Section 8.2: the bearings last the required 200 hours", "225 h front", f"{h:.0f} h front (ISO 281)", NOT,
         "the front bearing falls 9 % short under the standard; a searched design in the same envelope gives ~2,000 h")
     t92 = load_table("9-2").set_index("bearing")
-    dmax = [round(iso[k].d_max_roller_m / 0.0254, 2) for k in ("back", "front")]
+    dmax = [round(m_to_inch(iso[k].d_max_roller_m), 2) for k in ("back", "front")]
     add("Table 9-2: roller diameters 0.62 and 0.44 inch", "0.62, 0.44", f"{dmax[0]}, {dmax[1]}",
         REPRODUCED if dmax == [t92.loc['back', 'max_diameter_in'], t92.loc['front', 'max_diameter_in']] else PARTLY,
         "appendix A")
-    return pd.DataFrame(rows)

@@ -7,7 +7,9 @@ import pandas as pd
 from ..fe import analytic
 
 from .. import data as thesis_data
-from ..fe.drillstring import chevallier_bha, thesis_drillstring
+from ..fe.models import chevallier_bha, thesis_drillstring
+
+__all__ = ["chevallier_table", "frequency_table", "mesh_convergence", "rod_checks", "side_by_side", "small"]
 
 
 def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "Hz", decimals: int = 3) -> pd.DataFrame:

@@ -8,8 +8,9 @@
   offsets; and several vibration modes weighted into one objective;
 * sensitivity to the damping ratio.
 
-The composite objectives are sums of terms w_t * mean_s E_t(angles + delta_s) / E_t(even row), each
-with its exact adjoint gradient, optimised by SLSQP from several starts under the gap constraints.
+The composite objectives (:mod:`bitlab.patterns.composite`) are sums of terms
+w_t * mean_s E_t(angles + delta_s) / E_t(even row), each with its exact adjoint gradient, optimised by
+SLSQP from several starts under the gap constraints.
 """
 from __future__ import annotations
 
@@ -18,91 +19,16 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..fe.drillstring import thesis_drillstring
+from ..fe.models import thesis_drillstring
 from ..vibration.energy import energy_model
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
-from ..patterns.search import RowObjective, RowOptimum, _polish_one, _repair, _Tracker
+from ..patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
+from ..vibration.energy import reduction_pct
 from ..checks import check_int, check_positive, check_real
 
-
-# ---------------------------------------------------------------------- composite objective
-@dataclass(frozen=True)
-class Term:
-    """One part of a composite objective: the RMS energy of ``mode`` at ``rpm`` with ``weight``."""
-
-    mode: str
-    rpm: float
-    weight: float = 1.0
-    damping_ratio: float = 0.01
-
-
-class CompositeObjective(RowObjective):
-    """Sum of weighted, even-row-normalised energies, each averaged over angle perturbations.
-
-    ``perturbations`` (S, N) are added to the row's angles (column 0 must be zero); None means none.
-    The value of the even row is sum(weights) when there are no perturbations.
-    """
-
-    def __init__(self, string, n_inserts: int, terms, perturbations=None, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-        self.string = string
-        self.terms = list(terms)
-        if not self.terms:
-            raise ValueError("terms = [] is empty; allowed: at least one Term")
-        n = check_int("n_inserts", n_inserts, lo=2)
-        self.delta = np.zeros((1, n)) if perturbations is None else np.atleast_2d(np.asarray(perturbations, float))
-        if self.delta.shape[1] != n or np.any(self.delta[:, 0] != 0):
-            raise ValueError(f"perturbations must have shape (S, {n}) with a zero first column")
-        self.models = [energy_model(string, t.mode, t.damping_ratio) for t in self.terms]
-        self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
-        self.norm = [float(m.rms_batch(even_row(n)[None, :], t.rpm, self.ratio, validate=False)[0])
-                     for m, t in zip(self.models, self.terms)]
-        super().__init__(string, self.terms[0].mode, n, [t.rpm for t in self.terms], self.terms[0].damping_ratio,
-                         cone_to_bit_ratio, min_gap_deg)
-
-    def value_and_gradient(self, angles):
-        a = np.atleast_2d(np.asarray(angles, dtype=float))
-        B, N = a.shape
-        S = self.delta.shape[0]
-        rows = (a[:, None, :] + self.delta[None, :, :]).reshape(B * S, N)
-        self.evaluations += B * S * len(self.terms)
-        val = np.zeros(B)
-        grad = np.zeros_like(a)
-        for m, t, e0 in zip(self.models, self.terms, self.norm):
-            v, g = m.rms_and_gradient(rows, t.rpm, self.ratio)
-            val += t.weight / e0 * v.reshape(B, S).mean(axis=1)
-            grad += t.weight / e0 * g.reshape(B, S, N).mean(axis=1)
-        return val, grad
-
-    def __call__(self, angles, count: bool = True):
-        a = np.atleast_2d(np.asarray(angles, dtype=float))
-        B, N = a.shape
-        S = self.delta.shape[0]
-        rows = (a[:, None, :] + self.delta[None, :, :]).reshape(B * S, N)
-        if count:
-            self.evaluations += B * S * len(self.terms)
-        val = np.zeros(B)
-        for m, t, e0 in zip(self.models, self.terms, self.norm):
-            v = m.rms_batch(rows, t.rpm, self.ratio, validate=False)
-            val += t.weight / e0 * v.reshape(B, S).mean(axis=1)
-        return val
-
-
-def optimise_composite(obj: CompositeObjective, starts=(), random_starts: int = 8, seed: int = 0,
-                       maxiter: int = 200) -> RowOptimum:
-    """SLSQP with the exact gradient from the given starts, the even row (perturbed) and random feasible rows."""
-    rng = np.random.default_rng(check_int("seed", seed, lo=0))
-    track = _Tracker(obj)
-    n = obj.n
-    pool = [np.asarray(s, dtype=float) for s in starts]
-    pool.append(_repair(obj, even_row(n) + np.r_[0.0, rng.normal(0, 0.05, n - 1)]))
-    pool += list(obj.random_feasible(rng, random_starts))
-    for s in pool:
-        s = s if obj.feasible(s[None, :])[0] else _repair(obj, np.sort(s))
-        _polish_one(track, s, maxiter=maxiter)
-    even_value = float(obj(even_row(n)[None, :], count=False)[0])
-    return RowOptimum(track.best_x, track.best, even_value, 100 * (1 - track.best / even_value), obj.mode, n,
-                      obj.rpms, "composite", seed, obj.gap, obj.ratio, obj.damping, obj.evaluations, track.history)
+__all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "multi_mode_objective",
+           "resonance_speeds", "robust_optimum", "speed_map", "tolerance_reductions", "whole_bit_angles",
+           "whole_bit_energy"]
 
 
 # ---------------------------------------------------------------------- speed maps
@@ -159,11 +85,11 @@ def tolerance_reductions(string, mode: str, angles, rpm: float, errors: np.ndarr
     rows = np.sort(a[None, :] + errors, axis=1)
     e = m.rms_batch(rows, rpm, cone_to_bit_ratio, validate=False)
     e0 = m.rms(even_row(a.size), rpm, cone_to_bit_ratio)
-    return 100.0 * (1.0 - e / e0)
+    return reduction_pct(e, e0)
 
 
 def robust_optimum(string, mode: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
-                   seed: int = 0, starts=(), random_starts: int = 6) -> RowOptimum:
+                   seed: int = 0, starts=(), random_starts: int = 6) -> CompositeOptimum:
     """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``."""
     delta = angle_errors(n_inserts, half_width_deg, samples, seed)
     obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm))], delta,
@@ -218,7 +144,7 @@ def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), 
         m = energy_model(s, mode, 0.01)
         e0 = m.rms(even_row(n_inserts), rpm)
         rows.append({"elements": n_el, "modes": len(s.natural_frequencies(mode)), "even energy (J)": e0,
-                     "16-element optimum, reduction (%)": 100 * (1 - m.rms(base.angles_deg, rpm) / e0),
+                     "16-element optimum, reduction (%)": reduction_pct(m.rms(base.angles_deg, rpm), e0),
                      "re-optimised, reduction (%)": opt.reduction_pct,
                      "max angle change vs 16 elements (deg)": float(np.abs(opt.angles_deg - base.angles_deg).max())})
     return pd.DataFrame(rows).set_index("elements")
@@ -232,7 +158,7 @@ def damping_study(string, mode: str, n_inserts: int, rpm: float, angles, ratios=
         m = energy_model(string, mode, float(z))
         e0 = m.rms(even_row(n_inserts), rpm)
         row = {"damping ratio": z, "even energy (J)": e0,
-               "1 % optimum, reduction (%)": 100 * (1 - m.rms(np.asarray(angles, float), rpm) / e0)}
+               "1 % optimum, reduction (%)": reduction_pct(m.rms(np.asarray(angles, float), rpm), e0)}
         if reoptimise:
             obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm), 1.0, float(z))])
             row["re-optimised, reduction (%)"] = optimise_composite(obj, [angles], 3, seed).reduction_pct

@@ -16,6 +16,8 @@ import numpy as np
 
 from ..checks import check_positive, check_real
 
+__all__ = ["as_damping", "ConstantDamping", "DampingModel", "PowerLawDamping", "RayleighDamping"]
+
 
 def _check_ratios(zeta: np.ndarray, where: str) -> np.ndarray:
     if not np.all(np.isfinite(zeta)) or np.any(zeta <= 0.0) or np.any(zeta >= 1.0):

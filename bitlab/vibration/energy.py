@@ -34,12 +34,16 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
-from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, validate_row,
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
                          validate_rows)
 from ..checks import check_choice, check_int, check_real
 
-MODES = ("lateral", "axial", "torsional")
+__all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
+           "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
+
+MODES = MOTIONS  #: the motions an energy model is built for (alias of :data:`bitlab.defaults.MOTIONS`)
 
 
 @dataclass(frozen=True)
@@ -83,7 +87,7 @@ class PeriodicEnergy:
     dof : loaded DOF (default: the bit)
     """
 
-    def __init__(self, modal, damping=0.01, impulse: float = 1.0, dof: int | None = None):
+    def __init__(self, modal, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, dof: int | None = None):
         self.modal = modal
         self.damping = as_damping(damping)
         self.impulse = check_real("impulse", impulse)
@@ -294,19 +298,20 @@ class PeriodicEnergy:
 
 
 @lru_cache(maxsize=128)
-def energy_model(string, mode: str, damping=0.01, impulse: float = 1.0) -> PeriodicEnergy:
+def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0) -> PeriodicEnergy:
     """Cached :class:`PeriodicEnergy` for a drillstring and mode."""
     check_choice("mode", mode, MODES)
     return PeriodicEnergy(string.modal(mode), damping, impulse)
 
 
-def _damping_key(damping_ratio):
+def damping_key(damping_ratio):
+    """A hashable damping argument: a ratio in (0, 1) as a float, or a damping model (for the model cache)."""
     if isinstance(damping_ratio, (int, float)) and not isinstance(damping_ratio, bool):
         return float(check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True))
     return as_damping(damping_ratio)
 
 
-def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=0.01,
+def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                min_gap_deg: float = 0.0) -> float:
     """Steady-state RMS of total vibratory energy (J) of ``string`` in ``mode``.
@@ -324,20 +329,35 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=0.01,
     """
     check_choice("mode", mode, MODES)
     a = validate_row(angles_deg, min_gap_deg)
-    model = energy_model(string, mode, _damping_key(damping_ratio))
+    model = energy_model(string, mode, damping_key(damping_ratio))
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
-def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=0.01,
+def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
     check_choice("mode", mode, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = energy_model(string, mode, _damping_key(damping_ratio))
+    model = energy_model(string, mode, damping_key(damping_ratio))
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
 
 
 def reduction_pct(energy: float, baseline: float) -> float:
     """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0)."""
     return 100.0 * (1.0 - energy / baseline)
+
+
+def change_pct(energy: float, baseline: float) -> float:
+    """Percentage change of ``energy`` against ``baseline``: 100 (E / E0 - 1); + is an increase
+    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11)."""
+    return 100.0 * (energy / baseline - 1.0)
+
+
+def cross_speed_changes_pct(model: PeriodicEnergy, angles_deg, rpms,
+                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
+    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}."""
+    a = np.asarray(angles_deg, dtype=float)
+    even = even_row(a.size)
+    return {float(r): float(change_pct(model.rms(a, r, cone_to_bit_ratio), model.rms(even, r, cone_to_bit_ratio)))
+            for r in rpms}

@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..checks import check_int, check_positive, check_real
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG
 
-#: Default cone revolutions per bit revolution (D/d); see the module docstring.
-DEFAULT_CONE_TO_BIT_RATIO = 2.0
-#: Minimum angular gap between inserts of a row, section 5.4 (degrees).
-DEFAULT_MIN_GAP_DEG = 9.0
+__all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "cone_period_s", "cyclic_gaps_deg", "even_row",
+           "even_spacing_s", "impulse_times_s", "insert_passing_frequency_hz", "resonance_rpm", "validate_row",
+           "validate_rows"]
 
 
 def cone_period_s(rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:

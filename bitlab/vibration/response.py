@@ -19,6 +19,9 @@ import scipy.linalg
 from .damping import as_damping
 from ..checks import check_positive, check_real
 
+__all__ = ["impulse_response_modal", "impulse_response_state_space", "ImpulseResponse",
+           "sdof_impulse_response", "sdof_impulse_velocity", "state_space", "StateSpace"]
+
 
 def sdof_impulse_response(t, mass_kg: float, stiffness_npm: float, damping_ratio: float, impulse: float = 1.0):
     """Displacement of an SDOF oscillator after an impulse at t = 0, eq. (3-10) (m).

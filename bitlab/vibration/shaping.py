@@ -14,6 +14,8 @@ import numpy as np
 
 from ..checks import check_positive, check_real
 
+__all__ = ["residual_vibration", "zv_shaper"]
+
 
 def zv_shaper(frequency_hz: float, damping_ratio: float):
     """Times (s) and amplitudes of the ZV shaper for a mode (amplitudes sum to 1)."""

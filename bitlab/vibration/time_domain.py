@@ -23,6 +23,9 @@ from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
 from .response import state_space
 from ..checks import check_int, check_positive
 
+__all__ = ["lsim_steady_state_cost", "method_comparison", "rms_lsim", "steady_rms_state_space",
+           "steady_state_initial"]
+
 
 def _intervals(angles_deg, rpm, ratio):
     a = validate_row(angles_deg, 0.0)

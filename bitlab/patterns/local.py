@@ -1,0 +1,89 @@
+"""Local search of the insert-pattern optimisation: SLSQP with the exact adjoint gradient (section 5.6).
+
+The gap constraints are linear inequalities (:func:`gap_constraint_matrix`); the gradient is that of
+the closed form (:meth:`bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the phasor
+recursion), checked against central differences (:func:`fd_gradient`) in the tests.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.optimize
+
+from .objective import GapConstrainedRows, RowObjective, Tracker
+
+__all__ = ["distinct_best", "fd_gradient", "gap_constraint_matrix", "polish_from"]
+
+
+def gap_constraint_matrix(n: int):
+    """A x >= b for x = angles of inserts 2..N: x1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g."""
+    m = n - 1
+    A = np.zeros((n, m))
+    A[0, 0] = 1.0
+    for k in range(1, m):
+        A[k, k] = 1.0
+        A[k, k - 1] = -1.0
+    A[m, m - 1] = -1.0
+    return A
+
+
+def fd_gradient(obj: RowObjective, x: np.ndarray, h: float = 1e-4) -> np.ndarray:
+    """Central-difference gradient of the objective w.r.t. angles 2..N (J/degree), one batch call.
+
+    The closed-form objective is exact to ~1e-13, so h = 1e-4 degree gives the
+    gradient to ~1e-8 relative (checked against Richardson extrapolation in the tests).
+    """
+    m = x.size
+    pts = np.repeat(x[None, :], 2 * m, axis=0)
+    idx = np.arange(m)
+    pts[idx, idx] += h
+    pts[m + idx, idx] -= h
+    rows = np.concatenate([np.zeros((2 * m, 1)), pts], axis=1)
+    v = obj(rows)
+    return (v[:m] - v[m:]) / (2 * h)
+
+
+def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
+    """SLSQP from one feasible start with the exact adjoint gradient (gap constraints linear)."""
+    obj = track.obj
+    n = obj.n
+    A = gap_constraint_matrix(n)
+    b = np.full(n, obj.gap)
+    b[-1] = obj.gap - 360.0
+    scale = obj.even_value
+    cache = {}
+
+    def evaluate(x):
+        key = x.tobytes()
+        if key not in cache:
+            row = np.concatenate([[0.0], x])[None, :]
+            v, g = obj.value_and_gradient(row)
+            if v[0] < track.best:
+                track.best, track.best_x = float(v[0]), row[0].copy()
+            track.history.append((obj.evaluations, track.best))
+            cache.clear()
+            cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
+        return cache[key]
+
+    x0 = np.asarray(start_angles, dtype=float)[1:]
+    cons = [{"type": "ineq", "fun": lambda x: A @ x - b, "jac": lambda x: A}]
+    res = scipy.optimize.minimize(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], method="SLSQP",
+                                  constraints=cons, bounds=[(obj.gap, 360.0 - obj.gap)] * (n - 1),
+                                  options={"maxiter": maxiter, "ftol": 1e-12})
+    x = np.concatenate([[0.0], res.x])
+    if not obj.feasible(x[None, :], tol=1e-9)[0]:
+        x = obj.repair(x)
+    return x
+
+
+def distinct_best(rows: np.ndarray, values: np.ndarray, k: int, min_dist_deg: float = 1.0) -> np.ndarray:
+    """The ``k`` best rows (lowest ``values``) that differ pairwise by more than ``min_dist_deg`` in some angle."""
+    order = np.argsort(values)
+    picked = []
+    for i in order:
+        if all(np.abs(rows[i] - rows[j]).max() > min_dist_deg for j in picked):
+            picked.append(i)
+        if len(picked) == k:
+            break
+    return rows[picked]
+
+

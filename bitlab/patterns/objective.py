@@ -1,0 +1,165 @@
+"""The objective of the insert-pattern search (thesis sections 5.2-5.4, 6.3).
+
+Design variables: the angles of one row's N inserts with the first at 0 degrees (the energy does not
+change when the whole row turns). Constraint (section 5.4): every cyclic gap between neighbours >=
+``min_gap_deg`` (9 degrees). Objective: the steady-state RMS of total energy
+(:mod:`bitlab.vibration.energy`), or for a list of speeds the mean of the RMS values at those speeds
+(section 6.3).
+
+:class:`GapConstrainedRows` holds the feasible set and its sorted-uniform parametrisation, which every
+objective of :mod:`bitlab.patterns` shares; :class:`RowObjective` adds the energy; :class:`Tracker`
+records the best value against the evaluation count for any of them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..checks import check_choice, check_int, check_positive, check_real
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
+from ..vibration.energy import damping_key, energy_model
+from ..vibration.excitation import cyclic_gaps_deg, even_row
+
+__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repair_row"]
+
+
+def check_rpms(rpm):
+    """One speed or a non-empty list of speeds (rpm), each finite and > 0; returns a tuple of floats."""
+    items = list(rpm) if isinstance(rpm, (list, tuple, np.ndarray)) else [rpm]
+    if len(items) == 0:
+        raise ValueError(f"rpm = {rpm!r} must be one speed or a non-empty list of speeds")
+    out = []
+    for v in items:
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"rpm = {rpm!r} contains {v!r}, which is not a number; allowed: finite speeds > 0 rpm")
+        f = float(v)
+        if not np.isfinite(f) or f <= 0:
+            raise ValueError(f"rpm = {rpm!r} contains {f!r}; allowed: finite speeds > 0 rpm")
+        out.append(f)
+    return tuple(out)
+
+
+
+class GapConstrainedRows:
+    """The feasible rows of ``n_inserts`` angles (degrees, first 0, ascending) whose cyclic gaps are all
+    >= ``min_gap_deg`` (section 5.4), and the sorted-uniform map of the unit cube onto them.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Inserts in the row, >= 2, with ``n_inserts * min_gap_deg <= 360``.
+    min_gap_deg : float
+        Minimum cyclic gap between neighbouring inserts (degrees), >= 0.
+    """
+
+    def __init__(self, n_inserts: int, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
+        self.n = check_int("n_inserts", n_inserts, lo=2)
+        self.gap = check_real("min_gap_deg", min_gap_deg, lo=0.0)
+        if self.n * self.gap > 360.0 + 1e-9:
+            raise ValueError(f"n_inserts * min_gap_deg = {self.n} * {self.gap:g} = {self.n * self.gap:g} degrees "
+                             "exceeds 360; allowed: n_inserts * min_gap_deg <= 360")
+        self.slack = 360.0 - self.n * self.gap
+        self.evaluations = 0
+
+    def angles_from_unit(self, u: np.ndarray) -> np.ndarray:
+        """Feasible rows (B, N) from points of the unit cube (B, N-1) (sorted-uniform map)."""
+        u = np.sort(np.clip(np.atleast_2d(u), 0.0, 1.0), axis=1)
+        k = np.arange(1, self.n)
+        return np.concatenate([np.zeros((u.shape[0], 1)), k * self.gap + self.slack * u], axis=1)
+
+    def unit_from_angles(self, angles: np.ndarray) -> np.ndarray:
+        a = np.atleast_2d(angles)[:, 1:]
+        k = np.arange(1, self.n)
+        return (a - k * self.gap) / self.slack if self.slack > 0 else np.zeros_like(a)
+
+    def random_feasible(self, rng, count: int) -> np.ndarray:
+        """Rows drawn uniformly from the feasible set (uniform spacings of the slack)."""
+        return self.angles_from_unit(rng.random((count, self.n - 1)))
+
+    def feasible(self, angles: np.ndarray, tol: float = 1e-7) -> np.ndarray:
+        a = np.atleast_2d(angles)
+        ok_range = (a[:, 0] == 0.0) & np.all(np.diff(a, axis=1) > 0, axis=1) & (a[:, -1] < 360.0)
+        return ok_range & np.all(cyclic_gaps_deg(a) >= self.gap - tol, axis=1)
+
+    def repair(self, angles: np.ndarray) -> np.ndarray:
+        """Nearest-in-spirit feasible row: map to the unit cube and back (clips slight violations)."""
+        u = self.unit_from_angles(np.asarray(angles, dtype=float)[None, :])
+        return self.angles_from_unit(u)[0]
+
+
+class RowObjective(GapConstrainedRows):
+    """Mean over ``rpms`` of the steady-state RMS energy (J) of a row, with evaluation counting.
+
+    Parameters
+    ----------
+    string : :class:`bitlab.Drillstring`
+    mode : {"lateral", "axial", "torsional"}
+    n_inserts : int
+        Inserts in the row.
+    rpms : float or sequence of float
+        Bit speed(s), rpm; the objective is the mean RMS over them (section 6.3).
+    damping : float or damping model
+        Modal damping ratio (default 0.01) or a model of :mod:`bitlab.vibration.damping`.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, eq. 4-1).
+    min_gap_deg : float
+        Minimum cyclic gap (degrees, default 9).
+    """
+
+    def __init__(self, string, mode: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
+        self.mode = check_choice("mode", mode, MOTIONS)
+        super().__init__(n_inserts, min_gap_deg)
+        self.rpms = check_rpms(rpms)
+        self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+        self.damping = damping_key(damping)
+        self.model = energy_model(string, mode, self.damping)
+        self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])
+
+    # ---- evaluation
+    def __call__(self, angles: np.ndarray, count: bool = True) -> np.ndarray:
+        a = np.atleast_2d(np.asarray(angles, dtype=float))
+        if count:
+            self.evaluations += a.shape[0]
+        total = np.zeros(a.shape[0])
+        for r in self.rpms:
+            total += self.model.rms_batch(a, r, self.ratio, validate=False)
+        return total / len(self.rpms)
+
+    def value_and_gradient(self, angles: np.ndarray):
+        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), J per degree."""
+        a = np.atleast_2d(np.asarray(angles, dtype=float))
+        self.evaluations += a.shape[0]
+        total = np.zeros(a.shape[0])
+        grad = np.zeros_like(a)
+        for r in self.rpms:
+            v, g = self.model.rms_and_gradient(a, r, self.ratio)
+            total += v
+            grad += g
+        return total / len(self.rpms), grad / len(self.rpms)
+
+    def at_speed(self, angles, rpm: float) -> float:
+        return float(self.model.rms_batch(np.atleast_2d(angles), rpm, self.ratio, validate=False)[0])
+
+
+class Tracker:
+    """Wraps an objective to record the best value against the evaluation count."""
+
+    def __init__(self, obj: GapConstrainedRows):
+        self.obj = obj
+        self.best = np.inf
+        self.best_x = None
+        self.history = []
+
+    def __call__(self, angles):
+        v = self.obj(angles)
+        k = int(np.argmin(v))
+        if v[k] < self.best:
+            self.best = float(v[k])
+            self.best_x = np.atleast_2d(angles)[k].copy()
+        self.history.append((self.obj.evaluations, self.best))
+        return v
+
+
+def repair_row(obj: GapConstrainedRows, angles: np.ndarray) -> np.ndarray:
+    """Nearest-in-spirit feasible row of ``obj`` (see :meth:`GapConstrainedRows.repair`)."""
+    return obj.repair(angles)
