@@ -8,7 +8,8 @@ import pandas as pd
 
 from . import paths
 
-__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "table_path"]
+__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "chevallier_properties",
+           "new_model_settings", "table_path"]
 
 
 def table_path(table: str):
@@ -57,3 +58,17 @@ def bit_specification(quantity: str, bound: str = "high") -> float:
     if bound not in ("low", "high"):
         raise ValueError(f"bound = {bound!r}; allowed: 'low' or 'high'")
     return float(df.loc[quantity, bound])
+
+
+def new_model_settings() -> dict:
+    """The new model of section 4.4 (``section_4-4_new_model.csv``): {quantity: float}, SI."""
+    df = pd.read_csv(paths.THESIS_DATA / "section_4-4_new_model.csv")
+    return {r.quantity: float(r.value) for r in df.itertuples()}
+
+
+def chevallier_properties(column: str) -> dict:
+    """Table 4-1's properties of ``column`` ("drill_pipes" or "drill_collars"): {property: float}, SI."""
+    df = load_table("4-1").set_index("property")
+    if column not in df.columns:
+        raise ValueError(f"column = {column!r}; allowed: {sorted(c for c in df.columns if c != 'unit')}")
+    return {k: float(v) for k, v in df[column].items()}

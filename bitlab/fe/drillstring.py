@@ -21,6 +21,7 @@ from functools import cached_property
 import numpy as np
 
 from . import elements as el
+from ..data import chevallier_properties, new_model_settings
 from ..defaults import MOTIONS
 from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
 
@@ -35,9 +36,9 @@ class Material:
     """Isotropic elastic material (SI). Defaults: the steel of Table 4-1 and eq. (6-2)."""
 
     name: str = "steel"
-    youngs_modulus_pa: float = 207e9
-    shear_modulus_pa: float = 79.3e9
-    density_kgm3: float = 7833.0
+    youngs_modulus_pa: float = chevallier_properties("drill_collars")["youngs_modulus"]
+    shear_modulus_pa: float = new_model_settings()["shear_modulus"]
+    density_kgm3: float = chevallier_properties("drill_collars")["density"]
 
     def __post_init__(self):
         check_positive("youngs_modulus_pa", self.youngs_modulus_pa)

@@ -2,15 +2,26 @@
 from __future__ import annotations
 
 from ..checks import check_int, check_positive
+from ..data import chevallier_properties, new_model_settings
 from .drillstring import STEEL, Drillstring, Segment
 
-__all__ = ["BORE_M", "COLLAR_OD_M", "PIPE_OD_M", "WOB_COMPRESSION_N", "chevallier_bha", "thesis_drillstring"]
+__all__ = ["BORE_M", "COLLAR_OD_M", "LENGTH_M", "PIPE_OD_M", "STABILISER_DEPTHS_M", "WOB_COMPRESSION_N", "chevallier_bha",
+           "thesis_drillstring"]
 
-#: Drill-collar tube of Table 4-1: 20.3 cm outside, 7.1 cm inside.
-COLLAR_OD_M = 0.203
-PIPE_OD_M = 0.171
-BORE_M = 0.071
-WOB_COMPRESSION_N = -1.0e4
+_COLLAR = chevallier_properties("drill_collars")
+_PIPE = chevallier_properties("drill_pipes")
+_NEW = new_model_settings()
+#: Drill-collar outer diameter of Table 4-1 (m).
+COLLAR_OD_M = _COLLAR["external_diameter"]
+#: Drill-pipe outer diameter of Table 4-1 (m).
+PIPE_OD_M = _PIPE["external_diameter"]
+#: Bore of both tubes, Table 4-1 (m).
+BORE_M = _COLLAR["internal_diameter"]
+#: Axial force in the collars (N, negative = compression): Table 4-1's 10 kN compressive force.
+WOB_COMPRESSION_N = 0.0 - _COLLAR["compressive_force"]
+#: Length of the new model (m) and its stabiliser depths (m), section 4.4.
+LENGTH_M = _NEW["length"]
+STABILISER_DEPTHS_M = (_NEW["stabiliser_1_depth"], _NEW["stabiliser_2_depth"])
 
 
 def thesis_drillstring(n_elements: int = 16) -> Drillstring:
@@ -26,8 +37,8 @@ def thesis_drillstring(n_elements: int = 16) -> Drillstring:
     if n_elements % 16:
         raise ValueError(f"n_elements = {n_elements} must be a multiple of 16 so the stabilisers at "
                          "16.8 m and 31.2 m stay on nodes; allowed: 16, 32, 48, ...")
-    seg = Segment(38.4, COLLAR_OD_M, BORE_M, n_elements, STEEL, WOB_COMPRESSION_N, "drill collar")
-    return Drillstring((seg,), (16.8, 31.2), "clamped", name=f"thesis model ({n_elements} elements)")
+    seg = Segment(LENGTH_M, COLLAR_OD_M, BORE_M, n_elements, STEEL, WOB_COMPRESSION_N, "drill collar")
+    return Drillstring((seg,), STABILISER_DEPTHS_M, "clamped", name=f"thesis model ({n_elements} elements)")
 
 
 def chevallier_bha(element_length_m: float = 0.48) -> Drillstring:
@@ -47,6 +58,7 @@ def chevallier_bha(element_length_m: float = 0.48) -> Drillstring:
     behind Table 6-1 (notebook 04).
     """
     le = check_positive("element_length_m", element_length_m)
-    pipe = Segment(16 * le, PIPE_OD_M, BORE_M, 16, STEEL, 0.0, "drill pipe")
-    collar = Segment(64 * le, COLLAR_OD_M, BORE_M, 64, STEEL, WOB_COMPRESSION_N, "drill collar")
-    return Drillstring((pipe, collar), (16.8, 31.2), "clamped", name="Chevallier BHA (80 elements)")
+    n_pipe, n_collar = int(_PIPE["number_of_elements"]), int(_COLLAR["number_of_elements"])
+    pipe = Segment(n_pipe * le, PIPE_OD_M, BORE_M, n_pipe, STEEL, 0.0 - _PIPE["compressive_force"], "drill pipe")
+    collar = Segment(n_collar * le, COLLAR_OD_M, BORE_M, n_collar, STEEL, WOB_COMPRESSION_N, "drill collar")
+    return Drillstring((pipe, collar), STABILISER_DEPTHS_M, "clamped", name="Chevallier BHA (80 elements)")
