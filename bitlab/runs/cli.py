@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 
 from .. import paths
 from ..provenance import pin_blas_threads
 
-__all__ = ["build_parser", "main", "numbered_notebooks"]
+__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags"]
 
 
 def numbered_notebooks():
@@ -68,31 +69,53 @@ def cmd_sweep(args, parser) -> int:
         parser.error(f"--workers {args.workers}: allowed >= 1")
     try:
         summary = sweep_notebook(nb, grid, fixed, workers=args.workers, out=args.out, scheduler=args.scheduler,
-                                 progress=not args.no_progress)
+                                 progress=not args.no_progress, rerun=args.rerun)
     except ValueError as err:
         parser.error(str(err))
     print(f"sweep of {nb.name}: {summary.ok} ran, {summary.skipped} already done, {summary.failed} failed"
           + (" (interrupted: finished runs kept; rerun to continue)" if summary.interrupted else ""))
     print(f"table: {summary.out_dir / 'sweep.csv'}")
-    if summary.failed:
-        for _, row in summary.table[summary.table["status"] != "ok"].iterrows():
-            print(f"  failed: {row['run']}: {row['error']}", file=sys.stderr)
+    for run, why in summary.redone:
+        print(f"  {run}: {why}", file=sys.stderr)
+    for warning in summary.warnings:
+        print(f"  warning: {warning}", file=sys.stderr)
+    for row in summary.table.to_dict("records"):
+        if row.get("status") == "failed":
+            print(f"  failed: {row.get('run')}: {row.get('error')}", file=sys.stderr)
     return 130 if summary.interrupted else (1 if summary.failed else 0)
 
 
+#: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
+OPTIMISE_FLAGS = {"mode": "--mode", "n_inserts": "--inserts", "rpm": "--rpm", "method": "--method", "seed": "--seed",
+                  "min_gap_deg": "--min-gap", "damping_ratio": "--damping", "cone_to_bit_ratio": "--cone-ratio",
+                  "budget": "--budget"}
+
+
+def in_flags(message: str) -> str:
+    """``"n_inserts = 50 ..."`` -> ``"--inserts = 50 ..."``: library keywords followed by an operator."""
+    return re.sub(r"\b(" + "|".join(OPTIMISE_FLAGS) + r")\b(?= [=*<>])", lambda m: OPTIMISE_FLAGS[m.group(1)], message)
+
+
 def cmd_optimise(args, parser) -> int:
-    from ..thesis.chapter6 import cross_speed_changes
+    from ..checks import check_real
     from ..fe.models import thesis_drillstring
     from ..patterns.search import optimise_row
+    from .parameters import optimisation_parameters
 
     rpm = args.rpm[0] if len(args.rpm) == 1 else list(args.rpm)
+    kwargs = dict(method=args.method, seed=args.seed, min_gap_deg=args.min_gap, damping_ratio=args.damping,
+                  cone_to_bit_ratio=args.cone_ratio, budget=args.budget)
+    try:                                   # every argument checked before the (long) optimisation
+        optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
+        for v in args.cross or []:
+            check_real("--cross", v, lo=0.0, lo_open=True)
+    except ValueError as err:
+        parser.error(in_flags(str(err)))
     string = thesis_drillstring()
     try:
-        res = optimise_row(string, args.mode, args.inserts, rpm, method=args.method, seed=args.seed,
-                           min_gap_deg=args.min_gap, damping_ratio=args.damping, cone_to_bit_ratio=args.cone_ratio,
-                           budget=args.budget)
+        res = optimise_row(string, args.mode, args.inserts, rpm, **kwargs)
     except ValueError as err:
-        parser.error(str(err))
+        parser.error(in_flags(str(err)))
     speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(res.rpms))
     cross = res.cross_speed(string, speeds)
     if args.json:
@@ -124,9 +147,12 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--grid", nargs="+", default=[], metavar="NAME=V1,V2", help="parameter values to combine")
     sw.add_argument("--param", "-p", nargs="+", default=[], metavar="NAME=VALUE", help="fixed parameters")
     sw.add_argument("--workers", type=int, default=1, help="parallel runs (default 1)")
-    sw.add_argument("--out", default=None, help="output folder (default results/sweeps)")
+    sw.add_argument("--out", default=None, help="output folder (default $BITLAB_OUTPUT_DIR/results/sweeps, else build/outputs/results/sweeps)")
     sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
                     help="run on dask.distributed: 'local' for a LocalCluster or a scheduler address (needs bitlab[dask])")
+    sw.add_argument("--rerun", default="failed", choices=["never", "failed", "stale", "all"],
+                    help="which finished runs to do again: never; failed (default); stale = also runs made by "
+                         "another bitlab version or git revision; all")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep, parser=sw)
 

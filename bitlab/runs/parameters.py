@@ -1,6 +1,16 @@
-"""Validation of notebook (papermill) parameters, with the same clear errors as the library."""
+"""Validation of notebook (papermill) parameters, with the same clear errors as the library, and run names.
+
+* :func:`optimisation_parameters` checks the parameters of an optimisation run (notebook 05, sweeps);
+* :func:`refuse_undeclared_parameters` refuses, inside a notebook run by papermill, a parameter the
+  notebook's ``parameters`` cell does not declare (papermill itself only warns and runs with defaults);
+* :func:`slug` and :func:`optimisation_result_name` give file names that differ whenever the
+  parameters differ, so two runs never overwrite each other.
+"""
 from __future__ import annotations
 
+import ast
+import difflib
+import hashlib
 import re
 
 from ..checks import check_choice, check_int, check_real
@@ -8,13 +18,41 @@ from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
 
-__all__ = ["optimisation_parameters", "slug"]
+__all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "slug", "optimisation_result_name",
+           "declared_and_injected", "refuse_undeclared_parameters"]
+
+#: Longest file name :func:`slug` returns; longer labels end in a hash of the whole label (characters).
+MAX_NAME = 150
 
 
 def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
                             damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal") -> dict:
-    """Check the parameters of an optimisation run and return them normalised (rpm as a list)."""
+    """Check the parameters of an optimisation run and return them normalised (rpm as a list).
+
+    Parameters
+    ----------
+    mode : {"lateral", "axial", "torsional"}
+    n_inserts : int
+        Inserts in the row (>= 2).
+    rpm : float or list of float
+        Bit speed(s) (rpm, > 0); several give the mean energy over them.
+    method : {"best", "de", "ga", "polish"}
+    seed : int
+        Random seed (>= 0).
+    min_gap_deg : float
+        Minimum gap between inserts (deg, in [0, 180]; section 5.4).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (> 0).
+    damping_ratio : float
+        Modal damping ratio (in (0, 1); section 5.5).
+    budget : {"normal", "quick"}
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter, its value and the allowed range.
+    """
     p = {"mode": check_choice("mode", mode, MOTIONS),
          "n_inserts": check_int("n_inserts", n_inserts, lo=2),
          "rpm": list(check_rpms(rpm)),
@@ -30,13 +68,102 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
     return p
 
 
+#: The normalised defaults of :func:`optimisation_parameters`.
+OPTIMISATION_DEFAULTS = optimisation_parameters()
+
+
+def _text(v) -> str:
+    if isinstance(v, (list, tuple)):
+        return "-".join(_text(x) for x in v)
+    if isinstance(v, float):
+        short = f"{v:g}"
+        return short if float(short) == v else repr(v)      # never two values with one label
+    return str(v)
+
+
 def slug(params: dict) -> str:
-    """A file-name-safe label of a parameter set, e.g. ``mode=axial_n_inserts=20_rpm=150``."""
-    parts = []
-    for k, v in params.items():
-        if isinstance(v, (list, tuple)):
-            v = "-".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v)
-        elif isinstance(v, float):
-            v = f"{v:g}"
-        parts.append(f"{k}={v}")
-    return re.sub(r"[^A-Za-z0-9=._-]+", "_", "_".join(parts))
+    """A file-name-safe label of a parameter set, e.g. ``mode=axial_n_inserts=20_rpm=150``.
+
+    Floats are written as short as they round-trip (``150``, ``0.0100001``), so different values
+    give different labels; a label that needed other characters replaced by ``_``, or is longer than
+    :data:`MAX_NAME` characters, is cut and ends in the first 12 hex digits of the SHA-256 of the label.
+    """
+    text = "_".join(f"{k}={_text(v)}" for k, v in params.items())
+    safe = re.sub(r"[^A-Za-z0-9=._-]+", "_", text)
+    if safe != text or len(safe) > MAX_NAME:            # sanitised or long: keep it unique with a hash
+        safe = f"{safe[:MAX_NAME - 13]}_{hashlib.sha256(text.encode()).hexdigest()[:12]}"
+    return safe
+
+
+def optimisation_result_name(params: dict) -> str:
+    """The result file name of an optimisation run: mode, inserts, speeds, method and seed, then every
+    other parameter that differs from :data:`OPTIMISATION_DEFAULTS`, e.g.
+    ``mode=axial_n_inserts=20_rpm=150_method=best_seed=0_damping_ratio=0.02.json``.
+
+    Parameters
+    ----------
+    params : dict
+        Normalised parameters (from :func:`optimisation_parameters`).
+    """
+    always = ("mode", "n_inserts", "rpm", "method", "seed")
+    named = {k: params[k] for k in always}
+    named |= {k: v for k, v in params.items() if k not in always and OPTIMISATION_DEFAULTS.get(k) != v}
+    return slug(named) + ".json"
+
+
+def _assigned(source: str) -> list:
+    names = []
+    for node in ast.walk(ast.parse(source)):
+        targets = node.targets if isinstance(node, ast.Assign) else \
+            [node.target] if isinstance(node, (ast.AnnAssign, ast.AugAssign)) else []
+        for t in targets:
+            names += [n.id for n in ast.walk(t) if isinstance(n, ast.Name)]
+    return names
+
+
+def declared_and_injected(history) -> tuple:
+    """``(declared, injected)`` parameter names from a kernel's input history (IPython's ``In``).
+
+    papermill puts the cell it injects (source starting ``# Parameters``) right after the cell
+    tagged ``parameters``, so the latest injected cell and the cell before it are read. Both are
+    None when no parameters were injected.
+    """
+    cells = [c for c in (history or []) if isinstance(c, str)]
+    for j in range(len(cells) - 1, 0, -1):
+        if cells[j].lstrip().startswith("# Parameters"):
+            try:
+                return _assigned(cells[j - 1]), _assigned(cells[j])
+            except SyntaxError:
+                return None, None
+    return None, None
+
+
+def refuse_undeclared_parameters(history=None) -> None:
+    """Refuse, in a notebook run by papermill, a parameter its ``parameters`` cell does not declare.
+
+    Parameters
+    ----------
+    history : list of str, optional
+        The kernel's input history; default IPython's ``In`` of the running kernel. Outside
+        IPython, or when nothing was injected, this does nothing.
+
+    Raises
+    ------
+    ValueError
+        Naming the undeclared parameter, the closest declared one and every declared one.
+    """
+    if history is None:
+        try:
+            from IPython import get_ipython
+        except ImportError:          # pragma: no cover - IPython is a dependency of papermill
+            return
+        ip = get_ipython()
+        history = ip.user_ns.get("In", []) if ip is not None else []
+    declared, injected = declared_and_injected(history)
+    if not injected:
+        return
+    unknown = [n for n in injected if n not in declared]
+    if unknown:
+        near = difflib.get_close_matches(unknown[0], declared, n=1)
+        raise ValueError(f"parameter {unknown[0]!r} is not declared in this notebook's parameters cell"
+                         + (f" (did you mean {near[0]!r}?)" if near else "") + f"; declared: {sorted(declared)}")

@@ -1,45 +1,48 @@
-"""Parameter sweeps: notebooks through papermill, or pure-Python tasks, on local processes or dask.
+"""Parameter sweeps: notebooks through papermill, or pure-Python tasks, on worker processes or dask.
 
-Notebook sweeps (:func:`sweep_notebook`, ``bitlab sweep``) run the Cartesian product of a
-parameter grid, each run in ``OUT/<notebook>/<param-slug>/`` with
+Notebook sweeps (:func:`sweep_notebook`, ``bitlab sweep``) run the Cartesian product of a parameter
+grid, each run in ``OUT/<notebook>/<param-slug>/`` with the executed notebook, the notebook's own
+result files (the run's folder is passed as its ``result_dir`` parameter) and ``provenance.json``
+(see :mod:`bitlab.runs.store`). Pure-Python sweeps (:func:`sweep`) map a task (``"optimise"``,
+``"energy"`` or a picklable callable) over a grid, in memory or stored the same way under ``out``.
 
-* the executed notebook (``<notebook>.ipynb``),
-* the notebook's own result file (the run's folder is passed as its ``result_dir`` parameter
-  when the notebook has one),
-* ``provenance.json``: parameters, status, error, bitlab version, git revision, package
-  versions, start and end time.
+Faults cost only what they hit:
 
-Safe by construction: every file is written to a temporary name and renamed; a run whose
-``provenance.json`` says ``"ok"`` is skipped on a rerun, a failed one is retried; one failing
-run does not stop the others (its error is recorded); an interrupted sweep keeps every
-finished run. At the end one tidy table, ``OUT/<notebook>/sweep.csv`` (and ``sweep.parquet``
-when pyarrow is installed), collects every run's parameters and results. Parameters are
-validated before any kernel starts.
+* every run is isolated in a worker process (:mod:`bitlab.runs.executors`); a worker that dies
+  costs its own run only, recorded failed with the reason, and is replaced; workers die with the
+  sweep;
+* the sweep folder is locked: a second sweep into it refuses, naming the folder and the PID;
+* a finished run is reused only if its record and every result file verify (SHA-256) and the
+  rerun policy (``rerun``: never, failed, stale, all) allows it; a redone run says why;
+* the table (``sweep.csv``, ``sweep.parquet`` with pyarrow) lists this grid's runs only and is
+  written atomically after the last run ended. A first SIGINT lets the runs in flight finish, a
+  second one stops them; the table is written after either.
 
-Pure-Python sweeps (:func:`sweep`) map a task (``"optimise"``, ``"energy"`` or any picklable
-callable) over a grid without notebooks or kernels, for large grids.
+Parameters are validated before any folder or kernel is made.
 """
 from __future__ import annotations
 
 import datetime as _dt
+import difflib
 import itertools
 import json
 import os
-import shutil
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import pickle
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
 from .. import paths, provenance
+from . import store
+from .engine import SweepSummary, run_grid
 from .parameters import optimisation_parameters, slug
 
-__all__ = ["collect_table", "grid_product", "make_executor", "notebook_parameters", "parse_grid",
-           "PROVENANCE_FILE", "resolve_notebook", "run_notebook", "run_status", "RunSpec", "sweep",
-           "sweep_notebook", "SweepSummary", "TASKS", "validate_runs", "write_table"]
+__all__ = ["PROVENANCE_FILE", "TASKS", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
+           "validate_runs", "RunSpec", "run_notebook", "SweepSummary", "sweep_notebook", "sweep"]
 
-PROVENANCE_FILE = "provenance.json"
+PROVENANCE_FILE = store.PROVENANCE_FILE
 
 
 # ---------------------------------------------------------------------- grids
@@ -47,14 +50,12 @@ def _typed(text: str):
     t = text.strip()
     if t.lower() in ("true", "false"):
         return t.lower() == "true"
-    try:
-        return int(t)
-    except ValueError:
-        pass
-    try:
-        return float(t)
-    except ValueError:
-        return t
+    for kind in (int, float):
+        try:
+            return kind(t)
+        except ValueError:
+            pass
+    return t
 
 
 def parse_grid(items, argument: str = "--grid") -> dict:
@@ -62,7 +63,7 @@ def parse_grid(items, argument: str = "--grid") -> dict:
     grid = {}
     for item in items or []:
         if "=" not in item:
-            raise ValueError(f"{argument} item {item!r} is not NAME=V1,V2,...")
+            raise ValueError(f"{argument} item {item!r} is not NAME=V1,V2,... (write NAME=VALUE, e.g. rpm=90)")
         name, values = item.split("=", 1)
         name = name.strip()
         if not name.isidentifier():
@@ -82,6 +83,15 @@ def grid_product(grid: dict) -> list:
     return [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
 
 
+def _merge(grid: dict, fixed: dict | None) -> list:
+    both = sorted(set(grid or {}) & set(fixed or {}))
+    if both:
+        raise ValueError(f"parameter {both[0]!r} is given both as fixed (--param) and in grid (--grid); "
+                         "give it in one of them")
+    combos = grid_product(grid) if grid else [{}]
+    return [dict(fixed or {}, **combo) for combo in combos]
+
+
 # ---------------------------------------------------------------------- notebook runs
 def resolve_notebook(name) -> Path:
     """A notebook by path, by file name in ``notebooks/``, or by its number (``"05"``)."""
@@ -96,7 +106,7 @@ def resolve_notebook(name) -> Path:
 
 
 def notebook_parameters(notebook: Path) -> dict:
-    """Names and defaults of the notebook's ``parameters`` cell (via papermill)."""
+    """Names and defaults (as source text) of the notebook's ``parameters`` cell (via papermill)."""
     import papermill
 
     return {k: v["default"] for k, v in papermill.inspect_notebook(str(notebook)).items()}
@@ -107,14 +117,20 @@ def _validator(notebook: Path):
         def check(params, defaults):
             keys = ("mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio",
                     "damping_ratio", "budget")
-            merged = {k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys}
-            optimisation_parameters(**merged)
+            optimisation_parameters(**{k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys})
         return check
     return None
 
 
 def validate_runs(notebook: Path, runs: list) -> None:
-    """Check every run's parameter names (and, for known notebooks, values) before any kernel starts."""
+    """Check every run's parameter names (and, for known notebooks, values) before any kernel starts.
+
+    Raises
+    ------
+    ValueError
+        For a name the notebook's parameters cell does not declare (with the closest declared
+        name), for ``result_dir`` (the sweep sets it to each run's folder) and for a bad value.
+    """
     defaults = notebook_parameters(notebook)
     if not defaults:
         raise ValueError(f"NOTEBOOK {notebook.name} has no cell tagged 'parameters'; papermill cannot set it")
@@ -122,8 +138,13 @@ def validate_runs(notebook: Path, runs: list) -> None:
     for params in runs:
         unknown = sorted(set(params) - set(defaults))
         if unknown:
-            raise ValueError(f"parameter {unknown[0]!r} is not in {notebook.name}'s parameters cell; "
-                             f"allowed: {sorted(defaults)}")
+            near = difflib.get_close_matches(unknown[0], list(defaults), n=1)
+            raise ValueError(f"parameter {unknown[0]!r} is not in {notebook.name}'s parameters cell"
+                             + (f" (did you mean {near[0]!r}?)" if near else "")
+                             + f"; allowed: {sorted(set(defaults) - {'result_dir'})}")
+        if "result_dir" in params:
+            raise ValueError("parameter 'result_dir' is set by the sweep to each run's folder; "
+                             "choose where the runs go with --out (out=)")
         if check is not None:
             try:
                 check(params, defaults)
@@ -133,38 +154,30 @@ def validate_runs(notebook: Path, runs: list) -> None:
 
 @dataclass(frozen=True)
 class RunSpec:
+    """One notebook run: the notebook's path, its parameters, its folder, whether to pass ``result_dir``."""
+
     notebook: str
     params: dict
     run_dir: str
     pass_result_dir: bool
 
 
-def run_status(run_dir) -> str | None:
-    f = Path(run_dir) / PROVENANCE_FILE
-    if not f.exists():
-        return None
-    try:
-        return json.loads(f.read_text()).get("status")
-    except (OSError, json.JSONDecodeError):
-        return None
-
-
 def run_notebook(spec: RunSpec) -> dict:
-    """Execute one run (in a worker). Never raises for a notebook error: the error is recorded."""
+    """Execute one run (in a worker); a notebook error is returned as data, never raised.
+
+    Returns
+    -------
+    dict
+        ``status``, ``error`` (cell, ename, evalue or None), ``files`` (names written by this run),
+        ``start``, ``end`` (ISO 8601, UTC) and ``seconds``.
+    """
     import papermill
 
-    run_dir = Path(spec.run_dir)
-    if run_status(run_dir) == "ok":
-        rec = json.loads((run_dir / PROVENANCE_FILE).read_text())
-        rec["skipped"] = True
-        return rec
-    run_dir.mkdir(parents=True, exist_ok=True)
     provenance.pin_blas_threads()
-    nb = Path(spec.notebook)
-    params = dict(spec.params)
-    if spec.pass_result_dir:
-        params["result_dir"] = str(run_dir)
-    start = _dt.datetime.now(_dt.timezone.utc)
+    run_dir, nb = Path(spec.run_dir), Path(spec.notebook)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    params = dict(spec.params, **({"result_dir": str(run_dir)} if spec.pass_result_dir else {}))
+    start, t0 = _dt.datetime.now(_dt.timezone.utc), time.time_ns()
     tmp_nb = run_dir / f".{nb.stem}.running.ipynb"
     status, error = "ok", None
     try:
@@ -172,164 +185,51 @@ def run_notebook(spec: RunSpec) -> dict:
                                    kernel_name="python3", progress_bar=False, log_output=False)
     except papermill.PapermillExecutionError as exc:
         status, error = "failed", {"cell": exc.exec_count, "ename": exc.ename, "evalue": exc.evalue}
-    except Exception as exc:  # kernel died, bad parameter injection, ...
+    except Exception as exc:  # noqa: BLE001 - kernel died, bad parameter injection, ...
         status, error = "failed", {"cell": None, "ename": type(exc).__name__, "evalue": str(exc)}
     if tmp_nb.exists():
         os.replace(tmp_nb, run_dir / nb.name)
     end = _dt.datetime.now(_dt.timezone.utc)
-    results = sorted(p.name for p in run_dir.glob("*.json") if p.name != PROVENANCE_FILE)
-    record = {"notebook": nb.name, "parameters": spec.params, "status": status, "error": error,
-              "result_files": results, "start": start.isoformat(), "end": end.isoformat(),
-              "seconds": (end - start).total_seconds(), **provenance.stamp()}
-    provenance.write_json_atomic(run_dir / PROVENANCE_FILE, record)
-    record["skipped"] = False
-    return record
+    files = sorted(p.name for p in run_dir.iterdir() if p.is_file() and not p.name.startswith(".")
+                   and p.name != PROVENANCE_FILE and p.stat().st_mtime_ns >= t0 - 10**7)
+    return {"status": status, "error": error, "files": files, "start": start.isoformat(), "end": end.isoformat(),
+            "seconds": (end - start).total_seconds()}
 
 
-# ---------------------------------------------------------------------- executors
-class _LocalExecutor:
-    def __init__(self, workers: int):
-        self.pool = ProcessPoolExecutor(max_workers=workers)
-
-    def submit(self, fn, arg):
-        return self.pool.submit(fn, arg)
-
-    def as_completed(self, futures):
-        return as_completed(futures)
-
-    def shutdown(self, cancel: bool = False):
-        self.pool.shutdown(wait=not cancel, cancel_futures=cancel)
-
-
-class _DaskExecutor:
-    def __init__(self, scheduler: str, workers: int):
-        try:
-            from dask.distributed import Client, LocalCluster
-        except ImportError as exc:  # pragma: no cover - depends on the environment
-            raise ValueError("--scheduler needs the optional extra: pip install 'bitlab[dask]'") from exc
-        if scheduler == "local":
-            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        dashboard_address=None)
-            self.client = Client(self.cluster)
-        else:
-            self.cluster = None
-            self.client = Client(scheduler)
-        from dask.distributed import as_completed as dask_as_completed
-        self._as_completed = dask_as_completed
-
-    def submit(self, fn, arg):
-        return self.client.submit(fn, arg, pure=False)
-
-    def as_completed(self, futures):
-        return self._as_completed(futures)
-
-    def shutdown(self, cancel: bool = False):
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
-
-
-def make_executor(workers: int = 1, scheduler: str | None = None):
-    if workers < 1:
-        raise ValueError(f"workers = {workers}; allowed: >= 1")
-    return _DaskExecutor(scheduler, workers) if scheduler else _LocalExecutor(workers)
-
-
-# ---------------------------------------------------------------------- notebook sweep
-@dataclass
-class SweepSummary:
-    out_dir: Path
-    table: pd.DataFrame
-    ok: int
-    failed: int
-    skipped: int
-    interrupted: bool = False
-
-
-def collect_table(sweep_dir) -> pd.DataFrame:
-    """One row per run folder: parameters, status, time and the notebook's result fields."""
-    rows = []
-    for prov in sorted(Path(sweep_dir).glob(f"*/{PROVENANCE_FILE}")):
-        rec = json.loads(prov.read_text())
-        row = {"run": prov.parent.name, "status": rec.get("status"), "seconds": rec.get("seconds"),
-               "git_revision": rec.get("git_revision"), "error": (rec.get("error") or {}).get("evalue")}
-        row.update({f"param.{k}": (json.dumps(v) if isinstance(v, (list, dict)) else v)
-                    for k, v in rec.get("parameters", {}).items()})
-        for name in rec.get("result_files", []):
-            try:
-                res = json.loads((prov.parent / name).read_text())
-            except (OSError, json.JSONDecodeError):
-                continue
-            flat = res.get("result", res)
-            for k, v in flat.items():
-                row[f"result.{k}"] = json.dumps(v) if isinstance(v, (list, dict)) else v
-        rows.append(row)
-    return pd.DataFrame(rows)
-
-
-def write_table(df: pd.DataFrame, sweep_dir) -> list:
-    sweep_dir = Path(sweep_dir)
-    written = [provenance.write_text_atomic(sweep_dir / "sweep.csv", df.to_csv(index=False))]
-    try:
-        import pyarrow  # noqa: F401
-    except ImportError:
-        return written
-    tmp = sweep_dir / ".sweep.parquet.tmp"
-    df.to_parquet(tmp, index=False)
-    os.replace(tmp, sweep_dir / "sweep.parquet")
-    written.append(sweep_dir / "sweep.parquet")
-    return written
-
-
+# ---------------------------------------------------------------------- notebook sweeps
 def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int = 1, out=None,
-                   scheduler: str | None = None, progress: bool = True) -> SweepSummary:
-    """Run ``notebook`` over the Cartesian product of ``grid`` (plus ``fixed`` parameters)."""
-    from tqdm import tqdm
+                   scheduler: str | None = None, progress: bool = True, rerun: str = "failed") -> SweepSummary:
+    """Run ``notebook`` over the Cartesian product of ``grid`` plus the ``fixed`` parameters.
 
+    Parameters
+    ----------
+    notebook : str or Path
+        A path, a file name in ``notebooks/`` or a number (``"05"``).
+    grid, fixed : dict
+        ``{name: [values]}`` to combine and ``{name: value}`` for every run (disjoint).
+    workers : int
+        Parallel runs (worker processes, or dask workers with ``scheduler="local"``).
+    out : path-like, optional
+        Output folder (default ``<output_dir>/results/sweeps``, see :func:`bitlab.paths.output_dir`);
+        runs go to ``out/<notebook>/<slug>/``.
+    scheduler : str, optional
+        dask scheduler: ``"local"`` or an address.
+    progress : bool
+        Show a progress bar.
+    rerun : {"never", "failed", "stale", "all"}
+        Which finished runs to do again (see :data:`bitlab.runs.store.RERUN_POLICIES`).
+    """
     nb = resolve_notebook(notebook)
-    runs = [dict(fixed or {}, **combo) for combo in grid_product(grid)] if grid else [dict(fixed or {})]
+    runs = _merge(grid, fixed)
     validate_runs(nb, runs)
     pass_result_dir = "result_dir" in notebook_parameters(nb)
-    base = Path(out) if out else paths.results_dir("sweeps")
-    sweep_dir = base / nb.stem
-    sweep_dir.mkdir(parents=True, exist_ok=True)
-    specs = [RunSpec(str(nb), r, str(sweep_dir / slug(r)), pass_result_dir) for r in runs]
-    if len({s.run_dir for s in specs}) != len(specs):
-        raise ValueError("two runs of the grid map to the same folder; give distinct parameter values")
-    ok = failed = skipped = 0
-    interrupted = False
-    todo = [s for s in specs if run_status(s.run_dir) != "ok"]
-    skipped = len(specs) - len(todo)
-    bar = tqdm(total=len(specs), initial=skipped, disable=not progress, unit="run", desc=nb.stem[:24])
-    executor = make_executor(workers, scheduler) if todo else None
-    try:
-        if todo:
-            futures = [executor.submit(run_notebook, s) for s in todo]
-            for fut in executor.as_completed(futures):
-                try:
-                    rec = fut.result()
-                except KeyboardInterrupt:
-                    raise
-                except Exception:          # a killed worker: that run stays unfinished and is retried on a rerun
-                    rec = {"status": "failed"}
-                if rec.get("status") == "ok":
-                    ok += 1
-                else:
-                    failed += 1
-                bar.update(1)
-                bar.set_postfix(done=ok + skipped, failed=failed, remaining=len(specs) - ok - failed - skipped)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        bar.close()
-        if executor is not None:
-            executor.shutdown(cancel=interrupted)
-        for s in specs:  # a killed worker may leave a temporary notebook behind
-            for tmp in Path(s.run_dir).glob(".*.running.ipynb") if Path(s.run_dir).exists() else []:
-                tmp.unlink(missing_ok=True)
-    table = collect_table(sweep_dir)
-    write_table(table, sweep_dir)
-    return SweepSummary(sweep_dir, table, ok, failed, skipped, interrupted)
+    sweep_dir = store.check_out_dir(Path(out) if out else paths.output_dir() / "results" / "sweeps") / nb.stem
+
+    def make_arg(name, params):
+        return RunSpec(str(nb), params, str(sweep_dir / name), pass_result_dir)
+
+    return run_grid([(slug(r), r) for r in runs], sweep_dir, run_notebook, make_arg, workers=workers,
+                    scheduler=scheduler, rerun=rerun, progress=progress, label=nb.stem, flat=False)
 
 
 # ---------------------------------------------------------------------- pure-Python sweeps
@@ -363,6 +263,7 @@ def _task_energy(params: dict) -> dict:
                                        **p)}
 
 
+#: Registered pure-Python tasks: name -> ``fn(params) -> dict of results``.
 TASKS = {"optimise": _task_optimise, "energy": _task_energy}
 
 
@@ -370,30 +271,52 @@ def _call(args):
     task, params = args
     fn = TASKS[task] if isinstance(task, str) else task
     try:
-        return {**params, **fn(params), "status": "ok", "error": None}
-    except Exception as exc:
-        return {**params, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+        return {"status": "ok", "error": None, "result": dict(fn(params))}
+    except Exception as exc:  # noqa: BLE001 - the run's failure is recorded
+        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "result": {}}
 
 
-def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, progress: bool = False) -> pd.DataFrame:
-    """Map ``task`` (``"optimise"``, ``"energy"`` or a picklable callable ``params -> dict``) over the
-    Cartesian product of ``grid``; one row per combination, in grid order, with ``status`` and ``error``."""
-    from tqdm import tqdm
+def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, progress: bool = False, out=None,
+          rerun: str = "failed", fixed: dict | None = None) -> pd.DataFrame:
+    """Map ``task`` over the Cartesian product of ``grid`` (plus ``fixed``); one row per run, in grid order.
 
+    Parameters
+    ----------
+    task : str or callable
+        A name in :data:`TASKS` or a picklable ``fn(params) -> dict``.
+    grid, fixed : dict
+        ``{name: [values]}`` to combine and ``{name: value}`` for every run.
+    workers : int
+        Parallel runs. With ``workers=1``, no ``scheduler`` and no ``out`` the runs go in this process.
+    scheduler : str, optional
+        dask scheduler: ``"local"`` or an address.
+    progress : bool
+        Show a progress bar.
+    out : path-like, optional
+        Store every run under ``out/<task>/<slug>/`` (``result.json``, ``provenance.json``) and the table
+        as ``out/<task>/sweep.csv``; finished runs are then reused by the ``rerun`` policy.
+    rerun : {"never", "failed", "stale", "all"}
+        Which stored runs to do again.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Parameters, results, ``status`` and ``error`` (and ``run``, ``action``, ``note`` with ``out``).
+    """
     if isinstance(task, str) and task not in TASKS:
         raise ValueError(f"task = {task!r}; allowed: {sorted(TASKS)} or a callable")
-    runs = grid_product(grid)
-    jobs = [(task, r) for r in runs]
-    if workers == 1 and not scheduler:
-        out = [_call(j) for j in tqdm(jobs, disable=not progress)]
-    else:
-        ex = make_executor(workers, scheduler)
+    if not isinstance(task, str):
+        if not callable(task):
+            raise TypeError(f"task = {task!r} is neither a task name nor a callable")
         try:
-            futs = [ex.submit(_call, j) for j in jobs]
-            index = {f: i for i, f in enumerate(futs)}       # concurrent and dask futures are both hashable
-            out = [None] * len(jobs)
-            for f in tqdm(ex.as_completed(futs), total=len(futs), disable=not progress):
-                out[index[f]] = f.result()
-        finally:
-            ex.shutdown()
-    return pd.DataFrame(out)
+            pickle.dumps(task)
+        except Exception as exc:  # noqa: BLE001
+            raise TypeError(f"task = {task!r} cannot be sent to worker processes ({exc}); "
+                            "give a module-level function") from None
+    runs = _merge(grid, fixed)
+    label = task if isinstance(task, str) else getattr(task, "__name__", "task")
+    sweep_dir = store.check_out_dir(out, "out") / label if out is not None else None
+    summary = run_grid([(slug(r), r) for r in runs], sweep_dir, _call, lambda name, params: (task, params),
+                       workers=workers, scheduler=scheduler, rerun=rerun, progress=progress, label=label, flat=True)
+    summary.table.attrs.update(interrupted=summary.interrupted, warnings=list(summary.warnings))
+    return summary.table

@@ -1,0 +1,225 @@
+"""The loop that runs a sweep's runs on an executor and keeps the store consistent under faults.
+
+:func:`run_grid` takes the runs of a grid (name and parameters each), decides from the store
+(:mod:`bitlab.runs.store`) which to reuse, runs the others on an executor
+(:mod:`bitlab.runs.executors`), writes each run's provenance record in the parent as its outcome
+arrives (a dead worker's run is recorded failed with the reason) and, after the last run ended,
+writes the table of this grid's runs. SIGINT: the first stops new runs and waits for those in
+flight, the second stops them; the table is written after either.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import signal
+import sys
+import threading
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+from .. import provenance
+from . import store
+from .executors import make_executor
+
+__all__ = ["SweepSummary", "run_grid"]
+
+_POLL_S = 0.2          # longest wait between two looks at the interrupt flags (s)
+
+
+@dataclass
+class SweepSummary:
+    """What a sweep did.
+
+    Attributes
+    ----------
+    out_dir : Path or None
+        The sweep folder (None for an in-memory sweep).
+    table : pandas.DataFrame
+        One row per run of this grid, in grid order (``status`` is ``"not run"`` for runs an
+        interrupt kept from starting).
+    ok, failed, skipped : int
+        Runs that ran and succeeded, ran and failed, and were reused.
+    interrupted : bool
+        Whether a SIGINT ended the sweep early.
+    redone : list of (str, str)
+        ``(run, reason)`` of finished runs done again (corrupt, changed, stale, ...).
+    warnings : list of str
+        Problems found and ignored, e.g. an unreadable record of a run outside this grid.
+    """
+
+    out_dir: Path | None
+    table: pd.DataFrame
+    ok: int
+    failed: int
+    skipped: int
+    interrupted: bool = False
+    redone: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+
+
+class _Interrupts:
+    """SIGINT while the sweep runs: the first stops new runs, the second stops those in flight."""
+
+    def __init__(self, inline: bool):
+        self.count, self.inline, self.old = 0, inline, None
+
+    def _handle(self, signum, frame):
+        self.count += 1
+        if self.count == 1:
+            print("bitlab sweep: interrupted; waiting for the runs in flight (interrupt again to stop them)",
+                  file=sys.stderr, flush=True)
+        elif self.inline:
+            raise KeyboardInterrupt
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self.old = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            signal.signal(signal.SIGINT, self.old)
+        return False
+
+
+def _drive(executor, jobs, on_result, bar, inline: bool) -> bool:
+    """Feed ``jobs`` ``(key, arg)`` to ``executor`` until all ended or interrupted; True if interrupted."""
+    pending = deque(jobs)
+    with _Interrupts(inline) as intr:
+        while pending or executor.busy:
+            try:
+                while pending and executor.free > 0 and not intr.count:
+                    executor.submit(*pending.popleft())
+                done = executor.terminate() if intr.count >= 2 else executor.poll(_POLL_S)
+            except KeyboardInterrupt:
+                intr.count, done = max(intr.count, 2), executor.terminate()
+            for key, ok, value in done:
+                on_result(key, ok, value)
+                bar.update(1)
+            if intr.count and not executor.busy:
+                break
+    return bool(intr.count)
+
+
+def _cell(v):
+    return json.dumps(v) if isinstance(v, (list, dict)) else v
+
+
+def _row(name, params, rec, res, action, note, flat: bool, stored: bool) -> dict:
+    status = rec.get("status", "not run")
+    error = rec.get("error")
+    error = error.get("evalue") if isinstance(error, dict) else error
+    if flat:
+        row = ({"run": name} if stored else {}) | dict(params) | dict(res) | {"status": status, "error": error}
+        return row | ({"action": action, "note": note} if stored else {})
+    row = {"run": name, "status": status, "action": action, "note": note, "seconds": rec.get("seconds"),
+           "bitlab_version": rec.get("bitlab_version"), "git_revision": rec.get("git_revision"), "error": error}
+    row |= {f"param.{k}": _cell(v) for k, v in params.items()}
+    return row | {f"result.{k}": _cell(v) for k, v in res.items()}
+
+
+def run_grid(runs, sweep_dir, worker_fn, make_arg, *, workers: int = 1, scheduler=None, rerun: str = "failed",
+             progress: bool = False, label: str = "sweep", flat: bool = True) -> SweepSummary:
+    """Run ``runs`` and build the table.
+
+    Parameters
+    ----------
+    runs : list of (str, dict)
+        Name (the run folder's) and parameters of every run of the grid, in grid order.
+    sweep_dir : Path or None
+        The sweep folder (locked while the sweep runs); None keeps everything in memory.
+    worker_fn : callable
+        ``worker_fn(arg) -> dict`` run in a worker; the dict has ``status``, ``error`` and either
+        ``files`` (names it wrote in the run folder) or ``result`` (fields, written as ``result.json``).
+    make_arg : callable
+        ``make_arg(name, params) -> arg`` for ``worker_fn``.
+    workers, scheduler : int, str or None
+        See :func:`bitlab.runs.executors.make_executor`.
+    rerun : {"never", "failed", "stale", "all"}
+        Reuse policy (:data:`bitlab.runs.store.RERUN_POLICIES`).
+    progress : bool
+        Show a progress bar.
+    label : str
+        Name of the sweep (recorded, shown on the progress bar).
+    flat : bool
+        Table columns: parameters and results side by side (True) or prefixed ``param.``/``result.``.
+    """
+    from tqdm import tqdm
+
+    if rerun not in store.RERUN_POLICIES:
+        raise ValueError(f"rerun = {rerun!r}; allowed: {list(store.RERUN_POLICIES)}")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers = {workers!r}; allowed: an integer >= 1")
+    names = [n for n, _ in runs]
+    if len(set(names)) != len(names):
+        raise ValueError("two runs of the grid map to the same folder; give distinct parameter values")
+    stamp = provenance.stamp()
+    inline = workers == 1 and not scheduler and sweep_dir is None
+    records, notes, actions, results, redone, todo = {}, {}, {}, {}, [], []
+    interrupted, warnings = False, []
+    with contextlib.ExitStack() as stack:
+        if sweep_dir is not None:
+            made = store.missing_ancestors(sweep_dir)
+            stack.enter_context(store.lock_folder(sweep_dir))
+        for i, (name, params) in enumerate(runs):
+            rec, note = (None, None) if sweep_dir is None else store.assess(sweep_dir / name, params, rerun, stamp)
+            if rec is not None:
+                records[i], actions[i] = rec, "reused"
+                continue
+            if note:
+                notes[i] = note
+                redone.append((name, note))
+            if sweep_dir is not None:
+                store.clean_temporaries(sweep_dir / name)
+                (sweep_dir / name / store.PROVENANCE_FILE).unlink(missing_ok=True)
+            todo.append((i, make_arg(name, params)))
+        try:
+            executor = make_executor(workers, scheduler, worker_fn, inline_ok=inline) if todo else None
+        except ValueError:
+            if sweep_dir is not None:
+                stack.close()
+                store.remove_empty(made)
+            raise
+        if executor is not None:
+            stack.callback(executor.shutdown)
+
+        def on_result(i, ok, value):
+            name, params = runs[i]
+            if not ok:
+                value = {"status": "failed", "error": value if flat else
+                         {"cell": None, "ename": value.split(":")[0], "evalue": value}}
+            rec = {"name": label, "parameters": json.loads(json.dumps(params, default=float)),
+                   **{k: v for k, v in value.items() if k not in ("files", "result")}, **stamp}
+            files = list(value.get("files", []))
+            if "result" in value:
+                results[i] = value["result"]
+                if sweep_dir is not None and value["status"] == "ok":
+                    provenance.write_json_atomic(sweep_dir / name / "result.json", {"result": value["result"]})
+                    files.append("result.json")
+            if sweep_dir is not None:
+                rec = store.write_record(sweep_dir / name, rec, files)
+            records[i], actions[i] = rec, "ran"
+
+        with tqdm(total=len(runs), initial=len(runs) - len(todo), disable=not progress, unit="run",
+                  desc=label[:24]) as bar:
+            if executor is not None:
+                interrupted = _drive(executor, todo, on_result, bar, inline)
+                executor.shutdown()
+        rows = []
+        for i, (name, params) in enumerate(runs):
+            rec = records.get(i, {})
+            res = results.get(i, {}) if sweep_dir is None else store.read_results(sweep_dir / name, rec)
+            rows.append(_row(name, params, rec, res, actions.get(i, "not run"), notes.get(i), flat,
+                             sweep_dir is not None))
+        table = pd.DataFrame(rows)
+        if sweep_dir is not None:
+            for name in names:
+                store.clean_temporaries(sweep_dir / name)
+            warnings = store.foreign_problems(sweep_dir, set(names))
+            store.write_table(table, sweep_dir)
+    ran = [i for i, a in actions.items() if a == "ran"]
+    ok = sum(records[i]["status"] == "ok" for i in ran)
+    return SweepSummary(sweep_dir, table, ok, len(ran) - ok, len(actions) - len(ran), interrupted, redone, warnings)
