@@ -96,7 +96,7 @@ def test_cli_sweep_and_bad_arguments(nb, tmp_path, capsys):
     for argv, word in ((["sweep", str(nb), "--grid", "x"], "--grid"),
                        (["sweep", "nonexistent-notebook"], "NOTEBOOK"),
                        (["sweep", str(nb), "--workers", "0"], "--workers"),
-                       (["optimise", "--mode", "axial", "--inserts", "50", "--rpm", "60"], "n_inserts"),
+                       (["optimise", "--mode", "axial", "--inserts", "50", "--rpm", "60"], "--inserts * --min-gap"),
                        (["optimise", "--mode", "sideways", "--inserts", "6", "--rpm", "60"], "--mode"),
                        (["frobnicate"], "invalid choice")):
         with pytest.raises(SystemExit) as exc:

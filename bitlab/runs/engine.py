@@ -22,7 +22,7 @@ import pandas as pd
 
 from .. import provenance
 from . import store
-from .executors import make_executor
+from .executors import InlineExecutor, make_executor
 
 __all__ = ["SweepSummary", "run_grid"]
 
@@ -147,8 +147,6 @@ def run_grid(runs, sweep_dir, worker_fn, make_arg, *, workers: int = 1, schedule
     flat : bool
         Table columns: parameters and results side by side (True) or prefixed ``param.``/``result.``.
     """
-    from tqdm import tqdm
-
     if rerun not in store.RERUN_POLICIES:
         raise ValueError(f"rerun = {rerun!r}; allowed: {list(store.RERUN_POLICIES)}")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -156,70 +154,94 @@ def run_grid(runs, sweep_dir, worker_fn, make_arg, *, workers: int = 1, schedule
     names = [n for n, _ in runs]
     if len(set(names)) != len(names):
         raise ValueError("two runs of the grid map to the same folder; give distinct parameter values")
-    stamp = provenance.stamp()
-    inline = workers == 1 and not scheduler and sweep_dir is None
-    records, notes, actions, results, redone, todo = {}, {}, {}, {}, [], []
-    interrupted, warnings = False, []
+    state = _Grid(runs, sweep_dir, label, flat)
     with contextlib.ExitStack() as stack:
+        made = store.missing_ancestors(sweep_dir) if sweep_dir is not None else []
         if sweep_dir is not None:
-            made = store.missing_ancestors(sweep_dir)
             stack.enter_context(store.lock_folder(sweep_dir))
-        for i, (name, params) in enumerate(runs):
-            rec, note = (None, None) if sweep_dir is None else store.assess(sweep_dir / name, params, rerun, stamp)
-            if rec is not None:
-                records[i], actions[i] = rec, "reused"
-                continue
-            if note:
-                notes[i] = note
-                redone.append((name, note))
-            if sweep_dir is not None:
-                store.clean_temporaries(sweep_dir / name)
-                (sweep_dir / name / store.PROVENANCE_FILE).unlink(missing_ok=True)
-            todo.append((i, make_arg(name, params)))
+        todo = state.plan(rerun, make_arg)
         try:
-            executor = make_executor(workers, scheduler, worker_fn, inline_ok=inline) if todo else None
+            executor = make_executor(workers, scheduler, worker_fn,
+                                     inline_ok=workers == 1 and not scheduler and sweep_dir is None) if todo else None
         except ValueError:
-            if sweep_dir is not None:
-                stack.close()
-                store.remove_empty(made)
+            stack.close()
+            store.remove_empty(made)
             raise
         if executor is not None:
             stack.callback(executor.shutdown)
+            state.interrupted = _drive_with_bar(executor, todo, state, progress, isinstance(executor, InlineExecutor))
+        return state.finish()
 
-        def on_result(i, ok, value):
-            name, params = runs[i]
-            if not ok:
-                value = {"status": "failed", "error": value if flat else
-                         {"cell": None, "ename": value.split(":")[0], "evalue": value}}
-            rec = {"name": label, "parameters": json.loads(json.dumps(params, default=float)),
-                   **{k: v for k, v in value.items() if k not in ("files", "result")}, **stamp}
-            files = list(value.get("files", []))
-            if "result" in value:
-                results[i] = value["result"]
-                if sweep_dir is not None and value["status"] == "ok":
-                    provenance.write_json_atomic(sweep_dir / name / "result.json", {"result": value["result"]})
-                    files.append("result.json")
-            if sweep_dir is not None:
-                rec = store.write_record(sweep_dir / name, rec, files)
-            records[i], actions[i] = rec, "ran"
 
-        with tqdm(total=len(runs), initial=len(runs) - len(todo), disable=not progress, unit="run",
-                  desc=label[:24]) as bar:
-            if executor is not None:
-                interrupted = _drive(executor, todo, on_result, bar, inline)
-                executor.shutdown()
-        rows = []
-        for i, (name, params) in enumerate(runs):
-            rec = records.get(i, {})
-            res = results.get(i, {}) if sweep_dir is None else store.read_results(sweep_dir / name, rec)
-            rows.append(_row(name, params, rec, res, actions.get(i, "not run"), notes.get(i), flat,
-                             sweep_dir is not None))
+def _drive_with_bar(executor, todo, state, progress: bool, inline: bool) -> bool:
+    from tqdm import tqdm
+
+    with tqdm(total=len(state.runs), initial=len(state.runs) - len(todo), disable=not progress, unit="run",
+              desc=state.label[:24]) as bar:
+        interrupted = _drive(executor, todo, state.on_result, bar, inline)
+    executor.shutdown()
+    return interrupted
+
+
+class _Grid:
+    """The runs of one sweep: what to reuse, the records as outcomes arrive, the table at the end."""
+
+    def __init__(self, runs, sweep_dir, label, flat):
+        self.runs, self.dir, self.label, self.flat = runs, sweep_dir, label, flat
+        self.stamp = provenance.stamp()
+        self.records, self.notes, self.actions, self.results, self.redone = {}, {}, {}, {}, []
+        self.interrupted = False
+
+    def plan(self, rerun: str, make_arg) -> list:
+        """Reuse what verifies; return ``(index, arg)`` of the runs to do (their old record removed)."""
+        todo = []
+        for i, (name, params) in enumerate(self.runs):
+            rec, note = (None, None) if self.dir is None else store.assess(self.dir / name, params, rerun, self.stamp)
+            if rec is not None:
+                self.records[i], self.actions[i] = rec, "reused"
+                continue
+            if note:
+                self.notes[i] = note
+                self.redone.append((name, note))
+            if self.dir is not None:
+                store.clean_temporaries(self.dir / name)
+                (self.dir / name / store.PROVENANCE_FILE).unlink(missing_ok=True)
+            todo.append((i, make_arg(name, params)))
+        return todo
+
+    def on_result(self, i: int, ok: bool, value) -> None:
+        """Record run ``i``'s outcome (a worker's dict, or the reason it has none) in the parent."""
+        name, params = self.runs[i]
+        if not ok:
+            value = {"status": "failed", "error": value if self.flat else
+                     {"cell": None, "ename": value.split(":")[0], "evalue": value}}
+        rec = {"name": self.label, "parameters": json.loads(json.dumps(params, default=float)),
+               **{k: v for k, v in value.items() if k not in ("files", "result")}, **self.stamp}
+        files = list(value.get("files", []))
+        if "result" in value:
+            self.results[i] = value["result"]
+            if self.dir is not None and value["status"] == "ok":
+                provenance.write_json_atomic(self.dir / name / "result.json", {"result": value["result"]})
+                files.append("result.json")
+        if self.dir is not None:
+            rec = store.write_record(self.dir / name, rec, files)
+        self.records[i], self.actions[i] = rec, "ran"
+
+    def finish(self) -> SweepSummary:
+        """The table of this grid's runs (written atomically when stored) and the summary."""
+        rows, warnings = [], []
+        for i, (name, params) in enumerate(self.runs):
+            rec = self.records.get(i, {})
+            res = self.results.get(i, {}) if self.dir is None else store.read_results(self.dir / name, rec)
+            rows.append(_row(name, params, rec, res, self.actions.get(i, "not run"), self.notes.get(i), self.flat,
+                             self.dir is not None))
         table = pd.DataFrame(rows)
-        if sweep_dir is not None:
-            for name in names:
-                store.clean_temporaries(sweep_dir / name)
-            warnings = store.foreign_problems(sweep_dir, set(names))
-            store.write_table(table, sweep_dir)
-    ran = [i for i, a in actions.items() if a == "ran"]
-    ok = sum(records[i]["status"] == "ok" for i in ran)
-    return SweepSummary(sweep_dir, table, ok, len(ran) - ok, len(actions) - len(ran), interrupted, redone, warnings)
+        if self.dir is not None:
+            for name, _ in self.runs:
+                store.clean_temporaries(self.dir / name)
+            warnings = store.foreign_problems(self.dir, {n for n, _ in self.runs})
+            store.write_table(table, self.dir)
+        ran = [i for i, a in self.actions.items() if a == "ran"]
+        ok = sum(self.records[i]["status"] == "ok" for i in ran)
+        return SweepSummary(self.dir, table, ok, len(ran) - ok, len(self.actions) - len(ran), self.interrupted,
+                            self.redone, warnings)
