@@ -1,5 +1,6 @@
 """The chapter-5 notebook as a papermill-parameterised run."""
 import json
+import time
 
 import numpy as np
 import papermill
@@ -38,3 +39,13 @@ def test_papermill_bad_parameter_is_a_clear_error(tmp_path):
     with pytest.raises(papermill.PapermillExecutionError, match=r"rpm = -5"):
         papermill.execute_notebook(str(NB), str(tmp_path / "bad.ipynb"), parameters=dict(rpm=-5.0),
                                    cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
+
+
+def test_papermill_parameter_the_notebook_does_not_declare_is_refused(tmp_path):
+    """papermill only warns about ``-p speed 90``; the notebook refuses it before any long work."""
+    t0 = time.perf_counter()
+    with pytest.raises(papermill.PapermillExecutionError, match=r"'speed' is not declared.*did you mean 'seed'"):
+        papermill.execute_notebook(str(NB), str(tmp_path / "typo.ipynb"), parameters=dict(speed=90.0),
+                                   cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
+    assert time.perf_counter() - t0 < 30          # stopped in the validation cell, not after the optimisation
+    assert not list(tmp_path.glob("*.json"))

@@ -124,13 +124,13 @@ def _assigned(source: str) -> list:
 def declared_and_injected(history) -> tuple:
     """``(declared, injected)`` parameter names from a kernel's input history (IPython's ``In``).
 
-    papermill puts the cell it injects (source starting ``# Parameters``) right after the cell
+    papermill puts the cell it injects (first line exactly ``# Parameters``) right after the cell
     tagged ``parameters``, so the latest injected cell and the cell before it are read. Both are
     None when no parameters were injected.
     """
     cells = [c for c in (history or []) if isinstance(c, str)]
     for j in range(len(cells) - 1, 0, -1):
-        if cells[j].lstrip().startswith("# Parameters"):
+        if cells[j].lstrip().split("\n", 1)[0].rstrip() == "# Parameters":
             try:
                 return _assigned(cells[j - 1]), _assigned(cells[j])
             except SyntaxError:
