@@ -147,7 +147,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--grid", nargs="+", default=[], metavar="NAME=V1,V2", help="parameter values to combine")
     sw.add_argument("--param", "-p", nargs="+", default=[], metavar="NAME=VALUE", help="fixed parameters")
     sw.add_argument("--workers", type=int, default=1, help="parallel runs (default 1)")
-    sw.add_argument("--out", default=None, help="output folder (default $BITLAB_OUTPUT_DIR/results/sweeps, else build/outputs/results/sweeps)")
+    sw.add_argument("--out", default=None,
+                    help="output folder (default $BITLAB_OUTPUT_DIR/results/sweeps, else build/outputs/results/sweeps)")
     sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
                     help="run on dask.distributed: 'local' for a LocalCluster or a scheduler address (needs bitlab[dask])")
     sw.add_argument("--rerun", default="failed", choices=["never", "failed", "stale", "all"],

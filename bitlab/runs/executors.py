@@ -31,8 +31,8 @@ import threading
 import time
 from multiprocessing.connection import wait as _wait_any
 
-__all__ = ["WATCHDOG_PERIOD_S", "SCHEDULER_TIMEOUT_S", "ProcessExecutor", "InlineExecutor", "DaskExecutor", "make_executor",
-           "die_with_parent"]
+__all__ = ["WATCHDOG_PERIOD_S", "SCHEDULER_TIMEOUT_S", "ProcessExecutor", "InlineExecutor", "DaskExecutor",
+           "make_executor", "die_with_parent"]
 
 #: Seconds between two checks of the worker's parent PID by the watchdog thread (s).
 WATCHDOG_PERIOD_S = 0.25
@@ -159,7 +159,10 @@ class ProcessExecutor:
 
     def submit(self, key, arg) -> None:
         """Send ``arg`` to an idle worker; ``key`` comes back with its outcome."""
-        w = next(w for w in self._workers if w.key is None)
+        i, w = next((i, w) for i, w in enumerate(self._workers) if w.key is None)
+        if not w.proc.is_alive():           # died while idle: replace it before it takes a run
+            w.stop(1.0)
+            w = self._workers[i] = _Worker(self._ctx, self._fn)
         w.key = key
         try:
             w.conn.send(arg)
@@ -194,14 +197,12 @@ class ProcessExecutor:
         return done
 
     def terminate(self) -> list:
-        """Stop the runs in flight (SIGTERM, then SIGKILL); return them as interrupted."""
-        done = []
-        for i, w in enumerate(self._workers):
-            if w.key is not None:
-                done.append((w.key, False, _INTERRUPTED))
-                w.stop(3.0)
-                self._workers[i] = _Worker(self._ctx, self._fn)
-        return done
+        """Stop the runs in flight (SIGTERM, then SIGKILL) and drop their workers; return the runs as interrupted."""
+        busy = [w for w in self._workers if w.key is not None]
+        for w in busy:
+            w.stop(3.0)
+        self._workers = [w for w in self._workers if w.key is None]
+        return [(w.key, False, _INTERRUPTED) for w in busy]
 
     def shutdown(self) -> None:
         """Stop every worker (idle ones are asked to exit, busy ones terminated)."""
