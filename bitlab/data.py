@@ -8,7 +8,8 @@ import pandas as pd
 
 from . import paths
 
-__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "table_path"]
+__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "table_path",
+           "text_values"]
 
 
 def table_path(table: str):
@@ -46,6 +47,21 @@ def operating_point() -> dict:
     ``bearing_bit_rpm`` (Table 8-5).
     """
     df = pd.read_csv(paths.THESIS_DATA / "operating_point.csv")
+    return {r.quantity: float(r.value) for r in df.itertuples()}
+
+
+def text_values() -> dict:
+    """Numbers stated in the thesis's running text, not in a table (``text_values.csv``): {quantity: float}.
+
+    Returns
+    -------
+    dict
+        ``eq_6-2_torsional_estimate_hz`` and ``eq_6-4_axial_estimate_hz`` (the one-element rod
+        estimates of eqs. 6-2 and 6-4, Hz) and chapter 11's resonance example:
+        ``resonance_example_inserts``, ``resonance_example_rpm``, ``resonance_example_excitation_hz``,
+        ``resonance_example_reduction_pct``.
+    """
+    df = pd.read_csv(paths.THESIS_DATA / "text_values.csv")
     return {r.quantity: float(r.value) for r in df.itertuples()}
 
 

@@ -43,10 +43,11 @@ def chevallier_table() -> pd.DataFrame:
 def rod_checks(length_m: float = 38.4) -> pd.DataFrame:
     """Eqs. (6-1)..(6-4) and the exact (2k-1)c/4L against the FE first torsional and axial modes."""
     s = thesis_drillstring()
+    stated = thesis_data.text_values()
     rows = []
     for mode, modulus in (("torsional", 79.3e9), ("axial", 207e9)):
         rows.append({"mode": mode,
-                     "thesis eq. 6-2/6-4 (Hz)": {"torsional": 22.8, "axial": 36.9}[mode],
+                     "thesis eq. 6-2/6-4 (Hz)": stated[f"eq_6-{2 if mode == 'torsional' else 4}_{mode}_estimate_hz"],
                      "one-element estimate (Hz)": round(analytic.one_element_rod_estimate_hz(length_m, modulus, 7833.0), 2),
                      "exact c/4L (Hz)": round(float(analytic.rod_fixed_free_frequencies_hz(length_m, modulus, 7833.0, 1)[0]), 3),
                      "FE, 16 elements (Hz)": round(float(s.natural_frequencies(mode)[0]), 3),
