@@ -115,13 +115,31 @@ def test_life_relation_eq_8_5():
 
 
 def test_ansi_fcm_conversion_matches_iso_without_bm():
-    """ANSI f_cm (lbf, inch) = 89.817 f_c (N, mm): the same capacity in other units."""
+    """ANSI f_cm (lbf, inch) = 89.817 f_c (N, mm): the same capacity in other units (eq. 8-6)."""
+    from bitlab.bearings import ansi
+    # the factor is the unit change of f_c (L D)^... : 25.4^(7/9 + 29/27) mm per inch^..., over 4.44822 N per lbf
+    assert ansi.FCM_PER_FC == pytest.approx((inch_to_m(1.0) * 1e3) ** (50 / 27) / lbf_to_n(1.0), rel=1e-5)
     b = thesis_bearings(br.RatingAssumptions(b_m=1.0))["back"]
-    c_n = b.dynamic_capacity_n()
-    a = np.deg2rad(b.contact_angle_deg)
-    fcm = 89.817 * br.fc_factor(b.gamma)
-    c_lbf = fcm * (m_to_inch(b.roller_length_m) * np.cos(a)) ** (7 / 9) * b.rollers**0.75 * m_to_inch(b.rating_diameter_m) ** (29 / 27)
-    assert n_to_lbf(c_n) == pytest.approx(c_lbf, rel=1e-4)
+    assert ansi.ansi_dynamic_capacity_lbf(b) == pytest.approx(n_to_lbf(b.dynamic_capacity_n()), rel=1e-5)
+    assert ansi.ansi_dynamic_capacity_lbf(b) == pytest.approx(21153.315, abs=1e-3)
+    # closed form of eq. 8-6 for one row at a vanishing contact angle
+    g = 0.1
+    c = ansi.ansi_dynamic_rating_lbf(1, 2.0, 1e-9, 16, 0.5, g)
+    assert c == pytest.approx(89.817 * br.fc_factor(g) * 2.0 ** (7 / 9) * 16 ** 0.75 * 0.5 ** (29 / 27), rel=1e-12)
+    with pytest.raises(ValueError, match="length_in"):
+        ansi.ansi_dynamic_rating_lbf(1, -1.0, 25.0, 16, 0.5, g)
+
+
+def test_raceway_gammas_eqs_8_10_8_11():
+    """gamma_i = D_m cos(alpha_i) / d_m, gamma_o = D_m cos(alpha_o) / d_m; Table 8-4's back bearing: 0.1873, 0.1844."""
+    from bitlab.bearings.ansi import raceway_gamma
+    b = thesis_bearings()["back"]
+    assert raceway_gamma(b, "inner") == pytest.approx(b.d_mean_roller_m * np.cos(np.deg2rad(23.0)) / inch_to_m(3.0), rel=1e-12)
+    assert round(raceway_gamma(b, "inner"), 4) == 0.1873 and round(raceway_gamma(b, "outer"), 4) == 0.1844
+    # with the cup angle and the mean roller diameter, gamma_o is the rating's gamma (ISO's contact angle)
+    assert raceway_gamma(b, "outer") == pytest.approx(b.gamma, rel=1e-12)
+    with pytest.raises(ValueError, match="raceway"):
+        raceway_gamma(b, "middle")
 
 
 def test_nearly_cylindrical_rollers_work():
