@@ -83,3 +83,20 @@ def test_order_spectrum_peaks_at_the_insert_order(tmp_path):
     assert peak % 6 == pytest.approx(0.0, abs=1e-9)      # an even 6-insert row excites multiples of order 6
     f, p = rs.welch_psd(r, 0.5)
     assert np.trapezoid(p, f) == pytest.approx(np.var(r.x), rel=0.1)   # Parseval, within Welch's window loss
+
+
+def test_each_broken_copy_is_refused_with_its_row(tmp_path):
+    """The notebook-10 demonstration: four broken copies, four refusals naming the row or field."""
+    p = _record(tmp_path, noise_rms=0.1, seed=3)
+    out = rs.refusals(p, tmp_path)
+    assert list(out) == ["no units", "a NaN", "time going back", "a dropped sample"]
+    assert out["no units"].startswith("broken.csv: metadata 'units' must give time and acceleration")
+    assert "data row 50 has a missing or non-numeric value ([0.0099, nan])" in out["a NaN"]
+    # data rows 10 and 11 (t = 0.005 s, 0.0055 s at fs = 2000 Hz) swapped
+    assert "time does not increase at data row 11 (0.0055 s -> 0.005 s)" in out["time going back"]
+    assert "sampling is not uniform (step at data row 100 is 0.001 s" in out["a dropped sample"]
+    assert "accepted (unexpected)" not in out.values()
+    with pytest.raises(ValueError, match="at least 102"):
+        short = tmp_path / "short.csv"
+        short.write_text("\n".join(p.read_text().splitlines()[:60]) + "\n")
+        rs.broken_copies(short)

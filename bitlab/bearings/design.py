@@ -25,10 +25,11 @@ from .rating import ISO, RatingAssumptions, TaperedRollerBearing
 from ..checks import check_positive
 from ..data import bearing_load_equations, bit_specification, load_table
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
+from ..records import Record
 from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
 __all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM", "design_search",
-           "thesis_bearings", "thesis_loads"]
+           "thesis_bearings", "thesis_loads", "thesis_torque_geometry"]
 
 REQUIRED_HOURS = REQUIRED_LIFE_H      #: section 8.2 (from :mod:`bitlab.defaults`)
 THESIS_BIT_RPM = BEARING_BIT_RPM      #: Table 8-5 (from :mod:`bitlab.defaults`)
@@ -56,13 +57,26 @@ def thesis_loads(wob_lbf: float | None = None, torque_ftlbf: float | None = None
     wob_lbf = bit_specification("total_wob_per_bit") if wob_lbf is None else wob_lbf
     torque_ftlbf = bit_specification("rotary_torque") if torque_ftlbf is None else torque_ftlbf
     wob = cone_loads.wob_split(lbf_to_n(wob_lbf))
-    if geometry is None:
-        eq = bearing_load_equations()["value_lbf"]
-        geometry = cone_loads.fit_torque_geometry(ftlbf_to_nm(bit_specification("rotary_torque")),
-                                                  lbf_to_n(eq["9-6"]), lbf_to_n(eq["9-7"]),
-                                                  inch_to_m(bit_specification("bit_diameter") / 2))
+    geometry = thesis_torque_geometry() if geometry is None else geometry
     t = cone_loads.torque_split(ftlbf_to_nm(torque_ftlbf), geometry.r_m, geometry.x_m)
     return {"back": cone_loads.combine(wob, t.back_n), "front": cone_loads.combine(wob, t.front_n)}
+
+
+def thesis_torque_geometry():
+    """The cone geometry fitted to the thesis's torque split (eqs. 9-6, 9-7; figure 8-3 is missing).
+
+    The point-force positions that give the printed 7725 lbf (front) and 4575 lbf (back) at Table 8-1's
+    maximum torque (15,300 ft-lbf) on the 10 5/8 inch bit, all read from ``data/thesis/``.
+
+    Returns
+    -------
+    TorqueGeometry
+        :class:`bitlab.bearings.cone_loads.TorqueGeometry`, SI (m).
+    """
+    eq = bearing_load_equations()["value_lbf"]
+    return cone_loads.fit_torque_geometry(ftlbf_to_nm(bit_specification("rotary_torque")),
+                                          lbf_to_n(eq["9-6"]), lbf_to_n(eq["9-7"]),
+                                          inch_to_m(bit_specification("bit_diameter") / 2))
 
 
 def _make(x, assumptions):
@@ -76,8 +90,11 @@ def _with_max_rollers(b: TaperedRollerBearing) -> TaperedRollerBearing:
 
 
 @dataclass(frozen=True)
-class DesignResult:
-    """Result of :func:`design_search`: both bearings, their lives (h at Table 8-5's speed) and S0."""
+class DesignResult(Record):
+    """Result of :func:`design_search`: both bearings, their lives (h at Table 8-5's speed) and S0.
+
+    A :class:`bitlab.records.Record`: ``to_dict`` / ``from_dict`` (the bearings as nested dicts, SI).
+    """
 
     back: TaperedRollerBearing
     front: TaperedRollerBearing

@@ -26,6 +26,7 @@ import pandas as pd
 from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
 from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..records import Record
 
 __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
            "equivalent_static_load_n", "fc_factor", "fc_table", "hertz_line_contact", "ISO", "ISO76_STRESS_PA",
@@ -189,7 +190,7 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
 
 
 @dataclass(frozen=True)
-class RatingAssumptions:
+class RatingAssumptions(Record):
     """The choices a rating needs that the thesis does not state.
 
     ``b_m``: ISO 281 rating factor (1.1 for tapered; 1.0 = ANSI f_cm without it);
@@ -214,7 +215,7 @@ THESIS_READING = RatingAssumptions(cos_alpha_in_length=False)
 
 
 @dataclass(frozen=True)
-class TaperedRollerBearing:
+class TaperedRollerBearing(Record):
     """A tapered roller bearing from the thesis's design parameters (Table 8-3), SI.
 
     Parameters

@@ -47,6 +47,7 @@ import scipy.optimize
 
 from ..checks import check_choice, check_int
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..vibration.excitation import even_row, validate_row
 from .ga import GaOptions, run_ga
@@ -58,43 +59,78 @@ __all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
 METHODS = ("best", "de", "ga", "polish")
 
 
-@dataclass
-class RowOptimum:
-    """Result of :func:`optimise_row`.
+@dataclass(frozen=True)
+class RowOptimum(Record):
+    """Result of :func:`optimise_row` (a :class:`bitlab.records.Record`: ``to_dict`` / ``from_dict``).
 
-    ``angles_deg`` ascending, first 0; ``energy_j`` the objective (mean RMS over
-    ``rpms``, J); ``even_energy_j`` the even row's; ``reduction_pct`` = 100 (1 - E/E_even);
-    ``history`` (evaluations, best objective so far) pairs.
+    Attributes
+    ----------
+    mode : str
+        "lateral", "torsional" or "axial".
+    n_inserts : int
+        Inserts of the row.
+    rpms : tuple of float
+        Bit speeds of the objective, rpm (written as ``"rpm"`` by :meth:`to_dict`).
+    method, seed : str, int
+        The search and its seed.
+    min_gap_deg : float
+        Minimum gap between neighbouring inserts, degrees (section 5.4).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution.
+    damping_ratio : float or damping model
+        Modal damping (section 5.5).
+    angles_deg : numpy.ndarray
+        The optimum row, degrees, ascending, first 0.
+    energy_j, even_energy_j : float
+        The objective (mean steady-state RMS of total energy over ``rpms``, J) of the row and of the even row.
+    reduction_pct : float
+        100 (1 - E / E_even), %.
+    evaluations : int
+        Objective evaluations spent.
+    history : list
+        (evaluations, best objective so far) pairs; not written by :meth:`to_dict`.
     """
 
-    angles_deg: np.ndarray
-    energy_j: float
-    even_energy_j: float
-    reduction_pct: float
     mode: str
     n_inserts: int
-    rpms: tuple
+    rpms: tuple = field(metadata={"key": "rpm"})
     method: str
     seed: int
     min_gap_deg: float
     cone_to_bit_ratio: float
     damping_ratio: object
+    angles_deg: np.ndarray
+    energy_j: float
+    even_energy_j: float
+    reduction_pct: float
     evaluations: int
-    history: list = field(default_factory=list, repr=False)
+    history: list = field(default_factory=list, repr=False, compare=False, metadata={"record": False})
 
     def cross_speed(self, string, rpms) -> dict:
-        """% change of the RMS energy against the even row at each speed in ``rpms`` (thesis's
-        "Change in Total Absorbed Energy" rows)."""
+        """% change of the RMS energy against the even row at each speed (the thesis's "Change in Total
+        Absorbed Energy" rows of Tables 6-2 ... 6-11).
+
+        Parameters
+        ----------
+        string : Drillstring
+            The model the row is evaluated on.
+        rpms : float or sequence of float
+            Bit speeds, rpm.
+
+        Returns
+        -------
+        dict
+            {rpm: change in %}, positive for more energy than the even row.
+        """
         return cross_speed_changes_pct(energy_model(string, self.mode, self.damping_ratio), self.angles_deg,
                                        check_rpms(rpms), self.cone_to_bit_ratio)
 
     def to_dict(self) -> dict:
-        return {"mode": self.mode, "n_inserts": self.n_inserts, "rpm": list(self.rpms), "method": self.method,
-                "seed": self.seed, "min_gap_deg": self.min_gap_deg, "cone_to_bit_ratio": self.cone_to_bit_ratio,
-                "damping_ratio": self.damping_ratio if isinstance(self.damping_ratio, float) else repr(self.damping_ratio),
-                "angles_deg": [float(a) for a in self.angles_deg], "energy_j": self.energy_j,
-                "even_energy_j": self.even_energy_j, "reduction_pct": self.reduction_pct,
-                "evaluations": self.evaluations}
+        """JSON-ready dict (:meth:`bitlab.records.Record.to_dict`); a damping model is written as its repr."""
+        out = super().to_dict()
+        if not isinstance(self.damping_ratio, float):
+            out["damping_ratio"] = repr(self.damping_ratio)
+        return out
 
 
 # ---------------------------------------------------------------------- differential evolution

@@ -31,6 +31,7 @@ import numpy as np
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
+from ..records import Record
 
 __all__ = ["demonstrated_confidence", "LIFE_EXPONENT", "rig_structure", "success_run_hours", "test_plan",
            "TestPlan", "WEIBULL_SLOPE_BEARINGS"]
@@ -60,7 +61,23 @@ def demonstrated_confidence(test_hours: float, target_l10_h: float, n_units: int
 
 
 @dataclass(frozen=True)
-class TestPlan:
+class TestPlan(Record):
+    """The zero-failure bearing test of section 10.1 (a :class:`bitlab.records.Record`).
+
+    Attributes
+    ----------
+    press_force_n : float
+        Press force on the cone, N (Table 8-1's weight on the cone times ``load_factor``).
+    cone_rpm : float
+        Cone speed, rpm.
+    drum_pressure_pa : float
+        Pressure of the liquid above the cone, Pa.
+    hours_per_cone : float
+        Test hours of each cone without failure, h.
+    n_cones, confidence, weibull_slope, load_factor : int, float, float, float
+        Cones tested, demonstration confidence, Weibull slope of bearing life, press force / field force.
+    """
+
     press_force_n: float
     cone_rpm: float
     drum_pressure_pa: float

@@ -23,8 +23,8 @@ from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
 from ..checks import check_int, check_positive, check_real
 
-__all__ = ["order_spectrum", "read_record", "Record", "rms", "UNIFORM_TOL", "virtual_record", "welch_psd",
-           "write_record"]
+__all__ = ["broken_copies", "order_spectrum", "read_record", "Record", "refusals", "rms", "UNIFORM_TOL",
+           "virtual_record", "welch_psd", "write_record"]
 
 UNIFORM_TOL = 1e-6
 
@@ -102,6 +102,59 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
     lines = [f"# {k}: {v}" for k, v in head.items()] + [f"time,{name}"]
     lines += [f"{ti:.9g},{xi:.9g}" for ti, xi in zip(t, x)]
     return write_text_atomic(path, "\n".join(lines) + "\n")
+
+
+def broken_copies(path) -> dict:
+    """Four copies of a good record, each broken one way the file check must refuse.
+
+    Parameters
+    ----------
+    path : str or Path
+        A record that :func:`read_record` accepts (at least 102 samples).
+
+    Returns
+    -------
+    dict
+        {"no units", "a NaN", "time going back", "a dropped sample": list of the file's lines}: the
+        ``units`` metadata line removed; a NaN sample at data row 50; data rows 11 and 12 swapped;
+        data row 100 removed.
+    """
+    src = Path(path).read_text().splitlines()
+    head = [line for line in src if line.startswith("#")]
+    body = [line for line in src if not line.startswith("#")]
+    if len(body) < 103:
+        raise ValueError(f"path = {str(path)!r} has {len(body) - 1} samples; allowed: at least 102")
+    return {"no units": [line for line in head if "units" not in line] + body,
+            "a NaN": head + body[:50] + ["0.0099,nan"] + body[51:],
+            "time going back": head + body[:10] + [body[12], body[11]] + body[13:],
+            "a dropped sample": head + body[:100] + body[101:]}
+
+
+def refusals(path, folder) -> dict:
+    """What :func:`read_record` says about each of :func:`broken_copies` of ``path``.
+
+    Parameters
+    ----------
+    path : str or Path
+        A good record.
+    folder : str or Path
+        An existing folder (e.g. a temporary one) for the broken file, ``broken.csv``, rewritten per case.
+
+    Returns
+    -------
+    dict
+        {case: the ``ValueError`` message}, or "accepted (unexpected)" if a broken copy was read.
+    """
+    out = {}
+    target = Path(folder) / "broken.csv"
+    for name, lines in broken_copies(path).items():
+        target.write_text("\n".join(lines) + "\n")
+        try:
+            read_record(target)
+            out[name] = "accepted (unexpected)"
+        except ValueError as err:
+            out[name] = str(err)
+    return out
 
 
 def rms(record: Record) -> float:

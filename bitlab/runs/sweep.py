@@ -34,6 +34,7 @@ import pandas as pd
 
 from .. import paths, provenance
 from .parameters import optimisation_parameters, slug
+from .records import result_fields
 
 __all__ = ["collect_table", "grid_product", "make_executor", "notebook_parameters", "parse_grid",
            "PROVENANCE_FILE", "resolve_notebook", "run_notebook", "run_status", "RunSpec", "sweep",
@@ -257,10 +258,9 @@ def collect_table(sweep_dir) -> pd.DataFrame:
                     for k, v in rec.get("parameters", {}).items()})
         for name in rec.get("result_files", []):
             try:
-                res = json.loads((prov.parent / name).read_text())
-            except (OSError, json.JSONDecodeError):
+                flat = result_fields(prov.parent / name)
+            except (OSError, ValueError, TypeError):
                 continue
-            flat = res.get("result", res)
             for k, v in flat.items():
                 row[f"result.{k}"] = json.dumps(v) if isinstance(v, (list, dict)) else v
         rows.append(row)

@@ -24,9 +24,11 @@ from ..fe.models import thesis_drillstring
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
+from ..checks import check_int
+from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
 
-__all__ = ["Case", "cases", "cross_speed_changes", "evaluate_pattern", "optimise_cases", "optimiser_histories",
+__all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimiser_histories", "reduction_of",
            "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS", "thesis_cross_speed",
            "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
 
@@ -98,15 +100,58 @@ def thesis_cross_speed(case: Case) -> dict:
     return {float(r): (None if pd.isna(v) else float(v)) for r, v in zip(sel["evaluated_rpm"], sel["change_pct"])}
 
 
+def reduction_of(mode: str, n_inserts: int, rpms, angles, string=None,
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, damping_ratio: float = DEFAULT_DAMPING_RATIO,
+                 baseline=None) -> float:
+    """Reduction (%) of the mean RMS energy over ``rpms`` of a row against the even row (chapter 6's objective).
+
+    100 (1 - E / E_0), E the mean over ``rpms`` of the steady-state RMS of total energy (sections 3.6, 5.2)
+    of ``angles``, E_0 that of the even row of ``n_inserts`` (or of ``baseline``).
+
+    Parameters
+    ----------
+    mode : str
+        "lateral", "torsional" or "axial".
+    n_inserts : int
+        Inserts of the row (the even baseline has as many), >= 1; ``angles`` must have as many.
+    rpms : float or sequence of float
+        Bit speed(s), rpm.
+    angles : array_like
+        Insert angles of the row, degrees.
+    string : Drillstring, optional
+        The model (default :func:`bitlab.thesis_drillstring`).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, eq. 4-1 as bitlab reads it).
+    damping_ratio : float
+        Modal damping ratio (default 1 %, section 5.5).
+    baseline : array_like, optional
+        Angles of the reference row instead of the even one, degrees.
+
+    Returns
+    -------
+    float
+        The reduction, % (negative: more energy than the baseline).
+    """
+    n = check_int("n_inserts", n_inserts, lo=1)
+    row = np.asarray(angles, dtype=float)
+    if row.shape != (n,):
+        raise ValueError(f"angles has shape {row.shape}; allowed: ({n},) for n_inserts = {n}")
+    speeds = check_rpms(rpms)
+    m = energy_model(string or thesis_drillstring(), mode, damping_ratio)
+    base = even_row(n) if baseline is None else np.asarray(baseline, dtype=float)
+    e = np.mean([m.rms(row, r, cone_to_bit_ratio) for r in speeds])
+    e0 = np.mean([m.rms(base, r, cone_to_bit_ratio) for r in speeds])
+    return float(reduction_pct(e, e0))
+
+
 def evaluate_pattern(case: Case, angles, string=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      damping_ratio: float = DEFAULT_DAMPING_RATIO, baseline=None) -> float:
-    """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective."""
-    string = string or thesis_drillstring()
-    m = energy_model(string, case.mode, damping_ratio)
-    base = even_row(case.n_inserts) if baseline is None else np.asarray(baseline, dtype=float)
-    e = np.mean([m.rms(np.asarray(angles, dtype=float), r, cone_to_bit_ratio) for r in case.rpms])
-    e0 = np.mean([m.rms(base, r, cone_to_bit_ratio) for r in case.rpms])
-    return float(reduction_pct(e, e0))
+    """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective.
+
+    :func:`reduction_of` with the case's mode, insert count and speeds (same parameters otherwise).
+    """
+    return reduction_of(case.mode, case.n_inserts, case.rpms, angles, string, cone_to_bit_ratio, damping_ratio,
+                        baseline)
 
 
 def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: float = DEFAULT_DAMPING_RATIO,
@@ -114,6 +159,50 @@ def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: 
     """% change in RMS energy of ``angles`` against the even row at each speed."""
     string = string or thesis_drillstring()
     return cross_speed_changes_pct(energy_model(string, case.mode, damping_ratio), angles, speeds, cone_to_bit_ratio)
+
+
+def cross_table(table_id: str, speeds, optima: dict, string=None, case_list=None) -> pd.DataFrame:
+    """The "Change in Total Absorbed Energy" rows of one chapter-6 table, three ways.
+
+    For each case of Table ``table_id`` (one column block per case: its speed, or its mode in Tables 6-10
+    and 6-11) and each speed in ``speeds``: the published change (%), the change of the published row in
+    bitlab's model, and the change of bitlab's optimum, all against the even row.
+
+    Parameters
+    ----------
+    table_id : str
+        "6-2", "6-3", "6-5", "6-6", "6-8", "6-9", "6-10" or "6-11".
+    speeds : sequence of float
+        Bit speeds the rows are applied at, rpm.
+    optima : dict
+        {Case: RowOptimum} of bitlab's optima (:func:`optimise_cases`).
+    string : Drillstring, optional
+        The model (default :func:`bitlab.thesis_drillstring`).
+    case_list : list of Case, optional
+        The cases to pick from (default :func:`cases`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index "applied at" ("60 rpm", ...); columns (block, "thesis" | "thesis pattern, bitlab" |
+        "bitlab optimum"), changes in % rounded to 0.1 (published values as printed, NaN for "-").
+    """
+    string = string or thesis_drillstring()
+    chosen = [c for c in (case_list or cases()) if c.table == table_id]
+    if not chosen:
+        raise ValueError(f"table_id = {table_id!r} is not a chapter-6 table; allowed: {sorted(set(_TABLES.values()))} "
+                         "and '6-10', '6-11'")
+    blocks = {}
+    for c in chosen:
+        pub = thesis_cross_speed(c)
+        th = cross_speed_changes(c, thesis_pattern(c), speeds, string)
+        bl = optima[c].cross_speed(string, speeds)
+        col = c.pattern if c.pattern != "60-75-90" else c.mode
+        blocks[col] = pd.DataFrame({"thesis": [pub.get(s) for s in speeds],
+                                    "thesis pattern, bitlab": [round(th[s], 1) for s in speeds],
+                                    "bitlab optimum": [round(bl[s], 1) for s in speeds]},
+                                   index=pd.Index([f"{s:g} rpm" for s in speeds], name="applied at"))
+    return pd.concat(blocks, axis=1)
 
 
 def _run(args):

@@ -1,0 +1,105 @@
+"""One result protocol (floor 0): frozen dataclasses that turn into plain dicts and back.
+
+A result class derives from :class:`Record` and is a ``@dataclass(frozen=True)`` whose field names carry
+their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``). :meth:`Record.to_dict`
+gives JSON-ready values (NumPy arrays and tuples as lists, NumPy scalars as Python numbers, nested records
+as dicts); :meth:`Record.from_dict` rebuilds the record from the field types. Field metadata tunes a field:
+``{"key": "rpm"}`` writes it under another key, ``{"record": False}`` leaves it out (e.g. a long history).
+"""
+from __future__ import annotations
+
+import dataclasses
+import typing
+
+import numpy as np
+
+__all__ = ["Record", "plain"]
+
+
+def plain(value):
+    """``value`` as JSON-ready Python: arrays and tuples to lists, NumPy scalars to numbers, records to dicts.
+
+    Parameters
+    ----------
+    value : object
+        A number, string, array, sequence, dict or :class:`Record`.
+
+    Returns
+    -------
+    object
+        The same content built from ``dict``, ``list``, ``float``, ``int``, ``bool``, ``str`` and ``None``.
+    """
+    if isinstance(value, Record):
+        return value.to_dict()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    return value
+
+
+def _restore(hint, value):
+    """``value`` (from :func:`plain`) as the field type ``hint`` asks for."""
+    if value is None:
+        return None
+    if hint is np.ndarray:
+        return np.asarray(value, dtype=float)
+    if isinstance(hint, type) and issubclass(hint, Record):
+        return hint.from_dict(value)
+    if hint is tuple or typing.get_origin(hint) is tuple:
+        return tuple(value)
+    if hint is float and isinstance(value, (int, float)):
+        return float(value)
+    return value
+
+
+class Record:
+    """Base of bitlab's result records: ``to_dict`` / ``from_dict`` for frozen dataclasses.
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> @dataclass(frozen=True)
+    ... class Reading(Record):
+    ...     angles_deg: np.ndarray
+    ...     energy_j: float
+    >>> r = Reading(np.array([0.0, 90.0]), 0.5)
+    >>> r.to_dict()
+    {'angles_deg': [0.0, 90.0], 'energy_j': 0.5}
+    >>> Reading.from_dict(r.to_dict()).angles_deg
+    array([ 0., 90.])
+    """
+
+    def to_dict(self) -> dict:
+        """The record as a JSON-ready dict: one key per field (units in the names), values via :func:`plain`."""
+        out = {}
+        for f in dataclasses.fields(self):
+            if f.metadata.get("record", True):
+                out[f.metadata.get("key", f.name)] = plain(getattr(self, f.name))
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict):
+        """Rebuild a record from :meth:`to_dict`'s dict; fields left out of the dict take their defaults.
+
+        Parameters
+        ----------
+        data : dict
+            Keys as :meth:`to_dict` writes them.
+
+        Returns
+        -------
+        Record
+            An instance of ``cls``; ``ValueError`` for a key that is not a field.
+        """
+        hints = typing.get_type_hints(cls)
+        fields = [f for f in dataclasses.fields(cls) if f.init]
+        keys = {f.metadata.get("key", f.name): f for f in fields}
+        unknown = sorted(set(data) - set(keys))
+        if unknown:
+            raise ValueError(f"data has keys {unknown} that are not fields of {cls.__name__}; allowed: {sorted(keys)}")
+        return cls(**{f.name: _restore(hints.get(f.name), data[k]) for k, f in keys.items() if k in data})

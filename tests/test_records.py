@@ -1,0 +1,79 @@
+"""The result protocol: every record survives to_dict -> JSON -> from_dict unchanged."""
+import json
+from dataclasses import FrozenInstanceError, dataclass
+
+import numpy as np
+import pytest
+
+from bitlab import RowOptimum
+from bitlab.bearings.design import DesignResult, thesis_bearings
+from bitlab.records import Record, plain
+from bitlab.rig import plan
+from bitlab.runs import records as rr
+
+
+def _through_json(record):
+    return type(record).from_dict(json.loads(json.dumps(record.to_dict())))
+
+
+def _optimum(**kw):
+    base = dict(mode="axial", n_inserts=3, rpms=(60.0, 90.0), method="de", seed=1, min_gap_deg=9.0,
+                cone_to_bit_ratio=2.0, damping_ratio=0.01, angles_deg=np.array([0.0, 100.0, 250.0]), energy_j=0.5,
+                even_energy_j=1.0, reduction_pct=50.0, evaluations=12, history=[(1, 0.7), (12, 0.5)])
+    return RowOptimum(**(base | kw))
+
+
+def test_plain_and_a_small_record():
+    assert plain({"a": np.float64(1.5), "b": (1, np.int64(2)), "c": np.arange(2.0)}) == {"a": 1.5, "b": [1, 2], "c": [0.0, 1.0]}
+
+    @dataclass(frozen=True)
+    class Pair(Record):
+        x_m: np.ndarray
+        span: tuple
+    p = Pair(np.array([1.0, 2.0]), (3.0, 4.0))
+    q = Pair.from_dict(p.to_dict())
+    assert isinstance(q.x_m, np.ndarray) and np.array_equal(q.x_m, p.x_m) and q.span == (3.0, 4.0)
+    with pytest.raises(ValueError, match="not fields of Pair"):
+        Pair.from_dict({"x_m": [1.0], "span": [1.0], "y": 2})
+
+
+def test_row_optimum_round_trip_keeps_the_json_schema():
+    r = _optimum()
+    d = r.to_dict()
+    # the schema of today's result files: rpm (not rpms), no history, units in the names
+    assert list(d) == ["mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio", "damping_ratio",
+                       "angles_deg", "energy_j", "even_energy_j", "reduction_pct", "evaluations"]
+    back = _through_json(r)
+    assert back.to_dict() == d and back.rpms == (60.0, 90.0) and isinstance(back.angles_deg, np.ndarray)
+    assert np.array_equal(back.angles_deg, r.angles_deg) and back.history == []
+    with pytest.raises(FrozenInstanceError):
+        r.energy_j = 0.0
+
+
+def test_bearing_design_result_and_test_plan_round_trip():
+    bs = thesis_bearings()
+    d = DesignResult(bs["back"], bs["front"], 2051.0, 181.0, 2.8, 1.23, 1.0)
+    back = _through_json(d)
+    assert back == d and back.front.life_mrev(4.7e4, 2.2e4) == pytest.approx(bs["front"].life_mrev(4.7e4, 2.2e4))
+    assert d.to_dict()["front"]["assumptions"]["b_m"] == 1.1
+    p = plan.test_plan(4, 0.9)
+    assert _through_json(p) == p and p.to_dict()["press_force_n"] == pytest.approx(78733.52, rel=1e-6)
+
+
+def test_optimisation_record_written_and_read(tmp_path):
+    params = {"mode": "axial", "n_inserts": 3, "rpm": [60.0, 90.0], "method": "de", "seed": 1, "min_gap_deg": 9.0,
+              "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01, "budget": "quick"}
+    path = rr.write_optimisation_record(tmp_path, params, _optimum(), {60.0: -50.0, 75.0: np.float64(12.5)})
+    assert path.name == "mode=axial_n_inserts=3_rpm=60-90_method=de_seed=1.json"
+    raw = json.loads(path.read_text())
+    assert list(raw) == ["parameters", "result", "cross_speed_change_pct", "provenance"]
+    assert raw["cross_speed_change_pct"] == {"60": -50.0, "75": 12.5}
+    rec = rr.read_optimisation_record(path)
+    assert rec.result.to_dict() == _optimum().to_dict() and rec.parameters == params and "git_revision" in rec.provenance
+    assert rr.result_fields(path)["reduction_pct"] == 50.0
+    (tmp_path / "other.json").write_text(json.dumps({"result": {"product": 2.0}}))
+    assert rr.result_fields(tmp_path / "other.json") == {"product": 2.0}
+    with pytest.raises(ValueError, match="not an optimisation record"):
+        rr.read_optimisation_record(tmp_path / "other.json")
+    with pytest.raises(ValueError, match="params lacks"):
+        rr.optimisation_record({"mode": "axial"}, _optimum(), {})
