@@ -75,4 +75,5 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def write_json_atomic(path, data) -> Path:
+    """Write ``data`` as indented JSON to ``path`` atomically (:func:`write_text_atomic`); NumPy numbers as floats."""
     return write_text_atomic(path, json.dumps(data, indent=1, sort_keys=False, default=float) + "\n")

@@ -86,10 +86,12 @@ class TorqueGeometry:
 
     @property
     def x_m(self) -> np.ndarray:
+        """Distances of the four contact points from the bit axis, m (equally spaced from ``x1_m`` to ``x4_m``)."""
         return self.x1_m + (self.x4_m - self.x1_m) * np.arange(4) / 3.0
 
     @property
     def r_m(self) -> np.ndarray:
+        """Cone radii at the four contact points, m: ``r1_m`` (1, 1 + d, 1 + 2d, 1 + 3d)."""
         return self.r1_m * (1.0 + self.d * np.arange(4))
 
 

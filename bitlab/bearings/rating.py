@@ -27,6 +27,7 @@ from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
 from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
 from ..records import Record
+from .contact import STEEL_E_PA, STEEL_NU, LineContact, hertz_line_contact
 
 __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
            "equivalent_static_load_n", "fc_factor", "fc_table", "hertz_line_contact", "ISO", "ISO76_STRESS_PA",
@@ -36,8 +37,6 @@ __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent
 
 B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
 LIFE_EXPONENT_ROLLER = 10.0 / 3.0
-STEEL_E_PA = 207e9
-STEEL_NU = 0.3
 ISO76_STRESS_PA = 4000e6     #: contact stress that ISO 76's static rating corresponds to
 M_TO_MM = 1000.0
 
@@ -154,42 +153,6 @@ def axial_roller_load_n(axial_n: float, rollers: int, contact_angle_deg: float) 
 
 
 @dataclass(frozen=True)
-class LineContact:
-    """Hertz line contact: half-width ``b_m`` (m), peak pressure ``sigma_max_pa`` (eq. 8-2), equivalent radius
-    (m), load (N) and contact length (m)."""
-
-    b_m: float
-    sigma_max_pa: float
-    equivalent_radius_m: float
-    load_n: float
-    length_m: float
-
-
-def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius_2_m: float = float("inf"),
-                       e1_pa: float = STEEL_E_PA, nu1: float = STEEL_NU, e2_pa: float = STEEL_E_PA,
-                       nu2: float = STEEL_NU) -> LineContact:
-    """Line contact of two cylinders (radius_2 = inf: a flat; negative: concave), eq. (8-2).
-
-    b = sqrt(4 Q R / (pi l E*)), 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2, 1/R = 1/R1 + 1/R2,
-    sigma_max = 2 Q / (pi b l).
-    """
-    q = check_nonnegative("load_n", load_n)
-    l = check_positive("length_m", length_m)
-    r1 = check_positive("radius_1_m", radius_1_m)
-    r2 = float(radius_2_m)
-    if r2 == 0 or np.isnan(r2):
-        raise ValueError(f"radius_2_m = {radius_2_m!r}; allowed: non-zero (inf for a flat, negative for concave)")
-    inv_r = 1.0 / r1 + (0.0 if np.isinf(r2) else 1.0 / r2)
-    if inv_r <= 0:
-        raise ValueError("radius_1_m and radius_2_m give a non-convex contact (1/R <= 0)")
-    R = 1.0 / inv_r
-    e_star = 1.0 / ((1 - nu1**2) / check_positive("e1_pa", e1_pa) + (1 - nu2**2) / check_positive("e2_pa", e2_pa))
-    b = np.sqrt(4.0 * q * R / (np.pi * l * e_star))
-    sigma = 2.0 * q / (np.pi * b * l) if q > 0 else 0.0
-    return LineContact(float(b), float(sigma), float(R), q, l)
-
-
-@dataclass(frozen=True)
 class RatingAssumptions(Record):
     """The choices a rating needs that the thesis does not state.
 
@@ -267,6 +230,7 @@ class TaperedRollerBearing(Record):
     # ---- appendix A geometry
     @property
     def half_sum_rad(self) -> float:
+        """(alpha_o + alpha_i) / 2, radians (appendix A)."""
         return np.deg2rad(0.5 * (self.cup_angle_deg + self.cone_angle_deg))
 
     @property
@@ -329,12 +293,14 @@ class TaperedRollerBearing(Record):
     # ---- rating inputs under the assumptions
     @property
     def contact_angle_deg(self) -> float:
+        """The rating's contact angle, degrees: the cup's alpha_o (ISO), the cone's or their mean, per ``assumptions``."""
         c = self.assumptions.contact_angle
         return {"cup": self.cup_angle_deg, "cone": self.cone_angle_deg,
                 "mean": 0.5 * (self.cup_angle_deg + self.cone_angle_deg)}[c]
 
     @property
     def rating_diameter_m(self) -> float:
+        """The rating's roller diameter D_we, m: D_m (Table 7-3), D_max or D_min, per ``assumptions``."""
         r = self.assumptions.roller_diameter
         return {"mean": self.d_mean_roller_m, "max": self.d_max_roller_m, "min": self.roller_min_diameter_m}[r]
 
@@ -344,24 +310,29 @@ class TaperedRollerBearing(Record):
         return self.rating_diameter_m * np.cos(np.deg2rad(self.contact_angle_deg)) / self.mean_diameter_m
 
     def with_assumptions(self, assumptions: RatingAssumptions) -> "TaperedRollerBearing":
+        """The same bearing rated under other :class:`RatingAssumptions`."""
         return TaperedRollerBearing(self.mean_diameter_m, self.cone_angle_deg, self.cup_angle_deg,
                                     self.roller_length_m, self.roller_min_diameter_m, self.rollers, self.rows,
                                     assumptions, self.name)
 
     # ---- ratings
     def dynamic_capacity_n(self) -> float:
+        """Basic dynamic load rating C, N (eq. 8-6, ISO 281 with b_m; :func:`dynamic_rating_n`)."""
         a = self.assumptions
         return dynamic_rating_n(self.rows, self.roller_length_m, self.contact_angle_deg, self.rollers,
                                 self.rating_diameter_m, self.mean_diameter_m, a.b_m, a.cos_alpha_in_length)
 
     def static_capacity_n(self) -> float:
+        """Basic static load rating C_0, N (eq. 8-8, ISO 76; :func:`static_rating_n`)."""
         return static_rating_n(self.rows, self.roller_length_m, self.contact_angle_deg, self.rollers,
                                self.rating_diameter_m, self.mean_diameter_m)
 
     def equivalent_dynamic_load_n(self, radial_n: float, axial_n: float) -> float:
+        """Dynamic equivalent load P, N, of radial and axial loads in N (eq. 8-9, Table 7-1)."""
         return equivalent_dynamic_load_n(radial_n, axial_n, self.contact_angle_deg)
 
     def equivalent_static_load_n(self, radial_n: float, axial_n: float) -> float:
+        """Static equivalent load P_0, N, of radial and axial loads in N (Table 7-2)."""
         return equivalent_static_load_n(radial_n, axial_n, self.contact_angle_deg)
 
     def life_mrev(self, radial_n: float, axial_n: float) -> float:

@@ -85,22 +85,27 @@ class Segment:
 
     @property
     def element_length_m(self) -> float:
+        """Length of one element, m."""
         return self.length_m / self.n_elements
 
     @property
     def area_m2(self) -> float:
+        """Cross-section area of the tube, m^2 (eq. 3-1's A)."""
         return el.tube_area(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def second_moment_m4(self) -> float:
+        """Second moment of area of the tube, m^4 (bending, eqs. 3-5, 3-6)."""
         return el.tube_second_moment(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def polar_moment_m4(self) -> float:
+        """Polar moment of area of the tube, m^4 (torsion, eqs. 3-3, 3-4)."""
         return el.tube_polar_moment(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def mass_kg(self) -> float:
+        """Mass of the segment, kg."""
         return self.material.density_kgm3 * self.area_m2 * self.length_m
 
 
@@ -199,6 +204,7 @@ class Drillstring:
 
     @property
     def n_elements(self) -> int:
+        """Number of finite elements of the string (all segments)."""
         return int(sum(s.n_elements for s in self.segments))
 
     @cached_property
@@ -212,6 +218,7 @@ class Drillstring:
 
     @property
     def bit_node(self) -> int:
+        """Index of the bit node (the free bottom end, the last node)."""
         return len(self.node_depths_m) - 1
 
     def node_at(self, depth_m: float, parameter: str = "depth_m") -> int:

@@ -62,6 +62,7 @@ class ModalModel:
 
     @property
     def n_modes(self) -> int:
+        """Number of modes kept."""
         return len(self.omega)
 
     @property

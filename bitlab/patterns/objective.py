@@ -67,6 +67,7 @@ class GapConstrainedRows:
         return np.concatenate([np.zeros((u.shape[0], 1)), k * self.gap + self.slack * u], axis=1)
 
     def unit_from_angles(self, angles: np.ndarray) -> np.ndarray:
+        """Points of the unit cube (B, N-1) of feasible rows (B, N), degrees: the inverse of :meth:`angles_from_unit`."""
         a = np.atleast_2d(angles)[:, 1:]
         k = np.arange(1, self.n)
         return (a - k * self.gap) / self.slack if self.slack > 0 else np.zeros_like(a)
@@ -76,6 +77,7 @@ class GapConstrainedRows:
         return self.angles_from_unit(rng.random((count, self.n - 1)))
 
     def feasible(self, angles: np.ndarray, tol: float = 1e-7) -> np.ndarray:
+        """Which rows (B, N) are feasible: first angle 0, ascending, below 360 degrees, every cyclic gap >= the minimum gap - ``tol`` (degrees)."""
         a = np.atleast_2d(angles)
         ok_range = (a[:, 0] == 0.0) & np.all(np.diff(a, axis=1) > 0, axis=1) & (a[:, -1] < 360.0)
         return ok_range & np.all(cyclic_gaps_deg(a) >= self.gap - tol, axis=1)
@@ -138,6 +140,7 @@ class RowObjective(GapConstrainedRows):
         return total / len(self.rpms), grad / len(self.rpms)
 
     def at_speed(self, angles, rpm: float) -> float:
+        """Steady-state RMS of total energy (J) of one row (degrees) at one bit speed (rpm), uncounted."""
         return float(self.model.rms_batch(np.atleast_2d(angles), rpm, self.ratio, validate=False)[0])
 
 

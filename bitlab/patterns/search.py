@@ -135,6 +135,22 @@ class RowOptimum(Record):
 
 # ---------------------------------------------------------------------- differential evolution
 def run_de(track: Tracker, rng_seed: int, maxiter: int, popsize: int):
+    """Differential evolution over the unit cube of feasible rows (scipy, vectorised, Sobol start).
+
+    Parameters
+    ----------
+    track : Tracker
+        The wrapped objective; its best row is the result.
+    rng_seed : int
+        Seed of the search.
+    maxiter, popsize : int
+        Generations and population size per dimension (scipy's meaning).
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        With the final ``population`` in unit-cube coordinates.
+    """
     obj = track.obj
     dim = obj.n - 1
 

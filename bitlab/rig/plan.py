@@ -89,18 +89,22 @@ class TestPlan(Record):
 
     @property
     def press_force_lbf(self) -> float:
+        """Press force, lbf."""
         return n_to_lbf(self.press_force_n)
 
     @property
     def drum_pressure_psi(self) -> float:
+        """Drum pressure, psi."""
         return pa_to_psi(self.drum_pressure_pa)
 
     @property
     def cone_hours(self) -> float:
+        """Test hours of all cones together, h."""
         return self.hours_per_cone * self.n_cones
 
     @property
     def cone_revolutions(self) -> float:
+        """Cone revolutions of each cone during its test."""
         return self.hours_per_cone * 60.0 * self.cone_rpm
 
 

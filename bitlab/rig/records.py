@@ -41,10 +41,12 @@ class Record:
 
     @property
     def fs(self) -> float:
+        """Sampling rate, Hz (from the mean time step)."""
         return 1.0 / (self.t[1] - self.t[0])
 
     @property
     def synthetic(self) -> bool:
+        """True if the metadata ``source`` says SYNTHETIC (a virtual record, not a measurement)."""
         return str(self.meta.get("source", "")).upper().startswith("SYNTHETIC")
 
 

@@ -109,6 +109,7 @@ def cmd_optimise(args, parser) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``bitlab`` command line: its subcommands and flags."""
     parser = argparse.ArgumentParser(prog="bitlab", description="bitlab: the rotary-cone drill bit thesis as software")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -147,6 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run the ``bitlab`` command with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
     return args.func(args, args.parser)

@@ -43,7 +43,6 @@ __all__ = ["collect_table", "grid_product", "make_executor", "notebook_parameter
 PROVENANCE_FILE = "provenance.json"
 
 
-# ---------------------------------------------------------------------- grids
 def _typed(text: str):
     t = text.strip()
     if t.lower() in ("true", "false"):
@@ -83,7 +82,6 @@ def grid_product(grid: dict) -> list:
     return [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
 
 
-# ---------------------------------------------------------------------- notebook runs
 def resolve_notebook(name) -> Path:
     """A notebook by path, by file name in ``notebooks/``, or by its number (``"05"``)."""
     p = Path(name)
@@ -141,6 +139,7 @@ class RunSpec:
 
 
 def run_status(run_dir) -> str | None:
+    """The ``status`` of a run folder's provenance file, or None if it has none or cannot be read."""
     f = Path(run_dir) / PROVENANCE_FILE
     if not f.exists():
         return None
@@ -187,7 +186,6 @@ def run_notebook(spec: RunSpec) -> dict:
     return record
 
 
-# ---------------------------------------------------------------------- executors
 class _LocalExecutor:
     def __init__(self, workers: int):
         self.pool = ProcessPoolExecutor(max_workers=workers)
@@ -231,12 +229,12 @@ class _DaskExecutor:
 
 
 def make_executor(workers: int = 1, scheduler: str | None = None):
+    """A local process pool of ``workers`` (>= 1), or a dask client of ``scheduler`` if given."""
     if workers < 1:
         raise ValueError(f"workers = {workers}; allowed: >= 1")
     return _DaskExecutor(scheduler, workers) if scheduler else _LocalExecutor(workers)
 
 
-# ---------------------------------------------------------------------- notebook sweep
 @dataclass
 class SweepSummary:
     out_dir: Path
@@ -268,6 +266,7 @@ def collect_table(sweep_dir) -> pd.DataFrame:
 
 
 def write_table(df: pd.DataFrame, sweep_dir) -> list:
+    """Write the sweep table as ``sweep.csv`` (and ``sweep.parquet`` with pyarrow) in ``sweep_dir``; returns the paths."""
     sweep_dir = Path(sweep_dir)
     written = [provenance.write_text_atomic(sweep_dir / "sweep.csv", df.to_csv(index=False))]
     try:
@@ -332,7 +331,6 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
     return SweepSummary(sweep_dir, table, ok, failed, skipped, interrupted)
 
 
-# ---------------------------------------------------------------------- pure-Python sweeps
 def _task_optimise(params: dict) -> dict:
     from ..fe.models import thesis_drillstring
     from ..patterns.search import optimise_row

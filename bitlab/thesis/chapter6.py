@@ -49,10 +49,12 @@ class Case:
 
     @property
     def rpms(self) -> tuple:
+        """Bit speeds of the case's objective, rpm: (60, 75, 90) for a range case, else its one speed."""
         return RANGE_SPEEDS if self.pattern == "60-75-90" else (float(self.pattern),)
 
     @property
     def label(self) -> str:
+        """Readable name, e.g. "axial, 20 inserts, 150 rpm"."""
         speed = "60/75/90 rpm" if self.pattern == "60-75-90" else f"{self.pattern} rpm"
         return f"{self.mode}, {self.n_inserts} inserts, {speed}"
 

@@ -31,6 +31,7 @@ class DampingModel:
     """Base class: subclasses define :meth:`ratios`."""
 
     def ratios(self, omega: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+        """Modal damping ratios at the natural angular frequencies ``omega`` (rad/s), dimensionless."""
         raise NotImplementedError
 
     def matrix(self, model) -> np.ndarray:
@@ -50,6 +51,7 @@ class ConstantDamping(DampingModel):
         check_real("damping_ratio", self.zeta, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
 
     def ratios(self, omega):
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
         return np.full(np.shape(omega), float(self.zeta))
 
 
@@ -84,10 +86,12 @@ class RayleighDamping(DampingModel):
         return cls(float(alpha), float(beta))
 
     def ratios(self, omega):
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
         omega = np.asarray(omega, dtype=float)
         return _check_ratios(self.alpha / (2.0 * omega) + self.beta * omega / 2.0, "RayleighDamping")
 
     def matrix(self, model):
+        """Rayleigh damping matrix C = alpha M + beta K (N s/m) of the model's full matrices (eq. 2-1)."""
         return self.alpha * model.M + self.beta * model.K
 
 
@@ -103,6 +107,7 @@ class PowerLawDamping(DampingModel):
         check_real("b", self.b)
 
     def ratios(self, omega):
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
         f = np.asarray(omega, dtype=float) / (2 * np.pi)
         return _check_ratios(self.a * f**self.b, "PowerLawDamping")
 

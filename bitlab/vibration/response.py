@@ -120,6 +120,7 @@ class StateSpace:
 
     @property
     def n_dof(self) -> int:
+        """Number of degrees of freedom (half the state dimension)."""
         return self.M.shape[0]
 
     def energies(self, states: np.ndarray):
