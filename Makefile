@@ -26,10 +26,10 @@ reproduce: $(STAMP)
 	$(BIN)/bitlab reproduce
 
 test: $(STAMP)
-	$(BIN)/python -m pytest tests notebooks --nbval -p no:cacheprovider
+	$(BIN)/python -m pytest tests notebooks bitlab --nbval --doctest-modules -p no:cacheprovider
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest tests -p no:cacheprovider
+	$(BIN)/python -m pytest tests bitlab --doctest-modules -p no:cacheprovider
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=notebooks

@@ -336,7 +336,15 @@ class TaperedRollerBearing(Record):
         return equivalent_static_load_n(radial_n, axial_n, self.contact_angle_deg)
 
     def life_mrev(self, radial_n: float, axial_n: float) -> float:
-        """L10 life (million revolutions of the cone) under the given loads (N)."""
+        """L10 life (million revolutions of the cone) under the given loads (N), eq. 8-5 with eq. 8-9.
+
+        Examples
+        --------
+        >>> from bitlab.bearings.design import thesis_bearings, thesis_loads
+        >>> back, f = thesis_bearings()["back"], thesis_loads()["back"]
+        >>> round(back.life_mrev(f.radial_n, f.axial_n), 1)   # Table 8-5 prints 35 (notebook 08)
+        27.1
+        """
         return life_mrev(self.dynamic_capacity_n(), self.equivalent_dynamic_load_n(radial_n, axial_n))
 
     def life_hours(self, radial_n: float, axial_n: float, bit_rpm: float,

@@ -326,7 +326,19 @@ class Drillstring:
         return self._cache[("modal", mode)]
 
     def natural_frequencies(self, mode: str) -> np.ndarray:
-        """Natural frequencies of ``mode`` in Hz, ascending (all modes of the model)."""
+        """Natural frequencies of ``mode`` in Hz, ascending (all modes of the model; Tables 6-1, 6-4, 6-7).
+
+        Parameters
+        ----------
+        mode : str
+            "lateral", "axial" or "torsional".
+
+        Examples
+        --------
+        >>> import bitlab
+        >>> bitlab.thesis_drillstring().natural_frequencies("axial")[:2].round(1)
+        array([ 33.5, 100.8])
+        """
         return self.modal(mode).frequencies_hz.copy()
 
     def with_elements_per_element(self, factor: int) -> "Drillstring":

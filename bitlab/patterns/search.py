@@ -204,6 +204,13 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     Returns
     -------
     RowOptimum
+
+    Examples
+    --------
+    >>> import bitlab
+    >>> r = bitlab.optimise_row(bitlab.thesis_drillstring(), "axial", 6, 150.0, budget="quick")
+    >>> round(r.reduction_pct), r.angles_deg.size, bool(r.angles_deg[0] == 0.0)
+    (28, 6, True)
     """
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))

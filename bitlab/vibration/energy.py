@@ -326,6 +326,18 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
+
+    Returns
+    -------
+    float
+        The RMS over one cone revolution of the steady-state total (kinetic + strain) energy, J.
+
+    Examples
+    --------
+    >>> import bitlab
+    >>> s = bitlab.thesis_drillstring()
+    >>> round(bitlab.energy_rms(s, "axial", bitlab.even_row(20), 150.0), 5)
+    0.02126
     """
     check_choice("mode", mode, MODES)
     a = validate_row(angles_deg, min_gap_deg)
@@ -336,7 +348,15 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
 def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0) -> np.ndarray:
-    """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
+    """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J.
+
+    Parameters
+    ----------
+    string, mode, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg
+        As for :func:`energy_rms`.
+    patterns_deg : array_like
+        Rows of insert angles, degrees, shape (B, N).
+    """
     check_choice("mode", mode, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
     model = energy_model(string, mode, damping_key(damping_ratio))
@@ -344,19 +364,43 @@ def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=
 
 
 def reduction_pct(energy: float, baseline: float) -> float:
-    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0)."""
+    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0).
+
+    Parameters
+    ----------
+    energy, baseline : float or array_like
+        E and E0, in the same unit (e.g. J); E0 != 0.
+    """
     return 100.0 * (1.0 - energy / baseline)
 
 
 def change_pct(energy: float, baseline: float) -> float:
     """Percentage change of ``energy`` against ``baseline``: 100 (E / E0 - 1); + is an increase
-    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11)."""
+    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11).
+
+    Parameters
+    ----------
+    energy, baseline : float or array_like
+        E and E0, in the same unit (e.g. J); E0 != 0.
+    """
     return 100.0 * (energy / baseline - 1.0)
 
 
 def cross_speed_changes_pct(model: PeriodicEnergy, angles_deg, rpms,
                             cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
-    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}."""
+    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}.
+
+    Parameters
+    ----------
+    model : PeriodicEnergy
+        The closed-form steady-state energy of one motion (:func:`energy_model`).
+    angles_deg : array_like
+        Insert angles of the row, degrees.
+    rpms : iterable of float
+        Bit speeds, rpm.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2).
+    """
     a = np.asarray(angles_deg, dtype=float)
     even = even_row(a.size)
     return {float(r): float(change_pct(model.rms(a, r, cone_to_bit_ratio), model.rms(even, r, cone_to_bit_ratio)))

@@ -22,20 +22,58 @@ __all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "cone_period_s", 
 
 
 def cone_period_s(rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-    """Cone revolution period T (s), eq. (4-1) with d/D = 1 / cone_to_bit_ratio."""
+    """Cone revolution period T (s), eq. (4-1) with d/D = 1 / cone_to_bit_ratio.
+
+    Parameters
+    ----------
+    rpm : float
+        Bit speed, rpm, > 0.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, module docstring).
+
+    Returns
+    -------
+    float
+        T = 60 / (rpm cone_to_bit_ratio), s.
+    """
     r = check_positive("rpm", rpm)
     k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
     return 60.0 / (r * k)
 
 
 def even_spacing_s(rpm: float, n_inserts: int, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-    """Time between impulses of an evenly spaced row, eq. (4-2): T / N (s)."""
+    """Time between impulses of an evenly spaced row, eq. (4-2): T / N (s).
+
+    Parameters
+    ----------
+    rpm : float
+        Bit speed, rpm, > 0.
+    n_inserts : int
+        Inserts N of the row, >= 1.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, module docstring).
+    """
     n = check_int("n_inserts", n_inserts, lo=1)
     return cone_period_s(rpm, cone_to_bit_ratio) / n
 
 
 def insert_passing_frequency_hz(n_inserts: int, rpm, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-    """Impulse rate of an evenly spaced row, N / T (Hz); ``rpm`` may be an array."""
+    """Impulse rate of an evenly spaced row, N / T (Hz); ``rpm`` may be an array.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Inserts N of the row, >= 1.
+    rpm : float or array_like
+        Bit speed(s), rpm, > 0.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, module docstring).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        N rpm cone_to_bit_ratio / 60, Hz (chapter 11: 20 inserts at 150 rpm give 100 Hz).
+    """
     n = check_int("n_inserts", n_inserts, lo=1)
     k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
     rpm = np.asarray(rpm, dtype=float)
@@ -63,6 +101,15 @@ def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: 
     every cyclic gap between neighbours >= ``min_gap_deg`` (a tolerance of 1e-9
     degree absorbs rounding). A violation raises ``ValueError`` naming the
     offending angle or gap.
+
+    Parameters
+    ----------
+    angles_deg : array_like
+        Insert angles of the row, degrees.
+    min_gap_deg : float
+        Smallest allowed cyclic gap, degrees (default 9, section 5.4).
+    name : str
+        The argument's name in error messages.
     """
     a = np.asarray(angles_deg, dtype=float)
     if a.ndim != 1 or a.size < 1:
@@ -85,7 +132,15 @@ def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: 
 
 
 def validate_rows(patterns_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> np.ndarray:
-    """Validate a batch of rows (shape (B, N)); returns them sorted along the last axis."""
+    """Validate a batch of rows (shape (B, N)); returns them sorted along the last axis.
+
+    Parameters
+    ----------
+    patterns_deg : array_like
+        Rows of insert angles, degrees, shape (B, N) (or (N,) for one row).
+    min_gap_deg : float
+        Smallest allowed cyclic gap, degrees (default 9, section 5.4).
+    """
     p = np.asarray(patterns_deg, dtype=float)
     if p.ndim == 1:
         return validate_row(p, min_gap_deg)[None, :]
@@ -106,14 +161,41 @@ def validate_rows(patterns_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> np.
 
 
 def impulse_times_s(angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
-    """Impulse times within one cone revolution, t_k = theta_k / 360 * T (s), sorted."""
+    """Impulse times within one cone revolution, t_k = theta_k / 360 * T (s), sorted (eq. 4-1).
+
+    Parameters
+    ----------
+    angles_deg : array_like
+        Insert angles of the row, degrees, in [0, 360).
+    rpm : float
+        Bit speed, rpm, > 0.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, module docstring).
+    """
     a = validate_row(angles_deg, 0.0)
     return a / 360.0 * cone_period_s(rpm, cone_to_bit_ratio)
 
 
 def resonance_rpm(n_inserts: int, natural_frequencies_hz, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                   harmonic: int = 1) -> np.ndarray:
-    """Bit speeds (rpm) at which the even row's ``harmonic``-th insert-passing harmonic meets each natural frequency."""
+    """Bit speeds (rpm) at which the even row's ``harmonic``-th insert-passing harmonic meets each natural frequency.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Inserts N of the even row, >= 1.
+    natural_frequencies_hz : array_like
+        Natural frequencies, Hz.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, module docstring).
+    harmonic : int
+        Harmonic h of the insert-passing frequency, >= 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        60 f / (N h cone_to_bit_ratio), rpm.
+    """
     n = check_int("n_inserts", n_inserts, lo=1)
     h = check_int("harmonic", harmonic, lo=1)
     k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
