@@ -151,3 +151,11 @@ def test_bad_supports_and_mode():
         Drillstring((seg,), top="welded")
     with pytest.raises(ValueError, match="n_elements"):
         bitlab.thesis_drillstring(20)
+
+
+def test_refined_and_its_deprecated_name(thesis):
+    fine = thesis.refined(2)
+    assert fine.n_elements == 32
+    with pytest.warns(DeprecationWarning, match="refined"):
+        old = thesis.with_elements_per_element(2)
+    assert np.allclose(old.natural_frequencies("axial")[:3], fine.natural_frequencies("axial")[:3], rtol=1e-12)

@@ -15,6 +15,7 @@ supports by *eliminating* the constrained degrees of freedom (no penalty springs
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -342,7 +343,13 @@ class Drillstring:
         return self.modal(mode).frequencies_hz.copy()
 
     def with_elements_per_element(self, factor: int) -> "Drillstring":
-        """The same string with every segment's mesh refined ``factor`` times."""
+        """Deprecated name of :meth:`refined` (kept for one release; warns)."""
+        warnings.warn("Drillstring.with_elements_per_element() is deprecated; use Drillstring.refined()",
+                      DeprecationWarning, stacklevel=2)
+        return self.refined(factor)
+
+    def refined(self, factor: int) -> "Drillstring":
+        """The same string with every segment's mesh refined ``factor`` (>= 1) times."""
         check_int("factor", factor, lo=1)
         segs = tuple(Segment(s.length_m, s.outer_diameter_m, s.inner_diameter_m, s.n_elements * factor,
                              s.material, s.axial_force_n, s.name) for s in self.segments)

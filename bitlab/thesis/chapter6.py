@@ -102,7 +102,7 @@ def thesis_cross_speed(case: Case) -> dict:
     return {float(r): (None if pd.isna(v) else float(v)) for r, v in zip(sel["evaluated_rpm"], sel["change_pct"])}
 
 
-def reduction_of(mode: str, n_inserts: int, rpms, angles, string=None,
+def reduction_of(motion: str, n_inserts: int, rpms, angles, drillstring=None,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, damping_ratio: float = DEFAULT_DAMPING_RATIO,
                  baseline=None) -> float:
     """Reduction (%) of the mean RMS energy over ``rpms`` of a row against the even row (chapter 6's objective).
@@ -112,7 +112,7 @@ def reduction_of(mode: str, n_inserts: int, rpms, angles, string=None,
 
     Parameters
     ----------
-    mode : str
+    motion : str
         "lateral", "torsional" or "axial".
     n_inserts : int
         Inserts of the row (the even baseline has as many), >= 1; ``angles`` must have as many.
@@ -120,7 +120,7 @@ def reduction_of(mode: str, n_inserts: int, rpms, angles, string=None,
         Bit speed(s), rpm.
     angles : array_like
         Insert angles of the row, degrees.
-    string : Drillstring, optional
+    drillstring : Drillstring, optional
         The model (default :func:`bitlab.thesis_drillstring`).
     cone_to_bit_ratio : float
         Cone revolutions per bit revolution (default 2, eq. 4-1 as bitlab reads it).
@@ -139,7 +139,7 @@ def reduction_of(mode: str, n_inserts: int, rpms, angles, string=None,
     if row.shape != (n,):
         raise ValueError(f"angles has shape {row.shape}; allowed: ({n},) for n_inserts = {n}")
     speeds = check_rpms(rpms)
-    m = energy_model(string or thesis_drillstring(), mode, damping_ratio)
+    m = energy_model(drillstring or thesis_drillstring(), motion, damping_ratio)
     base = even_row(n) if baseline is None else np.asarray(baseline, dtype=float)
     e = np.mean([m.rms(row, r, cone_to_bit_ratio) for r in speeds])
     e0 = np.mean([m.rms(base, r, cone_to_bit_ratio) for r in speeds])
@@ -163,7 +163,7 @@ def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: 
     return cross_speed_changes_pct(energy_model(string, case.mode, damping_ratio), angles, speeds, cone_to_bit_ratio)
 
 
-def cross_table(table_id: str, speeds, optima: dict, string=None, case_list=None) -> pd.DataFrame:
+def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list=None) -> pd.DataFrame:
     """The "Change in Total Absorbed Energy" rows of one chapter-6 table, three ways.
 
     For each case of Table ``table_id`` (one column block per case: its speed, or its mode in Tables 6-10
@@ -178,7 +178,7 @@ def cross_table(table_id: str, speeds, optima: dict, string=None, case_list=None
         Bit speeds the rows are applied at, rpm.
     optima : dict
         {Case: RowOptimum} of bitlab's optima (:func:`optimise_cases`).
-    string : Drillstring, optional
+    drillstring : Drillstring, optional
         The model (default :func:`bitlab.thesis_drillstring`).
     case_list : list of Case, optional
         The cases to pick from (default :func:`cases`).
@@ -189,7 +189,7 @@ def cross_table(table_id: str, speeds, optima: dict, string=None, case_list=None
         Index "applied at" ("60 rpm", ...); columns (block, "thesis" | "thesis pattern, bitlab" |
         "bitlab optimum"), changes in % rounded to 0.1 (published values as printed, NaN for "-").
     """
-    string = string or thesis_drillstring()
+    string = drillstring or thesis_drillstring()
     chosen = [c for c in (case_list or cases()) if c.table == table_id]
     if not chosen:
         raise ValueError(f"table_id = {table_id!r} is not a chapter-6 table; allowed: {sorted(set(_TABLES.values()))} "
