@@ -186,7 +186,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
-    """Find the insert angles of one cone row that minimise the steady-state RMS of total energy.
+    """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
+    (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
     Parameters
     ----------
@@ -201,14 +202,9 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
 
-    Returns
-    -------
-    RowOptimum
-
     Examples
     --------
-    >>> import bitlab
-    >>> r = bitlab.optimise_row(bitlab.thesis_drillstring(), "axial", 6, 150.0, budget="quick")
+    >>> import bitlab; r = bitlab.optimise_row(bitlab.thesis_drillstring(), "axial", 6, 150.0, budget="quick")
     >>> round(r.reduction_pct), r.angles_deg.size, bool(r.angles_deg[0] == 0.0)
     (28, 6, True)
     """

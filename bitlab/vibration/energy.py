@@ -327,11 +327,6 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
 
-    Returns
-    -------
-    float
-        The RMS over one cone revolution of the steady-state total (kinetic + strain) energy, J.
-
     Examples
     --------
     >>> import bitlab
@@ -394,12 +389,8 @@ def cross_speed_changes_pct(model: PeriodicEnergy, angles_deg, rpms,
     ----------
     model : PeriodicEnergy
         The closed-form steady-state energy of one motion (:func:`energy_model`).
-    angles_deg : array_like
-        Insert angles of the row, degrees.
-    rpms : iterable of float
-        Bit speeds, rpm.
-    cone_to_bit_ratio : float
-        Cone revolutions per bit revolution (default 2).
+    angles_deg, rpms, cone_to_bit_ratio
+        The row (degrees), the bit speeds (rpm), cone revolutions per bit revolution (default 2).
     """
     a = np.asarray(angles_deg, dtype=float)
     even = even_row(a.size)
