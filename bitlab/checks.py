@@ -6,10 +6,12 @@ silent clip or a traceback from deep inside numpy.
 """
 from __future__ import annotations
 
+import functools
 import math
+import warnings
 from numbers import Integral, Real
 
-__all__ = ["check_choice", "check_int", "check_nonnegative", "check_positive", "check_real"]
+__all__ = ["check_choice", "check_int", "check_nonnegative", "check_positive", "check_real", "renamed_keywords"]
 
 
 def _fmt(value) -> str:
@@ -61,3 +63,37 @@ def check_choice(name: str, value, choices) -> str:
     if value not in choices:
         raise ValueError(f"{name} = {_fmt(value)} is not one of {sorted(choices)}")
     return value
+
+
+def renamed_keywords(**old_to_new):
+    """Decorator: keep a renamed keyword argument working for one release, with a ``DeprecationWarning``.
+
+    Parameters
+    ----------
+    **old_to_new : str
+        Old keyword name -> new name, e.g. ``renamed_keywords(string="drillstring", mode="motion")``.
+
+    Examples
+    --------
+    >>> @renamed_keywords(mode="motion")
+    ... def f(motion):
+    ...     return motion
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     f(mode="axial"), w[0].category.__name__
+    ('axial', 'DeprecationWarning')
+    """
+    def wrap(func):
+        @functools.wraps(func)
+        def inner(*args, **kwargs):
+            for old, new in old_to_new.items():
+                if old in kwargs:
+                    if new in kwargs:
+                        raise TypeError(f"{func.__name__}() got both {old}= (deprecated) and {new}=; pass only {new}=")
+                    warnings.warn(f"{func.__name__}({old}=...) is deprecated; use {new}=...", DeprecationWarning,
+                                  stacklevel=2)
+                    kwargs[new] = kwargs.pop(old)
+            return func(*args, **kwargs)
+        return inner
+    return wrap

@@ -159,3 +159,16 @@ def test_refined_and_its_deprecated_name(thesis):
     with pytest.warns(DeprecationWarning, match="refined"):
         old = thesis.with_elements_per_element(2)
     assert np.allclose(old.natural_frequencies("axial")[:3], fine.natural_frequencies("axial")[:3], rtol=1e-12)
+
+
+def test_renamed_keywords_keep_working_with_a_warning(thesis):
+    row = bitlab.even_row(6)
+    e = bitlab.energy_rms(thesis, "axial", row, 90.0)
+    assert bitlab.energy_rms(drillstring=thesis, motion="axial", angles_deg=row, rpm=90.0) == e
+    with pytest.warns(DeprecationWarning, match=r"energy_rms\(string=...\) is deprecated; use drillstring="):
+        assert bitlab.energy_rms(string=thesis, mode="axial", angles_deg=row, rpm=90.0) == e
+    with pytest.warns(DeprecationWarning, match="use motion="):
+        f = thesis.natural_frequencies(mode="axial")
+    assert np.array_equal(f, thesis.natural_frequencies(motion="axial"))
+    with pytest.raises(TypeError, match="pass only motion="):
+        thesis.natural_frequencies(mode="axial", motion="axial")

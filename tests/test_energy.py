@@ -115,7 +115,7 @@ def test_energy_scales_with_impulse_squared(thesis):
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(mode="sideways"), "mode"),
+    (dict(motion="sideways"), "motion"),
     (dict(rpm=0.0), "rpm"),
     (dict(rpm=float("nan")), "rpm"),
     (dict(damping_ratio=0.0), "damping_ratio"),
@@ -125,7 +125,7 @@ def test_energy_scales_with_impulse_squared(thesis):
     (dict(angles_deg=[0.0, 4.0], min_gap_deg=9.0), "min_gap_deg"),
 ])
 def test_bad_input(thesis, kwargs, match):
-    args = dict(string=thesis, mode="lateral", angles_deg=even_row(6), rpm=60.0)
+    args = dict(drillstring=thesis, motion="lateral", angles_deg=even_row(6), rpm=60.0)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         energy_rms(**args)

@@ -23,7 +23,7 @@ import numpy as np
 
 from . import elements as el
 from ..defaults import MOTIONS
-from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real, renamed_keywords
 
 MODES = MOTIONS  #: alias of :data:`bitlab.defaults.MOTIONS`
 TOP_CONDITIONS = ("clamped", "pinned")
@@ -326,13 +326,14 @@ class Drillstring:
             self._cache[("modal", mode)] = ModalModel.from_assembled(asm)
         return self._cache[("modal", mode)]
 
-    def natural_frequencies(self, mode: str) -> np.ndarray:
-        """Natural frequencies of ``mode`` in Hz, ascending (all modes of the model; Tables 6-1, 6-4, 6-7).
+    @renamed_keywords(mode="motion")
+    def natural_frequencies(self, motion: str) -> np.ndarray:
+        """Natural frequencies of ``motion`` in Hz, ascending (all modes of the model; Tables 6-1, 6-4, 6-7).
 
         Parameters
         ----------
-        mode : str
-            "lateral", "axial" or "torsional".
+        motion : str
+            "lateral", "axial" or "torsional" (old keyword ``mode=`` warns).
 
         Examples
         --------
@@ -340,7 +341,7 @@ class Drillstring:
         >>> bitlab.thesis_drillstring().natural_frequencies("axial")[:2].round(1)
         array([ 33.5, 100.8])
         """
-        return self.modal(mode).frequencies_hz.copy()
+        return self.modal(motion).frequencies_hz.copy()
 
     def with_elements_per_element(self, factor: int) -> "Drillstring":
         """Deprecated name of :meth:`refined` (kept for one release; warns)."""

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from ..checks import check_choice, check_int
+from ..checks import check_choice, check_int, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
@@ -183,7 +183,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 
 
 # ---------------------------------------------------------------------- public call
-def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
+@renamed_keywords(string="drillstring", mode="motion")
+def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
@@ -191,8 +192,8 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
 
     Parameters
     ----------
-    string : :class:`bitlab.Drillstring`
-    mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
+    drillstring : :class:`bitlab.Drillstring` (old keyword ``string=`` warns)
+    motion : ``"lateral"``, ``"axial"`` or ``"torsional"`` (old keyword ``mode=`` warns)
     n_inserts : inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
     rpm : one bit speed (rpm) or a list of speeds (then the mean energy over them, section 6.3)
     method : ``"best"`` (default), ``"de"``, ``"ga"`` or ``"polish"`` (see the module docstring)
@@ -211,7 +212,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
-    obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
+    obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
     track = Tracker(obj)
     n = obj.n
     quick = budget == "quick"

@@ -38,7 +38,7 @@ from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
                          validate_rows)
-from ..checks import check_choice, check_int, check_real
+from ..checks import check_choice, check_int, check_real, renamed_keywords
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
@@ -311,15 +311,16 @@ def damping_key(damping_ratio):
     return as_damping(damping_ratio)
 
 
-def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                min_gap_deg: float = 0.0) -> float:
-    """Steady-state RMS of total vibratory energy (J) of ``string`` in ``mode``.
+    """Steady-state RMS of total vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
 
     Parameters
     ----------
-    string : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
-    mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
+    drillstring : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
+    motion : ``"lateral"``, ``"axial"`` or ``"torsional"``
     angles_deg : insert angles of one cone row (degrees, in [0, 360))
     rpm : bit speed (rev/min), > 0
     damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
@@ -334,27 +335,28 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     >>> round(bitlab.energy_rms(s, "axial", bitlab.even_row(20), 150.0), 5)
     0.02126
     """
-    check_choice("mode", mode, MODES)
+    check_choice("motion", motion, MODES)
     a = validate_row(angles_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
-def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J.
 
     Parameters
     ----------
-    string, mode, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg
+    drillstring, motion, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg
         As for :func:`energy_rms`.
     patterns_deg : array_like
         Rows of insert angles, degrees, shape (B, N).
     """
-    check_choice("mode", mode, MODES)
+    check_choice("motion", motion, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
 
 
