@@ -111,12 +111,12 @@ def test_ga_options_follow_matlab_defaults():
     (dict(rpm=[60.0, float("nan")]), "rpm"),
     (dict(rpm=[]), "rpm"),
     (dict(method="simplex"), "method"),
-    (dict(mode="whirl"), "mode"),
+    (dict(motion="whirl"), "motion"),
     (dict(seed=-1), "seed"),
     (dict(min_gap_deg=-1.0), "min_gap_deg"),
 ])
 def test_bad_input(thesis, kwargs, match):
-    args = dict(string=thesis, mode="lateral", n_inserts=6, rpm=60.0)
+    args = dict(drillstring=thesis, motion="lateral", n_inserts=6, rpm=60.0)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         optimise_row(**args)

@@ -46,7 +46,7 @@ import numpy as np
 import scipy.optimize
 
 from ..checks import check_choice, check_int, renamed_keywords
-from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..vibration.excitation import even_row, validate_row
@@ -209,6 +209,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     >>> round(r.reduction_pct), r.angles_deg.size, bool(r.angles_deg[0] == 0.0)
     (28, 6, True)
     """
+    check_choice("motion", motion, MOTIONS)
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
