@@ -165,8 +165,10 @@ def test_renamed_keywords_keep_working_with_a_warning(thesis):
     row = bitlab.even_row(6)
     e = bitlab.energy_rms(thesis, "axial", row, 90.0)
     assert bitlab.energy_rms(drillstring=thesis, motion="axial", angles_deg=row, rpm=90.0) == e
-    with pytest.warns(DeprecationWarning, match=r"energy_rms\(string=...\) is deprecated; use drillstring="):
+    with pytest.warns(DeprecationWarning) as caught:
         assert bitlab.energy_rms(string=thesis, mode="axial", angles_deg=row, rpm=90.0) == e
+    assert sorted(str(w.message) for w in caught) == ["energy_rms(mode=...) is deprecated; use motion=...",
+                                                      "energy_rms(string=...) is deprecated; use drillstring=..."]
     with pytest.warns(DeprecationWarning, match="use motion="):
         f = thesis.natural_frequencies(mode="axial")
     assert np.array_equal(f, thesis.natural_frequencies(motion="axial"))
