@@ -15,6 +15,7 @@ supports by *eliminating* the constrained degrees of freedom (no penalty springs
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -23,7 +24,7 @@ import numpy as np
 from . import elements as el
 from ..data import chevallier_properties, new_model_settings
 from ..defaults import MOTIONS
-from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real, renamed_keywords
 
 MODES = MOTIONS  #: alias of :data:`bitlab.defaults.MOTIONS`
 TOP_CONDITIONS = ("clamped", "pinned")
@@ -86,22 +87,27 @@ class Segment:
 
     @property
     def element_length_m(self) -> float:
+        """Length of one element, m."""
         return self.length_m / self.n_elements
 
     @property
     def area_m2(self) -> float:
+        """Cross-section area of the tube, m^2 (eq. 3-1's A)."""
         return el.tube_area(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def second_moment_m4(self) -> float:
+        """Second moment of area of the tube, m^4 (bending, eqs. 3-5, 3-6)."""
         return el.tube_second_moment(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def polar_moment_m4(self) -> float:
+        """Polar moment of area of the tube, m^4 (torsion, eqs. 3-3, 3-4)."""
         return el.tube_polar_moment(self.outer_diameter_m, self.inner_diameter_m)
 
     @property
     def mass_kg(self) -> float:
+        """Mass of the segment, kg."""
         return self.material.density_kgm3 * self.area_m2 * self.length_m
 
 
@@ -200,6 +206,7 @@ class Drillstring:
 
     @property
     def n_elements(self) -> int:
+        """Number of finite elements of the string (all segments)."""
         return int(sum(s.n_elements for s in self.segments))
 
     @cached_property
@@ -213,6 +220,7 @@ class Drillstring:
 
     @property
     def bit_node(self) -> int:
+        """Index of the bit node (the free bottom end, the last node)."""
         return len(self.node_depths_m) - 1
 
     def node_at(self, depth_m: float, parameter: str = "depth_m") -> int:
@@ -319,12 +327,31 @@ class Drillstring:
             self._cache[("modal", mode)] = ModalModel.from_assembled(asm)
         return self._cache[("modal", mode)]
 
-    def natural_frequencies(self, mode: str) -> np.ndarray:
-        """Natural frequencies of ``mode`` in Hz, ascending (all modes of the model)."""
-        return self.modal(mode).frequencies_hz.copy()
+    @renamed_keywords(mode="motion")
+    def natural_frequencies(self, motion: str) -> np.ndarray:
+        """Natural frequencies of ``motion`` in Hz, ascending (all modes of the model; Tables 6-1, 6-4, 6-7).
+
+        Parameters
+        ----------
+        motion : str
+            "lateral", "axial" or "torsional" (old keyword ``mode=`` warns).
+
+        Examples
+        --------
+        >>> import bitlab
+        >>> bitlab.thesis_drillstring().natural_frequencies("axial")[:2].round(1)
+        array([ 33.5, 100.8])
+        """
+        return self.modal(motion).frequencies_hz.copy()
 
     def with_elements_per_element(self, factor: int) -> "Drillstring":
-        """The same string with every segment's mesh refined ``factor`` times."""
+        """Deprecated name of :meth:`refined` (kept for one release; warns)."""
+        warnings.warn("Drillstring.with_elements_per_element() is deprecated; use Drillstring.refined()",
+                      DeprecationWarning, stacklevel=2)
+        return self.refined(factor)
+
+    def refined(self, factor: int) -> "Drillstring":
+        """The same string with every segment's mesh refined ``factor`` (>= 1) times."""
         check_int("factor", factor, lo=1)
         segs = tuple(Segment(s.length_m, s.outer_diameter_m, s.inner_diameter_m, s.n_elements * factor,
                              s.material, s.axial_force_n, s.name) for s in self.segments)

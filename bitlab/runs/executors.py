@@ -227,13 +227,22 @@ class InlineExecutor:
         self._job = None
         self.pids = [os.getpid()]
 
-    busy = property(lambda self: int(self._job is not None))
-    free = property(lambda self: 1 - self.busy)
+    @property
+    def busy(self) -> int:
+        """Runs in flight (0 or 1)."""
+        return int(self._job is not None)
+
+    @property
+    def free(self) -> int:
+        """Free slots (0 or 1)."""
+        return 1 - self.busy
 
     def submit(self, key, arg) -> None:
+        """Start ``fn(arg)`` for the run ``key``."""
         self._job = (key, arg)
 
     def poll(self, timeout: float) -> list:
+        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds."""
         if self._job is None:
             return []
         (key, arg), self._job = self._job, None
@@ -245,9 +254,11 @@ class InlineExecutor:
             return [(key, False, f"{type(exc).__name__}: {exc}")]
 
     def terminate(self) -> list:
+        """Stop every run in flight; returns them as failed (key, False, reason) tuples."""
         return []
 
     def shutdown(self) -> None:
+        """Release the executor's resources."""
         pass
 
 
@@ -283,13 +294,22 @@ class DaskExecutor:
                              "address such as tcp://host:8786") from None
         self.pids, self._closed = [], False
 
-    busy = property(lambda self: len(self._futures))
-    free = property(lambda self: self._limit - len(self._futures))
+    @property
+    def busy(self) -> int:
+        """Runs in flight."""
+        return len(self._futures)
+
+    @property
+    def free(self) -> int:
+        """Free worker slots."""
+        return self._limit - len(self._futures)
 
     def submit(self, key, arg) -> None:
+        """Start ``fn(arg)`` for the run ``key``."""
         self._futures[self.client.submit(self._fn, arg, pure=False)] = key
 
     def poll(self, timeout: float) -> list:
+        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds."""
         from dask.distributed import wait
 
         if not self._futures:
@@ -308,6 +328,7 @@ class DaskExecutor:
         return done
 
     def terminate(self) -> list:
+        """Stop every run in flight; returns them as failed (key, False, reason) tuples."""
         done = [(key, False, _INTERRUPTED) for key in self._futures.values()]
         for fut in self._futures:
             fut.cancel()
@@ -315,6 +336,7 @@ class DaskExecutor:
         return done
 
     def shutdown(self) -> None:
+        """Release the executor's resources."""
         if self._closed:
             return
         self._closed = True

@@ -38,7 +38,7 @@ from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
                          validate_rows)
-from ..checks import check_choice, check_int, check_real
+from ..checks import check_choice, check_int, check_real, renamed_keywords
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
@@ -311,52 +311,89 @@ def damping_key(damping_ratio):
     return as_damping(damping_ratio)
 
 
-def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                min_gap_deg: float = 0.0) -> float:
-    """Steady-state RMS of total vibratory energy (J) of ``string`` in ``mode``.
+    """Steady-state RMS of total vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
 
     Parameters
     ----------
-    string : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
-    mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
+    drillstring : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
+    motion : ``"lateral"``, ``"axial"`` or ``"torsional"``
     angles_deg : insert angles of one cone row (degrees, in [0, 360))
     rpm : bit speed (rev/min), > 0
     damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
+
+    Examples
+    --------
+    >>> import bitlab
+    >>> s = bitlab.thesis_drillstring()
+    >>> round(bitlab.energy_rms(s, "axial", bitlab.even_row(20), 150.0), 5)
+    0.02126
     """
-    check_choice("mode", mode, MODES)
+    check_choice("motion", motion, MODES)
     a = validate_row(angles_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
-def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0) -> np.ndarray:
-    """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
-    check_choice("mode", mode, MODES)
+    """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J.
+
+    Parameters
+    ----------
+    drillstring, motion, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg
+        As for :func:`energy_rms`.
+    patterns_deg : array_like
+        Rows of insert angles, degrees, shape (B, N).
+    """
+    check_choice("motion", motion, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
 
 
 def reduction_pct(energy: float, baseline: float) -> float:
-    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0)."""
+    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0).
+
+    Parameters
+    ----------
+    energy, baseline : float or array_like
+        E and E0, in the same unit (e.g. J); E0 != 0.
+    """
     return 100.0 * (1.0 - energy / baseline)
 
 
 def change_pct(energy: float, baseline: float) -> float:
     """Percentage change of ``energy`` against ``baseline``: 100 (E / E0 - 1); + is an increase
-    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11)."""
+    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11).
+
+    Parameters
+    ----------
+    energy, baseline : float or array_like
+        E and E0, in the same unit (e.g. J); E0 != 0.
+    """
     return 100.0 * (energy / baseline - 1.0)
 
 
 def cross_speed_changes_pct(model: PeriodicEnergy, angles_deg, rpms,
                             cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
-    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}."""
+    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}.
+
+    Parameters
+    ----------
+    model : PeriodicEnergy
+        The closed-form steady-state energy of one motion (:func:`energy_model`).
+    angles_deg, rpms, cone_to_bit_ratio
+        The row (degrees), the bit speeds (rpm), cone revolutions per bit revolution (default 2).
+    """
     a = np.asarray(angles_deg, dtype=float)
     even = even_row(a.size)
     return {float(r): float(change_pct(model.rms(a, r, cone_to_bit_ratio), model.rms(even, r, cone_to_bit_ratio)))
