@@ -1,15 +1,38 @@
 """Published numbers of the thesis, read from ``data/thesis/`` (see its PROVENANCE.md).
 
-The one reader of transcribed tables: every module and notebook takes thesis numbers through here.
+The one reader of transcribed tables: every module and notebook takes thesis numbers through here,
+and every table is read one way, by :func:`read_csv`: UTF-8 with or without a byte-order mark, spaces
+around names and text values ignored, a file that cannot be parsed refused with a ``ValueError``
+naming it.
 """
 from __future__ import annotations
+
+from pathlib import Path
 
 import pandas as pd
 
 from . import paths
 
-__all__ = ["bearing_load_equations", "load_table", "natural_frequencies", "operating_point", "bit_specification", "chevallier_properties",
+__all__ = ["bearing_load_equations", "load_table", "read_csv", "natural_frequencies", "operating_point", "bit_specification", "chevallier_properties",
            "new_model_settings", "table_path"]
+
+
+def read_csv(path, **kwargs) -> pd.DataFrame:
+    """A transcribed CSV as a DataFrame: BOM and spaces around header names and text cells removed."""
+    path = Path(path)
+    if not path.exists():
+        raise ValueError(f"path = {str(path)!r} does not exist")
+    try:
+        df = pd.read_csv(path, encoding="utf-8-sig", skipinitialspace=True, **kwargs)
+    except (UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{path.name}: cannot be read as a UTF-8 CSV table ({exc})") from None
+    df.columns = [str(c).strip() for c in df.columns]
+    if len(set(df.columns)) != len(df.columns):
+        raise ValueError(f"{path.name}: repeated column names {list(df.columns)}")
+    for c in df.columns:
+        if not pd.api.types.is_numeric_dtype(df[c]):
+            df[c] = df[c].map(lambda v: v.strip() if isinstance(v, str) else v)
+    return df
 
 
 def table_path(table: str):
@@ -23,7 +46,7 @@ def table_path(table: str):
 
 def load_table(table: str) -> pd.DataFrame:
     """Thesis table ``table`` as a DataFrame, exactly as transcribed."""
-    return pd.read_csv(table_path(table))
+    return read_csv(table_path(table))
 
 
 def natural_frequencies(mode: str) -> pd.Series:
@@ -37,7 +60,7 @@ def natural_frequencies(mode: str) -> pd.Series:
 
 def bearing_load_equations() -> pd.DataFrame:
     """The loads printed as eqs. (9-1)..(9-11) in lbf, indexed by equation number."""
-    return pd.read_csv(paths.THESIS_DATA / "eq_9-1-to-9-11_bearing_loads.csv", dtype={"equation": str}).set_index("equation")
+    return read_csv(paths.THESIS_DATA / "eq_9-1-to-9-11_bearing_loads.csv", dtype={"equation": str}).set_index("equation")
 
 
 def operating_point() -> dict:
@@ -46,7 +69,7 @@ def operating_point() -> dict:
     ``min_gap_deg`` (section 5.4), ``damping_ratio`` (5.5), ``required_life_h`` (8.2) and
     ``bearing_bit_rpm`` (Table 8-5).
     """
-    df = pd.read_csv(paths.THESIS_DATA / "operating_point.csv")
+    df = read_csv(paths.THESIS_DATA / "operating_point.csv")
     return {r.quantity: float(r.value) for r in df.itertuples()}
 
 
@@ -62,7 +85,7 @@ def bit_specification(quantity: str, bound: str = "high") -> float:
 
 def new_model_settings() -> dict:
     """The new model of section 4.4 (``section_4-4_new_model.csv``): {quantity: float}, SI."""
-    df = pd.read_csv(paths.THESIS_DATA / "section_4-4_new_model.csv")
+    df = read_csv(paths.THESIS_DATA / "section_4-4_new_model.csv")
     return {r.quantity: float(r.value) for r in df.itertuples()}
 
 

@@ -19,7 +19,10 @@ def test_success_run_formula_and_its_inverse():
 
 def test_test_plan_reproduces_field_conditions_and_acceleration():
     p = rig.test_plan(4, 0.9, wob_per_cone_lbf=17700.0, bit_rpm=110.0, seal_pressure_psi=500.0)
-    assert p.press_force_lbf == pytest.approx(17700.0)
+    # the press adds the torque forces' share: the field weight per cone times the front bearing's
+    # field-to-press load ratio (tests/test_corrections.py checks it against eqs. 9-8, 9-10)
+    k = rig.press_equivalence().matching_factors["front"]
+    assert p.press_force_lbf == pytest.approx(17700.0 * k, rel=1e-12) and 1.45 < k < 1.46
     assert p.cone_rpm == pytest.approx(220.0)
     assert p.drum_pressure_psi == pytest.approx(500.0)
     fast = rig.test_plan(4, 0.9, load_factor=1.5)

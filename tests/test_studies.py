@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import bitlab
+from bitlab.vibration.energy import energy_model
 from bitlab.patterns.composite import CompositeObjective, Term
 from bitlab.thesis import studies as st
 from bitlab.vibration.excitation import even_row
@@ -49,7 +50,9 @@ def test_whole_bit_superposition(thesis):
     assert np.allclose(ang, np.sort(np.r_[even_row(4), even_row(4) + 45.0]))
     # two cones in phase = one row of doubled impulses: energy x 4
     e1 = bitlab.energy_rms(thesis, "axial", even_row(6), 90.0)
-    e2 = bitlab.energy_rms(thesis, "axial", st.whole_bit_angles([even_row(6)], (0.0, 0.0)), 90.0)
+    # coincident impulses are refused by energy_rms (one row has distinct inserts); the model takes them unchecked
+    both = st.whole_bit_angles([even_row(6)], (0.0, 0.0))[None, :]
+    e2 = energy_model(thesis, "axial").rms_batch(both, 90.0, validate=False)[0]
     assert e2 == pytest.approx(4 * e1, rel=1e-9)
 
 

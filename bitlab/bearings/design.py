@@ -5,7 +5,12 @@ the loads of eqs. (9-8)..(9-11) from Table 8-1 with bitlab's load model.
 
 Design search. Variables per bearing: mean diameter, cone angle, roller angle (cup =
 cone + roller angle), roller length, small-end roller diameter; the roller count is the
-largest that fits. Assumed cone-cavity limit (the insert holes bound the cavity, section
+largest that leaves room for a cage between neighbouring rollers: a clearance of at least
+the cage web at both roller ends (:func:`bitlab.bearings.cages.max_rollers_with_web`). The
+default web is the wall of the thicker of chapter 9's two cages, the moulded glass-fibre one
+of Table 9-3 (0.1 in; the stamped steel cage's sheet is 0.0209 in): a cage bar cannot be
+thinner than the wall it is made of, and the thesis's own back bearing, designed for these
+cages, leaves 0.115 in between its 14 rollers. Assumed cone-cavity limit (the insert holes bound the cavity, section
 8.5, and the thesis's designs were found against it): each bearing's envelope radius d'_max
 may not exceed that of the thesis's design, and the two roller lengths together may not
 exceed the thesis's 1.8 inch. Constraints: static safety factor >= ``min_safety`` for both,
@@ -21,14 +26,15 @@ import numpy as np
 import scipy.optimize
 
 from . import cone_loads
+from .cages import DEFAULT_CAGE, cage_wall_thickness_m, max_rollers_with_web
 from .rating import ISO, RatingAssumptions, TaperedRollerBearing
-from ..checks import check_positive
+from ..checks import check_nonnegative, check_positive, check_seed
 from ..data import bearing_load_equations, bit_specification, load_table
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
 from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
-__all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM", "design_search",
-           "thesis_bearings", "thesis_loads"]
+__all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DEFAULT_CAGE", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM",
+           "cage_wall_thickness_m", "design_search", "thesis_bearings", "thesis_loads"]
 
 REQUIRED_HOURS = REQUIRED_LIFE_H      #: section 8.2 (from :mod:`bitlab.defaults`)
 THESIS_BIT_RPM = BEARING_BIT_RPM      #: Table 8-5 (from :mod:`bitlab.defaults`)
@@ -70,9 +76,12 @@ def _make(x, assumptions):
     return TaperedRollerBearing(inch_to_m(dm), ai, ai + ar, inch_to_m(l), inch_to_m(dmin), 1, 1, assumptions)
 
 
-def _with_max_rollers(b: TaperedRollerBearing) -> TaperedRollerBearing:
+def _with_max_rollers(b: TaperedRollerBearing, web_m: float) -> TaperedRollerBearing:
+    z = max_rollers_with_web(b, web_m)
+    if z < 2:
+        raise ValueError("no room for two rollers and the cage")
     return TaperedRollerBearing(b.mean_diameter_m, b.cone_angle_deg, b.cup_angle_deg, b.roller_length_m,
-                                b.roller_min_diameter_m, b.max_rollers, b.rows, b.assumptions, b.name)
+                                b.roller_min_diameter_m, z, b.rows, b.assumptions, b.name)
 
 
 @dataclass(frozen=True)
@@ -86,6 +95,8 @@ class DesignResult:
     front_s0: float
     back_s0: float
     min_safety: float
+    cage_web_m: float = 0.0
+    seed: int = 0
 
 
 # bounds in inch and degrees: mean diameter, cone angle, roller angle, roller length, small roller diameter
@@ -94,21 +105,34 @@ BOUNDS_BACK = [(2.0, 3.5), (10.0, 30.0), (0.5, 6.0), (0.3, 1.5), (0.2, 0.8)]
 
 
 def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, popsize: int = 20,
-                  assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float = 1.8) -> DesignResult:
-    """Maximise the front bearing's life under the cavity limit (module docstring)."""
+                  assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float = 1.8,
+                  cage_web_m: float | None = None) -> DesignResult:
+    """Maximise the front bearing's life under the cavity limit and room for a cage (module docstring).
+
+    ``cage_web_m``: least clearance between neighbouring rollers (m), default the wall of Table 9-3's
+    moulded cage (0.1 in = 2.54 mm); 0 packs the rollers touching.
+    """
     s_min = check_positive("min_safety", min_safety)
+    seed = check_seed("seed", seed)
+    web = cage_wall_thickness_m() if cage_web_m is None else check_nonnegative("cage_web_m", cage_web_m)
     loads = loads or thesis_loads()
     ref = thesis_bearings(assumptions)
     env_lim = {k: ref[k].envelope_radius_max_m for k in ref}
     lf, lb = loads["front"], loads["back"]
 
+    cache = {}
+
     def build(x):
-        try:
-            f = _with_max_rollers(_make(x[:5], assumptions))
-            b = _with_max_rollers(_make(x[5:], assumptions))
-            return f, b
-        except ValueError:
-            return None
+        key = np.asarray(x, dtype=float).tobytes()
+        if key not in cache:
+            if len(cache) > 64:
+                cache.clear()
+            try:
+                cache[key] = (_with_max_rollers(_make(x[:5], assumptions), web),
+                              _with_max_rollers(_make(x[5:], assumptions), web))
+            except ValueError:
+                cache[key] = None
+        return cache[key]
 
     def objective(x):
         fb = build(x)
@@ -136,4 +160,4 @@ def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, po
     return DesignResult(b, f, f.life_hours(lf.radial_n, lf.axial_n, THESIS_BIT_RPM),
                         b.life_hours(lb.radial_n, lb.axial_n, THESIS_BIT_RPM),
                         f.static_safety_factor(lf.radial_n, lf.axial_n),
-                        b.static_safety_factor(lb.radial_n, lb.axial_n), s_min)
+                        b.static_safety_factor(lb.radial_n, lb.axial_n), s_min, web, seed)

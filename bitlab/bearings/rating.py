@@ -21,11 +21,12 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-import pandas as pd
 
 from .. import paths
+from ..data import read_csv
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
-from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..checks import check_choice, check_instance, check_int, check_nonnegative, check_positive, check_real
+from ..plausibility import check_bearing_angle_deg, check_bearing_length_m, check_modulus_pa
 
 __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
            "equivalent_static_load_n", "fc_factor", "fc_table", "hertz_line_contact", "ISO", "ISO76_STRESS_PA",
@@ -44,7 +45,7 @@ M_TO_MM = 1000.0
 @lru_cache(maxsize=1)
 def fc_table():
     """ISO 281's f_c table for radial roller bearings (``data/reference``): (gamma, f_c) arrays."""
-    df = pd.read_csv(paths.DATA / "reference" / "iso281_fc_radial_roller.csv")
+    df = read_csv(paths.DATA / "reference" / "iso281_fc_radial_roller.csv")
     return df["gamma"].to_numpy(), df["f_c"].to_numpy()
 
 
@@ -78,8 +79,8 @@ def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rolle
     """Basic dynamic radial load rating, eq. (8-6) / ISO 281 (N).
 
     C_r = b_m f_c (i L_we cos alpha)^(7/9) Z^(3/4) D_we^(29/27), lengths in mm. With
-    ``cos_alpha_in_length=False`` the cos(alpha) inside the length term is left out (the
-    reading that reproduces the thesis's Table 8-5, notebook 08).
+    ``cos_alpha_in_length=False`` the cos(alpha) inside the length term is left out: Table 8-2
+    prints it, but only its omission reproduces the lives of Table 8-5 (notebook 08).
     """
     i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     bm = check_positive("b_m", b_m)
@@ -182,7 +183,7 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
     if inv_r <= 0:
         raise ValueError("radius_1_m and radius_2_m give a non-convex contact (1/R <= 0)")
     R = 1.0 / inv_r
-    e_star = 1.0 / ((1 - nu1**2) / check_positive("e1_pa", e1_pa) + (1 - nu2**2) / check_positive("e2_pa", e2_pa))
+    e_star = 1.0 / ((1 - nu1**2) / check_modulus_pa("e1_pa", e1_pa) + (1 - nu2**2) / check_modulus_pa("e2_pa", e2_pa))
     b = np.sqrt(4.0 * q * R / (np.pi * l * e_star))
     sigma = 2.0 * q / (np.pi * b * l) if q > 0 else 0.0
     return LineContact(float(b), float(sigma), float(R), q, l)
@@ -193,7 +194,7 @@ class RatingAssumptions:
     """The choices a rating needs that the thesis does not state.
 
     ``b_m``: ISO 281 rating factor (1.1 for tapered; 1.0 = ANSI f_cm without it);
-    ``cos_alpha_in_length``: ISO's (i L cos alpha)^(7/9) (True) or (i L)^(7/9) (False, the thesis's reading);
+    ``cos_alpha_in_length``: (i L cos alpha)^(7/9) as ISO and Table 8-2 print it (True), or (i L)^(7/9) (False: Table 8-5);
     ``roller_diameter``: "mean" (D_m, Table 7-3) or "max" (D_max);
     ``contact_angle``: "cup" (alpha_o, ISO's outer raceway) or "cone" (alpha_i).
     """
@@ -210,6 +211,7 @@ class RatingAssumptions:
 
 
 ISO = RatingAssumptions()
+#: Reproduces Table 8-5's lives: the length term without the cos(alpha) that Table 8-2 prints.
 THESIS_READING = RatingAssumptions(cos_alpha_in_length=False)
 
 
@@ -240,14 +242,18 @@ class TaperedRollerBearing:
     name: str = ""
 
     def __post_init__(self):
+        check_instance("assumptions", self.assumptions, RatingAssumptions,
+                       "bitlab.bearings.rating.ISO, THESIS_READING or a RatingAssumptions(...)")
         check_positive("mean_diameter_m", self.mean_diameter_m)
         _angle("cone_angle_deg", self.cone_angle_deg)
         _angle("cup_angle_deg", self.cup_angle_deg)
+        check_bearing_angle_deg("cone_angle_deg", self.cone_angle_deg)
+        check_bearing_angle_deg("cup_angle_deg", self.cup_angle_deg)
+        for n in ("mean_diameter_m", "roller_length_m", "roller_min_diameter_m"):
+            check_bearing_length_m(n, getattr(self, n))
         if self.cup_angle_deg <= self.cone_angle_deg:
             raise ValueError(f"cup_angle_deg = {self.cup_angle_deg!r} must exceed cone_angle_deg = "
                              f"{self.cone_angle_deg!r}; allowed: ({self.cone_angle_deg!r}, 90)")
-        check_positive("roller_length_m", self.roller_length_m)
-        check_positive("roller_min_diameter_m", self.roller_min_diameter_m)
         check_int("rollers", self.rollers, lo=1)
         check_int("rows", self.rows, lo=1)
         if self.r_min_m <= 0:

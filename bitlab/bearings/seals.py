@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import pandas as pd
 
 from .. import paths
+from ..data import read_csv
 from ..units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
 from ..checks import check_real
 
@@ -21,14 +22,14 @@ __all__ = ["catalogue", "elastomers", "SealChoice", "select_seal", "select_seal_
 
 def catalogue() -> pd.DataFrame:
     """The seals (one row each) with their maximum pressure in psi and Pa."""
-    df = pd.read_csv(paths.THESIS_DATA / "table_9-4-9-5_seals.csv")
+    df = read_csv(paths.THESIS_DATA / "table_9-4-9-5_seals.csv")
     df["max_pressure_pa"] = psi_to_pa(df["max_pressure_psi"])
     return df
 
 
 def elastomers() -> pd.DataFrame:
     """Elastomers per seal with their maximum temperature in F and C."""
-    df = pd.read_csv(paths.THESIS_DATA / "table_9-4-9-5_elastomers.csv")
+    df = read_csv(paths.THESIS_DATA / "table_9-4-9-5_elastomers.csv")
     df["max_temperature_c"] = fahrenheit_to_celsius(df["max_temperature_f"])
     return df
 

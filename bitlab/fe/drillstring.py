@@ -23,7 +23,8 @@ import numpy as np
 from . import elements as el
 from ..data import chevallier_properties, new_model_settings
 from ..defaults import MOTIONS
-from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..checks import BadTypeError, check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..plausibility import check_tube_diameter_m, check_tube_material
 
 MODES = MOTIONS  #: alias of :data:`bitlab.defaults.MOTIONS`
 TOP_CONDITIONS = ("clamped", "pinned")
@@ -41,9 +42,7 @@ class Material:
     density_kgm3: float = chevallier_properties("drill_collars")["density"]
 
     def __post_init__(self):
-        check_positive("youngs_modulus_pa", self.youngs_modulus_pa)
-        check_positive("shear_modulus_pa", self.shear_modulus_pa)
-        check_positive("density_kgm3", self.density_kgm3)
+        check_tube_material(self.youngs_modulus_pa, self.shear_modulus_pa, self.density_kgm3)
 
 
 STEEL = Material()
@@ -74,6 +73,7 @@ class Segment:
     def __post_init__(self):
         check_positive("length_m", self.length_m)
         check_positive("outer_diameter_m", self.outer_diameter_m)
+        check_tube_diameter_m("outer_diameter_m", self.outer_diameter_m)
         check_nonnegative("inner_diameter_m", self.inner_diameter_m)
         if self.inner_diameter_m >= self.outer_diameter_m:
             raise ValueError(
@@ -171,6 +171,12 @@ class Drillstring:
     name: str = ""
 
     def __post_init__(self):
+        if isinstance(self.segments, Segment):
+            raise BadTypeError(f"segments = Segment({self.segments.name!r}, ...) is one bitlab.Segment; allowed: a "
+                               "sequence of Segments, e.g. (segment,)")
+        if not hasattr(self.segments, "__iter__") or isinstance(self.segments, (str, bytes)):
+            raise BadTypeError(f"segments = {self.segments!r} is not a sequence of bitlab.Segment; allowed: a "
+                               "sequence of Segments, e.g. (segment,)")
         object.__setattr__(self, "segments", tuple(self.segments))
         object.__setattr__(self, "stabiliser_depths_m", tuple(float(d) for d in self.stabiliser_depths_m))
         object.__setattr__(self, "rigid_bodies", tuple(self.rigid_bodies))

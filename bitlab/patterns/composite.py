@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..checks import check_int, check_positive
+from ..checks import check_int, check_positive, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..vibration.energy import energy_model, reduction_pct
 from ..vibration.excitation import even_row
@@ -131,7 +131,7 @@ class CompositeOptimum:
 def optimise_composite(obj: CompositeObjective, starts=(), random_starts: int = 8, seed: int = 0,
                        maxiter: int = 200) -> CompositeOptimum:
     """SLSQP with the exact gradient from the given starts, the even row (perturbed) and random feasible rows."""
-    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    rng = np.random.default_rng(check_seed("seed", seed))
     track = Tracker(obj)
     n = obj.n
     pool = [np.asarray(s, dtype=float) for s in starts]

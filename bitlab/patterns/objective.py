@@ -14,29 +14,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import check_choice, check_int, check_positive, check_real
+from ..checks import check_choice, check_int
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..vibration.energy import damping_key, energy_model
-from ..vibration.excitation import cyclic_gaps_deg, even_row
+from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, check_min_gap, cyclic_gaps_deg,
+                                   even_row)
+from ..vibration.excitation import check_rpms as check_speeds
 
 __all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repair_row"]
 
 
 def check_rpms(rpm):
-    """One speed or a non-empty list of speeds (rpm), each finite and > 0; returns a tuple of floats."""
-    items = list(rpm) if isinstance(rpm, (list, tuple, np.ndarray)) else [rpm]
-    if len(items) == 0:
-        raise ValueError(f"rpm = {rpm!r} must be one speed or a non-empty list of speeds")
-    out = []
-    for v in items:
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"rpm = {rpm!r} contains {v!r}, which is not a number; allowed: finite speeds > 0 rpm")
-        f = float(v)
-        if not np.isfinite(f) or f <= 0:
-            raise ValueError(f"rpm = {rpm!r} contains {f!r}; allowed: finite speeds > 0 rpm")
-        out.append(f)
-    return tuple(out)
-
+    """One speed or a non-empty list of speeds (rpm), each in (0, MAX_RPM]; returns a tuple of floats
+    (:func:`bitlab.vibration.excitation.check_rpms`)."""
+    return check_speeds(rpm)
 
 
 class GapConstrainedRows:
@@ -53,7 +44,7 @@ class GapConstrainedRows:
 
     def __init__(self, n_inserts: int, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
         self.n = check_int("n_inserts", n_inserts, lo=2)
-        self.gap = check_real("min_gap_deg", min_gap_deg, lo=0.0)
+        self.gap = check_min_gap(min_gap_deg, self.n)
         if self.n * self.gap > 360.0 + 1e-9:
             raise ValueError(f"n_inserts * min_gap_deg = {self.n} * {self.gap:g} = {self.n * self.gap:g} degrees "
                              "exceeds 360; allowed: n_inserts * min_gap_deg <= 360")
@@ -107,10 +98,11 @@ class RowObjective(GapConstrainedRows):
 
     def __init__(self, string, mode: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
+        check_drillstring(string)
         self.mode = check_choice("mode", mode, MOTIONS)
         super().__init__(n_inserts, min_gap_deg)
         self.rpms = check_rpms(rpms)
-        self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+        self.ratio = check_cone_to_bit_ratio(cone_to_bit_ratio)
         self.damping = damping_key(damping)
         self.model = energy_model(string, mode, self.damping)
         self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from ..checks import check_choice, check_int
+from ..checks import check_choice, check_int, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..vibration.excitation import even_row, validate_row
@@ -155,7 +155,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     """
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
-    seed = check_int("seed", seed, lo=0)
+    seed = check_seed("seed", seed)
     obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
     track = Tracker(obj)
     n = obj.n
@@ -181,7 +181,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
         raise RuntimeError("optimiser returned an infeasible row")
-    validate_row(best, obj.gap - 1e-7)
+    validate_row(best, max(obj.gap - 1e-7, 0.0))
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
                       reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,

@@ -1,16 +1,28 @@
 """The experimental rig of chapter 10 as software: parts, a test-plan calculator and a virtual rig.
 
 Test plan. One cone is pressed on the drum base by the hydraulic cylinder while the motor
-turns it in pressurised water. To reproduce the field loads of chapter 8 the press force is
-the weight on bit per cone (Table 8-1: 7,100-17,700 lbf), the cone speed is the field bit
-speed times the cone-to-bit ratio (2, chapter 5), and the drum pressure is the seal's test
-pressure. A zero-failure (success-run, "Weibayes") test of n cones, each run for t hours,
+turns it in pressurised water. The cone speed is the field bit speed times the cone-to-bit
+ratio (2, chapter 5), and the drum pressure is the seal's test pressure.
+
+Press force. The press reproduces the weight on bit (eqs. 9-1..9-3), but not the rotary
+torque's forces on the bearings (eqs. 9-6, 9-7), which add to the field's radial loads
+(eqs. 9-8, 9-10). Pressed with the field's weight per cone alone (17,700 lbf), each bearing
+carries 7,337 lbf radially against 10,656 lbf (front) and 8,649 lbf (back) in the field, so
+the rig would give the front bearing 3.47 times and the back 1.73 times its field life and
+the test would prove too little. :func:`press_equivalence` compares the two per bearing with
+ISO 281's equivalent load P (eq. 8-9); the press force that reproduces the field's P on the
+governing bearing (the one with the largest ratio, the front) is the field weight per cone
+times the *matching factor* P_field / P_press (1.45 at Table 8-1's maximum WOB and torque).
+:func:`test_plan` presses with that force times ``load_factor``.
+
+Duration. A zero-failure (success-run, "Weibayes") test of n cones, each run for t hours,
 demonstrates an L10 life of L at confidence C when the Weibull slope is beta:
 
     t = L (ln(1 - C) / (n ln 0.9))^(1/beta).
 
-Running at a press force k times the field load shortens it by k^(10/3) (the life relation
-L ~ P^(-10/3), eq. 8-5), if the failure mode stays the same.
+Running at ``load_factor`` k times the field-matching press force shortens it by k^(10/3)
+(the life relation L ~ P^(-10/3), eq. 8-5), if the failure mode stays the same; k < 1
+(e.g. the bare weight on bit) lengthens it accordingly.
 
 Weibull slope. beta = 1.5 by default: the dispersion of rolling-bearing fatigue lives that
 ISO 281's life-modification factor a1 (reliability) is built on; 1.1-1.5 is the range usually
@@ -28,12 +40,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..bearings import cone_loads
+from ..bearings.design import thesis_bearings, thesis_loads
+from ..bearings.rating import equivalent_dynamic_load_n
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
 
-__all__ = ["demonstrated_confidence", "LIFE_EXPONENT", "rig_structure", "success_run_hours", "test_plan",
-           "TestPlan", "WEIBULL_SLOPE_BEARINGS"]
+__all__ = ["WEIBULL_SLOPE_BEARINGS", "LIFE_EXPONENT", "success_run_hours", "demonstrated_confidence",
+           "PressEquivalence", "press_equivalence", "TestPlan", "test_plan", "rig_structure"]
 
 WEIBULL_SLOPE_BEARINGS = 1.5
 LIFE_EXPONENT = 10.0 / 3.0
@@ -60,7 +75,62 @@ def demonstrated_confidence(test_hours: float, target_l10_h: float, n_units: int
 
 
 @dataclass(frozen=True)
+class PressEquivalence:
+    """Bearing loads of the rig's press against the field's (N), per bearing ("front", "back").
+
+    ``press`` and ``field`` map each bearing to its :class:`bitlab.bearings.cone_loads.BearingLoads`;
+    ``press_p_n`` and ``field_p_n`` to ISO 281's equivalent dynamic load P (eq. 8-9) at the bearing's
+    contact angle.
+    """
+
+    press_force_n: float
+    press: dict
+    field: dict
+    press_p_n: dict
+    field_p_n: dict
+
+    @property
+    def matching_factors(self) -> dict:
+        """Press force multiplier that gives each bearing its field P (P is linear in the press force)."""
+        return {k: self.field_p_n[k] / self.press_p_n[k] for k in self.field_p_n}
+
+    @property
+    def life_ratios(self) -> dict:
+        """Life in the rig / life in the field, (P_field / P_press)^(10/3), per bearing."""
+        return {k: v**LIFE_EXPONENT for k, v in self.matching_factors.items()}
+
+    @property
+    def governing_bearing(self) -> str:
+        """The bearing the press under-loads most (the largest matching factor)."""
+        f = self.matching_factors
+        return max(f, key=f.get)
+
+
+def press_equivalence(press_force_lbf: float = 17700.0, wob_per_cone_lbf: float = 17700.0,
+                      torque_ftlbf: float = 15300.0) -> PressEquivalence:
+    """The rig's press loads (the press force per cone shared by its two bearings, eqs. 9-1..9-3) against the
+    field's at ``wob_per_cone_lbf`` and rotary torque ``torque_ftlbf`` (eqs. 9-8..9-11, bitlab's cone geometry),
+    for Table 8-4's bearings. Ranges: Table 8-1 (WOB 7,100-17,700 lbf per cone, torque 7,500-15,300 ft-lbf);
+    the press force in (0, 60,000] lbf."""
+    press = check_real("press_force_lbf", press_force_lbf, lo=0.0, hi=60000.0, lo_open=True)
+    wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=7100.0, hi=17700.0)
+    torque = check_real("torque_ftlbf", torque_ftlbf, lo=7500.0, hi=15300.0)
+    field = thesis_loads(3.0 * wob, torque)
+    split = cone_loads.wob_split(lbf_to_n(3.0 * press))
+    on_press = cone_loads.combine(split, 0.0)
+    angles = {k: b.contact_angle_deg for k, b in thesis_bearings().items()}
+    press_loads = {k: on_press for k in field}
+    p_press = {k: equivalent_dynamic_load_n(on_press.radial_n, on_press.axial_n, angles[k]) for k in field}
+    p_field = {k: equivalent_dynamic_load_n(field[k].radial_n, field[k].axial_n, angles[k]) for k in field}
+    return PressEquivalence(lbf_to_n(press), press_loads, field, p_press, p_field)
+
+
+@dataclass(frozen=True)
 class TestPlan:
+    """What the rig applies and for how long. ``press_force_n`` = ``matching_factor`` x ``load_factor`` x the
+    field weight per cone; ``hours_per_cone`` demonstrates the target L10 of the governing bearing;
+    ``life_ratios`` = life in the rig / life in the field per bearing at that press force."""
+
     press_force_n: float
     cone_rpm: float
     drum_pressure_pa: float
@@ -69,6 +139,9 @@ class TestPlan:
     confidence: float
     weibull_slope: float
     load_factor: float
+    matching_factor: float = 1.0
+    governing_bearing: str = "front"
+    life_ratios: dict = None
 
     @property
     def press_force_lbf(self) -> float:
@@ -90,18 +163,26 @@ class TestPlan:
 def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = WEIBULL_SLOPE_BEARINGS,
               target_l10_h: float = 200.0, bit_rpm: float = 110.0, cone_to_bit_ratio: float = 2.0,
               wob_per_cone_lbf: float = 17700.0, seal_pressure_psi: float = 500.0,
-              load_factor: float = 1.0) -> TestPlan:
-    """What the rig must apply, and for how long, to demonstrate the bearing's L10 life.
+              load_factor: float = 1.0, torque_ftlbf: float = 15300.0) -> TestPlan:
+    """What the rig must apply, and for how long, to demonstrate the bearings' L10 life (module docstring).
 
-    ``wob_per_cone_lbf`` must lie in Table 8-1's range 7,100-17,700 lbf (a ``ValueError`` otherwise);
-    ``load_factor`` >= 1 accelerates the test (press force x k, time / k^(10/3)).
+    ``wob_per_cone_lbf`` and ``torque_ftlbf`` are the field's (Table 8-1 ranges 7,100-17,700 lbf and
+    7,500-15,300 ft-lbf; a ``ValueError`` otherwise). The press force is the one that gives the governing
+    bearing its field equivalent load (the weight per cone times :attr:`PressEquivalence.matching_factors`),
+    times ``load_factor`` in [0.5, 3]: k > 1 accelerates the test (time / k^(10/3)), k < 1 slows it.
     """
     wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=7100.0, hi=17700.0)
-    k = check_real("load_factor", load_factor, lo=1.0, hi=3.0)
+    k = check_real("load_factor", load_factor, lo=0.5, hi=3.0)
     rpm = check_positive("bit_rpm", bit_rpm) * check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
     p = check_real("seal_pressure_psi", seal_pressure_psi, lo=0.0, hi=20000.0)
-    hours = success_run_hours(target_l10_h, n_cones, confidence, weibull_slope) / k**LIFE_EXPONENT
-    return TestPlan(lbf_to_n(wob) * k, rpm, psi_to_pa(p), hours, n_cones, confidence, weibull_slope, k)
+    demo = success_run_hours(target_l10_h, n_cones, confidence, weibull_slope)
+    eq = press_equivalence(wob, wob, torque_ftlbf)
+    gov = eq.governing_bearing
+    m = eq.matching_factors[gov]
+    planned = press_equivalence(wob * m * k, wob, torque_ftlbf)
+    hours = demo / k**LIFE_EXPONENT
+    return TestPlan(lbf_to_n(wob * m * k), rpm, psi_to_pa(p), hours, n_cones, confidence, weibull_slope, k, m, gov,
+                    planned.life_ratios)
 
 
 def rig_structure(column_length_m: float = 1.2, lumped_mass_kg: float = 25.0, n_elements: int = 12) -> Drillstring:

@@ -2,8 +2,10 @@
 
 A record is a CSV with a header of ``# key: value`` metadata lines (``units`` for each column,
 ``cone_rpm``, ``source``) followed by a ``time,<signal>`` header row and the samples. The file
-check refuses, with a ``ValueError`` naming the row or field: a missing units entry, non-numeric
-or NaN samples, time that does not increase, or non-uniform sampling.
+check refuses, with a ``ValueError`` naming the row or field: a missing units entry, non-numeric,
+NaN, infinite or implausibly large samples, time that does not increase, or non-uniform sampling
+(relative to the sampling interval, allowing for the stamps' printing resolution). Acceleration
+recorded in g (or mm/s^2, ft/s^2) is converted to m/s^2.
 
 :func:`virtual_record` produces records from bitlab's impulse-train model (a cone row striking
 the drum base of :func:`bitlab.rig.rig_structure`) plus seeded Gaussian sensor noise; such files
@@ -11,6 +13,8 @@ carry ``source: SYNTHETIC`` in their metadata and are never mistaken for measure
 """
 from __future__ import annotations
 
+import io
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,17 +25,33 @@ import scipy.signal
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
-from ..checks import check_int, check_positive, check_real
+from ..checks import check_int, check_positive, check_real, check_seed
 
-__all__ = ["order_spectrum", "read_record", "Record", "rms", "UNIFORM_TOL", "virtual_record", "welch_psd",
-           "write_record"]
+__all__ = ["UNIFORM_REL_TOL", "UNIFORM_TOL", "ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record",
+           "read_record", "write_record", "rms", "welch_psd", "order_spectrum", "virtual_record"]
 
-UNIFORM_TOL = 1e-6
+#: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
+#: this fraction (plus the stamps' own printing resolution, see :func:`read_record`). A data-acquisition
+#: clock is uniform to a few ppm; a dropped or repeated sample changes one step by 100 %.
+UNIFORM_REL_TOL = 1e-3
+UNIFORM_TOL = UNIFORM_REL_TOL          # former name
+#: Signal units read as acceleration, and the factor to m/s^2 (the standard gravity for g, exact).
+ACCELERATION_UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "m/s**2": 1.0, "mm/s^2": 1e-3, "g": 9.80665, "g0": 9.80665,
+                      "ft/s^2": 0.3048, "in/s^2": 0.0254}
+#: Largest plausible acceleration (m/s^2): shock accelerometers reach about 1e5 g = 1e6 m/s^2.
+MAX_ACCELERATION_MS2 = 1e7
+#: Largest magnitude accepted for a signal in any other unit: beyond it squares and PSD sums overflow.
+MAX_SAMPLE_MAGNITUDE = 1e100
+_STAMP = re.compile(r"^\s*[+-]?(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?\s*$")
 
 
 @dataclass
 class Record:
-    """A checked record: time (s), signal (SI unit in ``unit``), metadata dict."""
+    """A checked record: time (s), signal (SI unit in ``unit``), metadata dict.
+
+    Acceleration recorded in another unit (``g``, ``mm/s^2``, ...) is converted to m/s^2 on
+    reading; ``meta["unit_as_recorded"]`` keeps the file's unit.
+    """
 
     t: np.ndarray
     x: np.ndarray
@@ -41,66 +61,173 @@ class Record:
 
     @property
     def fs(self) -> float:
-        return 1.0 / (self.t[1] - self.t[0])
+        """Sampling rate (Hz) from the mean interval over the whole record."""
+        return (len(self.t) - 1) / (self.t[-1] - self.t[0])
 
     @property
     def synthetic(self) -> bool:
         return str(self.meta.get("source", "")).upper().startswith("SYNTHETIC")
 
 
-def read_record(path) -> Record:
-    """Read and check a rig record (module docstring)."""
-    path = Path(path)
+def _stamp_resolution(stamps) -> float:
+    """The printing resolution of decimal time stamps (s): the finest 10^(exponent - decimals) over all stamps.
+
+    The finest, because a writer may drop trailing zeros ("0.5" beside "0.500023"): the stamp with
+    the most digits shows the precision the logger keeps.
+    """
+    finest = np.inf
+    for text in stamps:
+        m = _STAMP.match(str(text))
+        if m is None:
+            continue
+        decimals = len(m.group(2) or "")
+        exponent = int(m.group(3) or 0)
+        finest = min(finest, 10.0 ** (exponent - decimals))
+    return 0.0 if not np.isfinite(finest) else finest
+
+
+def _parse_units(text: str, fname: str) -> dict:
+    units = {}
+    for entry in text.split(","):
+        entry = entry.strip()
+        if not entry:
+            continue
+        if entry.count("=") != 1:
+            raise ValueError(f"{fname}: units entry {entry!r} must be 'column=unit' with one '='; allowed: "
+                             "e.g. '# units: time=s, acceleration=m/s^2'")
+        k, v = (part.strip() for part in entry.split("="))
+        if not k or not v:
+            raise ValueError(f"{fname}: units entry {entry!r} has an empty column or unit; allowed: 'column=unit'")
+        units[k] = v.replace(" ", "")
+    return units
+
+
+def _split_header(lines):
+    """(metadata dict, index of the first sample line) of a record's lines."""
+    meta, body_start = {}, 0
+    for i, line in enumerate(lines):
+        if line.lstrip().startswith("#"):
+            body = line.lstrip()[1:]
+            if ":" in body:
+                k, v = body.split(":", 1)
+                meta[k.strip()] = v.strip()
+        elif line.strip():
+            break
+        body_start = i + 1
+    return meta, body_start
+
+
+def _read_table(path: Path):
+    """(metadata, samples as text DataFrame with stripped column names) of a record file."""
     if not path.exists():
         raise ValueError(f"path = {str(path)!r} does not exist")
-    meta, lines = {}, path.read_text().splitlines()
-    body_start = 0
-    for i, line in enumerate(lines):
-        if line.startswith("#"):
-            if ":" in line:
-                k, v = line[1:].split(":", 1)
-                meta[k.strip()] = v.strip()
-            body_start = i + 1
-        else:
-            break
     try:
-        df = pd.read_csv(path, skiprows=body_start)
+        lines = path.read_text(encoding="utf-8-sig").splitlines()
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path.name}: not UTF-8 text ({exc}); allowed: a UTF-8 CSV record") from None
+    meta, body_start = _split_header(lines)
+    try:
+        df = pd.read_csv(io.StringIO("\n".join(lines[body_start:])), dtype=str, skipinitialspace=True,
+                         keep_default_na=False)
     except Exception as exc:
         raise ValueError(f"{path.name}: cannot parse the samples ({exc})") from None
-    if df.shape[1] != 2 or df.columns[0].strip() != "time":
+    df.columns = [str(c).strip() for c in df.columns]
+    if df.shape[1] != 2 or df.columns[0] != "time":
         raise ValueError(f"{path.name}: expected two columns 'time,<signal>', got {list(df.columns)}")
-    name = df.columns[1].strip()
-    units = dict(u.split("=") for u in meta.get("units", "").replace(" ", "").split(",") if "=" in u)
+    return meta, df
+
+
+def _check_magnitudes(fname, t, x, name, unit, factor):
+    limit = MAX_ACCELERATION_MS2 / factor if factor else MAX_SAMPLE_MAGNITUDE
+    for label, v, lim in (("time", t, 1e9), (name, x, limit)):
+        off = ~np.isfinite(v) | (np.abs(v) > lim)
+        if off.any():
+            row = int(np.flatnonzero(off)[0])
+            why = ("above any accelerometer's range (shock accelerometers reach about 1e5 g = 1e6 m/s^2)"
+                   if label == name and factor else "not finite or beyond the floating-point range the spectra need")
+            raise ValueError(f"{fname}: data row {row + 1}: {label} = {float(v[row])!r} is {why}; allowed: "
+                             f"|{label}| <= {lim:g} {'s' if label == 'time' else unit}")
+
+
+def _check_uniform(fname, t, stamps):
+    if t.size < 16:
+        raise ValueError(f"{fname}: {t.size} samples; allowed: at least 16")
+    dt = np.diff(t)
+    if np.any(dt <= 0):
+        row = int(np.flatnonzero(dt <= 0)[0]) + 2
+        raise ValueError(f"{fname}: time does not increase at data row {row} ({float(t[row - 2]):g} s -> "
+                         f"{float(t[row - 1]):g} s)")
+    step = (t[-1] - t[0]) / (t.size - 1)
+    resolution = _stamp_resolution(stamps)
+    allowed = UNIFORM_REL_TOL * step + resolution + 8 * np.finfo(float).eps * np.abs(t).max()
+    dev = np.abs(dt - step)
+    if dev.max() > allowed:
+        row = int(np.argmax(dev)) + 2
+        raise ValueError(f"{fname}: sampling is not uniform (step at data row {row} is {dt[row - 2]:.6g} s, "
+                         f"mean {step:.6g} s; allowed deviation {allowed:.3g} s = {UNIFORM_REL_TOL:g} of the step "
+                         f"plus the stamps' resolution {resolution:.3g} s)")
+
+
+def read_record(path) -> Record:
+    """Read and check a rig record (module docstring).
+
+    Accepted: a UTF-8 byte-order mark, spaces around header names, metadata keys and units,
+    and time stamps of any printing precision: the sampling is uniform if every step equals
+    the mean step within :data:`UNIFORM_REL_TOL` of it plus the stamps' resolution (a logger
+    that prints 6 decimals has stamps good to 1e-6 s). Refused (``ValueError`` naming the file
+    and the row or field): a missing units entry, non-numeric, NaN or infinite samples,
+    implausible magnitudes (acceleration above :data:`MAX_ACCELERATION_MS2`), time that does
+    not increase, non-uniform sampling.
+    """
+    path = Path(path)
+    meta, df = _read_table(path)
+    name = df.columns[1]
+    units = _parse_units(meta.get("units", ""), path.name)
     if "time" not in units or name not in units:
         raise ValueError(f"{path.name}: metadata 'units' must give time and {name} (e.g. '# units: time=s, {name}=m/s^2')")
     if units["time"] != "s":
         raise ValueError(f"{path.name}: units time={units['time']!r}; allowed: s")
-    vals = df.apply(pd.to_numeric, errors="coerce")
+    vals = df.apply(lambda c: pd.to_numeric(c.str.strip(), errors="coerce"))
     bad = vals.isna().any(axis=1).to_numpy()
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
         raise ValueError(f"{path.name}: data row {row + 1} has a missing or non-numeric value ({df.iloc[row].tolist()})")
     t = vals["time"].to_numpy(float)
     x = vals[name].to_numpy(float)
-    if t.size < 16:
-        raise ValueError(f"{path.name}: {t.size} samples; allowed: at least 16")
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        row = int(np.flatnonzero(dt <= 0)[0]) + 2
-        raise ValueError(f"{path.name}: time does not increase at data row {row} ({float(t[row - 2]):g} s -> "
-                         f"{float(t[row - 1]):g} s)")
-    if np.abs(dt / dt.mean() - 1).max() > UNIFORM_TOL:
-        row = int(np.argmax(np.abs(dt / dt.mean() - 1))) + 2
-        raise ValueError(f"{path.name}: sampling is not uniform (step at data row {row} is {dt[row - 2]:.6g} s, "
-                         f"mean {dt.mean():.6g} s; allowed relative deviation {UNIFORM_TOL:g})")
-    return Record(t, x, name, units[name], meta)
+    unit = units[name]
+    factor = ACCELERATION_UNITS.get(unit)
+    _check_magnitudes(path.name, t, x, name, unit, factor)
+    _check_uniform(path.name, t, df["time"].to_numpy())
+    meta = dict(meta)
+    if factor is not None:          # acceleration: in m/s^2, the file's unit kept if it was another
+        if factor != 1.0:
+            meta["unit_as_recorded"] = unit
+            x = x * factor
+        unit = "m/s^2"
+    return Record(t, x, name, unit, meta)
 
 
 def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
-    """Write a record in the format :func:`read_record` checks (atomically)."""
+    """Write a record in the format :func:`read_record` checks (atomically).
+
+    Time stamps are written with 17 significant digits, so they read back bit for bit and the
+    sampling check holds at any rate; the signal with 10. Non-finite samples are refused.
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.ndim != 1 or x.shape != t.shape:
+        raise ValueError(f"t and x must be 1-D of the same length; got shapes {t.shape} and {x.shape}")
+    for label, v in (("t", t), ("x", x)):
+        if not np.all(np.isfinite(v)):
+            k = int(np.flatnonzero(~np.isfinite(v))[0])
+            raise ValueError(f"{label}[{k}] = {float(v[k])!r} is not finite; allowed: finite samples")
+    if not isinstance(name, str) or not name.strip() or any(c in name for c in ",=\n"):
+        raise ValueError(f"name = {name!r}; allowed: a non-empty column name without ',', '=' or newlines")
+    if not isinstance(unit, str) or not unit.strip() or any(c in unit for c in ",=\n"):
+        raise ValueError(f"unit = {unit!r}; allowed: a non-empty unit without ',', '=' or newlines")
     head = {"units": f"time=s, {name}={unit}", **meta}
     lines = [f"# {k}: {v}" for k, v in head.items()] + [f"time,{name}"]
-    lines += [f"{ti:.9g},{xi:.9g}" for ti, xi in zip(t, x)]
+    lines += [f"{ti:.17g},{xi:.10g}" for ti, xi in zip(t, x)]
     return write_text_atomic(path, "\n".join(lines) + "\n")
 
 
@@ -158,6 +285,7 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     check_positive("duration_s", duration_s)
     check_positive("fs", fs)
     check_real("noise_rms", noise_rms, lo=0.0)
+    check_seed("seed", seed)
     string = string or rig_structure()
     modal = string.modal("axial")
     zeta = as_damping(damping).ratios(modal.omega)

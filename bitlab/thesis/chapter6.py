@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .. import paths
+from ..data import read_csv
 from ..fe.models import thesis_drillstring
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
@@ -69,7 +70,7 @@ def cases() -> list:
 
 
 def _read(name):
-    return pd.read_csv(paths.THESIS_DATA / name, dtype={"pattern": str, "table": str})
+    return read_csv(paths.THESIS_DATA / name, dtype={"pattern": str, "table": str})
 
 
 def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:

@@ -24,7 +24,7 @@ from ..vibration.energy import energy_model
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
 from ..patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
 from ..vibration.energy import reduction_pct
-from ..checks import check_int, check_positive, check_real
+from ..checks import check_int, check_positive, check_real, check_seed
 
 __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "multi_mode_objective",
            "resonance_speeds", "robust_optimum", "speed_map", "tolerance_reductions", "whole_bit_angles",
@@ -71,7 +71,7 @@ def band_objective(string, mode: str, n_inserts: int, rpm_lo: float, rpm_hi: flo
 def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int = 0) -> np.ndarray:
     """Seeded uniform angle errors in [-w, w] (S, N), the first insert (the reference) exact."""
     w = check_real("half_width_deg", half_width_deg, lo=0.0)
-    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    rng = np.random.default_rng(check_seed("seed", seed))
     d = rng.uniform(-w, w, size=(check_int("samples", samples, lo=1), check_int("n_inserts", n_inserts, lo=2)))
     d[:, 0] = 0.0
     return d
@@ -110,7 +110,7 @@ def whole_bit_energy(string, mode: str, rows_per_cone, rpm: float, phase_samples
     """Mean and spread of the whole bit's RMS energy over random cone phases (cones roll independently):
     (mean J, 5th percentile, 95th percentile)."""
     m = energy_model(string, mode, damping_ratio)
-    rng = np.random.default_rng(check_int("seed", seed, lo=0))
+    rng = np.random.default_rng(check_seed("seed", seed))
     vals = []
     for _ in range(check_int("phase_samples", phase_samples, lo=1)):
         ph = np.r_[0.0, rng.uniform(0, 360, 2)]

@@ -36,8 +36,8 @@ import numpy as np
 
 from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
-from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
-                         validate_rows)
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, cone_period_s,
+                         even_row, validate_row, validate_rows)
 from ..checks import check_choice, check_int, check_real
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
@@ -327,7 +327,7 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
     """
-    check_choice("mode", mode, MODES)
+    check_operating_point(string, mode, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
     model = energy_model(string, mode, damping_key(damping_ratio))
     return model.rms(a, rpm, cone_to_bit_ratio)
@@ -337,7 +337,7 @@ def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
-    check_choice("mode", mode, MODES)
+    check_operating_point(string, mode, rpm, cone_to_bit_ratio)
     p = validate_rows(patterns_deg, min_gap_deg)
     model = energy_model(string, mode, damping_key(damping_ratio))
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)

@@ -13,18 +13,80 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import check_int, check_positive, check_real
-from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG
+from ..checks import BadTypeError, check_int, check_real, scalar
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
+from ..fe.drillstring import Drillstring, Segment
+from ..plausibility import MAX_CONE_TO_BIT_RATIO, MAX_RPM
 
-__all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "cone_period_s", "cyclic_gaps_deg", "even_row",
-           "even_spacing_s", "impulse_times_s", "insert_passing_frequency_hz", "resonance_rpm", "validate_row",
-           "validate_rows"]
+__all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "MAX_RPM", "MAX_CONE_TO_BIT_RATIO", "check_rpm",
+           "check_rpms", "check_cone_to_bit_ratio", "check_operating_point", "check_min_gap", "check_drillstring", "cone_period_s",
+           "even_spacing_s", "insert_passing_frequency_hz", "even_row", "cyclic_gaps_deg", "validate_row",
+           "validate_rows", "impulse_times_s", "resonance_rpm"]
+
+
+
+def check_rpm(rpm, name: str = "rpm") -> float:
+    """A speed in rev/min: finite, in (0, :data:`MAX_RPM`]; a 0-d array counts as its scalar."""
+    return check_real(name, rpm, lo=0.0, hi=MAX_RPM, lo_open=True)
+
+
+def check_rpms(rpm, name: str = "rpm") -> tuple:
+    """One speed or a non-empty sequence of speeds (rev/min), each as :func:`check_rpm`; a tuple of floats."""
+    rpm = scalar(rpm)
+    if isinstance(rpm, (str, bytes)):
+        raise BadTypeError(f"{name} = {rpm!r} is a string; allowed: a speed or a list of speeds in "
+                           f"(0, {MAX_RPM:g}] rpm")
+    items = list(np.ravel(rpm)) if isinstance(rpm, (list, tuple, np.ndarray)) else [rpm]
+    if len(items) == 0:
+        raise ValueError(f"{name} = {rpm!r} is empty; allowed: one speed or a non-empty list of speeds in "
+                         f"(0, {MAX_RPM:g}] rpm")
+    out = []
+    for v in items:
+        try:
+            out.append(check_rpm(v, name))
+        except ValueError as err:
+            if len(items) == 1:
+                raise
+            raise type(err)(f"{name} = {rpm!r} contains {v!r}: {err}") from None
+    return tuple(out)
+
+
+def check_cone_to_bit_ratio(ratio, name: str = "cone_to_bit_ratio") -> float:
+    """Cone revolutions per bit revolution, in (0, :data:`MAX_CONE_TO_BIT_RATIO`]."""
+    return check_real(name, ratio, lo=0.0, hi=MAX_CONE_TO_BIT_RATIO, lo_open=True)
+
+
+def check_min_gap(min_gap_deg, n_inserts: int | None = None, name: str = "min_gap_deg") -> float:
+    """A minimum cyclic gap (degrees) in [0, 360 / n_inserts] (n inserts cannot keep larger gaps)."""
+    hi = 360.0 if n_inserts is None or n_inserts < 2 else 360.0 / n_inserts
+    return check_real(name, min_gap_deg, lo=0.0, hi=hi + 1e-9)
+
+
+def check_drillstring(string, name: str = "string") -> Drillstring:
+    """``string`` if it is a :class:`bitlab.Drillstring`; a :class:`BadTypeError` that says how otherwise."""
+    if isinstance(string, Drillstring):
+        return string
+    if isinstance(string, Segment):
+        raise BadTypeError(f"{name} = Segment({string.name!r}, ...) is one bitlab.Segment, not a bitlab.Drillstring; allowed: a "
+                           "Drillstring, e.g. bitlab.Drillstring((segment,)) or bitlab.thesis_drillstring()")
+    raise BadTypeError(f"{name} = {string!r} is not a bitlab.Drillstring (a {type(string).__name__}); allowed: a "
+                       "Drillstring, e.g. bitlab.thesis_drillstring()")
+
+
+def check_operating_point(string, mode: str, rpm, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO) -> None:
+    """The checks every energy entry point makes first: a Drillstring, a vibration mode, one speed and a
+    speed ratio (``ValueError`` / :class:`bitlab.checks.BadTypeError` naming the argument)."""
+    check_drillstring(string)
+    if mode not in MOTIONS:
+        raise ValueError(f"mode = {mode!r} is not one of {sorted(MOTIONS)}")
+    check_rpm(rpm)
+    check_cone_to_bit_ratio(cone_to_bit_ratio)
 
 
 def cone_period_s(rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
     """Cone revolution period T (s), eq. (4-1) with d/D = 1 / cone_to_bit_ratio."""
-    r = check_positive("rpm", rpm)
-    k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+    r = check_rpm(rpm)
+    k = check_cone_to_bit_ratio(cone_to_bit_ratio)
     return 60.0 / (r * k)
 
 
@@ -37,11 +99,11 @@ def even_spacing_s(rpm: float, n_inserts: int, cone_to_bit_ratio: float = DEFAUL
 def insert_passing_frequency_hz(n_inserts: int, rpm, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Impulse rate of an evenly spaced row, N / T (Hz); ``rpm`` may be an array."""
     n = check_int("n_inserts", n_inserts, lo=1)
-    k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
-    rpm = np.asarray(rpm, dtype=float)
-    if np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
-        raise ValueError(f"rpm = {rpm!r} must be finite and > 0")
-    return n * rpm * k / 60.0
+    k = check_cone_to_bit_ratio(cone_to_bit_ratio)
+    if np.ndim(rpm) == 0:
+        return n * check_rpm(rpm) * k / 60.0
+    r = np.asarray(check_rpms(rpm), dtype=float).reshape(np.shape(rpm))
+    return n * r * k / 60.0
 
 
 def even_row(n_inserts: int) -> np.ndarray:
@@ -56,52 +118,82 @@ def cyclic_gaps_deg(angles_deg: np.ndarray) -> np.ndarray:
     return np.diff(np.concatenate([a, a[..., :1] + 360.0], axis=-1), axis=-1)
 
 
+def _angle_array(value, name: str) -> np.ndarray:
+    """``value`` as a float array of angles; a string, non-numeric entries or a ragged batch raise with ``name``."""
+    if isinstance(value, (str, bytes)):
+        raise BadTypeError(f"{name} = {value!r} is a string; allowed: a sequence of angles in degrees, "
+                           "e.g. [0, 120, 240]")
+    try:
+        a = np.asarray(value)
+    except ValueError:
+        lengths = [len(r) if hasattr(r, "__len__") else 1 for r in value]
+        raise ValueError(f"{name} is ragged: its rows have {lengths} angles; allowed: a (B, N) array, every row "
+                         "with the same number N of inserts") from None
+    if a.dtype == object:
+        lengths = sorted({len(r) if hasattr(r, "__len__") else 1 for r in a.ravel()})
+        if a.ndim == 1 and len(lengths) > 1:
+            raise ValueError(f"{name} is ragged: its rows have {lengths} angles; allowed: a (B, N) array, every "
+                             "row with the same number N of inserts")
+    if a.dtype.kind not in "iuf":
+        raise BadTypeError(f"{name} = {value!r} holds {a.dtype} values, not numbers; allowed: angles in degrees "
+                           "(real numbers in [0, 360))")
+    return a.astype(float)
+
+
+def _check_sorted_rows(s: np.ndarray, g: float, name: str, batch: bool) -> None:
+    """Cyclic gaps of sorted rows ``s`` (B, N): every gap > 0 (distinct angles) and >= g."""
+    if s.shape[1] < 2:
+        return
+    gaps = cyclic_gaps_deg(s)
+    b, k = np.unravel_index(np.argmin(gaps), gaps.shape)
+    worst = gaps[b, k]
+    where = f"{name} row {b}" if batch else name
+    n = s.shape[1]
+    if worst <= 0.0:
+        raise ValueError(f"{where}: the angle {s[b, k]:g} degrees appears more than once (the gap after it is 0 degrees); allowed: distinct "
+                         f"angles with every cyclic gap >= min_gap_deg = {g:g} degrees")
+    if worst < g - 1e-9:
+        raise ValueError(f"{where}: the gap from {s[b, k]:g} to {s[b, (k + 1) % n]:g} degrees is {worst:g} "
+                         f"degrees, below min_gap_deg = {g:g}; allowed: every cyclic gap >= {g:g} degrees")
+
+
 def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: str = "angles_deg") -> np.ndarray:
     """Check one insert row and return its angles sorted ascending (degrees).
 
-    Rules (section 5.4): at least one insert; every angle finite and in [0, 360);
-    every cyclic gap between neighbours >= ``min_gap_deg`` (a tolerance of 1e-9
-    degree absorbs rounding). A violation raises ``ValueError`` naming the
-    offending angle or gap.
+    Rules (section 5.4): at least one insert; every angle a finite real in [0, 360);
+    the angles distinct; every cyclic gap between neighbours >= ``min_gap_deg``, itself
+    in [0, 360 / N] (a tolerance of 1e-9 degree absorbs rounding). A violation raises
+    ``ValueError`` (a :class:`bitlab.checks.BadTypeError` for a string or non-numeric
+    entries) naming ``name`` and the offending angle or gap.
     """
-    a = np.asarray(angles_deg, dtype=float)
+    a = _angle_array(angles_deg, name)
     if a.ndim != 1 or a.size < 1:
         raise ValueError(f"{name} must be a 1-D sequence of at least one angle; got shape {a.shape}")
-    g = check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=360.0)
+    g = check_min_gap(min_gap_deg, a.size)
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains a non-finite angle: {a[~np.isfinite(a)][0]!r}")
+        raise ValueError(f"{name} contains a non-finite angle: {a[~np.isfinite(a)][0]!r}; allowed: [0, 360)")
     bad = (a < 0.0) | (a >= 360.0)
     if np.any(bad):
         raise ValueError(f"{name} contains {a[bad][0]!r} degrees; allowed: [0, 360)")
     order = np.sort(a)
-    if a.size > 1:
-        gaps = cyclic_gaps_deg(order)
-        k = int(np.argmin(gaps))
-        if gaps[k] < g - 1e-9:
-            nxt = order[(k + 1) % a.size]
-            raise ValueError(f"{name}: the gap from {order[k]:g} to {nxt:g} degrees is {gaps[k]:g} degrees, below "
-                             f"min_gap_deg = {g:g}; allowed: every cyclic gap >= {g:g} degrees")
+    _check_sorted_rows(order[None, :], g, name, batch=False)
     return order
 
 
-def validate_rows(patterns_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> np.ndarray:
-    """Validate a batch of rows (shape (B, N)); returns them sorted along the last axis."""
-    p = np.asarray(patterns_deg, dtype=float)
+def validate_rows(patterns_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: str = "patterns_deg") -> np.ndarray:
+    """Validate a batch of rows (shape (B, N)) as :func:`validate_row`; returns them sorted along the last axis."""
+    p = _angle_array(patterns_deg, name)
     if p.ndim == 1:
-        return validate_row(p, min_gap_deg)[None, :]
-    if p.ndim != 2 or p.shape[1] < 1:
-        raise ValueError(f"patterns_deg must have shape (B, N) with N >= 1; got shape {p.shape}")
+        return validate_row(p, min_gap_deg, name=name)[None, :]
+    if p.ndim != 2 or p.shape[1] < 1 or p.shape[0] < 1:
+        raise ValueError(f"{name} must have shape (B, N) with B, N >= 1; got shape {p.shape}")
+    g = check_min_gap(min_gap_deg, p.shape[1])
     if not np.all(np.isfinite(p)):
-        raise ValueError("patterns_deg contains a non-finite angle")
+        raise ValueError(f"{name} contains a non-finite angle: {p[~np.isfinite(p)][0]!r}; allowed: [0, 360)")
     if np.any((p < 0.0) | (p >= 360.0)):
-        raise ValueError(f"patterns_deg contains {p[(p < 0) | (p >= 360)][0]!r} degrees; allowed: [0, 360)")
+        raise ValueError(f"{name} contains {p[(p < 0) | (p >= 360)][0]!r} degrees; allowed: [0, 360)")
     s = np.sort(p, axis=1)
-    if s.shape[1] > 1:
-        gaps = cyclic_gaps_deg(s)
-        if np.any(gaps < min_gap_deg - 1e-9):
-            b, k = np.unravel_index(np.argmin(gaps), gaps.shape)
-            raise ValueError(f"patterns_deg row {b}: a gap of {gaps[b, k]:g} degrees after {s[b, k]:g} is below "
-                             f"min_gap_deg = {min_gap_deg:g}")
+    _check_sorted_rows(s, g, name, batch=True)
     return s
 
 
@@ -116,6 +208,6 @@ def resonance_rpm(n_inserts: int, natural_frequencies_hz, cone_to_bit_ratio: flo
     """Bit speeds (rpm) at which the even row's ``harmonic``-th insert-passing harmonic meets each natural frequency."""
     n = check_int("n_inserts", n_inserts, lo=1)
     h = check_int("harmonic", harmonic, lo=1)
-    k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
+    k = check_cone_to_bit_ratio(cone_to_bit_ratio)
     f = np.asarray(natural_frequencies_hz, dtype=float)
     return 60.0 * f / (n * h * k)
