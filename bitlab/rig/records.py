@@ -143,8 +143,12 @@ def _check_magnitudes(fname, t, x, name, unit, factor):
         off = ~np.isfinite(v) | (np.abs(v) > lim)
         if off.any():
             row = int(np.flatnonzero(off)[0])
-            why = ("above any accelerometer's range (shock accelerometers reach about 1e5 g = 1e6 m/s^2)"
-                   if label == name and factor else "not finite or beyond the floating-point range the spectra need")
+            if not np.isfinite(v[row]):
+                why = "not finite"
+            elif label == name and factor:
+                why = "above any accelerometer's range (shock accelerometers reach about 1e5 g = 1e6 m/s^2)"
+            else:
+                why = "beyond the range the RMS and spectra can square without overflow"
             raise ValueError(f"{fname}: data row {row + 1}: {label} = {float(v[row])!r} is {why}; allowed: "
                              f"|{label}| <= {lim:g} {'s' if label == 'time' else unit}")
 
