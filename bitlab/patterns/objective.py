@@ -44,7 +44,7 @@ class GapConstrainedRows:
 
     def __init__(self, n_inserts: int, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
         self.n = check_int("n_inserts", n_inserts, lo=2)
-        self.gap = check_min_gap(min_gap_deg, self.n)
+        self.gap = check_min_gap(min_gap_deg, self.n, count_name="n_inserts")
         if self.n * self.gap > 360.0 + 1e-9:
             raise ValueError(f"n_inserts * min_gap_deg = {self.n} * {self.gap:g} = {self.n * self.gap:g} degrees "
                              "exceeds 360; allowed: n_inserts * min_gap_deg <= 360")

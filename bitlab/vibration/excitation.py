@@ -56,10 +56,25 @@ def check_cone_to_bit_ratio(ratio, name: str = "cone_to_bit_ratio") -> float:
     return check_real(name, ratio, lo=0.0, hi=MAX_CONE_TO_BIT_RATIO, lo_open=True)
 
 
-def check_min_gap(min_gap_deg, n_inserts: int | None = None, name: str = "min_gap_deg") -> float:
-    """A minimum cyclic gap (degrees) in [0, 360 / n_inserts] (n inserts cannot keep larger gaps)."""
+def check_min_gap(min_gap_deg, n_inserts: int | None = None, name: str = "min_gap_deg",
+                  count_name: str | None = None) -> float:
+    """A minimum cyclic gap (degrees) in [0, 360 / n_inserts]: n inserts cannot all keep larger gaps.
+
+    ``count_name`` is the caller's name for the insert count (e.g. ``"n_inserts"``), named in the message.
+    """
     hi = 360.0 if n_inserts is None or n_inserts < 2 else 360.0 / n_inserts
-    return check_real(name, min_gap_deg, lo=0.0, hi=hi + 1e-9)
+    try:
+        return check_real(name, min_gap_deg, lo=0.0, hi=hi + 1e-9)
+    except BadTypeError:
+        raise
+    except ValueError:
+        g = scalar(min_gap_deg)
+        if not (isinstance(g, (int, float)) and np.isfinite(g) and g > hi):
+            raise
+        what = f"{count_name} = {n_inserts}" if count_name else f"a row of {n_inserts} inserts"
+        product = f"{count_name} * {name}" if count_name else f"N * {name}"
+        raise ValueError(f"{name} = {g!r} is outside the allowed range [0, {hi:g}] for {what}: {product} = "
+                         f"{n_inserts} * {g:g} = {n_inserts * g:g} degrees exceeds 360") from None
 
 
 def check_drillstring(string, name: str = "string") -> Drillstring:
