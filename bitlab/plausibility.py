@@ -61,7 +61,8 @@ def check_bearing_angle_deg(name: str, value) -> float:
 
 def check_modulus_pa(name: str, value) -> float:
     """A Young's modulus (Pa) in :data:`CONTACT_MODULUS_RANGE_PA`."""
-    return check_plausible(name, value, *CONTACT_MODULUS_RANGE_PA, "Pa", _MATERIALS, _PA_SLIPS)
+    return check_plausible(name, value, *CONTACT_MODULUS_RANGE_PA, "Pa", "contact materials, glass-fibre cages to "
+                           "tungsten carbide", _PA_SLIPS)
 
 
 def check_tube_material(youngs_modulus_pa, shear_modulus_pa, density_kgm3) -> None:

@@ -47,7 +47,8 @@ def check_rpms(rpm, name: str = "rpm") -> tuple:
         except ValueError as err:
             if len(items) == 1:
                 raise
-            raise type(err)(f"{name} = {rpm!r} contains {v!r}: {err}") from None
+            shown = v.item() if isinstance(v, np.generic) else v
+            raise type(err)(f"{name} = {rpm!r} contains {shown!r}: {err}") from None
     return tuple(out)
 
 
