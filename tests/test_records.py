@@ -57,7 +57,9 @@ def test_bearing_design_result_and_test_plan_round_trip():
     assert back == d and back.front.life_mrev(4.7e4, 2.2e4) == pytest.approx(bs["front"].life_mrev(4.7e4, 2.2e4))
     assert d.to_dict()["front"]["assumptions"]["b_m"] == 1.1
     p = plan.test_plan(4, 0.9)
-    assert _through_json(p) == p and p.to_dict()["press_force_n"] == pytest.approx(78733.52, rel=1e-6)
+    # the press force gives the governing (front) bearing its field load: 1.452 x Table 8-1's 17,700 lbf per cone
+    field = plan.press_equivalence().matching_factors["front"] * 17700.0 * 4.4482216152605
+    assert _through_json(p) == p and p.to_dict()["press_force_n"] == pytest.approx(field, rel=1e-9)
 
 
 def test_optimisation_record_written_and_read(tmp_path):

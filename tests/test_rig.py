@@ -19,7 +19,10 @@ def test_success_run_formula_and_its_inverse():
 
 def test_test_plan_reproduces_field_conditions_and_acceleration():
     p = rig.test_plan(4, 0.9, wob_per_cone_lbf=17700.0, bit_rpm=110.0, seal_pressure_psi=500.0)
-    assert p.press_force_lbf == pytest.approx(17700.0)
+    # the press adds the torque forces' share: the field weight per cone times the front bearing's
+    # field-to-press load ratio (tests/test_corrections.py checks it against eqs. 9-8, 9-10)
+    k = rig.press_equivalence().matching_factors["front"]
+    assert p.press_force_lbf == pytest.approx(17700.0 * k, rel=1e-12) and 1.45 < k < 1.46
     assert p.cone_rpm == pytest.approx(220.0)
     assert p.drum_pressure_psi == pytest.approx(500.0)
     fast = rig.test_plan(4, 0.9, load_factor=1.5)
@@ -86,10 +89,13 @@ def test_order_spectrum_peaks_at_the_insert_order(tmp_path):
 
 
 def test_each_broken_copy_is_refused_with_its_row(tmp_path):
-    """The notebook-10 demonstration: four broken copies, four refusals naming the row or field."""
+    """The notebook-10 demonstration: six broken copies, six refusals naming the row or field."""
     p = _record(tmp_path, noise_rms=0.1, seed=3)
     out = rs.refusals(p, tmp_path)
-    assert list(out) == ["no units", "a NaN", "time going back", "a dropped sample"]
+    assert list(out) == ["no units", "a NaN", "time going back", "a dropped sample", "an infinite sample",
+                         "an absurd sample"]
+    assert "data row 50: acceleration = inf is not finite" in out["an infinite sample"]
+    assert "data row 50: acceleration = 1e+308 is above any accelerometer's range" in out["an absurd sample"]
     assert out["no units"].startswith("broken.csv: metadata 'units' must give time and acceleration")
     assert "data row 50 has a missing or non-numeric value ([0.0099, nan])" in out["a NaN"]
     # data rows 10 and 11 (t = 0.005 s, 0.0055 s at fs = 2000 Hz) swapped

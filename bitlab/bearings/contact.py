@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..checks import check_nonnegative, check_positive
+from ..plausibility import check_modulus_pa
 
 __all__ = ["LineContact", "STEEL_E_PA", "STEEL_NU", "hertz_line_contact"]
 
@@ -48,7 +49,7 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
     if inv_r <= 0:
         raise ValueError("radius_1_m and radius_2_m give a non-convex contact (1/R <= 0)")
     R = 1.0 / inv_r
-    e_star = 1.0 / ((1 - nu1**2) / check_positive("e1_pa", e1_pa) + (1 - nu2**2) / check_positive("e2_pa", e2_pa))
+    e_star = 1.0 / ((1 - nu1**2) / check_modulus_pa("e1_pa", e1_pa) + (1 - nu2**2) / check_modulus_pa("e2_pa", e2_pa))
     b = np.sqrt(4.0 * q * R / (np.pi * l * e_star))
     sigma = 2.0 * q / (np.pi * b * l) if q > 0 else 0.0
     return LineContact(float(b), float(sigma), float(R), q, l)

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from ..checks import check_choice, check_int, renamed_keywords
+from ..checks import check_choice, check_int, check_seed, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
@@ -212,7 +212,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     check_choice("motion", motion, MOTIONS)
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
-    seed = check_int("seed", seed, lo=0)
+    seed = check_seed("seed", seed)
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
     track = Tracker(obj)
     n = obj.n
@@ -238,7 +238,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
         raise RuntimeError("optimiser returned an infeasible row")
-    validate_row(best, obj.gap - 1e-7)
+    validate_row(best, max(obj.gap - 1e-7, 0.0))
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
                       reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,

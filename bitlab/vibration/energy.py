@@ -36,8 +36,8 @@ import numpy as np
 
 from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
-from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
-                         validate_rows)
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, cone_period_s,
+                         even_row, validate_row, validate_rows)
 from ..checks import check_choice, check_int, check_real, renamed_keywords
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
@@ -335,7 +335,7 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     >>> round(bitlab.energy_rms(s, "axial", bitlab.even_row(20), 150.0), 5)
     0.02126
     """
-    check_choice("motion", motion, MODES)
+    check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
     model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms(a, rpm, cone_to_bit_ratio)
@@ -354,7 +354,7 @@ def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping
     patterns_deg : array_like
         Rows of insert angles, degrees, shape (B, N).
     """
-    check_choice("motion", motion, MODES)
+    check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     p = validate_rows(patterns_deg, min_gap_deg)
     model = energy_model(drillstring, motion, damping_key(damping_ratio))
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
