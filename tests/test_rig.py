@@ -97,7 +97,7 @@ def test_each_broken_copy_is_refused_with_its_row(tmp_path):
     assert "data row 50: acceleration = inf is not finite" in out["an infinite sample"]
     assert "data row 50: acceleration = 1e+308 is above any accelerometer's range" in out["an absurd sample"]
     assert out["no units"].startswith("broken.csv: metadata 'units' must give time and acceleration")
-    assert "data row 50 has a missing or non-numeric value ([0.0099, nan])" in out["a NaN"]
+    assert "data row 50 has a missing or non-numeric value (['0.0099', 'nan'])" in out["a NaN"]
     # data rows 10 and 11 (t = 0.005 s, 0.0055 s at fs = 2000 Hz) swapped
     assert "time does not increase at data row 11 (0.0055 s -> 0.005 s)" in out["time going back"]
     assert "sampling is not uniform (step at data row 100 is 0.001 s" in out["a dropped sample"]
