@@ -59,7 +59,7 @@ def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
             v, g = obj.value_and_gradient(row)
             if v[0] < track.best:
                 track.best, track.best_x = float(v[0]), row[0].copy()
-            track.history.append((obj.evaluations, track.best))
+            track.record()
             cache.clear()
             cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
         return cache[key]

@@ -142,13 +142,27 @@ class RowObjective(GapConstrainedRows):
 
 
 class Tracker:
-    """Wraps an objective to record the best value against the evaluation count."""
+    """Wraps an objective to record the best value against the evaluation count.
 
-    def __init__(self, obj: GapConstrainedRows):
+    ``callback(evaluations, best)``, if given, is called after every recorded evaluation (or batch) with
+    the running count and the best objective so far; an exception it raises stops the search and
+    propagates to the caller (cooperative cancel, used by :mod:`bitlab.explore`).
+    """
+
+    def __init__(self, obj: GapConstrainedRows, callback=None):
+        if callback is not None and not callable(callback):
+            raise TypeError(f"callback = {callback!r} is not callable; allowed: None or callback(evaluations, best)")
         self.obj = obj
         self.best = np.inf
         self.best_x = None
         self.history = []
+        self.callback = callback
+
+    def record(self) -> None:
+        """Append (evaluations, best so far) to the history and tell the callback."""
+        self.history.append((self.obj.evaluations, self.best))
+        if self.callback is not None:
+            self.callback(self.obj.evaluations, self.best)
 
     def __call__(self, angles):
         v = self.obj(angles)
@@ -156,7 +170,7 @@ class Tracker:
         if v[k] < self.best:
             self.best = float(v[k])
             self.best_x = np.atleast_2d(angles)[k].copy()
-        self.history.append((self.obj.evaluations, self.best))
+        self.record()
         return v
 
 

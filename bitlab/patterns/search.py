@@ -133,7 +133,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 # ---------------------------------------------------------------------- public call
 def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
+                 callback=None) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy.
 
     Parameters
@@ -148,6 +149,8 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    callback : optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
+        raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
 
     Returns
     -------
@@ -157,7 +160,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
     obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
-    track = Tracker(obj)
+    track = Tracker(obj, callback)
     n = obj.n
     quick = budget == "quick"
     if obj.slack <= 1e-12:

@@ -1,0 +1,177 @@
+"""Shared pieces of the design explorers: labelled inputs with an error line, figure rendering, parsing.
+
+Every input of an explorer is a :class:`Field`: the ipywidgets control, its label, and an HTML line
+beside it that shows the ``ValueError`` message when the value is refused. A figure is drawn on a
+plain :class:`matplotlib.figure.Figure` (no pyplot, so drawing from the optimisation thread is safe)
+and shown as PNG bytes in an :class:`ipywidgets.Image`, which a saved notebook keeps as a static image.
+"""
+from __future__ import annotations
+
+import html
+import inspect
+import io
+import math
+import re
+
+import ipywidgets as w
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["Field", "Panel", "accepts", "error_argument", "nice_ceil", "number_span", "parse_angles", "png_bytes"]
+
+LABEL_WIDTH = "150px"
+_ERROR_STYLE = "color:#b00020;font-size:90%"
+
+
+class Field:
+    """An input control with a label and an error line (``.box`` is what is displayed).
+
+    ``name`` is the argument name a ValueError would mention (e.g. ``"damping_ratio"``); ``aliases``
+    are further names that route to this field (e.g. the SI name of an inch input).
+    """
+
+    def __init__(self, name: str, label: str, widget: w.Widget, aliases=(), unit: str = ""):
+        self.name = name
+        self.aliases = tuple(aliases)
+        self.widget = widget
+        self.error = w.HTML(value="", layout=w.Layout(margin="0 0 0 8px"))
+        self.error.add_class("bitlab-error")
+        self.error.add_class(f"bitlab-error-{name}")
+        widget.add_class(f"bitlab-input-{name}")
+        self.label = w.HTML(value=f"{html.escape(label)}", layout=w.Layout(width=LABEL_WIDTH))
+        parts = [self.label, widget]
+        if unit:
+            parts.append(w.HTML(value=html.escape(unit), layout=w.Layout(margin="0 0 0 4px")))
+        self.box = w.HBox(parts + [self.error])
+
+    @property
+    def value(self):
+        return self.widget.value
+
+    @value.setter
+    def value(self, v):
+        self.widget.value = v
+
+    def show_error(self, message: str) -> None:
+        self.error.value = f'<span style="{_ERROR_STYLE}">{html.escape(message)}</span>'
+
+    def clear(self) -> None:
+        self.error.value = ""
+
+    @property
+    def message(self) -> str:
+        """The error text shown (empty if none)."""
+        return html.unescape(re.sub(r"<[^>]+>", "", self.error.value))
+
+
+def error_argument(message: str, names) -> str | None:
+    """Which of ``names`` the bitlab error ``message`` is about (it starts with the argument's name)."""
+    for name in sorted(names, key=len, reverse=True):
+        if re.match(rf"{re.escape(name)}\b", message):
+            return name
+    return None
+
+
+def accepts(fn, keyword: str) -> bool:
+    """True if callable ``fn`` takes ``keyword`` (by name or through ``**kwargs``)."""
+    try:
+        params = inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        return False
+    return keyword in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
+def parse_angles(text: str, name: str = "angles_deg"):
+    """Angles typed as ``"0, 18, 40.5"`` (commas, semicolons or spaces) -> list of floats (degrees)."""
+    parts = [p for p in re.split(r"[,;\s]+", str(text).strip()) if p]
+    if not parts:
+        raise ValueError(f"{name} = {text!r} is empty; allowed: at least one angle in degrees, e.g. '0, 40, 95'")
+    out = []
+    for p in parts:
+        try:
+            out.append(float(p))
+        except ValueError:
+            raise ValueError(f"{name} = {text!r}: {p!r} is not a number; allowed: angles in degrees separated "
+                             "by commas") from None
+    return out
+
+
+def number_span(key: str, value: float, text: str) -> str:
+    """HTML for a shown number: ``text`` visible, the full-precision value in ``data-value``."""
+    return f'<span class="bitlab-{key}" data-value="{float(value)!r}">{html.escape(text)}</span>'
+
+
+def nice_ceil(x: float) -> float:
+    """The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten that is >= ``x`` (> 0):
+    a stable axis limit that changes only when the data move past it."""
+    if not x > 0 or not math.isfinite(x):
+        return 1.0
+    e = 10.0 ** math.floor(math.log10(x))
+    return next(m * e for m in (1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0) if m * e >= x * (1 - 1e-12))
+
+
+def png_bytes(fig) -> bytes:
+    """PNG bytes of what a figure's Agg canvas holds now (fast zlib level; no software stamp)."""
+    from PIL import Image
+
+    canvas = fig.canvas
+    w_px, h_px = canvas.get_width_height()
+    buf = io.BytesIO()
+    Image.frombuffer("RGBA", (w_px, h_px), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
+        buf, format="png", compress_level=1)
+    return buf.getvalue()
+
+
+class Panel:
+    """One matplotlib axes shown as PNG in an :class:`ipywidgets.Image` (``.image``), redrawn cheaply.
+
+    :meth:`show` redraws the whole *frame* (axes, ticks, the slowly changing artists) only when its key
+    changes; otherwise it restores the cached frame and draws just the *animated* artists over it
+    (blitting), which is what keeps a slider move well under 200 ms on a slow machine.
+    """
+
+    def __init__(self, size, polar: bool = False, dpi: int = 80, **adjust):
+        self.fig = Figure(figsize=size, dpi=dpi)
+        FigureCanvasAgg(self.fig)
+        self.ax = self.fig.add_subplot(1, 1, 1, projection="polar" if polar else None)
+        self.fig.subplots_adjust(**adjust)
+        self.image = w.Image(format="png", layout=w.Layout(width=f"{size[0] * dpi:.0f}px"))
+        self.key = None
+        self.state = None
+        self.artists = []
+        self._background = None
+
+    def _wipe(self):
+        ax = self.ax
+        for artist in list(ax.lines) + list(ax.patches) + list(ax.texts) + list(ax.collections):
+            artist.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        ax.title.set_animated(False)
+
+    def show(self, key, draw_frame, update=None, state=None) -> bool:
+        """Show the panel; ``draw_frame(ax)`` draws the frame and returns the animated artists,
+        ``update(artists)`` sets their data. Nothing is drawn if neither the frame ``key`` nor the
+        animated artists' ``state`` changed. Returns True if the frame was redrawn."""
+        new = key != self.key
+        if not new and state is not None and state == self.state:
+            return False
+        self.state = None
+        if new:
+            self.key = None
+            self._wipe()
+            self.artists = list(draw_frame(self.ax) or [])
+            for a in self.artists:
+                a.set_animated(True)
+            self.fig.canvas.draw()
+            self._background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+            self.key = key
+        else:
+            self.fig.canvas.restore_region(self._background)
+        if update is not None:
+            update(self.artists)
+        for a in self.artists:
+            self.ax.draw_artist(a)
+        self.image.value = png_bytes(self.fig)
+        self.state = state
+        return new

@@ -1,0 +1,46 @@
+"""The JSON record of one row optimisation, exactly as notebook 05 (and so every sweep over it) writes it.
+
+``{"parameters": ..., "result": RowOptimum.to_dict(), "cross_speed_change_pct": {"60": ..., ...},
+"provenance": bitlab.provenance.stamp()}``, in a file named by :func:`bitlab.parameters.slug` of
+mode, n_inserts, rpm, method and seed, written atomically.
+"""
+from __future__ import annotations
+
+import inspect
+from pathlib import Path
+
+from .. import provenance
+from ..parameters import optimisation_parameters, slug
+
+__all__ = ["CROSS_SPEEDS", "optimisation_record", "record_file_name", "write_record"]
+
+#: Speeds (rpm) of the cross-speed changes notebook 05 records, besides the optimised ones.
+CROSS_SPEEDS = (60.0, 75.0, 90.0, 120.0, 150.0)
+
+
+def optimisation_record(string, params: dict, opt) -> dict:
+    """The record of ``opt`` (a :class:`bitlab.RowOptimum`) found with ``params`` on ``string``.
+
+    ``params`` are notebook 05's parameters (mode, n_inserts, rpm, method, seed, min_gap_deg,
+    cone_to_bit_ratio, damping_ratio, budget), checked by :func:`bitlab.parameters.optimisation_parameters`;
+    any further key (e.g. ``pulse_s``) is kept as given.
+    """
+    known = set(inspect.signature(optimisation_parameters).parameters)
+    extra = {k: v for k, v in params.items() if k not in known}
+    p = dict(optimisation_parameters(**{k: v for k, v in params.items() if k not in extra}), **extra)
+    speeds = sorted(set(CROSS_SPEEDS) | set(p["rpm"]))
+    cross = opt.cross_speed(string, speeds)
+    return {"parameters": p, "result": opt.to_dict(), "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()},
+            "provenance": provenance.stamp()}
+
+
+def record_file_name(params: dict) -> str:
+    """``slug`` of mode, n_inserts, rpm, method and seed, plus ``.json`` (notebook 05's naming)."""
+    return slug({k: params[k] for k in ("mode", "n_inserts", "rpm", "method", "seed")}) + ".json"
+
+
+def write_record(record: dict, folder) -> Path:
+    """Write ``record`` atomically into ``folder`` (created) under :func:`record_file_name`; returns the path."""
+    if not str(folder).strip():
+        raise ValueError("folder = '' is empty; allowed: a folder path for the result file")
+    return provenance.write_json_atomic(Path(folder) / record_file_name(record["parameters"]), record)

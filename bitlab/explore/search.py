@@ -1,0 +1,173 @@
+"""The *Optimise* panel of the row explorer: :func:`bitlab.optimise_row` in a background thread.
+
+The search runs with the explorer's current motion, inserts, speed, damping, gap and excitation. A
+progress bar follows the evaluation count (against a rough expected count; it stays below 100 % until
+the search ends). *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
+:class:`OptimisationCancelled` at the next objective evaluation. A finished result becomes the
+explorer's "bitlab optimum" row and can be saved as notebook 05's JSON record (:mod:`.record`).
+"""
+from __future__ import annotations
+
+import html
+import threading
+import time
+from pathlib import Path
+
+import ipywidgets as w
+
+from .. import paths
+from ..optimise import METHODS, optimise_row
+from ..validation import check_choice, check_int
+from .common import accepts
+from .record import optimisation_record, write_record
+
+__all__ = ["OptimisationCancelled", "OptimisePanel", "pulse_kw"]
+
+#: rough evaluation counts (quick, normal budget) of a search, for the progress bar only
+EXPECTED_EVALUATIONS = {"best": (2600, 8000), "ga": (1820, 1820), "de": (9000, 60000), "polish": (400, 1200)}
+
+
+class OptimisationCancelled(Exception):
+    """Raised from the optimisation callback when *Cancel* was pressed."""
+
+
+def pulse_kw(fn, pulse_s, label: str = "contact pulse"):
+    """``{"pulse_s": pulse_s}`` if ``fn`` takes it, ``{}`` for a point impulse (``pulse_s`` None); else ValueError."""
+    if pulse_s is None:
+        return {}
+    if not accepts(fn, "pulse_s"):
+        raise ValueError(f"excitation = {label!r}: {fn.__name__} takes no pulse_s in this bitlab; "
+                         "allowed: 'point impulse'")
+    return {"pulse_s": pulse_s}
+
+
+def _red(text: str) -> str:
+    return f'<span style="color:#b00020">{html.escape(text)}</span>'
+
+
+class OptimisePanel:
+    """Method, budget, seed, *Optimise*, *Cancel*, progress bar, result folder and *Save* (``.widget``).
+
+    ``explorer`` is a :class:`bitlab.explore.RowExplorer`; its ``inputs()`` give the problem and its
+    ``set_optimum(opt, params)`` receives the result.
+    """
+
+    def __init__(self, explorer, results_dir=None):
+        self.explorer = explorer
+        self.method = w.Dropdown(options=METHODS, value="best", description="method", layout=w.Layout(width="180px"))
+        self.budget = w.Dropdown(options=("quick", "normal"), value="quick", description="budget",
+                                 layout=w.Layout(width="180px"))
+        self.seed = w.IntText(value=0, description="seed", layout=w.Layout(width="140px"))
+        self.optimise_button = w.Button(description="Optimise", button_style="primary", icon="play")
+        self.cancel_button = w.Button(description="Cancel", icon="stop", disabled=True)
+        self.progress = w.FloatProgress(value=0.0, min=0.0, max=1.0, layout=w.Layout(width="200px"))
+        self.status = w.HTML()
+        self.status.add_class("bitlab-optimise-status")
+        self.folder = w.Text(value=str(results_dir or paths.RESULTS / "explorer"), description="folder",
+                             layout=w.Layout(width="420px"))
+        self.save_button = w.Button(description="Save result", icon="save", disabled=True)
+        self.saved = w.HTML()
+        self.optimise_button.on_click(lambda _: self.start())
+        self.cancel_button.on_click(lambda _: self.cancel())
+        self.save_button.on_click(lambda _: self._save_clicked())
+        self.result = None           # (RowOptimum, parameters) of the last finished search
+        self._thread = None
+        self._cancel = threading.Event()
+        self.widget = w.VBox([w.HBox([self.method, self.budget, self.seed, self.optimise_button, self.cancel_button,
+                                      self.progress, self.status]),
+                              w.HBox([self.folder, self.save_button, self.saved])])
+
+    @property
+    def running(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
+    def start(self, wait: bool = False):
+        """Start the search (nothing if one is running); returns the thread, or None if an input is refused."""
+        if self.running:
+            return self._thread
+        try:
+            v = self.explorer.inputs()
+            method = check_choice("method", self.method.value, METHODS)
+            seed = check_int("seed", self.seed.value, lo=0)
+            budget = check_choice("budget", self.budget.value, ("quick", "normal"))
+            kw = pulse_kw(optimise_row, v["pulse_s"])
+        except (ValueError, TypeError) as exc:
+            self.status.value = _red(str(exc))
+            return None
+        expected = EXPECTED_EVALUATIONS[method][budget == "normal"]
+        self._cancel.clear()
+        self.progress.value, self.progress.bar_style = 0.0, ""
+        self.status.value = "running ..."
+        self.optimise_button.disabled, self.cancel_button.disabled = True, False
+        last = [0.0]
+
+        def callback(evaluations, best):
+            if self._cancel.is_set():
+                raise OptimisationCancelled(f"cancelled after {evaluations} evaluations")
+            now = time.perf_counter()
+            if now - last[0] > 0.1:          # at most 10 progress messages a second
+                last[0] = now
+                self.progress.value = min(0.99, evaluations / expected)
+
+        params = {"mode": v["mode"], "n_inserts": v["n_inserts"], "rpm": [v["rpm"]], "method": method, "seed": seed,
+                  "min_gap_deg": v["min_gap_deg"], "cone_to_bit_ratio": self.explorer.ratio,
+                  "damping_ratio": v["damping_ratio"], "budget": budget, **kw}
+
+        def run():
+            t0 = time.perf_counter()
+            try:
+                opt = optimise_row(self.explorer.string, v["mode"], v["n_inserts"], v["rpm"], method=method,
+                                   seed=seed, min_gap_deg=v["min_gap_deg"], damping_ratio=v["damping_ratio"],
+                                   cone_to_bit_ratio=self.explorer.ratio, budget=budget, callback=callback, **kw)
+            except OptimisationCancelled as exc:
+                self.progress.bar_style = "warning"
+                self.status.value = html.escape(str(exc))
+            except Exception as exc:  # shown, never raised into the kernel
+                self.progress.bar_style = "danger"
+                self.status.value = _red(f"{type(exc).__name__}: {exc}")
+            else:
+                self.result = (opt, params)
+                self.progress.value, self.progress.bar_style = 1.0, "success"
+                self.status.value = (f"reduction {opt.reduction_pct:.2f} % in {opt.evaluations} evaluations, "
+                                     f"{time.perf_counter() - t0:.1f} s")
+                self.save_button.disabled = False
+                try:
+                    self.explorer.set_optimum(opt, params)
+                except Exception as exc:  # pragma: no cover - the explorer shows its own errors
+                    self.status.value += " " + _red(f"{type(exc).__name__}: {exc}")
+            finally:
+                self.optimise_button.disabled, self.cancel_button.disabled = False, True
+
+        self._thread = threading.Thread(target=run, name="bitlab-optimise", daemon=True)
+        self._thread.start()
+        if wait:
+            self._thread.join()
+        return self._thread
+
+    def cancel(self) -> None:
+        """Ask the running search to stop at its next objective evaluation."""
+        self._cancel.set()
+
+    def wait(self, timeout: float | None = None) -> None:
+        """Block until the running search (if any) ends."""
+        if self._thread is not None:
+            self._thread.join(timeout)
+
+    def record(self) -> dict:
+        """The last search as notebook 05's JSON record (parameters, result, cross-speed changes, provenance)."""
+        if self.result is None:
+            raise ValueError("result = None: no optimisation has finished; press Optimise first")
+        opt, params = self.result
+        return optimisation_record(self.explorer.string, params, opt)
+
+    def save(self, folder=None) -> Path:
+        """Write :meth:`record` into ``folder`` (default: the folder field); returns the file."""
+        return write_record(self.record(), self.folder.value if folder is None else folder)
+
+    def _save_clicked(self):
+        try:
+            path = self.save()
+        except (ValueError, OSError) as exc:
+            self.saved.value = _red(str(exc))
+        else:
+            self.saved.value = f"saved {html.escape(str(path))}"
