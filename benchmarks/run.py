@@ -105,7 +105,63 @@ def bench_sweep():
               f"{times[1] / times[2]:.2f} x (target >= 1.7 x)")
 
 
-SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6, "sweep": bench_sweep}
+def bench_explore():
+    """Issue 13: one redraw of the design explorers per widget change (no optimisation), target < 200 ms.
+
+    Each change is timed from setting the widget's value in Python to the end of the observer's redraw
+    (numbers, figures rendered to PNG, HTML): what the kernel spends before the browser gets the update.
+    """
+    import os
+
+    from bitlab.excitation import cyclic_gaps_deg
+    from bitlab.explore import BearingCalculator, RowExplorer
+
+    string = bitlab.thesis_drillstring()
+    ex = RowExplorer(string, mode="axial", n_inserts=20, rpm=150.0, row="thesis", case="150 rpm")
+    rng = np.random.default_rng(0)
+
+    def timed(field, values, widget=ex):
+        ts = []
+        for v in values:
+            t0, c0 = time.perf_counter(), time.process_time()
+            widget.fields[field].value = v
+            ts.append((time.perf_counter() - t0, time.process_time() - c0))
+            if getattr(widget, "shown", None) == {}:
+                raise RuntimeError(f"{field} = {v!r} was refused")
+        return np.array(ts)
+
+    def rows(n, k):
+        out = []
+        while len(out) < k:
+            a = np.sort(np.r_[0.0, rng.uniform(0, 360, n - 1)])
+            if cyclic_gaps_deg(a).min() >= 9.0:
+                out.append(", ".join(f"{x:.1f}" for x in a))
+        return out
+
+    results = {
+        "bit speed slider, 0.5 rpm steps (axial, 20 inserts)": timed("rpm", list(np.arange(140.5, 160.5, 0.5))),
+        "typed row, 8 inserts": timed("angles_deg", rows(8, 15)),
+        "damping ratio": timed("damping_ratio", [0.011, 0.012, 0.015, 0.02, 0.03, 0.01] * 2),
+        "inserts (even row)": None,
+        "motion (lateral / torsional / axial)": None,
+    }
+    ex.fields["row"].value = "even"
+    results["inserts (even row)"] = timed("n_inserts", [6, 10, 14, 20, 12, 8])
+    results["motion (lateral / torsional / axial)"] = timed("mode", ["lateral", "torsional", "axial"] * 3)
+    ex.fields["mode"].value = "lateral"
+    results["bit speed slider, lateral (30 modes)"] = timed("rpm", list(np.arange(100.5, 110.5, 0.5)))
+    calc = BearingCalculator("front")
+    results["bearing: roller length"] = timed("roller_length_in", list(np.linspace(1.0, 1.3, 12)), calc)
+    results["bearing: weight on bit"] = timed("wob_lbf", list(np.linspace(40000, 60000, 12)), calc)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"== explore (issue 13): one redraw per widget change (target < 200 ms); wall clock, and the process's "
+          f"CPU time (what the redraw costs without other users; load average {load:.1f} on {os.cpu_count()} cores)")
+    for name, ts in results.items():
+        print(f"{name:52s} wall median {np.median(ts[:, 0]) * 1e3:6.1f} max {ts[:, 0].max() * 1e3:6.1f} ms | "
+              f"CPU median {np.median(ts[:, 1]) * 1e3:6.1f} max {ts[:, 1].max() * 1e3:6.1f} ms  ({len(ts)} changes)")
+
+
+SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6, "sweep": bench_sweep, "explore": bench_explore}
 
 
 def main(argv):

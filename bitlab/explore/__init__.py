@@ -12,9 +12,10 @@ Every shown number is a bitlab call on the widgets' values (:func:`bitlab.energy
 """
 from .bearings import FROM_WOB, TYPED, BearingCalculator, bearing_numbers
 from .record import optimisation_record, write_record
-from .rows import CASES, IMPULSE, PULSE, ROWS, RowExplorer, pulse_available, stored_optimum
+from .rows import CASES, IMPULSE, PULSE, ROWS, RowExplorer
 from .search import OptimisationCancelled, OptimisePanel
+from .sources import pulse_available, stored_optimum, thesis_case
 
 __all__ = ["BearingCalculator", "RowExplorer", "OptimisePanel", "OptimisationCancelled", "bearing_numbers",
-           "optimisation_record", "write_record", "pulse_available", "stored_optimum", "CASES", "IMPULSE", "PULSE",
+           "optimisation_record", "write_record", "pulse_available", "stored_optimum", "thesis_case", "CASES", "IMPULSE", "PULSE",
            "ROWS", "FROM_WOB", "TYPED"]

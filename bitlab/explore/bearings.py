@@ -77,11 +77,11 @@ class BearingCalculator:
              Field("rollers", "rollers Z", w.IntText(value=10, layout=lay)),
              Field("rows", "rows i", w.IntText(value=1, layout=lay)),
              Field("b_m", "rating factor b_m", ft(1.1)),
-             Field("cos_alpha_in_length", "cos(alpha) in (i L cos a)^(7/9)", w.Checkbox(value=True, indent=False)),
+             Field("cos_alpha_in_length", "cos(alpha) in length term", w.Checkbox(value=True, indent=False)),
              Field("roller_diameter", "rating roller diameter", w.Dropdown(options=("mean", "max", "min"), layout=lay)),
              Field("contact_angle", "contact angle", w.Dropdown(options=("cup", "cone", "mean"), layout=lay))]
         self.fields = {x.name: x for x in f}
-        self.reset_button = w.Button(description="Table 8-4 geometry", icon="undo")
+        self.reset_button = w.Button(description="Table 8-4 geometry", icon="undo", layout=w.Layout(width="200px"))
         self.reset_button.on_click(lambda _: self.load_thesis_geometry())
         self.table = w.HTML()
         self.table.add_class("bitlab-bearing-table")

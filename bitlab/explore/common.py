@@ -41,7 +41,7 @@ class Field:
         self.label = w.HTML(value=f"{html.escape(label)}", layout=w.Layout(width=LABEL_WIDTH))
         parts = [self.label, widget]
         if unit:
-            parts.append(w.HTML(value=html.escape(unit), layout=w.Layout(margin="0 0 0 4px")))
+            parts.append(w.HTML(value=f"<small>{html.escape(unit)}</small>", layout=w.Layout(margin="0 0 0 4px")))
         self.box = w.HBox(parts + [self.error])
 
     @property
@@ -145,6 +145,7 @@ class Panel:
         ax = self.ax
         for artist in list(ax.lines) + list(ax.patches) + list(ax.texts) + list(ax.collections):
             artist.remove()
+        ax.containers.clear()
         if ax.get_legend() is not None:
             ax.get_legend().remove()
         ax.title.set_animated(False)

@@ -17,7 +17,6 @@ result is saved as the JSON record notebook 05 (and so every sweep) writes.
 from __future__ import annotations
 
 import html
-import json
 import threading
 import time
 
@@ -25,47 +24,22 @@ import ipywidgets as w
 import numpy as np
 from matplotlib.ticker import NullLocator
 
-from .. import chapter6, paths
+from .. import chapter6
 from ..drillstring import thesis_drillstring
 from ..energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
 from ..excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, cyclic_gaps_deg,
                           even_row, insert_passing_frequency_hz, resonance_rpm, validate_row)
-from ..optimise import optimise_row
 from ..plotting import plot_build_up, polar_row
 from ..validation import check_choice, check_int, check_positive, check_real
 from .common import Field, Panel, accepts, error_argument, nice_ceil, number_span, parse_angles
 from .search import OptimisePanel, pulse_kw
+from .sources import PrecomputedBuildUps, pulse_available, stored_optimum, thesis_case
 
-__all__ = ["RowExplorer", "IMPULSE", "PULSE", "ROWS", "CASES", "pulse_available", "stored_optimum"]
+__all__ = ["RowExplorer", "IMPULSE", "PULSE", "ROWS", "CASES"]
 
 IMPULSE, PULSE = "point impulse", "contact pulse"
 ROWS = ("even", "thesis", "bitlab optimum", "typed")
 CASES = {"60 rpm": "60", "90 rpm": "90", "150 rpm": "150", "60/75/90 rpm": "60-75-90"}
-def pulse_available() -> bool:
-    """True if this bitlab's :func:`bitlab.energy_rms` and :func:`bitlab.optimise_row` take ``pulse_s``."""
-    return accepts(energy_rms, "pulse_s") and accepts(optimise_row, "pulse_s")
-
-
-def _case(mode: str, n: int, pattern: str):
-    for c in chapter6.cases():
-        if (c.mode, c.n_inserts, c.pattern) == (mode, n, pattern):
-            return c
-    raise ValueError(f"row = 'thesis' with n_inserts = {n}: the thesis (Tables 6-2..6-11) publishes rows of 6 and "
-                     "20 inserts only; allowed: n_inserts 6 or 20")
-
-
-def stored_optimum(mode: str, n_inserts: int, pattern: str):
-    """bitlab's stored chapter-6 optimum (notebook 06, ``results/chapter6_optima.json``) or None."""
-    f = paths.RESULTS / "chapter6_optima.json"
-    try:
-        records = json.loads(f.read_text())
-    except (OSError, ValueError):
-        return None
-    rpms = list(chapter6.RANGE_SPEEDS) if pattern == "60-75-90" else [float(pattern)]
-    for r in records:
-        if r.get("mode") == mode and r.get("n_inserts") == n_inserts and r.get("rpm") == rpms:
-            return np.asarray(r["angles_deg"], dtype=float)
-    return None
 
 
 class RowExplorer:
@@ -78,7 +52,7 @@ class RowExplorer:
     def __init__(self, string=None, *, mode: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
                  damping_ratio: float = 0.01, row: str = "thesis", case: str = "150 rpm", angles: str = "",
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, speed_range=(30.0, 250.0), results_dir=None,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, speeds: int = 120):
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, speeds: int = 160):
         self.string = string if string is not None else thesis_drillstring()
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.n_speeds = check_int("speeds", speeds, lo=10, hi=2000)
@@ -90,7 +64,8 @@ class RowExplorer:
                                                      continuous_update=False, layout=w.Layout(width="320px")), unit="rpm"),
              Field("damping_ratio", "damping ratio", w.FloatText(value=damping_ratio, step=0.001, layout=lay)),
              Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE] if self.pulse else [IMPULSE],
-                                                          value=IMPULSE, layout=lay)),
+                                                          value=IMPULSE, layout=lay),
+                   unit="" if self.pulse else "(contact pulse: once energy_rms takes pulse_s)"),
              Field("pulse_ms", "contact pulse", w.FloatText(value=2.0, step=0.5, layout=lay), aliases=("pulse_s",),
                    unit="ms"),
              Field("row", "row", w.Dropdown(options=ROWS, value=row, layout=lay)),
@@ -105,13 +80,12 @@ class RowExplorer:
         self.fields = {x.name: x for x in f}
         if not self.pulse:
             self.fields["pulse_ms"].box.layout.display = "none"
-            self.fields["excitation"].label.value += " <small>(contact pulse: needs energy_rms(pulse_s=...))</small>"
         self.summary = w.HTML()
         self.summary.add_class("bitlab-row-summary")
         self.status = w.HTML()
-        self.panels = {"polar": Panel((3.4, 3.6), polar=True, left=0.08, right=0.92, bottom=0.14, top=0.84),
-                       "speed": Panel((4.6, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9),
-                       "build": Panel((4.6, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9)}
+        self.panels = {"polar": Panel((3.2, 3.6), polar=True, left=0.1, right=0.9, bottom=0.14, top=0.8),
+                       "speed": Panel((4.4, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9),
+                       "build": Panel((4.4, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9)}
         ax = self.panels["speed"].ax
         ax.set_yscale("log")
         ax.yaxis.set_minor_locator(NullLocator())
@@ -130,7 +104,7 @@ class RowExplorer:
             x.widget.observe(self._on_change, names="value")
         self.widget = w.VBox([w.HTML("<b>Insert-row explorer</b>"), w.HBox([w.VBox([x.box for x in f[:6]]),
                                                                              w.VBox([x.box for x in f[6:]])]),
-                              self.summary, w.HBox([p.image for p in self.panels.values()]), self.search.widget, self.status])
+                              self.summary, w.HBox([p.image for p in self.panels.values()], layout=w.Layout(flex_flow="row wrap")), self.search.widget, self.status])
         self.update()
 
     # ------------------------------------------------------------------ inputs
@@ -158,7 +132,7 @@ class RowExplorer:
         if choice == "even":
             return even_row(n), f"even, {n} inserts"
         if choice == "thesis":
-            case = _case(mode, n, pattern)
+            case = thesis_case(mode, n, pattern)
             return validate_row(chapter6.thesis_pattern(case), gap, name="angles_deg"), f"thesis, Table {case.table}"
         if choice == "bitlab optimum":
             if self.optimum is not None and (self.optimum[0].mode, self.optimum[0].n_inserts) == (mode, n):
@@ -246,21 +220,23 @@ class RowExplorer:
         return {"energy_j": e, "even_energy_j": e0, "reduction_pct": reduction_pct(e, e0)}
 
     def speed_curve(self, v: dict):
-        """(speeds, energy of the row, energy of the even row) over the speed range (cached per row)."""
-        key = (v["mode"], v["n_inserts"], tuple(v["angles_deg"]), v["damping_ratio"], v["pulse_s"], v["speed_range"])
+        """(speeds, energy of the row, energy of the even row) over the speed range (each row's curve cached)."""
+        speeds = np.linspace(*v["speed_range"], self.n_speeds)
+        return (speeds, self._curve(v, speeds, v["angles_deg"]), self._curve(v, speeds, even_row(v["n_inserts"])))
+
+    def _curve(self, v, speeds, angles):
+        key = (v["mode"], tuple(angles), v["damping_ratio"], v["pulse_s"], v["speed_range"], speeds.size)
         if key not in self._curves:
-            speeds = np.linspace(*v["speed_range"], self.n_speeds)
-            rows = np.stack([v["angles_deg"], even_row(v["n_inserts"])])
             args = (v["damping_ratio"], self.ratio)
             if v["pulse_s"] is None or accepts(energy_rms_batch, "pulse_s"):
                 kw = pulse_kw(energy_rms_batch, v["pulse_s"])
-                e = np.array([energy_rms_batch(self.string, v["mode"], rows, r, *args, **kw) for r in speeds])
+                e = [energy_rms_batch(self.string, v["mode"], angles[None, :], r, *args, **kw)[0] for r in speeds]
             else:                  # a bitlab whose energy_rms alone takes the pulse
                 kw = pulse_kw(energy_rms, v["pulse_s"])
-                e = np.array([[energy_rms(self.string, v["mode"], row, r, *args, **kw) for row in rows] for r in speeds])
+                e = [energy_rms(self.string, v["mode"], angles, r, *args, **kw) for r in speeds]
             if len(self._curves) > 64:
                 self._curves.clear()
-            self._curves[key] = (speeds, e[:, 0], e[:, 1])
+            self._curves[key] = np.array(e)
         return self._curves[key]
 
     def _draw(self, v, nums):
@@ -275,7 +251,7 @@ class RowExplorer:
             polar_row(ax, even_row(n), "even", color="0.6", radius=0.7)
             polar_row(ax, a, "row", color="tab:red")
             ax.set_thetagrids(range(0, 360, 90))
-            ax.set_title(title, fontsize=8, y=1.06)
+            ax.set_title(title, fontsize=8, y=1.1)
             ax.legend(fontsize=6, loc="lower left", bbox_to_anchor=(-0.2, -0.2))
             return list(bars.patches) + ax.lines[-2:] + [ax.title]
 
@@ -327,7 +303,7 @@ class RowExplorer:
 
         def build_frame(ax):
             ax.set_prop_cycle(color=["0.55", "tab:red"])
-            plot_build_up(ax, model, rows, rpm, seconds=seconds, cone_to_bit_ratio=self.ratio)
+            plot_build_up(ax, PrecomputedBuildUps(builds, rows), rows, rpm, seconds=seconds, cone_to_bit_ratio=self.ratio)
             ax.set_xlim(0, limits[0])
             ax.set_ylim(0, limits[1])
             ax.set_title("build-up", fontsize=8, y=1.0)

@@ -1,0 +1,54 @@
+"""Where the explorer's rows come from: the thesis's chapter-6 cases, bitlab's stored optima, and what this
+bitlab's energy calls accept (the point impulse always; a contact pulse once ``energy_rms`` takes ``pulse_s``)."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .. import chapter6, paths
+from ..energy import energy_rms
+from ..optimise import optimise_row
+from .common import accepts
+
+__all__ = ["PrecomputedBuildUps", "pulse_available", "stored_optimum", "thesis_case"]
+
+
+def pulse_available() -> bool:
+    """True if this bitlab's :func:`bitlab.energy_rms` and :func:`bitlab.optimise_row` take ``pulse_s``."""
+    return accepts(energy_rms, "pulse_s") and accepts(optimise_row, "pulse_s")
+
+
+def thesis_case(mode: str, n: int, pattern: str):
+    """The chapter-6 case of ``mode``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90")."""
+    for c in chapter6.cases():
+        if (c.mode, c.n_inserts, c.pattern) == (mode, n, pattern):
+            return c
+    raise ValueError(f"row = 'thesis' with n_inserts = {n}: the thesis (Tables 6-2..6-11) publishes rows of 6 and "
+                     "20 inserts only; allowed: n_inserts 6 or 20")
+
+
+def stored_optimum(mode: str, n_inserts: int, pattern: str):
+    """bitlab's stored chapter-6 optimum (notebook 06, ``results/chapter6_optima.json``) or None."""
+    f = paths.RESULTS / "chapter6_optima.json"
+    try:
+        records = json.loads(f.read_text())
+    except (OSError, ValueError):
+        return None
+    rpms = list(chapter6.RANGE_SPEEDS) if pattern == "60-75-90" else [float(pattern)]
+    for r in records:
+        if r.get("mode") == mode and r.get("n_inserts") == n_inserts and r.get("rpm") == rpms:
+            return np.asarray(r["angles_deg"], dtype=float)
+    return None
+
+
+class PrecomputedBuildUps:
+    """Stands in for the energy model in :func:`bitlab.plotting.plot_build_up`: hands back build-ups already computed."""
+
+    def __init__(self, builds: dict, rows: dict):
+        self._by_row = {tuple(np.asarray(rows[k], dtype=float)): b for k, b in builds.items()}
+
+    def build_up(self, angles, rpm, cone_to_bit_ratio, revolutions):
+        b = self._by_row[tuple(np.asarray(angles, dtype=float))]
+        assert len(b.rms) == revolutions, (len(b.rms), revolutions)
+        return b

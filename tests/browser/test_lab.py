@@ -1,0 +1,263 @@
+"""JupyterLab in a real browser (issue 13): the design explorer of notebook 12, driven in headless Chromium.
+
+A ``jupyter lab`` server is started on a free port of 127.0.0.1 with a random token, its root a temporary
+folder holding COPIES of the notebooks (the repository's files are never opened by the server), and every
+Jupyter config, runtime, settings and workspace folder pointed into the same temporary folder. Playwright
+drives the system's Chromium (Playwright's own browser download is not used): run all cells, move the speed
+slider, type a row and a refused damping ratio, and check the numbers the page shows against bitlab computed
+here, independently. The summary notebook (00), if present, must render without error outputs. Screenshots
+go to the test's temporary folder (``--basetemp`` keeps them).
+
+Skipped when Playwright or a Chromium binary is missing (set ``BITLAB_CHROMIUM`` to the binary, or install
+``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+import uuid
+from pathlib import Path
+
+import pytest
+
+import bitlab
+from bitlab import chapter6, paths
+
+CANDIDATES = ("chromium-headless-shell", "chromium", "chromium-browser", "/usr/lib/chromium/chromium-headless-shell",
+              "/usr/lib/chromium/chromium")
+LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+               "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+EXPLORER = "12-design-explorer.ipynb"
+SUMMARY = "00-summary.ipynb"
+
+
+def find_browser() -> str | None:
+    """The Chromium binary to drive: ``BITLAB_CHROMIUM``, else the first candidate found."""
+    env = os.environ.get("BITLAB_CHROMIUM")
+    if env:
+        return env if Path(env).exists() else None
+    for c in CANDIDATES:
+        p = shutil.which(c) or (c if Path(c).is_file() and os.access(c, os.X_OK) else None)
+        if p:
+            return p
+    return None
+
+
+def _playwright_missing() -> bool:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return True
+    return False
+
+
+BROWSER = find_browser()
+_MISSING = "no Chromium binary (install chromium-headless-shell or set BITLAB_CHROMIUM)" if BROWSER is None else \
+    ("playwright is not installed" if _playwright_missing() else None)
+if _MISSING and os.environ.get("BITLAB_REQUIRE_BROWSER") == "1":
+    raise RuntimeError(f"BITLAB_REQUIRE_BROWSER=1 but {_MISSING}")
+pytestmark = [pytest.mark.browser, pytest.mark.skipif(_MISSING is not None, reason=_MISSING or "")]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """A running JupyterLab over copies of the notebooks: yields (base URL, token, root folder, output folder)."""
+    tmp = tmp_path_factory.mktemp("lab")
+    root, out, conf = tmp / "root", tmp / "screenshots", tmp / "config"
+    for d in (root, out, conf / "labconfig"):
+        d.mkdir(parents=True)
+    for name in (EXPLORER, SUMMARY):
+        if (paths.NOTEBOOKS / name).exists():
+            shutil.copy2(paths.NOTEBOOKS / name, root / name)
+    # no news or update checks: nothing but the page talks to the network
+    (conf / "labconfig" / "page_config.json").write_text(json.dumps(
+        {"disabledExtensions": {"@jupyterlab/apputils-extension:announcements": True}}))
+    # every cell in the page (no virtual scrolling), so the test can find the widgets wherever they are
+    settings = tmp / "settings" / "@jupyterlab" / "notebook-extension"
+    settings.mkdir(parents=True)
+    (settings / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
+    port, token = _free_port(), uuid.uuid4().hex
+    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(conf), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
+               JUPYTER_DATA_DIR=str(tmp / "data"),
+               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"),
+               IPYTHONDIR=str(tmp / "ipython"), MPLCONFIGDIR=str(tmp / "mpl"), OPENBLAS_NUM_THREADS="1",
+               OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    cmd = [sys.executable, "-m", "jupyter", "lab", "--no-browser", f"--port={port}", "--ip=127.0.0.1",
+           f"--ServerApp.token={token}", "--ServerApp.open_browser=False", f"--ServerApp.root_dir={root}",
+           "--ServerApp.port_retries=0", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+    if hasattr(os, "getuid") and os.getuid() == 0:
+        cmd.append("--allow-root")
+    log = open(tmp / "jupyter.log", "w")
+    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2) as r:
+                    if r.status == 200:
+                        break
+            except OSError:
+                pass
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"jupyter lab did not start:\n{(tmp / 'jupyter.log').read_text()[-3000:]}")
+            time.sleep(0.3)
+        yield base, token, root, out
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=BROWSER, args=LAUNCH_ARGS, headless=True)
+        try:
+            yield b
+        finally:
+            b.close()
+
+
+def _open(browser, lab, name):
+    base, token, _, _ = lab
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.set_default_timeout(60_000)
+    page.goto(f"{base}/lab/tree/{name}?token={token}&reset")
+    page.locator(".jp-Notebook .jp-Cell").first.wait_for()
+    # the kernel is up when the status bar says so; before that "Run All Cells" does nothing
+    page.locator(".jp-StatusBar-TextItem", has_text=re.compile(r"\|\s*Idle")).first.wait_for(timeout=90_000)
+    return page
+
+
+def _number(page, cls):
+    el = page.locator(f".bitlab-row-summary .bitlab-{cls}").last
+    return float(el.get_attribute("data-value")), el.inner_text()
+
+
+def _wait_summary(page, text):
+    page.locator(".bitlab-row-summary").last.filter(has_text=text).wait_for()
+
+
+def test_explorer_in_jupyterlab(browser, lab, thesis):
+    out = lab[3]
+    page = _open(browser, lab, EXPLORER)
+    try:
+        _drive_explorer(page, out, thesis)
+    except Exception:
+        page.screenshot(path=str(out / "failure.png"))
+        raise
+    finally:
+        page.close()
+
+
+def _drive_explorer(page, out, thesis):
+    page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+    page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
+    summary = page.locator(".bitlab-row-summary .bitlab-energy").last
+    summary.wait_for(timeout=90_000)
+    widget = page.locator(".bitlab-row-summary").last.locator("xpath=ancestor::div[contains(@class,'widget-vbox')][1]")
+    widget.scroll_into_view_if_needed()
+    page.screenshot(path=str(out / "01-lab-explorer-initial.png"))
+
+    # initial state: the thesis's Table 6-9 row, axial, 20 inserts, 150 rpm
+    case = next(c for c in chapter6.cases() if (c.mode, c.n_inserts, c.pattern) == ("axial", 20, "150"))
+    row = chapter6.thesis_pattern(case)
+    e, e_text = _number(page, "energy")
+    assert e == bitlab.energy_rms(thesis, "axial", row, 150.0) and e_text == f"{e:.6g}"
+
+    # move the speed slider: drag its handle to the right, then three arrow-key steps
+    handle = page.locator(".bitlab-input-rpm .noUi-handle").last
+    box = handle.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] / 2 + 40, box["y"] + box["height"] / 2, steps=5)
+    page.mouse.up()
+    handle.focus()
+    for _ in range(3):
+        page.keyboard.press("ArrowRight")
+    readout = page.locator(".bitlab-input-rpm .widget-readout").last
+    deadline = time.monotonic() + 30
+    while True:                     # the summary follows the slider once the kernel has redrawn
+        rpm = float(readout.inner_text())
+        if f", {rpm:g} rpm," in page.locator(".bitlab-row-summary").last.inner_text():
+            break
+        assert time.monotonic() < deadline, "the summary did not follow the slider"
+        time.sleep(0.2)
+    assert rpm != 150.0
+    e, _ = _number(page, "energy")
+    assert e == bitlab.energy_rms(thesis, "axial", row, rpm)
+
+    # type a row of six inserts
+    angles = [0.0, 30.0, 75.0, 130.0, 200.0, 290.0]
+    box = page.locator(".bitlab-input-angles_deg input").last
+    box.fill(", ".join(f"{a:g}" for a in angles))
+    box.press("Enter")
+    _wait_summary(page, "6 inserts")
+    e, e_text = _number(page, "energy")
+    e0 = bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), rpm)
+    red, red_text = _number(page, "reduction")
+    assert e == bitlab.energy_rms(thesis, "axial", angles, rpm) and e_text == f"{e:.6g}"
+    assert red == pytest.approx(100 * (1 - e / e0), rel=1e-12) and red_text == f"{100 * (1 - e / e0):.2f}"
+    assert float(_number(page, "even-energy")[0]) == e0
+    widget.scroll_into_view_if_needed()
+    page.screenshot(path=str(out / "02-lab-explorer-typed-row.png"))
+    widget.screenshot(path=str(out / "03-explorer-widget.png"))
+
+    # a refused value: bitlab's message beside the widget, and the kernel still answers
+    damping = page.locator(".bitlab-input-damping_ratio input").last
+    damping.fill("1.5")
+    damping.press("Enter")
+    err = page.locator(".bitlab-error-damping_ratio").last.filter(has_text="damping_ratio")
+    err.wait_for()
+    with pytest.raises(ValueError) as msg:
+        bitlab.energy_rms(thesis, "axial", angles, rpm, 1.5)
+    assert err.inner_text().strip() == str(msg.value)
+    damping.fill("0.01")
+    damping.press("Enter")
+    page.locator(".bitlab-row-summary .bitlab-energy").last.wait_for()
+    assert _number(page, "energy")[0] == bitlab.energy_rms(thesis, "axial", angles, rpm)
+
+    # the bearing calculator rendered with the front bearing's numbers
+    table = page.locator(".bitlab-bearing-table").last
+    table.scroll_into_view_if_needed()
+    from bitlab.bearing_design import thesis_bearings, thesis_loads
+    ld = thesis_loads()["front"]
+    s0 = float(table.locator(".bitlab-design-S0").get_attribute("data-value"))
+    assert s0 == thesis_bearings()["front"].static_safety_factor(ld.radial_n, ld.axial_n)
+    page.locator(".bitlab-bearing-table").last.locator(
+        "xpath=ancestor::div[contains(@class,'widget-vbox')][1]").screenshot(path=str(out / "04-bearing-calculator.png"))
+    errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
+    assert not [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
+
+
+def test_summary_renders_without_errors(browser, lab):
+    root, out = lab[2], lab[3]
+    if not (root / SUMMARY).exists():
+        pytest.skip(f"notebooks/{SUMMARY} does not exist yet")
+    stored = json.loads((root / SUMMARY).read_text())
+    assert not [o for c in stored["cells"] for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    page = _open(browser, lab, SUMMARY)
+    page.locator(".jp-RenderedMarkdown").first.wait_for()
+    page.screenshot(path=str(out / "05-summary.png"))
+    errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
+    assert not [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
+    page.close()
