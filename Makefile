@@ -1,6 +1,8 @@
 # bitlab: two commands for a new user (see README.md)
 #   make reproduce   install the pinned environment, execute every notebook, regenerate figures/ and results/
 #   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/
+#                    (the JupyterLab browser test runs too when a Chromium is installed; else it is skipped)
+#   make test-browser  only the browser test (tests/browser), verbose
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
@@ -12,7 +14,7 @@ export OPENBLAS_NUM_THREADS = 1
 export OMP_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 
-.PHONY: install reproduce test test-fast lab bench kernel clean
+.PHONY: install reproduce test test-fast test-browser lab bench kernel clean
 
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +32,9 @@ test: $(STAMP)
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests -p no:cacheprovider
+
+test-browser: $(STAMP)
+	$(BIN)/python -m pytest tests/browser -p no:cacheprovider -v -rs
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=notebooks
