@@ -65,7 +65,7 @@ class RowExplorer:
              Field("damping_ratio", "damping ratio", w.FloatText(value=damping_ratio, step=0.001, layout=lay)),
              Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE] if self.pulse else [IMPULSE],
                                                           value=IMPULSE, layout=lay),
-                   unit="" if self.pulse else "(contact pulse: once energy_rms takes pulse_s)"),
+                   unit="" if self.pulse else "(contact pulse: not in this bitlab yet)"),
              Field("pulse_ms", "contact pulse", w.FloatText(value=2.0, step=0.5, layout=lay), aliases=("pulse_s",),
                    unit="ms"),
              Field("row", "row", w.Dropdown(options=ROWS, value=row, layout=lay)),
@@ -84,8 +84,8 @@ class RowExplorer:
         self.summary.add_class("bitlab-row-summary")
         self.status = w.HTML()
         self.panels = {"polar": Panel((3.2, 3.6), polar=True, left=0.1, right=0.9, bottom=0.14, top=0.8),
-                       "speed": Panel((4.4, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9),
-                       "build": Panel((4.4, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9)}
+                       "speed": Panel((4.2, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9),
+                       "build": Panel((4.2, 3.6), left=0.17, right=0.97, bottom=0.14, top=0.9)}
         ax = self.panels["speed"].ax
         ax.set_yscale("log")
         ax.yaxis.set_minor_locator(NullLocator())
@@ -272,12 +272,13 @@ class RowExplorer:
             even, = ax.plot(speeds, e_even, color="0.55", lw=1, label="even row")
             line, = ax.plot(speeds, e_row, color="tab:red", lw=1.2, label="this row")
             fn = self.string.natural_frequencies(mode)
+            top = ax.get_xaxis_transform()
             for h, ls in ((1, ":"), (2, (0, (1, 4)))):
-                for k, r in enumerate(resonance_rpm(n, fn, self.ratio, harmonic=h)):
-                    if speeds[0] <= r <= speeds[-1]:
-                        ax.axvline(r, color="tab:blue", lw=0.8, ls=ls)
-                        if h == 1:
-                            ax.text(r, 1.0, f" f{k + 1}", transform=ax.get_xaxis_transform(), fontsize=6, va="top")
+                r = resonance_rpm(n, fn, self.ratio, harmonic=h)
+                k = np.flatnonzero((r >= speeds[0]) & (r <= speeds[-1]))
+                ax.vlines(r[k], 0.0, 1.0, transform=top, color="tab:blue", lw=0.8, linestyles=[ls])
+                for j in k[:8] if h == 1 else ():          # label the first few modes only: text is slow
+                    ax.text(r[j], 1.0, f" f{j + 1}", transform=top, fontsize=6, va="top")
             ax.set_xlim(speeds[0], speeds[-1])
             ax.set_ylim(10.0 ** decades[0], 10.0 ** decades[1])
             ax.legend(fontsize=6, loc="lower right")
