@@ -113,7 +113,7 @@ def bench_explore():
     """
     import os
 
-    from bitlab.excitation import cyclic_gaps_deg
+    from bitlab.vibration.excitation import cyclic_gaps_deg
     from bitlab.explore import BearingCalculator, RowExplorer
 
     string = bitlab.thesis_drillstring()

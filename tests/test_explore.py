@@ -6,10 +6,12 @@ import numpy as np
 import pytest
 
 import bitlab
-from bitlab import chapter6, paths
-from bitlab.bearing_design import REQUIRED_HOURS, thesis_bearings, thesis_loads
-from bitlab.energy import energy_model
-from bitlab.bearings import RatingAssumptions, TaperedRollerBearing
+from bitlab import paths
+from bitlab.bearings.design import REQUIRED_HOURS, thesis_bearings, thesis_loads
+from bitlab.bearings.rating import RatingAssumptions, TaperedRollerBearing
+from bitlab.thesis import chapter6
+from bitlab.vibration.energy import energy_model
+from bitlab.vibration.excitation import validate_row
 from bitlab.explore import BearingCalculator, RowExplorer, TYPED, pulse_available, stored_optimum
 from bitlab.explore import rows as rows_mod
 from bitlab.explore.common import accepts, nice_ceil, parse_angles
@@ -79,7 +81,7 @@ def test_bad_values_show_bitlabs_message_beside_the_widget(thesis):
     assert ex.fields["damping_ratio"].message == "" and ex.shown["energy_j"] > 0
     ex.fields["angles_deg"].value = "0, 5, 120, 240"               # 5 deg gap under the 9 deg rule
     with pytest.raises(ValueError) as err:
-        bitlab.excitation.validate_row([0, 5, 120, 240], 9.0)
+        validate_row([0, 5, 120, 240], 9.0)
     assert ex.fields["angles_deg"].message == str(err.value)
     ex.fields["angles_deg"].value = "0, ten, 120"
     assert "'ten' is not a number" in ex.fields["angles_deg"].message

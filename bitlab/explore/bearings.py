@@ -17,12 +17,12 @@ import time
 
 import ipywidgets as w
 
-from ..bearing_design import REQUIRED_HOURS, THESIS_BIT_RPM, thesis_bearings, thesis_loads
-from ..bearings import RatingAssumptions, TaperedRollerBearing
-from ..excitation import DEFAULT_CONE_TO_BIT_RATIO
-from ..thesis_data import load_table
-from ..units import inch_to_m, lbf_to_n, m_to_inch, n_to_lbf
-from ..validation import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..bearings.design import thesis_bearings, thesis_loads
+from ..bearings.rating import RatingAssumptions, TaperedRollerBearing
+from ..checks import check_choice, check_int, check_nonnegative, check_positive, check_real
+from ..data import load_table
+from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H, operating_loads
+from ..units import inch_to_m, lbf_to_n, m_to_inch, n_to_lbf, nm_to_ftlbf
 from .common import Field, error_argument, number_span
 
 __all__ = ["BearingCalculator", "FROM_WOB", "TYPED", "bearing_numbers"]
@@ -53,8 +53,11 @@ class BearingCalculator:
     loads eqs. 9-8..9-11 give, and whose Table 8-5 results stand beside the computed ones.
     """
 
-    def __init__(self, bearing: str = "front", *, wob_lbf: float = 53125.0, torque_ftlbf: float = 15300.0,
-                 bit_rpm: float = THESIS_BIT_RPM, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+    def __init__(self, bearing: str = "front", *, wob_lbf: float | None = None, torque_ftlbf: float | None = None,
+                 bit_rpm: float = BEARING_BIT_RPM, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
+        loads = operating_loads()     # Table 8-1's maxima unless given
+        wob_lbf = round(float(n_to_lbf(loads.wob_n)), 6) if wob_lbf is None else wob_lbf
+        torque_ftlbf = round(float(nm_to_ftlbf(loads.torque_nm)), 6) if torque_ftlbf is None else torque_ftlbf
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.table_8_5 = load_table("8-5").set_index("bearing")
         lay = w.Layout(width="160px")
@@ -66,7 +69,7 @@ class BearingCalculator:
              Field("radial_lbf", "radial load", ft(0.0), unit="lbf", aliases=("radial_n",)),
              Field("axial_lbf", "axial load", ft(0.0), unit="lbf", aliases=("axial_n",)),
              Field("bit_rpm", "bit speed", ft(bit_rpm), unit="rpm"),
-             Field("required_hours", "required life", ft(REQUIRED_HOURS), unit="h"),
+             Field("required_hours", "required life", ft(REQUIRED_LIFE_H), unit="h"),
              Field("min_safety", "required S0", ft(1.0)),
              Field("mean_diameter_in", "mean diameter d_m", ft(1.0), unit="in", aliases=("mean_diameter_m",)),
              Field("cone_angle_deg", "cone angle", ft(20.0), unit="deg"),
@@ -207,7 +210,7 @@ class BearingCalculator:
 
     def _table(self, mine, ref, fr, fa, values) -> str:
         t85 = self.table_8_5.loc[self.fields["bearing"].value]
-        same_speed = abs(values["bit_rpm"] - THESIS_BIT_RPM) < 1e-9
+        same_speed = abs(values["bit_rpm"] - BEARING_BIT_RPM) < 1e-9
 
         def cell(prefix, key, value, text):
             return f"<td style='text-align:right;padding:0 10px'>{number_span(f'{prefix}-{key}', value, text)}</td>"

@@ -10,7 +10,7 @@ import inspect
 from pathlib import Path
 
 from .. import provenance
-from ..parameters import optimisation_parameters, slug
+from ..runs.parameters import optimisation_parameters, slug
 
 __all__ = ["CROSS_SPEEDS", "optimisation_record", "record_file_name", "write_record"]
 

@@ -24,16 +24,19 @@ import ipywidgets as w
 import numpy as np
 from matplotlib.ticker import NullLocator
 
-from .. import chapter6
-from ..drillstring import thesis_drillstring
-from ..energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
-from ..excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, cyclic_gaps_deg,
-                          even_row, insert_passing_frequency_hz, resonance_rpm, validate_row)
-from ..plotting import plot_build_up, polar_row
-from ..validation import check_choice, check_int, check_positive, check_real
+from ..checks import check_choice, check_int, check_positive, check_real
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..fe.models import thesis_drillstring
+from ..thesis import chapter6
+from ..vibration.energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
+from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
+                                   validate_row)
+from ..plotting import polar_row
+from ..vibration.plots import plot_build_up
 from .common import Field, Panel, accepts, error_argument, nice_ceil, number_span, parse_angles
 from .search import OptimisePanel, pulse_kw
-from .sources import PrecomputedBuildUps, pulse_available, stored_optimum, thesis_case
+from .sources import (PrecomputedBuildUps, check_n_inserts, check_speed_range, pulse_available, stored_optimum,
+                      thesis_case)
 
 __all__ = ["RowExplorer", "IMPULSE", "PULSE", "ROWS", "CASES"]
 
@@ -50,7 +53,7 @@ class RowExplorer:
     """
 
     def __init__(self, string=None, *, mode: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
-                 damping_ratio: float = 0.01, row: str = "thesis", case: str = "150 rpm", angles: str = "",
+                 damping_ratio: float = DEFAULT_DAMPING_RATIO, row: str = "thesis", case: str = "150 rpm", angles: str = "",
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, speed_range=(30.0, 250.0), results_dir=None,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, speeds: int = 160):
         self.string = string if string is not None else thesis_drillstring()
@@ -171,9 +174,9 @@ class RowExplorer:
         take("damping_ratio", lambda: check_real("damping_ratio", fv["damping_ratio"], lo=0.0, hi=1.0, lo_open=True,
                                                  hi_open=True))
         take("pulse_s", lambda: None if fv["excitation"] == IMPULSE else check_positive("pulse_ms", fv["pulse_ms"]) / 1e3)
-        take("speed_range", lambda: self._speed_range(fv["speed_range"]))
+        take("speed_range", lambda: check_speed_range(fv["speed_range"]))
         if "min_gap_deg" in v and "mode" in v:
-            take("n_inserts", lambda: self._n_inserts(fv["n_inserts"], v["min_gap_deg"]))
+            take("n_inserts", lambda: check_n_inserts(fv["n_inserts"], v["min_gap_deg"]))
             if "n_inserts" in v:
                 take("row", lambda: self._row(v["mode"], v["n_inserts"], v["min_gap_deg"]))
         if errors:
@@ -182,21 +185,6 @@ class RowExplorer:
         v["angles_deg"], v["row_label"] = v.pop("row")
         v["n_inserts"] = int(v["angles_deg"].size)
         return v
-
-    @staticmethod
-    def _n_inserts(n, gap):
-        n = check_int("n_inserts", n, lo=2, hi=200)
-        if n * gap > 360.0 + 1e-9:
-            raise ValueError(f"n_inserts * min_gap_deg = {n} * {gap:g} = {n * gap:g} degrees exceeds 360; "
-                             "allowed: n_inserts * min_gap_deg <= 360")
-        return n
-
-    @staticmethod
-    def _speed_range(r):
-        lo, hi = (check_positive("speed_range", float(x)) for x in r)
-        if hi <= lo:
-            raise ValueError(f"speed_range = {tuple(r)!r} is empty; allowed: low < high (rpm)")
-        return lo, hi
 
     def _route(self, message):
         names = {a: k for k, x in self.fields.items() for a in (k,) + x.aliases}
@@ -240,7 +228,13 @@ class RowExplorer:
         return self._curves[key]
 
     def _draw(self, v, nums):
-        a, n, gap, mode, rpm = v["angles_deg"], v["n_inserts"], v["min_gap_deg"], v["mode"], v["rpm"]
+        self._draw_polar(v)
+        self._draw_speed(v, nums)
+        self._draw_build(v)
+
+    def _draw_polar(self, v):
+        """The row and the even row on a polar axis, one minimum-gap wedge per insert."""
+        a, n, gap = v["angles_deg"], v["n_inserts"], v["min_gap_deg"]
         rad = np.deg2rad(a)
         width = np.deg2rad(max(gap, 0.5))
         title = f"{v['row_label']}\nsmallest gap {cyclic_gaps_deg(a).min():.1f} deg (rule >= {gap:g})"
@@ -264,6 +258,9 @@ class RowExplorer:
 
         self.panels["polar"].show((n, gap), polar_frame, polar_update, state=(tuple(a), title))
 
+    def _draw_speed(self, v, nums):
+        """Steady energy of the row and the even row over the speed range, resonances and the chosen speed."""
+        n, mode, rpm = v["n_inserts"], v["mode"], v["rpm"]
         speeds, e_row, e_even = self.speed_curve(v)
         both = np.r_[e_row, e_even]
         decades = (np.floor(np.log10(both.min())), np.ceil(np.log10(both.max())))
@@ -293,6 +290,9 @@ class RowExplorer:
 
         self.panels["speed"].show((mode, n, v["speed_range"], decades), speed_frame, speed_update)
 
+    def _draw_build(self, v):
+        """Per-revolution RMS energy from rest (plot_build_up) over about five decay times of the slowest mode."""
+        a, n, mode, rpm = v["angles_deg"], v["n_inserts"], v["mode"], v["rpm"]
         model = energy_model(self.string, mode, v["damping_ratio"], **self._model_kw(v["pulse_s"]))
         period = cone_period_s(rpm, self.ratio)
         seconds = max(min(5.0 / float(model.sigma.min()), 300 * period), 5 * period)

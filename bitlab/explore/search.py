@@ -16,8 +16,8 @@ from pathlib import Path
 import ipywidgets as w
 
 from .. import paths
-from ..optimise import METHODS, optimise_row
-from ..validation import check_choice, check_int
+from ..checks import check_choice, check_int
+from ..patterns.search import METHODS, optimise_row
 from .common import accepts
 from .record import optimisation_record, write_record
 
@@ -63,7 +63,7 @@ class OptimisePanel:
         self.progress = w.FloatProgress(value=0.0, min=0.0, max=1.0, layout=w.Layout(width="200px"))
         self.status = w.HTML()
         self.status.add_class("bitlab-optimise-status")
-        self.folder = w.Text(value=str(results_dir or paths.RESULTS / "explorer"), description="folder",
+        self.folder = w.Text(value=str(results_dir or paths.output_dir() / "results" / "explorer"), description="folder",
                              layout=w.Layout(width="420px"))
         self.save_button = w.Button(description="Save result", icon="save", disabled=True)
         self.saved = w.HTML()
@@ -113,36 +113,39 @@ class OptimisePanel:
                   "min_gap_deg": v["min_gap_deg"], "cone_to_bit_ratio": self.explorer.ratio,
                   "damping_ratio": v["damping_ratio"], "budget": budget, **kw}
 
-        def run():
-            t0 = time.perf_counter()
-            try:
-                opt = optimise_row(self.explorer.string, v["mode"], v["n_inserts"], v["rpm"], method=method,
-                                   seed=seed, min_gap_deg=v["min_gap_deg"], damping_ratio=v["damping_ratio"],
-                                   cone_to_bit_ratio=self.explorer.ratio, budget=budget, callback=callback, **kw)
-            except OptimisationCancelled as exc:
-                self.progress.bar_style = "warning"
-                self.status.value = html.escape(str(exc))
-            except Exception as exc:  # shown, never raised into the kernel
-                self.progress.bar_style = "danger"
-                self.status.value = _red(f"{type(exc).__name__}: {exc}")
-            else:
-                self.result = (opt, params)
-                self.progress.value, self.progress.bar_style = 1.0, "success"
-                self.status.value = (f"reduction {opt.reduction_pct:.2f} % in {opt.evaluations} evaluations, "
-                                     f"{time.perf_counter() - t0:.1f} s")
-                self.save_button.disabled = False
-                try:
-                    self.explorer.set_optimum(opt, params)
-                except Exception as exc:  # pragma: no cover - the explorer shows its own errors
-                    self.status.value += " " + _red(f"{type(exc).__name__}: {exc}")
-            finally:
-                self.optimise_button.disabled, self.cancel_button.disabled = False, True
-
-        self._thread = threading.Thread(target=run, name="bitlab-optimise", daemon=True)
+        self._thread = threading.Thread(target=self._run, args=(v, params, callback), name="bitlab-optimise",
+                                        daemon=True)
         self._thread.start()
         if wait:
             self._thread.join()
         return self._thread
+
+    def _run(self, v, params, callback):
+        """The search itself (in the worker thread): result, cancellation or error go to the panel, never raise."""
+        t0 = time.perf_counter()
+        kw = {"pulse_s": params["pulse_s"]} if "pulse_s" in params else {}
+        try:
+            opt = optimise_row(self.explorer.string, v["mode"], v["n_inserts"], v["rpm"], method=params["method"],
+                               seed=params["seed"], min_gap_deg=v["min_gap_deg"], damping_ratio=v["damping_ratio"],
+                               cone_to_bit_ratio=self.explorer.ratio, budget=params["budget"], callback=callback, **kw)
+        except OptimisationCancelled as exc:
+            self.progress.bar_style = "warning"
+            self.status.value = html.escape(str(exc))
+        except Exception as exc:  # shown, never raised into the kernel
+            self.progress.bar_style = "danger"
+            self.status.value = _red(f"{type(exc).__name__}: {exc}")
+        else:
+            self.result = (opt, params)
+            self.progress.value, self.progress.bar_style = 1.0, "success"
+            self.status.value = (f"reduction {opt.reduction_pct:.2f} % in {opt.evaluations} evaluations, "
+                                 f"{time.perf_counter() - t0:.1f} s")
+            self.save_button.disabled = False
+            try:
+                self.explorer.set_optimum(opt, params)
+            except Exception as exc:  # pragma: no cover - the explorer shows its own errors
+                self.status.value += " " + _red(f"{type(exc).__name__}: {exc}")
+        finally:
+            self.optimise_button.disabled, self.cancel_button.disabled = False, True
 
     def cancel(self) -> None:
         """Ask the running search to stop at its next objective evaluation."""

@@ -6,12 +6,15 @@ import json
 
 import numpy as np
 
-from .. import chapter6, paths
-from ..energy import energy_rms
-from ..optimise import optimise_row
+from .. import paths
+from ..patterns.search import optimise_row
+from ..thesis import chapter6
+from ..vibration.energy import energy_rms
+from ..checks import check_int, check_positive
 from .common import accepts
 
-__all__ = ["PrecomputedBuildUps", "pulse_available", "stored_optimum", "thesis_case"]
+__all__ = ["PrecomputedBuildUps", "check_n_inserts", "check_speed_range", "pulse_available", "stored_optimum",
+           "thesis_case"]
 
 
 def pulse_available() -> bool:
@@ -52,3 +55,20 @@ class PrecomputedBuildUps:
         b = self._by_row[tuple(np.asarray(angles, dtype=float))]
         assert len(b.rms) == revolutions, (len(b.rms), revolutions)
         return b
+
+
+def check_n_inserts(n, gap: float) -> int:
+    """Number of inserts, >= 2 and fitting the minimum gap ``gap`` (degrees) around the cone."""
+    n = check_int("n_inserts", n, lo=2, hi=200)
+    if n * gap > 360.0 + 1e-9:
+        raise ValueError(f"n_inserts * min_gap_deg = {n} * {gap:g} = {n * gap:g} degrees exceeds 360; "
+                         "allowed: n_inserts * min_gap_deg <= 360")
+    return n
+
+
+def check_speed_range(r) -> tuple:
+    """(low, high) bit speeds of the speed map (rpm), 0 < low < high."""
+    lo, hi = (check_positive("speed_range", float(x)) for x in r)
+    if hi <= lo:
+        raise ValueError(f"speed_range = {tuple(r)!r} is empty; allowed: low < high (rpm)")
+    return lo, hi

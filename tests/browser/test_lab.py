@@ -28,7 +28,8 @@ from pathlib import Path
 import pytest
 
 import bitlab
-from bitlab import chapter6, paths
+from bitlab import paths
+from bitlab.thesis import chapter6
 
 CANDIDATES = ("chromium-headless-shell", "chromium", "chromium-browser", "/usr/lib/chromium/chromium-headless-shell",
               "/usr/lib/chromium/chromium")
@@ -239,7 +240,7 @@ def _drive_explorer(page, out, thesis):
     # the bearing calculator rendered with the front bearing's numbers
     table = page.locator(".bitlab-bearing-table").last
     table.scroll_into_view_if_needed()
-    from bitlab.bearing_design import thesis_bearings, thesis_loads
+    from bitlab.bearings.design import thesis_bearings, thesis_loads
     ld = thesis_loads()["front"]
     s0 = float(table.locator(".bitlab-design-S0").get_attribute("data-value"))
     assert s0 == thesis_bearings()["front"].static_safety_factor(ld.radial_n, ld.axial_n)
