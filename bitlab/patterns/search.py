@@ -163,6 +163,18 @@ def run_de(track: Tracker, rng_seed: int, maxiter: int, popsize: int):
     return res
 
 
+def _search_polish(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
+    """Method "polish": SLSQP from the (slightly perturbed) even row and random feasible rows."""
+    n = obj.n
+    rng = np.random.default_rng(seed)
+    starts = np.concatenate([even_row(n)[None, :] + np.r_[0, rng.normal(0, 1e-3, n - 1)][None, :],
+                             obj.random_feasible(rng, 4 if quick else 12)])
+    for s in starts:
+        s = np.sort(s)
+        s[0] = 0.0
+        polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
+
+
 def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
     """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows."""
     n = obj.n
@@ -186,7 +198,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 @renamed_keywords(string="drillstring", mode="motion")
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
+                 callback=None) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -202,6 +215,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    callback : optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
+        raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
 
     Examples
     --------
@@ -214,7 +229,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_seed("seed", seed)
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
-    track = Tracker(obj)
+    track = Tracker(obj, callback)
     n = obj.n
     quick = budget == "quick"
     if obj.slack <= 1e-12:
@@ -225,13 +240,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     elif method == "de":
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
-        rng = np.random.default_rng(seed)
-        starts = np.concatenate([even_row(n)[None, :] + np.r_[0, rng.normal(0, 1e-3, n - 1)][None, :],
-                                 obj.random_feasible(rng, 4 if quick else 12)])
-        for s in starts:
-            s = np.sort(s)
-            s[0] = 0.0
-            polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
+        _search_polish(obj, track, seed, quick)
     else:
         _search_best(obj, track, seed, quick)
     best = track.best_x
