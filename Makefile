@@ -1,6 +1,8 @@
 # bitlab: two commands for a new user (see README.md)
 #   make reproduce   install the pinned environment, execute every notebook, regenerate figures/ and results/
 #   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/
+#   make html        build the compendium as a static web site in build/html (offline, nbconvert)
+#   make lab         JupyterLab at the repository root, opened on notebooks/00-summary.ipynb
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
@@ -11,13 +13,20 @@ STAMP  := $(VENV)/.bitlab-installed
 export OPENBLAS_NUM_THREADS = 1
 export OMP_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
+# progress bars off where outputs are stored or compared (their timings would change every run)
+export BITLAB_PROGRESS ?= 0
+# JupyterLab refuses to run as root unless told; containers and CI machines often run as root
+LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-.PHONY: install reproduce test test-fast lab bench kernel clean
+.PHONY: install reproduce test test-fast lab bench kernel clean html check-clean
 
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	# the venv's own python3 kernel: Lab, papermill and nbval kernels all get the pinned BLAS setting
+	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (ipykernel)" \
+		--env OPENBLAS_NUM_THREADS 1 --env OMP_NUM_THREADS 1 --env MKL_NUM_THREADS 1 > /dev/null
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -32,7 +41,14 @@ test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests -p no:cacheprovider
 
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=notebooks
+	BITLAB_PROGRESS=1 $(BIN)/jupyter lab $(LAB_ROOT) --ServerApp.root_dir=. notebooks/00-summary.ipynb
+
+html: $(STAMP)
+	$(BIN)/python -m bitlab.runs.book build --out build/html
+
+# after `make reproduce` on a clean clone: fail if anything but a real result changed
+check-clean:
+	$(BIN)/python .ci/check_clean.py
 
 kernel: $(STAMP)
 	$(BIN)/python -m ipykernel install --user --name bitlab --display-name "Python (bitlab)"
@@ -41,4 +57,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
 clean:
-	rm -rf $(VENV) results/.tmp
+	rm -rf $(VENV) results/.tmp build

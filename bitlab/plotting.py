@@ -1,5 +1,14 @@
-"""Figures: one helper to save them, and the drawings the notebooks share."""
+"""Figures: one helper to save them, a house style, and the drawings the notebooks share.
+
+:func:`save_figure` writes every figure twice, as SVG (for print and the rendered book) and as a 300-dpi
+PNG, deterministically: no dates or software versions in the files, a fixed ``svg.hashsalt``, so a
+re-executed notebook leaves ``git status`` clean unless a figure really changed. Each file carries its
+alt text (PNG ``Description`` chunk, SVG ``<desc>``). :func:`use_style` sets mathtext-friendly fonts;
+:func:`panel_letters` labels the panels (a), (b), ...
+"""
 from __future__ import annotations
+
+import string as _string
 
 import matplotlib
 
@@ -7,19 +16,73 @@ import numpy as np
 
 from . import paths
 
-__all__ = ["draw_drillstring", "plot_mode_shapes", "polar_row", "save_figure", "use_style"]
+__all__ = ["draw_drillstring", "FIGURE_DPI", "FIGURE_FORMATS", "panel_letters", "plot_mode_shapes", "polar_row",
+           "save_figure", "synthetic_mark", "use_style"]
+
+#: Resolution of the PNG copy (dpi).
+FIGURE_DPI = 300
+#: The files :func:`save_figure` writes, in this order (the first is returned).
+FIGURE_FORMATS = ("png", "svg")
 
 
-def save_figure(fig, name: str, dpi: int = 110):
-    """Save ``fig`` as ``figures/<name>.png`` and return the path.
+def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, formats=FIGURE_FORMATS):
+    """Save ``fig`` as ``figures/<name>.svg`` and ``figures/<name>.png`` (``dpi``) and return the PNG path.
 
-    The metadata is stripped of the software version so files are reproducible.
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    name : str
+        Plain file name, with or without ``.png``.
+    dpi : int
+        Resolution of the PNG (default 300).
+    alt : str, optional
+        Alt text stored in the files' description metadata (and listed in ``figures/README.md``).
+    formats : tuple of str
+        Any of "png", "svg", "pdf".
+
+    The files carry no date, no software version and a fixed SVG hash salt, so they are byte-identical
+    from run to run.
     """
     if not name or "/" in name or "\\" in name:
         raise ValueError(f"name = {name!r} must be a plain file name without folders")
-    path = paths.figure_file(name if name.endswith(".png") else name + ".png")
-    fig.savefig(path, dpi=dpi, bbox_inches="tight", metadata={"Software": None})
-    return path
+    if not isinstance(dpi, int) or not 50 <= dpi <= 1200:
+        raise ValueError(f"dpi = {dpi!r}; allowed: an integer in [50, 1200]")
+    bad = [f for f in formats if f not in ("png", "svg", "pdf")]
+    if bad or not formats:
+        raise ValueError(f"formats = {formats!r}; allowed: a non-empty tuple of 'png', 'svg', 'pdf'")
+    stem = name[:-4] if name.endswith(".png") else name
+    meta = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
+            "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}}
+    if alt:
+        meta["png"]["Description"] = alt
+        meta["svg"]["Description"] = alt
+        meta["pdf"]["Subject"] = alt
+    out = []
+    with matplotlib.rc_context({"svg.hashsalt": "bitlab", "svg.fonttype": "path", "pdf.fonttype": 42}):
+        for fmt in formats:
+            path = paths.figure_file(f"{stem}.{fmt}")
+            fig.savefig(path, dpi=dpi, bbox_inches="tight", metadata=meta[fmt], format=fmt)
+            out.append(path)
+    return out[0]
+
+
+def panel_letters(axes, x: float = -0.02, y: float = 1.02, start: int = 0, **kwargs):
+    """Write (a), (b), ... at the top left of each axis in ``axes`` (any nesting); return the letters."""
+    flat = list(np.ravel(np.asarray(axes, dtype=object)))
+    letters = []
+    for i, ax in enumerate(flat):
+        letter = f"({_string.ascii_lowercase[start + i]})"
+        ax.text(x, y, letter, transform=ax.transAxes, ha="right", va="bottom", fontweight="bold",
+                fontsize=kwargs.get("fontsize", 10))
+        letters.append(letter)
+    return letters
+
+
+def synthetic_mark(ax, text: str = "SYNTHETIC"):
+    """A faint diagonal watermark marking a panel whose data are not measurements."""
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", rotation=20, fontsize=22,
+            color="tab:red", alpha=0.18, fontweight="bold", zorder=0)
+    return ax
 
 
 def draw_drillstring(ax, string, title: str | None = None):
@@ -42,7 +105,7 @@ def draw_drillstring(ax, string, title: str | None = None):
     ax.set_ylim(z[-1] * 1.05, -z[-1] * 0.05)
     ax.set_xlim(-3, 6)
     ax.set_xticks([])
-    ax.set_ylabel("depth (m)")
+    ax.set_ylabel(r"depth $z$ (m)")
     ax.set_title(title or string.name, fontsize=9)
     return ax
 
@@ -63,9 +126,11 @@ def plot_mode_shapes(ax, modal, n: int = 4, component: int = 0):
 
 
 def use_style():
-    """A light, consistent style for every notebook figure."""
+    """A light, consistent style for every notebook figure (mathtext in the labels, STIX-like maths)."""
     matplotlib.rcParams.update({"figure.dpi": 90, "axes.grid": True, "grid.alpha": 0.3,
-                                "font.size": 9, "savefig.dpi": 110})
+                                "font.size": 9, "savefig.dpi": FIGURE_DPI, "mathtext.fontset": "dejavusans",
+                                "axes.titlesize": 9, "legend.fontsize": 7, "svg.hashsalt": "bitlab",
+                                "path.simplify": True})
 
 
 def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):

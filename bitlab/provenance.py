@@ -11,8 +11,8 @@ from pathlib import Path
 from . import paths
 from .version import __version__
 
-__all__ = ["BLAS_THREAD_VARIABLES", "PACKAGES", "git_revision", "package_versions", "pin_blas_threads", "stamp",
-           "write_json_atomic", "write_text_atomic"]
+__all__ = ["BLAS_THREAD_VARIABLES", "PACKAGES", "REVISION_VARIABLE", "git_revision", "package_versions",
+           "pin_blas_threads", "run_info", "stamp", "write_json_atomic", "write_text_atomic"]
 
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "papermill", "nbval")
 #: Environment variables that set the BLAS thread count of a process and the kernels it starts.
@@ -25,8 +25,19 @@ def pin_blas_threads() -> None:
         os.environ.setdefault(var, "1")
 
 
+#: Environment variable through which a caller fixes the revision for everything it starts (``bitlab
+#: reproduce`` sets it before writing any file, so later notebooks do not record a ``-dirty`` tree that
+#: earlier notebooks of the same run made dirty).
+REVISION_VARIABLE = "BITLAB_GIT_REVISION"
+
+
 def git_revision() -> str:
-    """The repository's HEAD commit (with ``-dirty`` if the tree has changes), or ``"unknown"``."""
+    """The repository's HEAD commit (with ``-dirty`` if the tree has changes), or ``"unknown"``.
+
+    If the environment variable ``BITLAB_GIT_REVISION`` is set, its value is returned instead.
+    """
+    if os.environ.get(REVISION_VARIABLE):
+        return os.environ[REVISION_VARIABLE]
     try:
         rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=paths.ROOT, capture_output=True, text=True,
                              timeout=10).stdout.strip()
@@ -53,6 +64,30 @@ def package_versions() -> dict:
 def stamp() -> dict:
     """What produced a result: bitlab version, git revision and package versions."""
     return {"bitlab_version": __version__, "git_revision": git_revision(), "packages": package_versions()}
+
+
+def run_info(start: float | None = None) -> dict:
+    """Where and how a run happened: start time (UTC, ISO 8601), duration (s), host, Python, BLAS settings.
+
+    ``start`` is a :func:`time.time` stamp taken when the run began (the duration is measured to now).
+    """
+    import datetime
+    import platform
+    import sys
+    import time
+
+    now = time.time()
+    start = now if start is None else float(start)
+    blas = {v: os.environ.get(v) for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
+    try:
+        import numpy as np
+        cfg = np.show_config(mode="dicts")
+        blas["numpy_blas"] = (cfg.get("Build Dependencies", {}).get("blas", {}) or {}).get("name")
+    except Exception:  # pragma: no cover - numpy without show_config dicts
+        blas["numpy_blas"] = None
+    return {"start_time": datetime.datetime.fromtimestamp(start, datetime.timezone.utc).isoformat(timespec="seconds"),
+            "duration_s": round(now - start, 3), "host": platform.node(), "python": sys.version.split()[0],
+            "platform": platform.platform(), "blas": blas}
 
 
 def write_text_atomic(path, text: str) -> Path:

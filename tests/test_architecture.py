@@ -14,7 +14,7 @@ import bitlab
 PACKAGE = pathlib.Path(bitlab.__file__).parent
 #: floor of each top-level module or subpackage (ARCHITECTURE.md)
 FLOORS = {"checks": 0, "units": 0, "paths": 0, "plotting": 0, "data": 0, "defaults": 0, "provenance": 0,
-          "records": 0, "version": 0, "tables": 0,
+          "records": 0, "version": 0, "tables": 0, "progress": 0,
           "fe": 1, "vibration": 2, "bearings": 2, "patterns": 3, "rig": 3, "thesis": 4, "runs": 5, "explore": 5}
 #: rooms that may not see each other although their floors would allow it
 FORBIDDEN = {("bearings", "vibration"), ("bearings", "fe"), ("bearings", "patterns"), ("rig", "patterns")}

@@ -93,6 +93,11 @@ BOUNDS_FRONT = [(1.0, 2.5), (10.0, 30.0), (0.5, 6.0), (0.3, 1.5), (0.2, 0.8)]
 BOUNDS_BACK = [(2.0, 3.5), (10.0, 30.0), (0.5, 6.0), (0.3, 1.5), (0.2, 0.8)]
 
 
+def _tick(bar):
+    """Advance ``bar`` by one; returns None so differential evolution never reads it as "stop"."""
+    bar.update(1)
+
+
 def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, popsize: int = 20,
                   assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float = 1.8) -> DesignResult:
     """Maximise the front bearing's life under the cavity limit (module docstring)."""
@@ -130,8 +135,11 @@ def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, po
             if b.life_hours(lb.radial_n, lb.axial_n, THESIS_BIT_RPM) >= REQUIRED_HOURS else -np.ones(5)
 
     nlc = scipy.optimize.NonlinearConstraint(constraints, 0.0, np.inf)
-    res = scipy.optimize.differential_evolution(objective, BOUNDS_FRONT + BOUNDS_BACK, constraints=(nlc,), seed=seed,
-                                                maxiter=maxiter, popsize=popsize, tol=1e-8, polish=False)
+    from ..progress import progress
+    with progress(total=maxiter, desc=f"design search, S0 >= {s_min:g}", unit="gen") as bar:
+        res = scipy.optimize.differential_evolution(objective, BOUNDS_FRONT + BOUNDS_BACK, constraints=(nlc,),
+                                                    seed=seed, maxiter=maxiter, popsize=popsize, tol=1e-8,
+                                                    polish=False, callback=lambda *a, **k: _tick(bar))
     f, b = build(res.x)
     return DesignResult(b, f, f.life_hours(lf.radial_n, lf.axial_n, THESIS_BIT_RPM),
                         b.life_hours(lb.radial_n, lb.axial_n, THESIS_BIT_RPM),

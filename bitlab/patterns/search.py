@@ -111,7 +111,7 @@ def run_de(track: Tracker, rng_seed: int, maxiter: int, popsize: int):
     return res
 
 
-def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
+def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, progress: bool = False) -> None:
     """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows."""
     n = obj.n
     rng = np.random.default_rng(seed)
@@ -126,14 +126,16 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
     values = obj(pool, count=False)
     starts = [ga_best, even_start] + list(distinct_best(pool, values, n_starts // 2))
     starts += list(obj.random_feasible(rng, n_starts - len(starts)))
-    for s in starts:
+    from ..progress import progress as bar
+    for s in bar(starts, desc="polish starts", unit="start", disable=not progress or None):
         polish_from(track, s, maxiter=100 if quick else 200)
 
 
 # ---------------------------------------------------------------------- public call
 def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
+                 progress: bool = False) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy.
 
     Parameters
@@ -148,6 +150,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    progress : a progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
 
     Returns
     -------
@@ -176,7 +179,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
             s[0] = 0.0
             polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
     else:
-        _search_best(obj, track, seed, quick)
+        _search_best(obj, track, seed, quick, progress)
     best = track.best_x
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction

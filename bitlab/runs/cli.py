@@ -22,8 +22,13 @@ __all__ = ["build_parser", "main", "numbered_notebooks"]
 
 
 def numbered_notebooks():
-    """The chapter notebooks ``notebooks/NN-*.ipynb`` in chapter order."""
-    return sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]-*.ipynb"))
+    """The notebooks ``notebooks/NN-*.ipynb`` (and ``NNa-*``) in the order ``bitlab reproduce`` runs them.
+
+    Chapter order, except that the front door ``00-summary`` runs last: it summarises the chapters'
+    results (``results/chapter6_reductions.csv``, the runtimes) and must see the fresh ones.
+    """
+    books = sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]*-*.ipynb") if p.name[:2].isdigit())
+    return [b for b in books if not b.name.startswith("00")] + [b for b in books if b.name.startswith("00")]
 
 
 def cmd_reproduce(args, parser) -> int:
@@ -31,25 +36,32 @@ def cmd_reproduce(args, parser) -> int:
 
     import papermill
 
+    from .. import provenance
+    from . import execution
+
     pin_blas_threads()
     os.environ.setdefault(paths.OUTPUT_ENV, str(paths.ROOT))   # only reproduce refreshes figures/ and results/
+    # the revision is taken before any file is written, so every notebook records the clean checkout
+    os.environ[provenance.REVISION_VARIABLE] = provenance.git_revision()
     books = numbered_notebooks()
     if args.only:
         books = [b for b in books if any(b.name.startswith(o) for o in args.only)]
         if not books:
             parser.error(f"--only {' '.join(args.only)} matches no notebook in {paths.NOTEBOOKS}")
     total = time.perf_counter()
+    runtimes = {}
     for i, nb in enumerate(books, 1):
         start = time.perf_counter()
         print(f"[{i}/{len(books)}] {nb.name} ...", flush=True)
         try:
-            papermill.execute_notebook(str(nb), str(nb), cwd=str(paths.NOTEBOOKS), kernel_name=args.kernel,
-                                       progress_bar=False, log_output=False)
+            execution.execute_notebook(nb, nb, cwd=paths.NOTEBOOKS, kernel_name=args.kernel)
         except papermill.PapermillExecutionError as exc:
             print(f"bitlab reproduce: {nb.name} failed in cell {exc.exec_count}: {exc.ename}: {exc.evalue}",
                   file=sys.stderr)
             return 1
-        print(f"[{i}/{len(books)}] {nb.name} done in {time.perf_counter() - start:.1f} s", flush=True)
+        runtimes[nb.stem] = time.perf_counter() - start
+        print(f"[{i}/{len(books)}] {nb.name} done in {runtimes[nb.stem]:.1f} s", flush=True)
+    execution.update_runtimes(runtimes)
     print(f"reproduced {len(books)} notebooks in {time.perf_counter() - total:.1f} s; "
           f"figures in {paths.output_dir() / 'figures'}, tables in {paths.output_dir() / 'results'}")
     return 0
@@ -90,7 +102,7 @@ def cmd_optimise(args, parser) -> int:
     try:
         res = optimise_row(string, args.mode, args.inserts, rpm, method=args.method, seed=args.seed,
                            min_gap_deg=args.min_gap, damping_ratio=args.damping, cone_to_bit_ratio=args.cone_ratio,
-                           budget=args.budget)
+                           budget=args.budget, progress=not args.json)
     except ValueError as err:
         parser.error(str(err))
     speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(res.rpms))

@@ -127,11 +127,13 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
     """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}."""
     case_list = list(case_list or cases())
     jobs = [(c, method, seed, budget) for c in case_list]
+    from ..progress import progress
     if workers <= 1:
-        results = [_run(j) for j in jobs]
+        results = [_run(j) for j in progress(jobs, desc="chapter-6 optimisations", unit="case")]
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_run, jobs))
+            results = list(progress(pool.map(_run, jobs), total=len(jobs), desc="chapter-6 optimisations",
+                                    unit="case"))
     return dict(results)
 
 

@@ -132,9 +132,10 @@ def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), 
                random_starts: int = 4) -> pd.DataFrame:
     """Objective and optimum on refined meshes: even-row energy, the reduction of the 16-element optimum on each
     mesh, the reduction of a re-optimised row, and how far its angles moved from the 16-element optimum."""
+    from ..progress import progress
     rows = []
     base = None
-    for n_el in meshes:
+    for n_el in progress(meshes, desc="mesh study", unit="mesh"):
         s = thesis_drillstring(n_el)
         obj = CompositeObjective(s, n_inserts, [Term(mode, float(rpm))])
         seeds = list(starts) + ([base.angles_deg] if base is not None else [])
@@ -153,8 +154,9 @@ def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), 
 def damping_study(string, mode: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
                   reoptimise: bool = True, seed: int = 0) -> pd.DataFrame:
     """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio."""
+    from ..progress import progress
     rows = []
-    for z in ratios:
+    for z in progress(ratios, desc="damping study", unit="ratio"):
         m = energy_model(string, mode, float(z))
         e0 = m.rms(even_row(n_inserts), rpm)
         row = {"damping ratio": z, "even energy (J)": e0,

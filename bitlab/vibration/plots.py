@@ -1,9 +1,20 @@
-"""Figures of the vibration half that need its physics (the cone period of eq. 4-1)."""
+"""Figures of the vibration half: build-up, resonance map, mesh convergence, impulse energy, rows compared.
+
+Each composite function takes results the notebooks compute with bitlab (natural frequencies,
+:class:`bitlab.vibration.energy.BuildUp` objects, convergence tables, impulse responses) and draws one
+journal-style figure: mathtext labels with units, panel letters, no hidden curves. The notebooks compute,
+call one of these and save with :func:`bitlab.plotting.save_figure`.
+"""
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..plotting import panel_letters
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s
 
-__all__ = ["plot_build_up"]
+__all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergence", "MODE_TEX", "plot_build_up",
+           "resolved_time_grid", "resonance_map", "ROW_STYLES"]
 
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
@@ -12,7 +23,262 @@ def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.
     for name, angles in rows.items():
         b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)
         ax.plot(b.t_end, b.rms, label=f"{name}: {b.steady_rms:.3g} J")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("RMS of total energy (J)")
+    ax.set_xlabel(r"time $t$ (s)")
+    ax.set_ylabel(r"RMS of total energy $E_{\mathrm{rms}}$ (J)")
     ax.legend(fontsize=7)
     return ax
+
+
+#: Line styles of the three rows compared in chapter 6 (even, thesis's published row, bitlab's optimum).
+ROW_STYLES = {"even row": dict(color="black", ls="-", lw=1.4),
+              "thesis row (bitlab model)": dict(color="tab:blue", ls="--", lw=1.3),
+              "bitlab optimum": dict(color="tab:red", ls="-", lw=1.3)}
+#: Names of the modes as shown in panel titles.
+MODE_TEX = {"lateral": "lateral", "torsional": "torsional", "axial": "axial"}
+_RPM_COLOURS = {60.0: "tab:blue", 90.0: "tab:green", 150.0: "tab:red"}
+
+
+
+def _rpm_colour(rpm, i):
+    return _RPM_COLOURS.get(float(rpm), f"C{i}")
+
+
+def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=None, tolerance=0.05,
+                  marks=(60.0, 90.0, 150.0), highlight=None):
+    """Insert-passing frequency against bit speed over the natural frequencies, with resonance bands.
+
+    Parameters
+    ----------
+    natural_hz : dict
+        Mode name -> natural frequencies (Hz), one panel per mode.
+    passing_hz : callable
+        ``passing_hz(n_inserts, rpm)`` -> insert-passing frequency (Hz), e.g.
+        :func:`bitlab.excitation.insert_passing_frequency_hz`.
+    inserts : tuple of int
+        Row sizes drawn (first harmonic solid, second dotted).
+    rpm : array, optional
+        Bit speeds (rpm), default 30-200.
+    tops : dict, optional
+        Mode -> upper frequency limit of its panel (Hz).
+    tolerance : float
+        Half-width of the resonance band around each natural frequency, relative (default 5 %).
+    marks : tuple of float
+        Speeds marked by vertical lines; ``highlight``: ``(mode, rpm, hz, text)`` annotated with a star.
+
+    Returns the figure; grey bands are f_k (1 +- tolerance), and a line is thick inside a band.
+    """
+    rpm = np.linspace(30, 200, 400) if rpm is None else np.asarray(rpm, dtype=float)
+    modes = list(natural_hz)
+    fig, axes = plt.subplots(1, len(modes), figsize=(4.0 * len(modes), 3.8))
+    axes = np.atleast_1d(axes)
+    colours = dict(zip(inserts, ("tab:blue", "tab:red", "tab:green", "tab:purple")))
+    for ax, mode in zip(axes, modes):
+        fn = np.asarray(natural_hz[mode], dtype=float)
+        top = (tops or {}).get(mode, 1.1 * 2 * max(inserts) * rpm.max() / 60.0 * 2)
+        for f in fn[fn < top]:
+            ax.axhspan(f * (1 - tolerance), f * (1 + tolerance), color="0.85", lw=0, zorder=0)
+            ax.axhline(f, color="0.55", lw=0.6, zorder=1)
+        for n in inserts:
+            for h, ls in ((1, "-"), (2, ":")):
+                f = h * np.asarray(passing_hz(n, rpm), dtype=float)
+                ax.plot(rpm, f, color=colours[n], ls=ls, lw=0.9, zorder=2,
+                        label=rf"$N = {n}$" + ("" if h == 1 else r", $2\times$"))
+                near = np.min(np.abs(f[:, None] / fn[None, :] - 1.0), axis=1) <= tolerance
+                fn_near = np.where(near, f, np.nan)
+                ax.plot(rpm, fn_near, color=colours[n], ls="-", lw=3.2, alpha=0.8, zorder=3,
+                        solid_capstyle="butt")
+        for r in marks:
+            ax.axvline(r, color="k", lw=0.5, ls="--", zorder=1)
+        ax.set_ylim(0, top)
+        ax.set_xlim(rpm.min(), rpm.max())
+        ax.set_xlabel(r"bit speed $n_{\mathrm{bit}}$ (rpm)")
+        ax.set_title(f"{MODE_TEX.get(mode, mode)} modes")
+        if highlight and highlight[0] == mode:
+            _, hr, hf, text = highlight
+            ax.plot([hr], [hf], "k*", ms=10, zorder=4)
+            ax.annotate(text, (hr, hf), (0.08, 0.78), textcoords="axes fraction", fontsize=8,
+                        arrowprops=dict(arrowstyle="->"), zorder=4)
+    axes[0].set_ylabel(r"frequency $f$ (Hz)")
+    axes[0].legend(loc="upper left", fontsize=7, framealpha=0.9)
+    panel_letters(axes)
+    fig.tight_layout()
+    return fig
+
+
+def _settle_time(b, rel_tol=0.01):
+    return b.revolutions_to_within(rel_tol) * b.period_s
+
+
+def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int = 6):
+    """Build-up of the RMS energy from rest, normalised by its exact steady state, one panel per case.
+
+    Parameters
+    ----------
+    build_ups : dict
+        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.energy.BuildUp`}; panels in rows of two
+        (one row per mode).
+    rel_tol : float
+        The settling band drawn around 1 (default 1 %).
+    min_revolutions : int
+        Each panel's time axis runs to 1.5 times the slowest settling time, and at least this many
+        revolutions of the fastest speed, so no curve is a flat line on a long axis.
+
+    Returns the figure. The exact steady state is the line at 1, drawn on top of the curves.
+    """
+    keys = list(build_ups)
+    ncol = 2
+    nrow = int(np.ceil(len(keys) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(10.5, 2.9 * nrow), squeeze=False)
+    for ax, key in zip(axes.ravel(), keys):
+        mode, n = key
+        items = list(build_ups[key].items())
+        t_max = max(max(1.5 * _settle_time(b, rel_tol) for _, b in items),
+                    min_revolutions * min(b.period_s for _, b in items))
+        for i, (r, b) in enumerate(items):
+            few = t_max / b.period_s < 60
+            ax.plot(b.t_end, b.rms / b.steady_rms, color=_rpm_colour(r, i), lw=1.0 if few else 0.7, alpha=0.9,
+                    marker="o" if few else None, ms=2.5,
+                    label=rf"{r:g} rpm: $E_\infty$ = {b.steady_rms:.3g} J, 1 % in {_settle_time(b, rel_tol):.2g} s")
+        ax.axhspan(1 - rel_tol, 1 + rel_tol, color="0.85", lw=0, zorder=0)
+        ax.axhline(1.0, color="black", ls=(0, (4, 2)), lw=1.0, zorder=5, label="exact steady state")
+        ax.set_xlim(0, t_max)
+        ax.set_title(f"{MODE_TEX.get(mode, mode)}, {n} inserts (even row)")
+        ax.set_xlabel(r"time from rest $t$ (s)")
+        ax.set_ylabel(r"$E_{\mathrm{rms}}(t)\,/\,E_{\mathrm{rms},\infty}$ (–)")
+        ax.legend(fontsize=6.5, loc="lower right", framealpha=0.9)
+    for ax in axes.ravel()[len(keys):]:
+        ax.set_visible(False)
+    panel_letters(axes.ravel()[:len(keys)])
+    fig.tight_layout()
+    return fig
+
+
+def _guide(ax, h, e, order, style, label):
+    """A slope-``order`` guide through the coarsest point of (h, e), drawn a factor 2 below it."""
+    h = np.asarray(h, dtype=float)
+    anchor_h, anchor_e = h.max(), np.asarray(e, dtype=float)[np.argmax(h)] / 2
+    hh = np.array([h.min(), h.max()])
+    ax.loglog(hh, anchor_e * (hh / anchor_h) ** order, style, color="0.3", lw=1, label=label)
+
+
+def mesh_convergence(conv: dict, length_m: float, modes_k=(1, 3)):
+    """Relative frequency error against element length: (a) the rods, (b) the lateral beam.
+
+    Parameters
+    ----------
+    conv : dict
+        ``"axial"``, ``"torsional"``, ``"lateral"`` -> DataFrame indexed by element count with columns
+        ``"rel. error f<k>"`` (:func:`bitlab.compare.mesh_convergence`).
+    length_m : float
+        Length of the string (m), for :math:`h = L / n_e`.
+    modes_k : tuple of int
+        Modes drawn.
+
+    The slope guides pass a factor 2 below the coarsest mesh's error of mode 1, so their position is
+    tied to the data. The axial and torsional errors coincide (a uniform rod's relative error does not
+    depend on its wave speed): axial is drawn with filled markers, torsional with open ones on top.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
+    markers = {1: "o", 2: "^", 3: "s"}
+    colours = {1: "tab:blue", 2: "tab:green", 3: "tab:red"}
+    for mode, face, size in (("axial", None, 4), ("torsional", "none", 8)):
+        df = conv[mode]
+        h = length_m / df.index.to_numpy()
+        for k in modes_k:
+            e = np.abs(df[f"rel. error f{k}"].to_numpy())
+            axes[0].loglog(h, e, marker=markers.get(k, "o"), ms=size, color=colours.get(k, "k"),
+                           mfc=face if face else colours.get(k, "k"), ls="-" if mode == "axial" else "none",
+                           lw=1, label=f"{mode}, mode {k}")
+    h = length_m / conv["axial"].index.to_numpy()
+    _guide(axes[0], h, np.abs(conv["axial"][f"rel. error f{modes_k[0]}"]), 2, ":", r"slope 2 ($\propto h^2$)")
+    df = conv["lateral"]
+    h = length_m / df.index.to_numpy()
+    for k in modes_k:
+        e = np.abs(df[f"rel. error f{k}"].to_numpy())
+        axes[1].loglog(h, e, marker=markers.get(k, "o"), ms=4, color=colours.get(k, "k"), lw=1,
+                       label=f"lateral, mode {k}")
+    _guide(axes[1], h, np.abs(df[f"rel. error f{modes_k[-1]}"]), 4, "-.", r"slope 4 ($\propto h^4$)")
+    axes[0].set_title("rods: exact $f_k = (2k-1)c/4L$")
+    axes[1].set_title("beam: against a 512-element mesh")
+    for ax in axes:
+        ax.set_xlabel(r"element length $h$ (m)")
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0].set_ylabel(r"relative error $|f_{\mathrm{FE}}/f - 1|$ (–)")
+    panel_letters(axes)
+    fig.tight_layout()
+    return fig
+
+
+def resolved_time_grid(f_max_hz: float, duration_s: float, points_per_period: int = 20) -> np.ndarray:
+    """Times (s) from 0 to ``duration_s`` sampling a ``f_max_hz`` oscillation ``points_per_period`` times.
+
+    Energy oscillates at twice the modal frequency, so 20 points per period of the highest mode keep
+    10 per energy oscillation, well clear of aliasing.
+    """
+    if not (f_max_hz > 0 and duration_s > 0 and points_per_period >= 4):
+        raise ValueError(f"f_max_hz = {f_max_hz!r}, duration_s = {duration_s!r}, points_per_period = "
+                         f"{points_per_period!r}; allowed: positive, positive, >= 4")
+    dt = 1.0 / (points_per_period * f_max_hz)
+    return np.arange(int(np.ceil(duration_s / dt)) + 1) * dt
+
+
+def impulse_energy(responses: dict, f_max_hz: dict | None = None):
+    """Kinetic, potential and total energy after a unit impulse at the bit, one panel per mode.
+
+    ``responses``: mode -> :class:`bitlab.response.ImpulseResponse` (sampled finely enough, see
+    :func:`resolved_time_grid`); ``f_max_hz``: mode -> highest natural frequency, shown in the title.
+    """
+    fig, axes = plt.subplots(1, len(responses), figsize=(11, 3.2))
+    axes = np.atleast_1d(axes)
+    for ax, (mode, r) in zip(axes, responses.items()):
+        ax.plot(r.t * 1e3, r.kinetic, color="tab:orange", label="kinetic $T$ (3-20)", lw=0.6)
+        ax.plot(r.t * 1e3, r.potential, color="tab:blue", label="potential $V$ (3-21)", lw=0.6)
+        ax.plot(r.t * 1e3, r.total, "k", label="total $E = T + V$ (3-22)", lw=1.3)
+        dt = float(r.t[1] - r.t[0])
+        extra = f", $f_{{\\max}}$ = {f_max_hz[mode]:.0f} Hz" if f_max_hz and mode in f_max_hz else ""
+        ax.set_title(f"{mode}: $\\Delta t$ = {dt * 1e6:.0f} µs{extra}", fontsize=8)
+        ax.set_xlabel(r"time $t$ (ms)")
+        ax.set_xlim(0, r.t[-1] * 1e3)
+    axes[0].set_ylabel(r"energy per unit impulse (J/(N s)$^2$)")
+    axes[0].legend(fontsize=7)
+    panel_letters(axes)
+    fig.tight_layout()
+    return fig
+
+
+def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, ncols: int = 3):
+    """RMS energy from rest of the even row, the thesis's row and bitlab's optimum, normalised.
+
+    Parameters
+    ----------
+    panels : list of (title, dict)
+        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.energy.BuildUp`;
+        the even row's steady state normalises the panel, so the right-hand levels read as
+        1 - reduction.
+    rel_tol, min_revolutions
+        The time axis runs to 1.3 times the slowest settling time (to ``rel_tol``) and at least
+        ``min_revolutions`` revolutions; per-revolution points are marked when there are few.
+    """
+    nrow = int(np.ceil(len(panels) / ncols))
+    fig, axes = plt.subplots(nrow, ncols, figsize=(4.0 * ncols, 3.0 * nrow), squeeze=False)
+    for ax, (title, builds) in zip(axes.ravel(), panels):
+        even = builds.get("even row") or next(iter(builds.values()))
+        ref = even.steady_rms
+        t_max = max(max(1.3 * _settle_time(b, rel_tol), min_revolutions * b.period_s) for b in builds.values())
+        for label, b in builds.items():
+            style = dict(ROW_STYLES.get(label, {}))
+            few = t_max / b.period_s < 60
+            ax.plot(b.t_end, b.rms / ref, marker="o" if few else None, ms=2.5, **style,
+                    label=f"{label}: {100 * (1 - b.steady_rms / ref):.0f} %" if label != "even row" else label)
+            ax.axhline(b.steady_rms / ref, color=style.get("color", "k"), lw=0.6, ls=":", zorder=0)
+        ax.set_xlim(0, t_max)
+        ax.set_ylim(0, None)
+        ax.set_title(title)
+        ax.set_xlabel(r"time from rest $t$ (s)")
+        ax.set_ylabel(r"$E_{\mathrm{rms}}\,/\,E_{\mathrm{rms},\infty}^{\mathrm{even}}$ (–)")
+        ax.legend(fontsize=6.5, loc="best", framealpha=0.9)
+    for ax in axes.ravel()[len(panels):]:
+        ax.set_visible(False)
+    panel_letters(axes.ravel()[:len(panels)])
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,35 @@
+"""Figures of the bearing design: life against the required static safety factor."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import matplotlib.ticker
+
+__all__ = ["life_vs_safety"]
+
+
+def life_vs_safety(trade, thesis_life_h: float, thesis_min_s0: float, required_h: float):
+    """Front and back L10 lives of the searched designs against the required static safety factor.
+
+    ``trade``: DataFrame indexed by the required S0 with ``"front life (h)"`` and ``"back life (h)"``.
+    The thesis's design is feasible for every requirement up to its smaller achieved S0
+    (``thesis_min_s0``), so it is drawn as a segment over that range of the required-S0 axis, not as a
+    point at its achieved value.
+    """
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    x = trade.index.to_numpy(dtype=float)
+    ax.plot(x, trade["front life (h)"], "o-", color="tab:red", label="front bearing, searched design")
+    ax.plot(x, trade["back life (h)"], "s--", color="tab:blue", label=r"back bearing (constraint $\geq$ 200 h)")
+    lo = min(x.min(), 1.0)
+    ax.plot([lo, thesis_min_s0], [thesis_life_h] * 2, color="black", lw=2.2,
+            label=f"thesis front bearing, {thesis_life_h:.0f} h\n(feasible for required $S_0 \\leq$ {thesis_min_s0:.2f})")
+    ax.plot([thesis_min_s0], [thesis_life_h], "k|", ms=12, mew=2)
+    ax.axhline(required_h, color="tab:red", ls=":", lw=1, label=f"{required_h:g} h requirement")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"required static safety factor $S_{0,\min}$ (both bearings) (–)")
+    ax.set_ylabel(r"$L_{10}$ life at 110 rpm (h)")
+    ax.legend(fontsize=7, loc="center", bbox_to_anchor=(0.55, 0.6))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
+        lambda v, _: f"{v:g}" if f"{v:g}"[0] in "2345" else ""))
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,371 @@
+"""The compendium as a static web site ("the book"), built offline with nbconvert.
+
+``make html`` (``python -m bitlab.runs.book build``) converts every notebook, in reading order, to an HTML
+page with a navigation bar (contents, previous, next), turns "notebook 06" in the text into a link,
+shows each figure as its SVG with the alt text of its caption, and adds an index (table of contents
+with runtimes), a figure list, a references page and a nomenclature page (``book/*.md``).
+:func:`check_site` then verifies that every internal link and image of the site resolves.
+
+The figure list is also written to ``figures/README.md`` (``python -m bitlab.runs.book figures``), from
+the caption cells under each figure: a markdown cell whose paragraphs start with ``**Figure N.M**``
+and contain ``cf. thesis ...``, the file link ``../figures/<name>.svg`` and ``*Alt text:* ...``.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import html
+import json
+import re
+import shutil
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+
+from .. import paths
+
+__all__ = ["BOOK_SOURCES", "reading_order", "notebook_title", "figure_index", "figures_readme",
+           "write_figures_readme", "link_notebook_mentions", "build", "check_site", "main"]
+
+#: Markdown sources of the book's own pages (references, nomenclature).
+BOOK_SOURCES: Path = paths.ROOT / "book"
+
+_FIG_PARA = re.compile(r"\*\*Figure (?P<number>[0-9]+\.[0-9]+)\*\*(?P<body>.*?)(?=\n\s*\n\s*\*\*Figure |\Z)", re.S)
+_FIG_FILE = re.compile(r"\.\./figures/(?P<name>[A-Za-z0-9_\-]+)\.svg")
+_FIG_THESIS = re.compile(r"cf\. (?P<ref>thesis [^.;)]*(?:\.[^.;)]*)?)", re.I)
+_FIG_ALT = re.compile(r"\*Alt text:\*\s*(?P<alt>.+?)\s*(?:\n\s*\n|\Z)", re.S)
+
+
+# ----------------------------------------------------------------------------------------- notebooks
+def _notebooks() -> list:
+    books = sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]*-*.ipynb") if p.name[:2].isdigit())
+    return books
+
+
+def _read(path: Path) -> dict:
+    """A notebook as a dict with every ``source`` a single string."""
+    nb = json.loads(Path(path).read_text())
+    for cell in nb["cells"]:
+        if isinstance(cell.get("source"), list):
+            cell["source"] = "".join(cell["source"])
+        for out in cell.get("outputs", []):
+            if isinstance(out.get("text"), list):
+                out["text"] = "".join(out["text"])
+            for k, v in out.get("data", {}).items():
+                if isinstance(v, list):
+                    out["data"][k] = "".join(v)
+    return nb
+
+
+def notebook_title(nb: dict) -> str:
+    """The first level-1 heading of a notebook (without the ``#``)."""
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "markdown":
+            for line in "".join(cell["source"]).splitlines():
+                if line.startswith("# "):
+                    return line[2:].strip()
+    return "untitled"
+
+
+def _header_field(nb: dict, field: str) -> str | None:
+    """``field`` of a chapter header (a line ``**Field:** value`` in the first markdown cell)."""
+    for cell in nb["cells"][:2]:
+        if cell["cell_type"] == "markdown":
+            m = re.search(rf"\*\*{re.escape(field)}:?\*\*:?\s*(.+)", "".join(cell["source"]))
+            if m:
+                return m.group(1).strip()
+    return None
+
+
+def reading_order() -> list:
+    """One dict per notebook in reading order: ``file``, ``stem``, ``number``, ``title``, ``sections``
+    (thesis sections from its header), ``runtime_s`` (last measured by ``bitlab reproduce``)."""
+    from .execution import read_runtimes
+
+    runtimes = read_runtimes()
+    out = []
+    for p in _notebooks():
+        nb = _read(p)
+        out.append({"file": p.name, "stem": p.stem, "number": p.name.split("-", 1)[0], "title": notebook_title(nb),
+                    "sections": _header_field(nb, "Thesis sections"), "runtime_s": runtimes.get(p.stem)})
+    return out
+
+
+def _number_to_file() -> dict:
+    return {p.name.split("-", 1)[0]: p.name for p in _notebooks()}
+
+
+_MENTION = re.compile(r"(?<![\[\w/`-])(?P<word>[Nn]otebooks?) (?P<num>\d\d[a-z]?)(?![\w\]-])")
+
+
+def link_notebook_mentions(markdown: str, target_suffix: str = ".ipynb", numbers: dict | None = None) -> str:
+    """Turn "notebook 06" in ``markdown`` into ``[notebook 06](06-....ipynb)`` (code spans and existing
+    links untouched)."""
+    numbers = numbers or _number_to_file()
+    parts = re.split(r"(```.*?```|`[^`\n]*`|\[[^\]]*\]\([^)]*\))", markdown, flags=re.S)
+    for i in range(0, len(parts), 2):
+        def repl(m):
+            f = numbers.get(m.group("num"))
+            if not f:
+                return m.group(0)
+            return f"[{m.group('word')} {m.group('num')}]({Path(f).stem}{target_suffix})"
+        parts[i] = _MENTION.sub(repl, parts[i])
+    return "".join(parts)
+
+
+# ------------------------------------------------------------------------------------------- figures
+def _captions(nb: dict):
+    """(figure cell index, caption cell index, number, file stem, thesis figure, alt text) per figure."""
+    cells = nb["cells"]
+    for i, cell in enumerate(cells):
+        if cell["cell_type"] != "markdown":
+            continue
+        src = "".join(cell["source"])
+        for m in _FIG_PARA.finditer(src):
+            body = m.group("body")
+            f = _FIG_FILE.search(body)
+            t = _FIG_THESIS.search(body)
+            a = _FIG_ALT.search(body)
+            fig_cell = i - 1
+            while fig_cell >= 0 and cells[fig_cell]["cell_type"] != "code":
+                fig_cell -= 1
+            yield {"figure": m.group("number"), "file": f.group("name") if f else None,
+                   "thesis": t.group("ref").strip() if t else "—", "alt": a.group("alt").strip() if a else None,
+                   "caption_cell": i, "figure_cell": fig_cell}
+
+
+def figure_index() -> list:
+    """Every captioned figure of every notebook: figure number, file, notebook, cell, thesis figure, alt."""
+    out = []
+    for p in _notebooks():
+        for c in _captions(_read(p)):
+            out.append(c | {"notebook": p.name})
+    return out
+
+
+def figures_readme() -> str:
+    """The text of ``figures/README.md``."""
+    lines = ["# Figures", "",
+             "Written by the notebooks through `bitlab.plotting.save_figure`: each as SVG and as a 300-dpi PNG,",
+             "deterministically (no dates or versions inside). Generated from the caption cells by",
+             "`python -m bitlab.runs.book figures`; do not edit by hand. *cell* is the 0-based index of the code cell",
+             "that draws the figure.", "",
+             "| figure | file | notebook | cell | thesis figure | alt text |", "|---|---|---|---|---|---|"]
+    for f in figure_index():
+        name = f["file"] or "?"
+        lines.append(f"| {f['figure']} | [{name}.svg]({name}.svg), [png]({name}.png) | "
+                     f"[{f['notebook']}](../notebooks/{f['notebook']}) | {f['figure_cell']} | {f['thesis']} | "
+                     f"{(f['alt'] or '').replace('|', '/')} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_figures_readme() -> Path:
+    """Write ``figures/README.md`` (only if its text changed)."""
+    path = paths.FIGURES / "README.md"
+    text = figures_readme()
+    if not path.exists() or path.read_text() != text:
+        from ..provenance import write_text_atomic
+        write_text_atomic(path, text)
+    return path
+
+
+# -------------------------------------------------------------------------------------------- build
+_CSS = """
+nav.bitlab-nav { position: sticky; top: 0; z-index: 10; background: #f7f7f7; border-bottom: 1px solid #ddd;
+  padding: 6px 16px; font: 14px/1.4 system-ui, sans-serif; }
+nav.bitlab-nav a { margin-right: 1.2em; }
+figure.bitlab-figure img { max-width: 100%; height: auto; background: white; }
+body.bitlab-page { max-width: 60em; margin: 1em auto; padding: 0 1em; font: 15px/1.5 system-ui, sans-serif; }
+table.bitlab-toc td, table.bitlab-toc th { text-align: left; padding: 2px 10px; vertical-align: top; }
+"""
+
+
+def _nav(prev_: tuple | None, next_: tuple | None) -> str:
+    bits = ['<a href="index.html">Contents</a>', '<a href="figures.html">Figures</a>',
+            '<a href="references.html">References</a>', '<a href="nomenclature.html">Nomenclature</a>']
+    if prev_:
+        bits.append(f'<a href="{prev_[0]}">&larr; {html.escape(prev_[1])}</a>')
+    if next_:
+        bits.append(f'<a href="{next_[0]}">{html.escape(next_[1])} &rarr;</a>')
+    return f'<nav class="bitlab-nav">{" ".join(bits)}</nav>'
+
+
+def _insert_nav(page: str, nav: str) -> str:
+    page = page.replace("</head>", f"<style>{_CSS}</style>\n</head>", 1)
+    return re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + "\n" + nav, page, count=1)
+
+
+def _book_notebook(nb: dict, numbers: dict) -> dict:
+    """A copy of ``nb`` prepared for the site: links to .html, figures as SVG files with alt text."""
+    nb = copy.deepcopy(nb)
+    caps = {}
+    for c in _captions(nb):
+        caps.setdefault(c["figure_cell"], []).append(c)
+    for i, cell in enumerate(nb["cells"]):
+        if cell["cell_type"] == "markdown":
+            src = link_notebook_mentions("".join(cell["source"]), ".html", numbers)
+            src = re.sub(r"\(((?:\.\./notebooks/|\./)?)(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb(#[^)]*)?\)",
+                         lambda m: f"({m.group(2)}.html{m.group(3) or ''})", src)
+            src = src.replace("](../figures/", "](figures/").replace('src="../figures/', 'src="figures/')
+            src = src.replace("](../README.md)", "](readme.html)")
+            cell["source"] = src
+        elif cell["cell_type"] == "code" and i in caps:
+            outs = [o for o in cell.get("outputs", []) if "image/png" not in o.get("data", {})]
+            for c in caps[i]:
+                if not c["file"]:
+                    continue
+                alt = html.escape(c["alt"] or f"Figure {c['figure']}", quote=True)
+                outs.append({"output_type": "display_data", "metadata": {},
+                             "data": {"text/html": f'<figure class="bitlab-figure"><img src="figures/{c["file"]}.svg" '
+                                                   f'alt="{alt}"></figure>',
+                                      "text/plain": f"Figure {c['figure']}"}})
+            cell["outputs"] = outs
+    return nb
+
+
+def _markdown_page(markdown: str, title: str, nav: str, exporter) -> str:
+    import nbformat
+
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell(markdown)]
+    nb.metadata["title"] = title
+    body, _ = exporter.from_notebook_node(nb)
+    return _insert_nav(body, nav)
+
+
+def _index_markdown(order: list) -> str:
+    lines = ["# bitlab: the compendium", "",
+             "*Innovations in Rotary Drill Bit Design to Reduce Vibration and Improve Durability*, reproduced, "
+             "checked and extended. Start with the summary; the chapters follow the thesis. Runtimes are those of "
+             "the last `make reproduce` (one BLAS thread).", "",
+             "| # | notebook | thesis sections | runtime |", "|---|---|---|---|"]
+    for o in order:
+        rt = f"{o['runtime_s']:.0f} s" if o["runtime_s"] else "—"
+        lines.append(f"| {o['number']} | [{o['title']}]({o['stem']}.html) | {o['sections'] or '—'} | {rt} |")
+    lines += ["", "Also: [all figures](figures.html) · [references](references.html) · "
+              "[nomenclature](nomenclature.html) · [README](readme.html)", ""]
+    return "\n".join(lines)
+
+
+def _figures_markdown(figs: list) -> str:
+    lines = ["# Figures", "", "Every figure of the compendium, with the thesis figure it reproduces or extends.", ""]
+    for f in figs:
+        stem = Path(f["notebook"]).stem
+        lines += [f"## Figure {f['figure']} ({f['thesis']})", "",
+                  f'<img src="figures/{f["file"]}.svg" alt="{html.escape(f["alt"] or "", quote=True)}" '
+                  f'style="max-width:100%">', "",
+                  f"From [{f['notebook']}]({stem}.html), cell {f['figure_cell']}. "
+                  f"Files: [SVG](figures/{f['file']}.svg), [PNG, 300 dpi](figures/{f['file']}.png).", ""]
+    return "\n".join(lines)
+
+
+def build(out_dir=None, notebooks=None) -> Path:
+    """Build the site into ``out_dir`` (default ``build/html``) and return its path.
+
+    ``notebooks``: optional subset of notebook file names (all by default). Nothing is executed: the
+    pages show the stored outputs, which nbval keeps equal to a fresh run.
+    """
+    from nbconvert import HTMLExporter
+    import nbformat
+
+    out = Path(out_dir or paths.ROOT / "build" / "html")
+    out.mkdir(parents=True, exist_ok=True)
+    exporter = HTMLExporter(template_name="lab")
+    exporter.exclude_input_prompt = True
+    exporter.exclude_output_prompt = True
+    numbers = _number_to_file()
+    order = [o for o in reading_order() if not notebooks or o["file"] in notebooks]
+    (out / "figures").mkdir(exist_ok=True)
+    for f in sorted(paths.FIGURES.glob("*")):
+        if f.suffix in (".svg", ".png", ".pdf"):
+            shutil.copy2(f, out / "figures" / f.name)
+    for k, o in enumerate(order):
+        nb = nbformat.from_dict(_book_notebook(_read(paths.NOTEBOOKS / o["file"]), numbers))
+        nb.metadata["title"] = o["title"]
+        body, _ = exporter.from_notebook_node(nb)
+        prev_ = (f"{order[k - 1]['stem']}.html", order[k - 1]["number"]) if k else None
+        next_ = (f"{order[k + 1]['stem']}.html", order[k + 1]["number"]) if k + 1 < len(order) else None
+        (out / f"{o['stem']}.html").write_text(_insert_nav(body, _nav(prev_, next_)))
+    nav = _nav(None, (f"{order[0]['stem']}.html", order[0]["number"]) if order else None)
+    pages = {"index.html": ("Contents", _index_markdown(order)),
+             "figures.html": ("Figures", _figures_markdown([f for f in figure_index() if f["file"]
+                                                            and any(o["file"] == f["notebook"] for o in order)]))}
+    for name in ("references", "nomenclature"):
+        src = BOOK_SOURCES / f"{name}.md"
+        pages[f"{name}.html"] = (name.capitalize(), link_notebook_mentions(src.read_text(), ".html", numbers))
+    readme = (paths.ROOT / "README.md").read_text()
+    readme = re.sub(r"`notebooks/(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb`", r"[`\1`](\1.html)", readme)
+    pages["readme.html"] = ("README", readme)
+    for name, (title, md) in pages.items():
+        (out / name).write_text(_markdown_page(md, title, nav, exporter))
+    return out
+
+
+# ------------------------------------------------------------------------------------------- checks
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links, self.ids = [], set()
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        for key in ("href", "src"):
+            if a.get(key) and tag in ("a", "img", "link", "script", "source"):
+                self.links.append((tag, a[key]))
+
+
+def check_site(out_dir) -> list:
+    """Problems of a built site: internal links or images that do not resolve, figures not shown.
+
+    Returns a list of strings (empty when the site is sound). External links (``http(s)``, ``mailto``)
+    and ``data:`` URIs are not followed.
+    """
+    out = Path(out_dir)
+    problems = []
+    shown = set()
+    for page in sorted(out.glob("*.html")):
+        parser = _Links()
+        parser.feed(page.read_text())
+        for tag, link in parser.links:
+            if re.match(r"^(https?:|mailto:|data:|javascript:)", link) or link.startswith("#"):
+                continue
+            target = link.split("#", 1)[0].split("?", 1)[0]
+            if not target:
+                continue
+            if not (page.parent / target).resolve().exists():
+                problems.append(f"{page.name}: {tag} -> {link} does not resolve")
+            if target.startswith("figures/"):
+                shown.add(Path(target).stem)
+    for fig in sorted(paths.FIGURES.glob("*.svg")):
+        if fig.stem not in shown:
+            problems.append(f"figure {fig.name} is not shown on any page")
+        if not (out / "figures" / fig.name).exists():
+            problems.append(f"figure {fig.name} is missing from the site")
+    return problems
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m bitlab.runs.book", description="build the compendium's web site")
+    sub = parser.add_subparsers(dest="command", required=True)
+    b = sub.add_parser("build", help="build the site (default build/html) and check its links")
+    b.add_argument("--out", default=None)
+    sub.add_parser("figures", help="write figures/README.md from the caption cells")
+    args = parser.parse_args(argv)
+    if args.command == "figures":
+        print(write_figures_readme().relative_to(paths.ROOT))
+        return 0
+    import time
+    t0 = time.perf_counter()
+    out = build(args.out)
+    problems = check_site(out)
+    for p in problems:
+        print("book:", p, file=sys.stderr)
+    print(f"book: {len(list(out.glob('*.html')))} pages in {out} ({time.perf_counter() - t0:.1f} s), "
+          f"{len(problems)} problems")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,174 @@
+"""Executing the notebooks so that a re-run leaves ``git status`` clean unless a result changed.
+
+* :func:`strip_volatile` removes what changes from run to run without any number changing: papermill's
+  start and end times, durations and status per cell and per notebook, ``execution`` timestamps, the
+  absolute input and output paths (kept relative to the repository), and absolute repository paths
+  inside outputs;
+* :func:`execute_notebook` runs one notebook with papermill in a kernel whose ZeroMQ transport is
+  CurveZMQ-encrypted when the installation supports it (no "running over TCP without encryption"
+  warning), with one BLAS thread, and strips the result;
+* :func:`pinned_environment` is the environment every notebook kernel gets (one BLAS thread, progress
+  bars off).
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from .. import paths
+from ..provenance import BLAS_THREAD_VARIABLES, write_text_atomic
+
+__all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "BLAS_THREAD_VARIABLES", "strip_volatile",
+           "strip_file", "pinned_environment", "kernel_manager", "execute_notebook", "RUNTIMES_FILE",
+           "read_runtimes", "update_runtimes"]
+
+#: papermill keys of the notebook metadata that change on every run.
+VOLATILE_NOTEBOOK_KEYS = ("start_time", "end_time", "duration", "exception", "environment_variables")
+#: Cell metadata that change on every run (papermill's timing, Jupyter's execution timestamps).
+VOLATILE_CELL_KEYS = ("papermill", "execution", "ExecuteTime", "collapsed", "scrolled")
+
+
+def _relative(path: str, root: Path) -> str:
+    if not Path(path).is_absolute():
+        return Path(path).as_posix()
+    try:
+        return Path(path).resolve().relative_to(root).as_posix()
+    except (ValueError, OSError):
+        return Path(path).name
+
+
+def _scrub_text(text: str, root: str) -> str:
+    return text.replace(root + os.sep, "").replace(root, ".")
+
+
+def strip_volatile(nb: dict, root=None) -> dict:
+    """Return ``nb`` (a notebook as a dict, changed in place) without run-to-run volatile metadata.
+
+    Parameters
+    ----------
+    nb : dict
+        A notebook in nbformat 4 JSON form.
+    root : path, optional
+        Repository root whose absolute path is removed from metadata and outputs (default
+        :data:`bitlab.paths.ROOT`).
+    """
+    if not isinstance(nb, dict) or "cells" not in nb:
+        raise TypeError(f"nb = {type(nb).__name__} is not a notebook dict with 'cells'")
+    root = Path(root or paths.ROOT).resolve()
+    root_s = str(root)
+    meta = nb.setdefault("metadata", {})
+    pm = meta.get("papermill")
+    if isinstance(pm, dict):
+        for key in VOLATILE_NOTEBOOK_KEYS:
+            pm.pop(key, None)
+        for key in ("input_path", "output_path"):
+            if pm.get(key):
+                pm[key] = _relative(pm[key], root)
+    for cell in nb["cells"]:
+        cmeta = cell.get("metadata", {})
+        for key in VOLATILE_CELL_KEYS:
+            cmeta.pop(key, None)
+        for out in cell.get("outputs", []):
+            if "text" in out:
+                text = "".join(out["text"]) if isinstance(out["text"], list) else out["text"]
+                out["text"] = _scrub_text(text, root_s)
+            for mime, value in out.get("data", {}).items():
+                if mime.startswith("text/") and isinstance(value, (str, list)):
+                    text = "".join(value) if isinstance(value, list) else value
+                    out["data"][mime] = _scrub_text(text, root_s)
+    return nb
+
+
+def strip_file(path, root=None) -> bool:
+    """Strip the notebook file ``path`` in place; return whether it changed."""
+    path = Path(path)
+    before = path.read_text()
+    nb = strip_volatile(json.loads(before), root)
+    after = json.dumps(nb, indent=1, ensure_ascii=False) + "\n"
+    if after != before:
+        write_text_atomic(path, after)
+        return True
+    return False
+
+
+def pinned_environment(progress: bool = False) -> dict:
+    """Environment variables every notebook kernel runs with (one BLAS thread, progress bars off)."""
+    env = {v: os.environ.get(v, "1") for v in BLAS_THREAD_VARIABLES}
+    env["BITLAB_PROGRESS"] = "1" if progress else "0"
+    return env
+
+
+def kernel_manager(kernel_name: str = "python3"):
+    """A Jupyter kernel manager with CurveZMQ transport encryption when available (else plain)."""
+    from jupyter_client.manager import KernelManager
+
+    try:
+        return KernelManager(kernel_name=kernel_name, transport_encryption="auto")
+    except Exception:  # older jupyter_client or pyzmq without curve: the plain manager
+        return KernelManager(kernel_name=kernel_name)
+
+
+def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name: str = "python3",
+                     cwd=None, strip: bool = True, **kwargs):
+    """Execute ``src`` into ``dst`` (default: in place) with papermill; strip volatile metadata.
+
+    The kernel gets :func:`pinned_environment`; ``kwargs`` go to :func:`papermill.execute_notebook`.
+    Returns the executed notebook (``nbformat.NotebookNode``).
+    """
+    import papermill
+
+    src = Path(src)
+    dst = Path(dst) if dst else src
+    for k, v in pinned_environment().items():
+        os.environ.setdefault(k, v)
+    kwargs.setdefault("progress_bar", False)
+    kwargs.setdefault("log_output", False)
+    km = kernel_manager(kernel_name)
+    try:
+        nb = papermill.execute_notebook(str(src), str(dst), parameters=parameters or {}, kernel_name=kernel_name,
+                                        cwd=str(cwd or src.parent), km=km, **kwargs)
+    finally:
+        if km.has_kernel:           # papermill does not own a kernel manager it was given
+            km.shutdown_kernel(now=False)
+    if strip:
+        strip_file(dst)
+    return nb
+
+
+#: Measured runtimes of the notebooks (s), read by the summary notebook's reading order.
+RUNTIMES_FILE = paths.NOTEBOOKS / "runtimes.json"
+
+
+def read_runtimes() -> dict:
+    """Notebook stem -> runtime (s) of the last :func:`update_runtimes` (empty if never measured)."""
+    try:
+        return json.loads(RUNTIMES_FILE.read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def _round_runtime(seconds: float) -> float:
+    """A runtime rounded to one significant figure (at least 1 s): runs differ by a few per cent."""
+    import math
+    s = max(float(seconds), 1.0)
+    p = 10 ** math.floor(math.log10(s))
+    return float(round(s / p) * p)
+
+
+def update_runtimes(measured: dict, factor: float = 1.5) -> bool:
+    """Record ``measured`` runtimes (stem -> s), rounded; rewrite the file only when a stored value is
+    missing or off by more than ``factor``, so a normal re-run leaves it untouched. Returns whether it
+    was written."""
+    if not factor > 1:
+        raise ValueError(f"factor = {factor!r}; allowed: > 1")
+    stored = read_runtimes()
+    new = dict(stored)
+    for stem, t in measured.items():
+        old = stored.get(stem)
+        if old is None or not (old / factor <= t <= old * factor):
+            new[stem] = _round_runtime(t)
+    if new == stored:
+        return False
+    write_text_atomic(RUNTIMES_FILE, json.dumps(dict(sorted(new.items())), indent=1) + "\n")
+    return True
