@@ -39,14 +39,14 @@ def rig_spectra(records: dict, psd: dict, orders: dict, modes_hz, nyquist_hz: fl
     c.set_ylabel(f"PSD (({unit})$^2$/Hz)")
     c.set_title(f"Welch PSD; dotted: rig modes below Nyquist ({nyquist_hz:.0f} Hz)")
     c.legend(fontsize=7, loc="lower left")
-    width = 0.4
-    for i, (label, (o, amp)) in enumerate(orders.items()):
-        d.bar(o + (i - 0.5) * width, amp, width=width, color=colours[label], label=f"{label} row", lw=0)
+    for i, (label, (o, amp)) in enumerate(orders.items()):   # stems, side by side (a LineCollection: fast)
+        d.vlines(o + (i - 0.5) * 0.4, 0, amp, colors=colours[label], lw=1.0, label=f"{label} row")
+    d.set_ylim(0, None)
     d.set_xlabel("order of cone rotation (–)")
     d.set_ylabel(f"amplitude ({unit})")
     d.set_title(f"order spectrum; insert orders at multiples of {n_inserts}")
     d.set_xticks(np.arange(0, max(o.max() for o, _ in orders.values()) + 1, n_inserts))
-    d.legend(fontsize=7)
+    d.legend(fontsize=7, loc="upper left")
     for ax in axes.ravel():
         synthetic_mark(ax)
     panel_letters(axes)

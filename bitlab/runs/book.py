@@ -71,7 +71,7 @@ def _header_field(nb: dict, field: str) -> str | None:
     """``field`` of a chapter header (a line ``**Field:** value`` in the first markdown cell)."""
     for cell in nb["cells"][:2]:
         if cell["cell_type"] == "markdown":
-            m = re.search(rf"\*\*{re.escape(field)}:?\*\*:?\s*(.+)", "".join(cell["source"]))
+            m = re.search(rf"\*\*{re.escape(field)}:?\*\*:?\s*(.+?)(?:\s+·\s+\*\*|\n|$)", "".join(cell["source"]))
             if m:
                 return m.group(1).strip()
     return None
@@ -114,6 +114,21 @@ def link_notebook_mentions(markdown: str, target_suffix: str = ".ipynb", numbers
 
 
 # ------------------------------------------------------------------------------------------- figures
+def _thesis_reference(body: str) -> str | None:
+    """The parenthesis right after ``**Figure N.M**`` without its ``cf.``: "thesis Figs. 5-4 to 5-9"."""
+    text = body.lstrip()
+    if not text.startswith("("):
+        m = _FIG_THESIS.search(body)
+        return m.group("ref").strip() if m else None
+    depth = 0
+    for k, ch in enumerate(text):
+        depth += (ch == "(") - (ch == ")")
+        if depth == 0:
+            inner = text[1:k].strip()
+            return inner[4:].strip() if inner.lower().startswith("cf. ") else inner
+    return None
+
+
 def _captions(nb: dict):
     """(figure cell index, caption cell index, number, file stem, thesis figure, alt text) per figure."""
     cells = nb["cells"]
@@ -124,13 +139,12 @@ def _captions(nb: dict):
         for m in _FIG_PARA.finditer(src):
             body = m.group("body")
             f = _FIG_FILE.search(body)
-            t = _FIG_THESIS.search(body)
+            t = _thesis_reference(body)
             a = _FIG_ALT.search(body)
             fig_cell = i - 1
             while fig_cell >= 0 and cells[fig_cell]["cell_type"] != "code":
                 fig_cell -= 1
-            yield {"figure": m.group("number"), "file": f.group("name") if f else None,
-                   "thesis": t.group("ref").strip() if t else "—", "alt": a.group("alt").strip() if a else None,
+            yield {"figure": m.group("number"), "file": f.group("name") if f else None, "thesis": t or "—", "alt": a.group("alt").strip() if a else None,
                    "caption_cell": i, "figure_cell": fig_cell}
 
 
@@ -195,6 +209,20 @@ def _insert_nav(page: str, nav: str) -> str:
     return re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + "\n" + nav, page, count=1)
 
 
+_PAGES = {"../README.md": "readme.html", "../book/references.md": "references.html",
+          "../book/nomenclature.md": "nomenclature.html"}
+
+
+def _site_links(text: str) -> str:
+    """Links written for the repository (notebooks, ``../figures/``, README, book pages) rewritten for the site."""
+    text = re.sub(r"(\(|href=\")((?:\.\./notebooks/|\./)?)(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb(#[^)\"]*)?",
+                  lambda m: f"{m.group(1)}{m.group(3)}.html{m.group(4) or ''}", text)
+    text = text.replace("](../figures/", "](figures/").replace('"../figures/', '"figures/')
+    for old, new in _PAGES.items():
+        text = text.replace(f"]({old})", f"]({new})").replace(f'href="{old}"', f'href="{new}"')
+    return text
+
+
 def _book_notebook(nb: dict, numbers: dict) -> dict:
     """A copy of ``nb`` prepared for the site: links to .html, figures as SVG files with alt text."""
     nb = copy.deepcopy(nb)
@@ -203,13 +231,12 @@ def _book_notebook(nb: dict, numbers: dict) -> dict:
         caps.setdefault(c["figure_cell"], []).append(c)
     for i, cell in enumerate(nb["cells"]):
         if cell["cell_type"] == "markdown":
-            src = link_notebook_mentions("".join(cell["source"]), ".html", numbers)
-            src = re.sub(r"\(((?:\.\./notebooks/|\./)?)(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb(#[^)]*)?\)",
-                         lambda m: f"({m.group(2)}.html{m.group(3) or ''})", src)
-            src = src.replace("](../figures/", "](figures/").replace('src="../figures/', 'src="figures/')
-            src = src.replace("](../README.md)", "](readme.html)")
-            cell["source"] = src
-        elif cell["cell_type"] == "code" and i in caps:
+            cell["source"] = _site_links(link_notebook_mentions("".join(cell["source"]), ".html", numbers))
+        for out in cell.get("outputs", []):
+            for mime in ("text/html", "text/markdown"):
+                if mime in out.get("data", {}):
+                    out["data"][mime] = _site_links("".join(out["data"][mime]))
+        if cell["cell_type"] == "code" and i in caps:
             outs = [o for o in cell.get("outputs", []) if "image/png" not in o.get("data", {})]
             for c in caps[i]:
                 if not c["file"]:

@@ -145,7 +145,7 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
         ax.set_title(f"{MODE_TEX.get(mode, mode)}, {n} inserts (even row)")
         ax.set_xlabel(r"time from rest $t$ (s)")
         ax.set_ylabel(r"$E_{\mathrm{rms}}(t)\,/\,E_{\mathrm{rms},\infty}$ (–)")
-        ax.legend(fontsize=6.5, loc="lower right", framealpha=0.9)
+        ax.legend(fontsize=6.5, loc="best", framealpha=0.9)
     for ax in axes.ravel()[len(keys):]:
         ax.set_visible(False)
     panel_letters(axes.ravel()[:len(keys)])
