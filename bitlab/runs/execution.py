@@ -42,6 +42,20 @@ def _scrub_text(text: str, root: str) -> str:
     return text.replace(root + os.sep, "").replace(root, ".")
 
 
+def _merge_streams(outputs: list) -> list:
+    """Consecutive stream outputs of the same name as one (how a print is chunked depends on timing)."""
+    merged = []
+    for out in outputs:
+        prev = merged[-1] if merged else None
+        if (out.get("output_type") == "stream" and prev is not None and prev.get("output_type") == "stream"
+                and prev.get("name") == out.get("name")):
+            text = lambda o: "".join(o["text"]) if isinstance(o["text"], list) else o["text"]  # noqa: E731
+            prev["text"] = text(prev) + text(out)
+        else:
+            merged.append(out)
+    return merged
+
+
 def strip_volatile(nb: dict, root=None) -> dict:
     """Return ``nb`` (a notebook as a dict, changed in place) without run-to-run volatile metadata.
 
@@ -69,6 +83,8 @@ def strip_volatile(nb: dict, root=None) -> dict:
         cmeta = cell.get("metadata", {})
         for key in VOLATILE_CELL_KEYS:
             cmeta.pop(key, None)
+        if "outputs" in cell:
+            cell["outputs"] = _merge_streams(cell["outputs"])
         for out in cell.get("outputs", []):
             if "text" in out:
                 text = "".join(out["text"]) if isinstance(out["text"], list) else out["text"]
@@ -82,10 +98,13 @@ def strip_volatile(nb: dict, root=None) -> dict:
 
 def strip_file(path, root=None) -> bool:
     """Strip the notebook file ``path`` in place; return whether it changed."""
+    import nbformat
+
     path = Path(path)
     before = path.read_text()
     nb = strip_volatile(json.loads(before), root)
-    after = json.dumps(nb, indent=1, ensure_ascii=False) + "\n"
+    after = nbformat.writes(nbformat.from_dict(nb))
+    after = after if after.endswith("\n") else after + "\n"
     if after != before:
         write_text_atomic(path, after)
         return True
