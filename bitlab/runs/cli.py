@@ -61,7 +61,8 @@ def cmd_reproduce(args, parser) -> int:
             return 1
         runtimes[nb.stem] = time.perf_counter() - start
         print(f"[{i}/{len(books)}] {nb.name} done in {runtimes[nb.stem]:.1f} s", flush=True)
-    execution.update_runtimes(runtimes)
+    if args.record_runtimes:   # off by default: timings vary with the machine's load, results do not
+        execution.update_runtimes(runtimes)
     print(f"reproduced {len(books)} notebooks in {time.perf_counter() - total:.1f} s; "
           f"figures in {paths.output_dir() / 'figures'}, tables in {paths.output_dir() / 'results'}")
     return 0
@@ -127,6 +128,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="execute every numbered notebook in order (papermill, in place)")
     rep.add_argument("--only", nargs="+", metavar="NN", help="only notebooks whose name starts with these prefixes")
     rep.add_argument("--kernel", default="python3", help="Jupyter kernel name (default: python3)")
+    rep.add_argument("--record-runtimes", action="store_true",
+                     help="write the measured runtimes to notebooks/runtimes.json (the summary's reading order)")
     rep.set_defaults(func=cmd_reproduce, parser=rep)
 
     sw = sub.add_parser("sweep", help="run a notebook over a parameter grid with papermill",
