@@ -20,11 +20,11 @@ LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 .PHONY: install reproduce test test-fast lab bench kernel clean html check-clean
 
+# the venv's own python3 kernel spec carries the pinned BLAS setting: Lab, papermill and nbval kernels all get it
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
-	# the venv's own python3 kernel: Lab, papermill and nbval kernels all get the pinned BLAS setting
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (ipykernel)" \
 		--env OPENBLAS_NUM_THREADS 1 --env OMP_NUM_THREADS 1 --env MKL_NUM_THREADS 1 > /dev/null
 	touch $(STAMP)

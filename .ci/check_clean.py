@@ -2,7 +2,7 @@
 """After `make reproduce` on a clean clone: the working tree must be unchanged unless a result changed.
 
 Prints `git status --porcelain` and, for every changed notebook, whether its change is only metadata
-that bitlab.execution.strip_volatile should have removed (a bug) or a real output change (a finding).
+that bitlab.runs.execution.strip_volatile should have removed (a bug) or a real output change (a finding).
 Exit status 0 when the tree is clean, 1 otherwise.
 """
 import json

@@ -2,7 +2,7 @@
 and no progress bars (their timings would differ from the stored outputs)."""
 import os
 
-from bitlab.execution import pinned_environment
+from bitlab.runs.execution import pinned_environment
 
 for _name, _value in pinned_environment().items():
     os.environ.setdefault(_name, _value)
