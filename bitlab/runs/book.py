@@ -374,6 +374,7 @@ def check_site(out_dir) -> list:
 
 
 def main(argv=None) -> int:
+    """``python -m bitlab.runs.book build [--out DIR]`` (exit 1 on a broken link) or ``... figures``."""
     parser = argparse.ArgumentParser(prog="python -m bitlab.runs.book", description="build the compendium's web site")
     sub = parser.add_subparsers(dest="command", required=True)
     b = sub.add_parser("build", help="build the site (default build/html) and check its links")
