@@ -263,8 +263,8 @@ def _markdown_page(markdown: str, title: str, nav: str, exporter) -> str:
 def _index_markdown(order: list) -> str:
     lines = ["# bitlab: the compendium", "",
              "*Innovations in Rotary Drill Bit Design to Reduce Vibration and Improve Durability*, reproduced, "
-             "checked and extended. Start with the summary; the chapters follow the thesis. Runtimes are those of "
-             "the last `make reproduce` (one BLAS thread).", "",
+             "checked and extended. Start with the summary; the chapters follow the thesis. Runtimes are those "
+             "recorded by `bitlab reproduce --record-runtimes` (one BLAS thread).", "",
              "| # | notebook | thesis sections | runtime |", "|---|---|---|---|"]
     for o in order:
         rt = f"{o['runtime_s']:.0f} s" if o["runtime_s"] else "—"
