@@ -33,14 +33,16 @@ def test_cross_table_of_table_6_2(thesis):
     cases = [c for c in c6.cases() if c.table == "6-2"]
     optima = {c: _as_optimum(c, c6.thesis_pattern(c)) for c in cases}
     t = c6.cross_table("6-2", (60.0, 90.0, 150.0), optima, thesis)
-    assert list(t.columns.get_level_values(0).unique()) == ["60", "90", "150"]
+    assert list(t.columns.get_level_values(0).unique()) == [f"optimised for {s} rpm" for s in ("60", "90", "150")]
     # the published rows: "-" at the row's own speed, +10 % for the 90 rpm row at 60 rpm (Table 6-2)
-    assert np.isnan(t.loc["60 rpm", ("60", "thesis")]) and t.loc["60 rpm", ("90", "thesis")] == 10.0
+    pub = "thesis, published"
+    assert np.isnan(t.loc["60 rpm", ("optimised for 60 rpm", pub)]) and t.loc["60 rpm", ("optimised for 90 rpm", pub)] == 10.0
     # bitlab's change of the 60 rpm row at 90 rpm: 100 (E / E_even - 1)
     row = c6.thesis_pattern(cases[0])
     ref = 100 * (bitlab.energy_rms(thesis, "lateral", row, 90.0) / bitlab.energy_rms(thesis, "lateral", even_row(6), 90.0) - 1)
-    assert t.loc["90 rpm", ("60", "thesis pattern, bitlab")] == round(ref, 1) == -9.7
+    assert t.loc["90 rpm", ("optimised for 60 rpm", "thesis row (bitlab model)")] == pytest.approx(ref, rel=1e-12)
+    assert round(ref, 1) == -9.7
     # given the published rows as "optima", the two bitlab columns agree
-    assert np.array_equal(t.xs("bitlab optimum", axis=1, level=1), t.xs("thesis pattern, bitlab", axis=1, level=1))
+    assert np.array_equal(t.xs("bitlab optimum", axis=1, level=1), t.xs("thesis row (bitlab model)", axis=1, level=1))
     with pytest.raises(ValueError, match="table_id"):
         c6.cross_table("6-4", (60.0,), optima, thesis)

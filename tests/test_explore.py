@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import bitlab
+from bitlab.runs import records as run_records
 from bitlab import paths
 from bitlab.bearings.design import REQUIRED_HOURS, thesis_bearings, thesis_loads
 from bitlab.bearings.rating import RatingAssumptions, TaperedRollerBearing
@@ -112,11 +113,11 @@ def test_optimise_in_background_then_save_the_sweep_record(thesis, tmp_path):
     assert ex.fields["row"].value == "bitlab optimum" and ex.search.progress.value == 1.0
     assert shown(ex.summary.value, "energy")[0] == bitlab.energy_rms(thesis, "torsional", opt.angles_deg, 60.0)
     path = ex.save()
-    assert path.parent == tmp_path and path.name == "mode=torsional_n_inserts=6_rpm=60_method=polish_seed=3.json"
+    assert path.parent == tmp_path
+    assert path.name == "mode=torsional_n_inserts=6_rpm=60_method=polish_seed=3_budget=quick.json"
     rec = json.loads(path.read_text())
-    ref = json.loads(next((paths.RESULTS / "05-optimisation").glob("*.json")).read_text())   # notebook 05's record
-    assert rec.keys() == ref.keys() and rec["parameters"].keys() == ref["parameters"].keys()
-    assert rec["result"].keys() == ref["result"].keys()
+    back = run_records.read_optimisation_record(path)          # the one run-record schema of sweeps and notebook 05
+    assert back.result.reduction_pct == direct.reduction_pct and back.parameters["budget"] == "quick"
     assert rec["result"]["angles_deg"] == [float(x) for x in direct.angles_deg]
     assert rec["cross_speed_change_pct"]["60"] == pytest.approx(-direct.reduction_pct, rel=1e-9)
 

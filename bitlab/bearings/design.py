@@ -121,6 +121,21 @@ BOUNDS_FRONT = [(1.0, 2.5), (10.0, 30.0), (0.5, 6.0), (0.3, 1.5), (0.2, 0.8)]
 BOUNDS_BACK = [(2.0, 3.5), (10.0, 30.0), (0.5, 6.0), (0.3, 1.5), (0.2, 0.8)]
 
 
+def _tick(bar):
+    """Advance ``bar`` by one; returns None so differential evolution never reads it as "stop"."""
+    bar.update(1)
+
+
+def _evolve(objective, constraints, seed, maxiter, popsize, s_min):
+    """Differential evolution over both bearings' variables, the constraints by feasibility rules."""
+    from ..progress import progress
+    nlc = scipy.optimize.NonlinearConstraint(constraints, 0.0, np.inf)
+    with progress(total=maxiter, desc=f"design search, S0 >= {s_min:g}", unit="gen") as bar:
+        return scipy.optimize.differential_evolution(objective, BOUNDS_FRONT + BOUNDS_BACK, constraints=(nlc,),
+                                                     seed=seed, maxiter=maxiter, popsize=popsize, tol=1e-8,
+                                                     polish=False, callback=lambda *a, **k: _tick(bar))
+
+
 def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, popsize: int = 20,
                   assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float = 1.8,
                   cage_web_m: float | None = None) -> DesignResult:
@@ -170,9 +185,9 @@ def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, po
                          (env_lim["back"] - b.envelope_radius_max_m) / env_lim["back"]]) \
             if b.life_hours(lb.radial_n, lb.axial_n, THESIS_BIT_RPM) >= REQUIRED_HOURS else -np.ones(5)
 
-    nlc = scipy.optimize.NonlinearConstraint(constraints, 0.0, np.inf)
-    res = scipy.optimize.differential_evolution(objective, BOUNDS_FRONT + BOUNDS_BACK, constraints=(nlc,), seed=seed,
-                                                maxiter=maxiter, popsize=popsize, tol=1e-8, polish=False)
+    res = _evolve(objective, constraints, seed, maxiter, popsize, s_min)
+    if build(res.x) is None or not res.success and np.any(constraints(res.x) < 0):
+        raise ValueError(f"min_safety = {s_min:g}: the search found no design that meets it within the envelope")
     f, b = build(res.x)
     return DesignResult(b, f, f.life_hours(lf.radial_n, lf.axial_n, THESIS_BIT_RPM),
                         b.life_hours(lb.radial_n, lb.axial_n, THESIS_BIT_RPM),

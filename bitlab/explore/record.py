@@ -1,8 +1,7 @@
-"""The JSON record of one row optimisation, exactly as notebook 05 (and so every sweep over it) writes it.
-
-``{"parameters": ..., "result": RowOptimum.to_dict(), "cross_speed_change_pct": {"60": ..., ...},
-"provenance": bitlab.provenance.stamp()}``, in a file named by :func:`bitlab.parameters.slug` of
-mode, n_inserts, rpm, method and seed, written atomically.
+"""The JSON record of one row optimisation, in the one schema of :mod:`bitlab.runs.records` that notebook 05,
+notebook 05a and every sweep write: ``{"parameters", "result", "cross_speed_change_pct", "provenance"}``, in a
+file named by :func:`bitlab.runs.parameters.optimisation_result_name` (every non-default parameter), written
+atomically.
 """
 from __future__ import annotations
 
@@ -10,7 +9,8 @@ import inspect
 from pathlib import Path
 
 from .. import provenance
-from ..runs.parameters import optimisation_parameters, slug
+from ..runs import records as run_records
+from ..runs.parameters import optimisation_parameters, optimisation_result_name
 
 __all__ = ["CROSS_SPEEDS", "optimisation_record", "record_file_name", "write_record"]
 
@@ -19,24 +19,22 @@ CROSS_SPEEDS = (60.0, 75.0, 90.0, 120.0, 150.0)
 
 
 def optimisation_record(string, params: dict, opt) -> dict:
-    """The record of ``opt`` (a :class:`bitlab.RowOptimum`) found with ``params`` on ``string``.
+    """The record of ``opt`` (a :class:`bitlab.RowOptimum`) found with ``params`` on ``string``, as a dict.
 
     ``params`` are notebook 05's parameters (mode, n_inserts, rpm, method, seed, min_gap_deg,
-    cone_to_bit_ratio, damping_ratio, budget), checked by :func:`bitlab.parameters.optimisation_parameters`;
+    cone_to_bit_ratio, damping_ratio, budget), checked by :func:`bitlab.runs.parameters.optimisation_parameters`;
     any further key (e.g. ``pulse_s``) is kept as given.
     """
     known = set(inspect.signature(optimisation_parameters).parameters)
     extra = {k: v for k, v in params.items() if k not in known}
     p = dict(optimisation_parameters(**{k: v for k, v in params.items() if k not in extra}), **extra)
     speeds = sorted(set(CROSS_SPEEDS) | set(p["rpm"]))
-    cross = opt.cross_speed(string, speeds)
-    return {"parameters": p, "result": opt.to_dict(), "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()},
-            "provenance": provenance.stamp()}
+    return run_records.optimisation_record(p, opt, opt.cross_speed(string, speeds)).to_dict()
 
 
 def record_file_name(params: dict) -> str:
-    """``slug`` of mode, n_inserts, rpm, method and seed, plus ``.json`` (notebook 05's naming)."""
-    return slug({k: params[k] for k in ("mode", "n_inserts", "rpm", "method", "seed")}) + ".json"
+    """:func:`bitlab.runs.parameters.optimisation_result_name` of ``params`` (every non-default parameter)."""
+    return optimisation_result_name(params)
 
 
 def write_record(record: dict, folder) -> Path:

@@ -175,7 +175,7 @@ def _search_polish(obj: RowObjective, track: Tracker, seed: int, quick: bool) ->
         polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
 
 
-def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
+def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, progress: bool = False) -> None:
     """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows."""
     n = obj.n
     rng = np.random.default_rng(seed)
@@ -190,7 +190,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
     values = obj(pool, count=False)
     starts = [ga_best, even_start] + list(distinct_best(pool, values, n_starts // 2))
     starts += list(obj.random_feasible(rng, n_starts - len(starts)))
-    for s in starts:
+    from ..progress import progress as bar
+    for s in bar(starts, desc="polish starts", unit="start", disable=not progress or None):
         polish_from(track, s, maxiter=100 if quick else 200)
 
 
@@ -199,7 +200,7 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
-                 callback=None) -> RowOptimum:
+                 callback=None, progress: bool = False) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -217,6 +218,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
     callback : optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
+    progress : a progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
 
     Examples
     --------
@@ -242,7 +244,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     elif method == "polish":
         _search_polish(obj, track, seed, quick)
     else:
-        _search_best(obj, track, seed, quick)
+        _search_best(obj, track, seed, quick, progress)
     best = track.best_x
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction

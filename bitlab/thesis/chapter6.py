@@ -187,8 +187,9 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
     Returns
     -------
     pandas.DataFrame
-        Index "applied at" ("60 rpm", ...); columns (block, "thesis" | "thesis pattern, bitlab" |
-        "bitlab optimum"), changes in % rounded to 0.1 (published values as printed, NaN for "-").
+        Index "applied at" ("60 rpm", ...); columns (block, "thesis, published" | "thesis row (bitlab model)" |
+        "bitlab optimum"), changes in % (published values as printed, NaN for "-"); the block is
+        "optimised for <speed> rpm", or the motion for Tables 6-10 and 6-11.
     """
     string = drillstring or thesis_drillstring()
     chosen = [c for c in (case_list or cases()) if c.table == table_id]
@@ -200,10 +201,10 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
         pub = thesis_cross_speed(c)
         th = cross_speed_changes(c, thesis_pattern(c), speeds, string)
         bl = optima[c].cross_speed(string, speeds)
-        col = c.pattern if c.pattern != "60-75-90" else c.mode
-        blocks[col] = pd.DataFrame({"thesis": [pub.get(s) for s in speeds],
-                                    "thesis pattern, bitlab": [round(th[s], 1) for s in speeds],
-                                    "bitlab optimum": [round(bl[s], 1) for s in speeds]},
+        col = f"optimised for {c.pattern} rpm" if c.pattern != "60-75-90" else c.mode
+        blocks[col] = pd.DataFrame({"thesis, published": [pub.get(s) for s in speeds],
+                                    "thesis row (bitlab model)": [th[s] for s in speeds],
+                                    "bitlab optimum": [bl[s] for s in speeds]},
                                    index=pd.Index([f"{s:g} rpm" for s in speeds], name="applied at"))
     return pd.concat(blocks, axis=1)
 
@@ -219,11 +220,13 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
     """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}."""
     case_list = list(case_list or cases())
     jobs = [(c, method, seed, budget) for c in case_list]
+    from ..progress import progress
     if workers <= 1:
-        results = [_run(j) for j in jobs]
+        results = [_run(j) for j in progress(jobs, desc="chapter-6 optimisations", unit="case")]
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_run, jobs))
+            results = list(progress(pool.map(_run, jobs), total=len(jobs), desc="chapter-6 optimisations",
+                                    unit="case"))
     return dict(results)
 
 
