@@ -105,7 +105,100 @@ def bench_sweep():
               f"{times[1] / times[2]:.2f} x (target >= 1.7 x)")
 
 
-SECTIONS = {"energy": bench_energy, "chapter6": bench_chapter6, "sweep": bench_sweep}
+def _time(fn, budget_s: float = 1.0, max_repeats: int = 50) -> float:
+    """Median *CPU* time of ``fn`` (s) over as many repeats as fit in about ``budget_s`` (at least 3).
+
+    CPU time of this process (one BLAS thread), not wall time: the machine is shared, and wall times of
+    the same call were seen to vary 3-8x with the other users' load while its CPU time stays put.
+    """
+    t0 = time.process_time()
+    fn()
+    first = time.process_time() - t0
+    repeats = int(max(3, min(max_repeats, budget_s / max(first, 1e-9))))
+    ts = []
+    for _ in range(repeats):
+        t0 = time.process_time()
+        fn()
+        ts.append(time.process_time() - t0)
+    return float(np.median(ts))
+
+
+def bench_pulse():
+    """Issue 10: the exact half-sine pulse train against the point impulse, 20 inserts, 30-mode lateral model."""
+    from bitlab.vibration.contact import DEFAULT_PULSE_S
+    from bitlab.vibration.pulse import PulseEnergy
+
+    string = bitlab.thesis_drillstring()
+    mod = string.modal("lateral")
+    row = even_row(20)[None, :]
+    rng = np.random.default_rng(0)
+    batch = np.sort(rng.uniform(0, 360, (200, 20)), axis=1)
+    point = energy_model(string, "lateral", 0.01)
+    t_point = _time(lambda: point.rms_batch(row, 150.0, validate=False))
+    t_point_g = _time(lambda: point.rms_and_gradient(row, 150.0))
+    print("== pulse (issue 10): lateral thesis model, 30 modes, 20 inserts, 150 rpm (T = 0.2 s, pitch 10 ms); CPU times")
+    print(f"point impulse: value {t_point * 1e3:.3f} ms, value+gradient {t_point_g * 1e3:.3f} ms (baseline)")
+    for d, label in ((1e-3, "1 ms (pulses apart)"), (DEFAULT_PULSE_S, f"{DEFAULT_PULSE_S * 1e3:.1f} ms default "
+                                                                       "(1-2 pulses in contact)")):
+        e = PulseEnergy(mod, 0.01, d)
+        t = _time(lambda: e.rms_batch(row, 150.0, validate=False))
+        tg = _time(lambda: e.rms_and_gradient(row, 150.0))
+        tb = _time(lambda: e.rms_batch(batch, 150.0, validate=False)) / len(batch)
+        print(f"pulse {label}: value {t * 1e3:.3f} ms ({t / t_point:.1f} x point; target <= 1 ms), "
+              f"value+gradient {tg * 1e3:.3f} ms ({tg / t:.2f} x value), batched {tb * 1e3:.3f} ms per row")
+
+
+def bench_reduced():
+    """Issue 15: full exact against reduced evaluation, elements x motion, default pulse, 20 inserts, 150 rpm."""
+    import tracemalloc
+
+    from bitlab.vibration.contact import DEFAULT_PULSE_S
+    from bitlab.vibration.pulse import PulseEnergy
+    from bitlab.vibration.reduced import ReducedPulseEnergy
+
+    d = DEFAULT_PULSE_S
+    rpm, n_ins = 150.0, 20
+    rng = np.random.default_rng(1)
+    batch = np.concatenate([even_row(n_ins)[None, :], np.sort(rng.uniform(0, 360, (63, n_ins)), axis=1)])
+    row = batch[:1]
+    print(f"== reduced evaluation (issue 15): half-sine pulse {d * 1e3:.1f} ms, {n_ins} inserts, {rpm:g} rpm, "
+          "tolerance 1e-6; CPU ms per row (batch: 64 rows; full exact on 4 rows above 300 modes)")
+    print(f"{'elements':>8} {'motion':>9} {'modes':>5} {'kept':>4} {'full 1':>9} {'full B':>9} {'red 1':>8} "
+          f"{'red B':>8} {'grad B/val B':>12} {'check s':>7} {'max rel err':>11}")
+    peak = {}
+    for ne in (16, 64, 128, 256, 512):
+        string = bitlab.thesis_drillstring(ne)
+        for mode in ("lateral", "axial", "torsional"):
+            mod = string.modal(mode)
+            t0 = time.perf_counter()
+            red = ReducedPulseEnergy(mod, 0.01, d, 1e-6)
+            m = red.modes_kept(rpm, n_ins)
+            t_check = time.perf_counter() - t0
+            e_red = red.model(m)
+            big = mod.n_modes > 300
+            tracemalloc.start()
+            full = PulseEnergy(mod, 0.01, d)
+            fb = batch[:4] if big else batch
+            v_full = full.rms_batch(fb, rpm, validate=False)
+            peak[(ne, mode)] = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            t_full1 = _time(lambda: full.rms_batch(row, rpm, validate=False), 2.0, 10)
+            t_fullb = _time(lambda: full.rms_batch(fb, rpm, validate=False), 2.0, 5) / len(fb)
+            t_red1 = _time(lambda: e_red.rms_batch(row, rpm, validate=False))
+            t_redb = _time(lambda: e_red.rms_batch(batch, rpm, validate=False)) / len(batch)
+            t_redg = _time(lambda: e_red.rms_and_gradient(batch, rpm)) / len(batch)
+            err = float(np.max(np.abs(e_red.rms_batch(fb, rpm, validate=False) / v_full - 1)))
+            print(f"{ne:>8} {mode:>9} {mod.n_modes:>5} {m:>4} {t_full1 * 1e3:>9.3f} {t_fullb * 1e3:>9.3f} "
+                  f"{t_red1 * 1e3:>8.3f} {t_redb * 1e3:>8.3f} {t_redg / t_redb:>12.2f} {t_check:>7.2f} {err:>11.1e}")
+            del full
+    (ne, mode), b = max(peak.items(), key=lambda kv: kv[1])
+    print(f"peak memory of the largest evaluation (full exact, {ne} elements {mode}, construction + 4 rows): "
+          f"{b / 2**20:.0f} MiB (limit 2048 MiB)")
+    print("targets: reduced 512-element lateral <= 1 ms per row batched at <= 1e-6; gradient <= 2 x value")
+
+
+SECTIONS = {"energy": bench_energy, "pulse": bench_pulse, "reduced": bench_reduced, "chapter6": bench_chapter6,
+            "sweep": bench_sweep}
 
 
 def main(argv):

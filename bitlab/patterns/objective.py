@@ -17,7 +17,9 @@ import numpy as np
 from ..checks import check_choice, check_int, check_positive, check_real
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..vibration.energy import damping_key, energy_model
-from ..vibration.excitation import cyclic_gaps_deg, even_row
+from ..vibration.excitation import cone_period_s, cyclic_gaps_deg, even_row
+from ..vibration.pulse import check_pulse_s
+from ..vibration.reduced import DEFAULT_TOLERANCE, check_tolerance
 
 __all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repair_row"]
 
@@ -103,16 +105,28 @@ class RowObjective(GapConstrainedRows):
         Cone revolutions per bit revolution (default 2, eq. 4-1).
     min_gap_deg : float
         Minimum cyclic gap (degrees, default 9).
+    pulse_s : float
+        Contact duration of each insert's half-sine pulse (s); 0 (default) = the thesis's point impulse.
+    tolerance : float or None
+        Relative RMS error allowed to the reduced evaluation under a pulse (default 1e-6; None: exact).
     """
 
     def __init__(self, string, mode: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG):
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
+                 pulse_s: float = 0.0, tolerance=DEFAULT_TOLERANCE):
         self.mode = check_choice("mode", mode, MOTIONS)
         super().__init__(n_inserts, min_gap_deg)
         self.rpms = check_rpms(rpms)
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.damping = damping_key(damping)
-        self.model = energy_model(string, mode, self.damping)
+        self.pulse_s = check_pulse_s(pulse_s)
+        self.tolerance = None if tolerance is None else check_tolerance(tolerance)
+        for r in self.rpms:                       # no pulse longer than a cone revolution, before any work
+            check_pulse_s(self.pulse_s, cone_period_s(r, self.ratio))
+        if self.pulse_s == 0.0:
+            self.model = energy_model(string, mode, self.damping)
+        else:   # half-sine pulses; the reduced evaluation of bitlab.vibration.reduced when it pays
+            self.model = energy_model(string, mode, self.damping, 1.0, self.pulse_s, self.tolerance)
         self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])
 
     # ---- evaluation

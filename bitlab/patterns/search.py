@@ -51,6 +51,7 @@ from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_
 from ..vibration.excitation import even_row, validate_row
 from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
+from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, Tracker, check_rpms
 
 __all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
@@ -81,15 +82,21 @@ class RowOptimum:
     damping_ratio: object
     evaluations: int
     history: list = field(default_factory=list, repr=False)
+    pulse_s: float = 0.0
+    tolerance: object = DEFAULT_TOLERANCE
 
     def cross_speed(self, string, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed in ``rpms`` (thesis's
         "Change in Total Absorbed Energy" rows)."""
-        return cross_speed_changes_pct(energy_model(string, self.mode, self.damping_ratio), self.angles_deg,
-                                       check_rpms(rpms), self.cone_to_bit_ratio)
+        if self.pulse_s == 0.0:
+            model = energy_model(string, self.mode, self.damping_ratio)
+        else:
+            model = energy_model(string, self.mode, self.damping_ratio, 1.0, self.pulse_s, self.tolerance)
+        return cross_speed_changes_pct(model, self.angles_deg, check_rpms(rpms), self.cone_to_bit_ratio)
 
     def to_dict(self) -> dict:
-        return {"mode": self.mode, "n_inserts": self.n_inserts, "rpm": list(self.rpms), "method": self.method,
+        extra = {"pulse_s": self.pulse_s, "tolerance": self.tolerance} if self.pulse_s > 0 else {}
+        return extra | {"mode": self.mode, "n_inserts": self.n_inserts, "rpm": list(self.rpms), "method": self.method,
                 "seed": self.seed, "min_gap_deg": self.min_gap_deg, "cone_to_bit_ratio": self.cone_to_bit_ratio,
                 "damping_ratio": self.damping_ratio if isinstance(self.damping_ratio, float) else repr(self.damping_ratio),
                 "angles_deg": [float(a) for a in self.angles_deg], "energy_j": self.energy_j,
@@ -133,7 +140,8 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> N
 # ---------------------------------------------------------------------- public call
 def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal") -> RowOptimum:
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal", *,
+                 pulse_s: float = 0.0, tolerance=DEFAULT_TOLERANCE) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy.
 
     Parameters
@@ -148,6 +156,10 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    pulse_s : contact duration of each insert's half-sine pulse (s), 0 (default) = the thesis's point
+        impulse; at most one cone revolution at every speed
+    tolerance : relative RMS error allowed to the reduced evaluation of large models under a pulse
+        (:mod:`bitlab.vibration.reduced`, used automatically when it pays), in (0, 0.1); None: always exact
 
     Returns
     -------
@@ -156,7 +168,8 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
-    obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
+    obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
+                       pulse_s=pulse_s, tolerance=tolerance)
     track = Tracker(obj)
     n = obj.n
     quick = budget == "quick"
@@ -186,4 +199,4 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
                       reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
-                      history=track.history)
+                      history=track.history, pulse_s=obj.pulse_s, tolerance=obj.tolerance)

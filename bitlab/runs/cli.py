@@ -88,7 +88,7 @@ def cmd_sweep(args, parser) -> int:
 #: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
 OPTIMISE_FLAGS = {"mode": "--mode", "n_inserts": "--inserts", "rpm": "--rpm", "method": "--method", "seed": "--seed",
                   "min_gap_deg": "--min-gap", "damping_ratio": "--damping", "cone_to_bit_ratio": "--cone-ratio",
-                  "budget": "--budget"}
+                  "budget": "--budget", "pulse_s": "--pulse-s"}
 
 
 def in_flags(message: str) -> str:
@@ -104,7 +104,7 @@ def cmd_optimise(args, parser) -> int:
 
     rpm = args.rpm[0] if len(args.rpm) == 1 else list(args.rpm)
     kwargs = dict(method=args.method, seed=args.seed, min_gap_deg=args.min_gap, damping_ratio=args.damping,
-                  cone_to_bit_ratio=args.cone_ratio, budget=args.budget)
+                  cone_to_bit_ratio=args.cone_ratio, budget=args.budget, pulse_s=args.pulse_s)
     try:                                   # every argument checked before the (long) optimisation
         optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
         for v in args.cross or []:
@@ -123,6 +123,8 @@ def cmd_optimise(args, parser) -> int:
         return 0
     print(f"{res.mode}, {res.n_inserts} inserts, {', '.join(f'{r:g}' for r in res.rpms)} rpm "
           f"(method {res.method}, seed {res.seed}, {res.evaluations} evaluations)")
+    if res.pulse_s > 0:
+        print(f"half-sine contact pulses of {res.pulse_s * 1e3:g} ms")
     print(f"reduction against the even row: {res.reduction_pct:.2f} %  ({res.even_energy_j:.5g} J -> {res.energy_j:.5g} J)")
     print("angles (deg): " + " ".join(f"{a:.2f}" for a in res.angles_deg))
     print("change in RMS energy against the even row at other speeds:")
@@ -167,6 +169,8 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--damping", type=float, default=0.01, help="modal damping ratio")
     op.add_argument("--cone-ratio", type=float, default=2.0, help="cone revolutions per bit revolution")
     op.add_argument("--budget", default="normal", choices=["normal", "quick"])
+    op.add_argument("--pulse-s", type=float, default=0.0, dest="pulse_s",
+                    help="contact duration of each insert's half-sine pulse (s); 0 = point impulse (default)")
     op.add_argument("--cross", type=float, nargs="+", help="speeds for the cross-speed table (default 60 90 150)")
     op.add_argument("--json", action="store_true", help="machine-readable output")
     op.set_defaults(func=cmd_optimise, parser=op)

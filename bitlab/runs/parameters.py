@@ -17,6 +17,8 @@ from ..checks import check_choice, check_int, check_real
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
+from ..vibration.excitation import cone_period_s
+from ..vibration.pulse import check_pulse_s
 
 __all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "slug", "optimisation_result_name",
            "declared_and_injected", "refuse_undeclared_parameters"]
@@ -27,7 +29,7 @@ MAX_NAME = 150
 
 def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
-                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal") -> dict:
+                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal", pulse_s=0.0) -> dict:
     """Check the parameters of an optimisation run and return them normalised (rpm as a list).
 
     Parameters
@@ -47,6 +49,9 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
     damping_ratio : float
         Modal damping ratio (in (0, 1); section 5.5).
     budget : {"normal", "quick"}
+    pulse_s : float
+        Contact duration of each insert's half-sine pulse (s, >= 0; 0 = the thesis's point impulse),
+        at most one cone revolution at every speed.
 
     Raises
     ------
@@ -61,10 +66,13 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),
          "cone_to_bit_ratio": check_real("cone_to_bit_ratio", cone_to_bit_ratio, lo=0.0, lo_open=True),
          "damping_ratio": check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-         "budget": check_choice("budget", budget, ("normal", "quick"))}
+         "budget": check_choice("budget", budget, ("normal", "quick")),
+         "pulse_s": check_pulse_s(pulse_s)}
     if p["n_inserts"] * p["min_gap_deg"] > 360.0 + 1e-9:
         raise ValueError(f"n_inserts * min_gap_deg = {p['n_inserts']} * {p['min_gap_deg']:g} exceeds 360; "
                          "allowed: n_inserts * min_gap_deg <= 360")
+    for r in p["rpm"]:
+        check_pulse_s(p["pulse_s"], cone_period_s(r, p["cone_to_bit_ratio"]))
     return p
 
 

@@ -116,8 +116,9 @@ def _validator(notebook: Path):
     if notebook.name.startswith("05-"):
         def check(params, defaults):
             keys = ("mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio",
-                    "damping_ratio", "budget")
-            optimisation_parameters(**{k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys})
+                    "damping_ratio", "budget", "pulse_s")
+            optimisation_parameters(**{k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys
+                                       if k in params or k in defaults})
         return check
     return None
 
@@ -240,7 +241,7 @@ def _task_optimise(params: dict) -> dict:
     p = optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
     r = optimise_row(thesis_drillstring(), p["mode"], p["n_inserts"], p["rpm"], method=p["method"], seed=p["seed"],
                      min_gap_deg=p["min_gap_deg"], damping_ratio=p["damping_ratio"],
-                     cone_to_bit_ratio=p["cone_to_bit_ratio"], budget=p["budget"])
+                     cone_to_bit_ratio=p["cone_to_bit_ratio"], budget=p["budget"], pulse_s=p["pulse_s"])
     return {"reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
             "angles_deg": json.dumps([round(float(a), 6) for a in r.angles_deg]), "evaluations": r.evaluations}
 

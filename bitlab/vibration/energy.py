@@ -39,6 +39,8 @@ from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_period_s, even_row, validate_row,
                          validate_rows)
 from ..checks import check_choice, check_int, check_real
+from .pulse import PulseEnergy, check_pulse_s
+from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_tolerance
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
@@ -298,10 +300,33 @@ class PeriodicEnergy:
 
 
 @lru_cache(maxsize=128)
-def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0) -> PeriodicEnergy:
-    """Cached :class:`PeriodicEnergy` for a drillstring and mode."""
+def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, pulse_s: float = 0.0,
+                 tolerance=None):
+    """Cached energy model for a drillstring and mode.
+
+    ``pulse_s = 0`` (default): the thesis's point impulses, :class:`PeriodicEnergy` (exact).
+    ``pulse_s > 0``: half-sine contact pulses of that duration (s), :class:`bitlab.vibration.pulse.PulseEnergy`
+    (exact) when ``tolerance`` is None, else :class:`bitlab.vibration.reduced.ReducedPulseEnergy` with that
+    relative RMS tolerance (exact itself for models of up to 48 modes).
+    """
     check_choice("mode", mode, MODES)
-    return PeriodicEnergy(string.modal(mode), damping, impulse)
+    d = check_pulse_s(pulse_s)
+    if tolerance is not None:
+        check_tolerance(tolerance)
+    if d == 0.0:
+        return PeriodicEnergy(string.modal(mode), damping, impulse)
+    if tolerance is None:
+        return PulseEnergy(string.modal(mode), damping, d, impulse)
+    return ReducedPulseEnergy(string.modal(mode), damping, d, tolerance, impulse)
+
+
+def _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio):
+    d = check_pulse_s(pulse_s)
+    if tolerance is not None:
+        check_tolerance(tolerance)
+    if d > 0.0:
+        check_pulse_s(d, cone_period_s(rpm, cone_to_bit_ratio))
+    return d
 
 
 def damping_key(damping_ratio):
@@ -313,7 +338,8 @@ def damping_key(damping_ratio):
 
 def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-               min_gap_deg: float = 0.0) -> float:
+               min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
+               tolerance=DEFAULT_TOLERANCE) -> float:
     """Steady-state RMS of total vibratory energy (J) of ``string`` in ``mode``.
 
     Parameters
@@ -326,20 +352,34 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
+    pulse_s : contact duration of each insert's half-sine pulse (s), in [0, one cone revolution];
+        0 (default) is the thesis's point impulse (:mod:`bitlab.vibration.pulse`)
+    tolerance : relative error of the RMS energy allowed to the reduced evaluation of large models
+        under a pulse (:mod:`bitlab.vibration.reduced`), in (0, 0.1), default 1e-6; None: exact. Point
+        impulses are always evaluated exactly.
     """
     check_choice("mode", mode, MODES)
     a = validate_row(angles_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    d = _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    if d == 0.0:
+        model = energy_model(string, mode, damping_key(damping_ratio))
+    else:
+        model = energy_model(string, mode, damping_key(damping_ratio), 1.0, d, tolerance)
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
 def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-                     min_gap_deg: float = 0.0) -> np.ndarray:
+                     min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
+                     tolerance=DEFAULT_TOLERANCE) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
     check_choice("mode", mode, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = energy_model(string, mode, damping_key(damping_ratio))
+    d = _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    if d == 0.0:
+        model = energy_model(string, mode, damping_key(damping_ratio))
+    else:
+        model = energy_model(string, mode, damping_key(damping_ratio), 1.0, d, tolerance)
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
 
 
