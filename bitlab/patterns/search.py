@@ -156,10 +156,8 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
     budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
-    pulse_s : contact duration of each insert's half-sine pulse (s), 0 (default) = the thesis's point
-        impulse; at most one cone revolution at every speed
-    tolerance : relative RMS error allowed to the reduced evaluation of large models under a pulse
-        (:mod:`bitlab.vibration.reduced`, used automatically when it pays), in (0, 0.1); None: always exact
+    pulse_s : half-sine contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis)
+    tolerance : relative RMS error of the reduced evaluation under a pulse, in (0, 0.1); None: exact
 
     Returns
     -------

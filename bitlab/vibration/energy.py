@@ -40,7 +40,7 @@ from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cone_pe
                          validate_rows)
 from ..checks import check_choice, check_int, check_real
 from .pulse import PulseEnergy, check_pulse_s
-from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_tolerance
+from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_pulse_and_tolerance, check_tolerance
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
@@ -320,15 +320,6 @@ def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: floa
     return ReducedPulseEnergy(string.modal(mode), damping, d, tolerance, impulse)
 
 
-def _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio):
-    d = check_pulse_s(pulse_s)
-    if tolerance is not None:
-        check_tolerance(tolerance)
-    if d > 0.0:
-        check_pulse_s(d, cone_period_s(rpm, cone_to_bit_ratio))
-    return d
-
-
 def damping_key(damping_ratio):
     """A hashable damping argument: a ratio in (0, 1) as a float, or a damping model (for the model cache)."""
     if isinstance(damping_ratio, (int, float)) and not isinstance(damping_ratio, bool):
@@ -360,7 +351,7 @@ def energy_rms(string, mode: str, angles_deg, rpm: float, damping_ratio=DEFAULT_
     """
     check_choice("mode", mode, MODES)
     a = validate_row(angles_deg, min_gap_deg)
-    d = _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
     if d == 0.0:
         model = energy_model(string, mode, damping_key(damping_ratio))
     else:
@@ -375,7 +366,7 @@ def energy_rms_batch(string, mode: str, patterns_deg, rpm: float, damping_ratio=
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J."""
     check_choice("mode", mode, MODES)
     p = validate_rows(patterns_deg, min_gap_deg)
-    d = _check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
     if d == 0.0:
         model = energy_model(string, mode, damping_key(damping_ratio))
     else:

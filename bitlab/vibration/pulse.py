@@ -68,14 +68,9 @@ Psi give dJ/dz_j and dJ/dS_j; dJ/dz_j runs backwards through the phasor recursio
 its periodic start as in :mod:`bitlab.vibration.energy`; S_j = sum_k e^{j Omega (e_j - t_k)} gives
 the event-time and pulse-start terms; every event of pulse k moves with its angle.
 
-Rounding. Near a resonance of the pulse's corner frequency with a lightly damped mode
-(Omega close to omega_i) the homogeneous and particular parts are each about 1 / (2 zeta)
-times the response they sum to, and the segment integrals lose the square of that to
-cancellation: the rounding error then reaches about 1e-7..1e-6 relative for rows of low
-energy (measured: the even 20-insert row under the default 15 ms pulse, whose Omega sits on
-the first axial mode, by summing the modes in reverse order). Away from such a coincidence
-it is about 1e-12 (the tests). A reformulation with divided differences of the two
-exponentials would remove it; not done.
+Rounding. When Omega is close to a lightly damped omega_i, the homogeneous and particular parts cancel
+(each ~1 / (2 zeta) times their sum): about 1e-7..1e-6 relative error for low-energy rows (the even
+20-insert row, 15 ms pulse on the first axial mode); about 1e-12 otherwise (the tests).
 
 Static correction (for :mod:`bitlab.vibration.reduced`): modes left out of a truncated model
 respond quasi-statically to a pulse, q_i ~ phi_i f / omega_i^2, with energy
@@ -90,73 +85,9 @@ import numpy as np
 from .damping import as_damping
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row, validate_rows
 from ..checks import check_int, check_real
+from .pulse_shape import check_pulse_s, half_sine_spectrum, pulse_events, pulse_force, real_quadratic_form
 
-__all__ = ["PulseEnergy", "check_pulse_s", "pulse_force", "half_sine_spectrum"]
-
-
-def check_pulse_s(pulse_s, period_s: float | None = None) -> float:
-    """Validate a contact-pulse duration (s): a finite real >= 0, at most one cone revolution ``period_s``."""
-    if isinstance(pulse_s, bool) or not isinstance(pulse_s, (int, float, np.integer, np.floating)):
-        raise ValueError(f"pulse_s = {pulse_s!r} is not a real number; allowed: a duration in seconds >= 0 "
-                         "(0 = the thesis's point impulse)")
-    d = float(pulse_s)
-    if not np.isfinite(d) or d < 0.0:
-        raise ValueError(f"pulse_s = {pulse_s!r} s is outside the allowed range [0, one cone revolution]")
-    if period_s is not None and d > period_s:
-        raise ValueError(f"pulse_s = {pulse_s!r} s is longer than one cone revolution ({period_s:g} s at this "
-                         f"speed); allowed: [0, {period_s:g}] s")
-    return d
-
-
-def pulse_force(t, pulse_s: float, impulse: float = 1.0):
-    """Force of one half-sine pulse starting at t = 0 (N): (pi / 2d) I sin(pi t / d) on [0, d], 0 elsewhere."""
-    d = check_pulse_s(pulse_s)
-    if d == 0.0:
-        raise ValueError("pulse_s = 0 is a point impulse, which has no force history; allowed: pulse_s > 0")
-    t = np.asarray(t, dtype=float)
-    inside = (t >= 0.0) & (t <= d)
-    return np.where(inside, np.pi / (2 * d) * impulse * np.sin(np.pi * np.clip(t, 0.0, d) / d), 0.0)
-
-
-def half_sine_spectrum(omega, pulse_s: float) -> np.ndarray:
-    """|F(omega)| of the unit-area half-sine pulse at ``omega`` (rad/s): 1 at omega = 0.
-
-    |F| = |Omega^2 cos(omega d / 2) / (Omega^2 - omega^2)|, Omega = pi / d (pi / 4 at omega = Omega); above
-    Omega it falls as (Omega / omega)^2: the modes far above Omega are barely excited.
-    """
-    d = check_pulse_s(pulse_s)
-    w = np.asarray(omega, dtype=float)
-    if d == 0.0:
-        return np.ones_like(w)
-    big = np.pi / d
-    den = big**2 - w**2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        val = np.abs(big**2 * np.cos(w * d / 2) / den)
-    return np.where(np.abs(den) < 1e-12 * big**2, np.pi / 4, val)
-
-
-def _real_form(Hc: np.ndarray, H4: np.ndarray) -> np.ndarray:
-    """The real symmetric matrix Q with Psi(g, r) = x^T Q x, x = [Re g, Im g, r], from Hc = [H1/2, H2/2, H3].
-
-    With H1 = P + jQ1, H2 = S + jA, H3 = U + jV and g = a + jb:
-    Psi = a^T (P + S) a / 2 + b^T (S - P) b / 2 + a^T (A - Q1) b + 2 a^T U r - 2 b^T V r + r^T H4 r.
-    """
-    Mr = H4.shape[0]
-    Mc = (Hc.shape[1] - Mr) // 2
-    H1 = Hc[:, :Mc]          # already halved
-    H2 = Hc[:, Mc:2 * Mc]
-    H3 = Hc[:, 2 * Mc:]
-    Q = np.empty((2 * Mc + Mr, 2 * Mc + Mr))
-    Q[:Mc, :Mc] = H1.real + H2.real
-    Q[Mc:2 * Mc, Mc:2 * Mc] = H2.real - H1.real
-    Q[:Mc, Mc:2 * Mc] = H2.imag - H1.imag
-    Q[Mc:2 * Mc, :Mc] = Q[:Mc, Mc:2 * Mc].T
-    Q[:Mc, 2 * Mc:] = H3.real
-    Q[2 * Mc:, :Mc] = H3.real.T
-    Q[Mc:2 * Mc, 2 * Mc:] = -H3.imag
-    Q[2 * Mc:, Mc:2 * Mc] = -H3.imag.T
-    Q[2 * Mc:, 2 * Mc:] = H4
-    return Q
+__all__ = ["PulseEnergy", "check_pulse_s", "pulse_force", "half_sine_spectrum"]   # the last three re-exported
 
 
 class PulseEnergy:
@@ -216,9 +147,16 @@ class PulseEnergy:
         self.nu = np.concatenate([2 * lam, lam + jb, lam - jb, [2 * jb]])          # (Mc,)
         self.rho = np.concatenate([-2 * self.sigma, [0.0]])                         # (Mr,)
         nu, rho = self.nu, self.rho
+        self._build_forms(n)
+        self.inv_nu = 1.0 / nu
+        with np.errstate(divide="ignore"):
+            self.inv_rho = np.where(rho != 0.0, 1.0 / np.where(rho != 0.0, rho, 1.0), 0.0)
+
+    def _build_forms(self, n: int) -> None:
+        """The real quadratic forms Q (all exponents) and Q_free (homogeneous exponents only) of Psi."""
+        nu, rho = self.nu, self.rho
         self.Mc, self.Mr = len(nu), len(rho)
         Mc = self.Mc
-        # filled block by block (peak memory: Hc and one block)
         self.Hc = np.empty((Mc, 2 * Mc + self.Mr), dtype=complex)                    # [H1/2, H2/2, H3]
         with np.errstate(divide="ignore", invalid="ignore"):
             self.Hc[:, :Mc] = 0.5 / (nu[:, None] + nu[None, :])
@@ -229,13 +167,10 @@ class PulseEnergy:
         h4[-1, -1] = 0.0                # 0 + 0
         # the homogeneous-only block (free segments, S = 0): exponents 2 lambda and -2 sigma
         hc_free = np.concatenate([self.Hc[:n, :n], self.Hc[:n, Mc:Mc + n], self.Hc[:n, 2 * Mc:2 * Mc + n]], axis=1)
-        self.Q_free = _real_form(hc_free, h4[:n, :n].copy())
-        self.Q = _real_form(self.Hc, h4)
+        self.Q_free = real_quadratic_form(hc_free, h4[:n, :n].copy())
+        self.Q = real_quadratic_form(self.Hc, h4)
         del self.Hc
         self._hd = None
-        self.inv_nu = 1.0 / nu
-        with np.errstate(divide="ignore"):
-            self.inv_rho = np.where(rho != 0.0, 1.0 / np.where(rho != 0.0, rho, 1.0), 0.0)
 
     def _d_blocks(self):
         """Segments of exactly one pulse length d (every pulse segment when pulses do not overlap): the
@@ -250,33 +185,10 @@ class PulseEnergy:
             hd3 = hd(nu[:, None] + rho[None, :])
             Hc_d = np.concatenate([0.5 * hd(nu[:, None] + nu[None, :]), 0.5 * hd(nu[:, None] + np.conj(nu)[None, :]),
                                    hd3], axis=1)
-            self._hd = _real_form(Hc_d, hd(rho[:, None] + rho[None, :]).real)
+            self._hd = real_quadratic_form(Hc_d, hd(rho[:, None] + rho[None, :]).real)
         return self._hd
 
     # ------------------------------------------------------------------ events and states
-    def _events(self, angles_sorted: np.ndarray, period: float):
-        """Sorted event times (B, 2N) from the first start, their permutation, segment lengths, active masks."""
-        d = self.pulse_s
-        B, N = angles_sorted.shape
-        t = angles_sorted / 360.0 * period
-        start = t - t[:, :1]                                               # (B, N), start[:, 0] = 0
-        wrap = start >= period - d
-        end = np.where(wrap, start - (period - d), start + d)             # exact tie when d == period
-        ev = np.concatenate([end, start], axis=1)                          # ends first: ties put ends before starts
-        kind = np.concatenate([np.zeros((B, N)), np.ones((B, N))], axis=1)
-        perm = np.lexsort((kind, ev), axis=1)
-        times = np.take_along_axis(ev, perm, axis=1)
-        tau = np.diff(np.concatenate([times, times[:, :1] + period], axis=1), axis=1)
-        pos = np.empty_like(perm)
-        np.put_along_axis(pos, perm, np.broadcast_to(np.arange(2 * N), perm.shape), axis=1)
-        f_pos, s_pos = pos[:, :N], pos[:, N:]                             # positions of each pulse's end and start
-        j = np.arange(2 * N)[None, :, None]
-        s3, f3 = s_pos[:, None, :], f_pos[:, None, :]
-        active = np.where(s3 < f3, (j >= s3) & (j < f3), (j >= s3) | (j < f3))   # (B, 2N, N)
-        delta = times[:, :, None] - start[:, None, :]
-        delta = np.where(j < s3, delta + period, delta)
-        return times, tau, perm, active, delta, start
-
     def _states(self, tau: np.ndarray, period: float):
         """Homogeneous phasors just after each event (B, M, n) and decay factors over each segment."""
         lam = self.lam
@@ -309,10 +221,7 @@ class PulseEnergy:
         return val, Y[:, :Mc] - 1j * Y[:, Mc:2 * Mc], 2.0 * Y[:, 2 * Mc:]
 
     def _segment_integrals(self, z, S, tau, grad: bool, w=None):
-        """int E^2 over every segment (K,), and if ``grad`` dF/dz (K, n), dF/dS (K,), E(tau)^2 (K,).
-
-        ``w`` = exp(lambda tau) (K, n) when known: the growth factors exp(nu tau) are then products of it.
-        """
+        """int E^2 per segment (K,); with ``grad`` also dF/dz, dF/dS, E(tau)^2. ``w`` = exp(lambda tau) (K, n)."""
         n = self.n
         K = z.shape[0]
         g, r = self._coefficients(z, S)
@@ -367,13 +276,19 @@ class PulseEnergy:
         gam[:, -1] += 0.5 * tau * np.conj(gP)
         R[:, -1] += 2.0 * tau * r0
         e_end = (g * u).real.sum(axis=1) + (r * v).sum(axis=1)
+        gz, gS = self._chain(z, S, gam, R)
+        return val, gz, gS, e_end**2
+
+    def _chain(self, z, S, gam, R):
+        """dF/dz (K, n) and dF/dS (K,) from the derivatives with respect to the coefficients g and r."""
+        n = self.n
         G1, G2, G3, G4 = gam[:, :n], gam[:, n:2 * n], gam[:, 2 * n:3 * n], gam[:, 3 * n]
         R5, R6 = R[:, :n], R[:, n]
         Sc = S[:, None]
         gz = 2.0 * self.a * z * G1 + 2.0 * self.A * Sc * G2 + 2.0 * self.B * np.conj(Sc) * G3 + R5 * self.b * np.conj(z)
         gS = (2.0 * self.A * z * G2).sum(axis=1) + np.conj((2.0 * self.B * z * G3).sum(axis=1)) \
             + 2.0 * self.C * S * G4 + R6 * self.D * np.conj(S)
-        return val, gz, gS, e_end**2
+        return gz, gS
 
     # ------------------------------------------------------------------ public evaluation
     def _prepare(self, patterns_deg, rpm, cone_to_bit_ratio, validate):
@@ -386,7 +301,7 @@ class PulseEnergy:
         return p, period
 
     def _forward(self, p, period, grad=False):
-        times, tau, perm, active, delta, start = self._events(p, period)
+        times, tau, perm, active, delta, start = pulse_events(p, period, self.pulse_s)
         B, M = tau.shape
         phase = np.exp(1j * self.big_omega * delta)
         S = np.where(active, phase, 0.0).sum(axis=2)                       # (B, M)
@@ -418,7 +333,7 @@ class PulseEnergy:
                    *, validate: bool = True) -> np.ndarray:
         """Steady-state mean total energy over a revolution (J), per row."""
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
-        times, tau, perm, active, delta, start = self._events(p, period)
+        times, tau, perm, active, delta, start = pulse_events(p, period, self.pulse_s)
         S = np.where(active, np.exp(1j * self.big_omega * delta), 0.0).sum(axis=2)
         z, _, _ = self._states(tau, period)
         g, r = self._coefficients(z.reshape(-1, self.n), S.ravel())
@@ -429,13 +344,11 @@ class PulseEnergy:
 
     def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
         """Steady-state RMS of total energy for one row (J)."""
-        a = validate_row(angles_deg, 0.0)
-        return float(self.rms_batch(a[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
+        return float(self.rms_batch(validate_row(angles_deg, 0.0)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
         """Steady-state mean total energy for one row (J)."""
-        a = validate_row(angles_deg, 0.0)
-        return float(self.mean_batch(a[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
+        return float(self.mean_batch(validate_row(angles_deg, 0.0)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def rms_and_gradient(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
         """Steady RMS (B,) and its exact gradient with respect to every angle (B, N), J per degree.

@@ -23,6 +23,17 @@ from ..checks import check_int, check_positive
 __all__ = ["steady_rms_pulse_state_space"]
 
 
+def _augmented(ss, big: float, c: float) -> np.ndarray:
+    """State matrix of [x; xdot; Re y; Im y]: the string driven by the forcing oscillator y' = j Omega y."""
+    n2 = ss.A.shape[0]
+    Aa = np.zeros((n2 + 2, n2 + 2))
+    Aa[:n2, :n2] = ss.A
+    Aa[:n2, n2 + 1] = ss.B[:, 0] * c            # force = c Im(y)
+    Aa[n2, n2 + 1] = -big                        # d/dt (Re y) = -Omega Im y
+    Aa[n2 + 1, n2] = big                         # d/dt (Im y) = Omega Re y
+    return Aa
+
+
 def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, damping=0.01,
                                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                                  panels_per_oscillation: float = 2.0, nodes: int = 12, impulse: float = 1.0):
@@ -40,12 +51,7 @@ def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, 
     ss = state_space(modal, damping)
     n2 = ss.A.shape[0]
     big = np.pi / d
-    c = np.pi / (2 * d) * impulse
-    Aa = np.zeros((n2 + 2, n2 + 2))
-    Aa[:n2, :n2] = ss.A
-    Aa[:n2, n2 + 1] = ss.B[:, 0] * c            # force = c Im(y)
-    Aa[n2, n2 + 1] = -big                        # d/dt (Re y) = -Omega Im y
-    Aa[n2 + 1, n2] = big                         # d/dt (Im y) = Omega Re y
+    Aa = _augmented(ss, big, np.pi / (2 * d) * impulse)
     starts = (a - a[0]) / 360.0 * period
     events = np.sort(np.concatenate([starts, (starts + d) % period]))
     seg_t = events

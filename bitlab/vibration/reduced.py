@@ -43,7 +43,7 @@ from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, even_row, vali
 from .pulse import PulseEnergy, check_pulse_s
 from ..checks import check_int, check_real
 
-__all__ = ["ReducedPulseEnergy", "check_tolerance", "DEFAULT_TOLERANCE", "SMALL_MODEL_MODES"]
+__all__ = ["ReducedPulseEnergy", "check_tolerance", "check_pulse_and_tolerance", "DEFAULT_TOLERANCE", "SMALL_MODEL_MODES"]
 
 #: Default relative error of the RMS energy for the reduced evaluation.
 DEFAULT_TOLERANCE = 1e-6
@@ -54,6 +54,16 @@ SMALL_MODEL_MODES = 48
 def check_tolerance(tolerance) -> float:
     """A relative RMS error in the open interval (0, 0.1)."""
     return check_real("tolerance", tolerance, lo=0.0, hi=0.1, lo_open=True, hi_open=True)
+
+
+def check_pulse_and_tolerance(pulse_s, tolerance, rpm: float, cone_to_bit_ratio: float) -> float:
+    """Validate ``pulse_s`` (at most one cone revolution at ``rpm``) and ``tolerance`` (or None); returns pulse_s."""
+    d = check_pulse_s(pulse_s)
+    if tolerance is not None:
+        check_tolerance(tolerance)
+    if d > 0.0:
+        check_pulse_s(d, cone_period_s(rpm, cone_to_bit_ratio))
+    return d
 
 
 class ReducedPulseEnergy:
@@ -120,11 +130,8 @@ class ReducedPulseEnergy:
         rng = np.random.default_rng(20240515 + n_inserts)
         probes = np.concatenate([even_row(n_inserts)[None, :],
                                  np.sort(rng.uniform(0.0, 360.0, (self.probe_rows, n_inserts)), axis=1)])
-        rpm = 60.0 / period
-        big = np.pi / self.pulse_s
-        m = int(max(16, np.searchsorted(self.modal.omega, 8.0 * big)))
-        log = []
-        values = {}
+        rpm, log, values = 60.0 / period, [], {}
+        m = int(max(16, np.searchsorted(self.modal.omega, 8.0 * np.pi / self.pulse_s)))
 
         def rms(k):
             if k not in values:
@@ -135,12 +142,7 @@ class ReducedPulseEnergy:
             return float(np.max(np.abs(rms(k) / rms(ref) - 1.0)))
 
         def noise(k):
-            # rounding floor of the closed form with k modes: the same model with its modes in reverse order
-            mod = self.model(k).modal
-            rev = dataclasses.replace(mod, omega=mod.omega[::-1], shapes=mod.shapes[:, ::-1])
-            gr = self.model(k).residual_flexibility
-            other = PulseEnergy(rev, self.damping, self.pulse_s, self.impulse, residual_flexibility=gr)
-            return float(np.max(np.abs(other.rms_batch(probes, rpm, 1.0, validate=False) / rms(k) - 1.0)))
+            return self._rounding_floor(k, probes, rpm, rms(k))
 
         # 1. a reference: double m until the m -> 2m change is below tolerance / 10
         floor = 0.0
@@ -175,6 +177,14 @@ class ReducedPulseEnergy:
         self._choice[key] = m
         self.checks[key] = log
         return m
+
+    def _rounding_floor(self, k: int, probes, rpm: float, values) -> float:
+        """Rounding floor of the closed form with k modes: the same model with its modes summed in reverse order."""
+        mod = self.model(k).modal
+        rev = dataclasses.replace(mod, omega=mod.omega[::-1], shapes=mod.shapes[:, ::-1])
+        other = PulseEnergy(rev, self.damping, self.pulse_s, self.impulse,
+                            residual_flexibility=self.model(k).residual_flexibility)
+        return float(np.max(np.abs(other.rms_batch(probes, rpm, 1.0, validate=False) / values - 1.0)))
 
     # ------------------------------------------------------------------ the PeriodicEnergy interface
     def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
