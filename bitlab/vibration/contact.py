@@ -30,6 +30,7 @@ from functools import lru_cache
 import numpy as np
 
 from .. import paths, units
+from ..defaults import BEARING_BIT_RPM
 from ..fe.drillstring import Drillstring, RigidBody
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO
 from ..data import load_table
@@ -39,7 +40,7 @@ __all__ = ["bit_body_estimates", "bit_diameter_m", "bit_body", "with_bit_body", 
            "DEFAULT_PULSE_S", "ASSUMED_PENETRATION_M", "REFERENCE_RPM"]
 
 #: The operating speed of the thesis's bearing chapter (Table 8-5), rpm, at which the default duration is set.
-REFERENCE_RPM = 110.0
+REFERENCE_RPM = BEARING_BIT_RPM
 
 
 @lru_cache(maxsize=1)
