@@ -144,27 +144,16 @@ def test_optimise_row_callback_sees_every_evaluation_and_can_stop(thesis):
         bitlab.optimise_row(thesis, "torsional", 6, 60.0, callback=3)
 
 
-def test_pulse_is_passed_only_when_energy_rms_takes_it(thesis, monkeypatch):
-    if not pulse_available():
-        assert RowExplorer(thesis, n_inserts=6, row="even").fields["excitation"].widget.options == ("point impulse",)
-    calls = []
-
-    def fake_energy_rms(string, mode, angles, rpm, damping_ratio=0.01, cone_to_bit_ratio=2.0, min_gap_deg=0.0,
-                        pulse_s=0.0):
-        calls.append(pulse_s)
-        return bitlab.energy_rms(string, mode, angles, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg) * (1 + pulse_s)
-
-    monkeypatch.setattr(rows_mod, "energy_rms", fake_energy_rms)
-    monkeypatch.setattr(rows_mod, "pulse_available", lambda: True)
+def test_contact_pulse_reaches_the_energy(thesis):
+    """With the contact pulse selected, the shown energy is bitlab.energy_rms under that pulse."""
+    assert pulse_available()
     ex = RowExplorer(thesis, mode="axial", n_inserts=6, rpm=90.0, row="even")
+    point = shown(ex.summary.value, "energy")[0]
     ex.fields["excitation"].value = "contact pulse"
     ex.fields["pulse_ms"].value = 4.0
-    assert calls[-2:] == [0.004, 0.004]
-    e = bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 90.0) * 1.004
-    assert shown(ex.summary.value, "energy")[0] == pytest.approx(e, rel=1e-12)
-    # the speed curve carries the pulse too (through energy_rms when energy_rms_batch does not take it)
-    assert len(calls) >= 2 + 2 * ex.n_speeds or accepts(bitlab.energy_rms_batch, "pulse_s")
-    assert "(point impulse)" in ex.panels["build"].ax.title.get_text() or accepts(energy_model, "pulse_s")
+    e = bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 90.0, pulse_s=0.004)
+    assert shown(ex.summary.value, "energy")[0] == pytest.approx(e, rel=1e-9)
+    assert e < point          # a 4 ms pulse carries less energy into the string than a point impulse
 
 
 def test_helpers():

@@ -28,6 +28,7 @@ from ..checks import check_choice, check_int, check_positive, check_real
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..fe.models import thesis_drillstring
 from ..thesis import chapter6
+from ..vibration.pulse import PulseEnergy
 from ..vibration.energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
 from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
                                    validate_row)
@@ -327,7 +328,9 @@ class RowExplorer:
 
     @staticmethod
     def _model_kw(pulse_s):
-        return {"pulse_s": pulse_s} if pulse_s is not None and accepts(energy_model, "pulse_s") else {}
+        # the build-up from rest needs the model's build_up, which the pulse model does not have yet
+        ok = pulse_s is not None and accepts(energy_model, "pulse_s") and hasattr(PulseEnergy, "build_up")
+        return {"pulse_s": pulse_s} if ok else {}
 
     def update(self, *_):
         """Recompute and redraw from the widgets' values; refused values are shown beside their widget."""

@@ -52,6 +52,7 @@ from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_
 from ..vibration.excitation import even_row, validate_row
 from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
+from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, Tracker, check_rpms
 
 __all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
@@ -105,10 +106,12 @@ class RowOptimum(Record):
     reduction_pct: float
     evaluations: int
     history: list = field(default_factory=list, repr=False, compare=False, metadata={"record": False})
+    pulse_s: float = 0.0
+    tolerance: object = DEFAULT_TOLERANCE
 
     def cross_speed(self, string, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed (the thesis's "Change in Total
-        Absorbed Energy" rows of Tables 6-2 ... 6-11).
+        Absorbed Energy" rows of Tables 6-2 ... 6-11), under the optimum's own excitation.
 
         Parameters
         ----------
@@ -122,14 +125,21 @@ class RowOptimum(Record):
         dict
             {rpm: change in %}, positive for more energy than the even row.
         """
-        return cross_speed_changes_pct(energy_model(string, self.mode, self.damping_ratio), self.angles_deg,
-                                       check_rpms(rpms), self.cone_to_bit_ratio)
+        if self.pulse_s == 0.0:
+            model = energy_model(string, self.mode, self.damping_ratio)
+        else:
+            model = energy_model(string, self.mode, self.damping_ratio, 1.0, self.pulse_s, self.tolerance)
+        return cross_speed_changes_pct(model, self.angles_deg, check_rpms(rpms), self.cone_to_bit_ratio)
 
     def to_dict(self) -> dict:
-        """JSON-ready dict (:meth:`bitlab.records.Record.to_dict`); a damping model is written as its repr."""
+        """JSON-ready dict (:meth:`bitlab.records.Record.to_dict`); a damping model is written as its repr, and
+        ``pulse_s`` / ``tolerance`` only for a contact pulse (point-impulse records keep their schema)."""
         out = super().to_dict()
         if not isinstance(self.damping_ratio, float):
             out["damping_ratio"] = repr(self.damping_ratio)
+        if self.pulse_s == 0.0:
+            out.pop("pulse_s", None)
+            out.pop("tolerance", None)
         return out
 
 
@@ -195,12 +205,27 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, prog
         polish_from(track, s, maxiter=100 if quick else 200)
 
 
+def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, quick: bool, progress: bool) -> None:
+    """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row)."""
+    if obj.slack <= 1e-12:
+        track(even_row(obj.n)[None, :])
+    elif method == "ga":
+        run_ga(track, seed)
+    elif method == "de":
+        run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
+    elif method == "polish":
+        _search_polish(obj, track, seed, quick)
+    else:
+        _search_best(obj, track, seed, quick, progress)
+
+
 # ---------------------------------------------------------------------- public call
 @renamed_keywords(string="drillstring", mode="motion")
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
-                 callback=None, progress: bool = False) -> RowOptimum:
+                 callback=None, progress: bool = False, *, pulse_s: float = 0.0,
+                 tolerance=DEFAULT_TOLERANCE) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -219,6 +244,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     callback : optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
     progress : a progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
+    pulse_s : half-sine contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis)
+    tolerance : relative RMS error of the reduced evaluation under a pulse, in (0, 0.1); None: exact
 
     Examples
     --------
@@ -230,21 +257,11 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     check_choice("method", method, METHODS)
     check_choice("budget", budget, ("normal", "quick"))
     seed = check_seed("seed", seed)
-    obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
+    obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
+                       pulse_s=pulse_s, tolerance=tolerance)
     track = Tracker(obj, callback)
     n = obj.n
-    quick = budget == "quick"
-    if obj.slack <= 1e-12:
-        best = even_row(n)
-        track(best[None, :])
-    elif method == "ga":
-        run_ga(track, seed)
-    elif method == "de":
-        run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
-    elif method == "polish":
-        _search_polish(obj, track, seed, quick)
-    else:
-        _search_best(obj, track, seed, quick, progress)
+    _run_method(obj, track, method, seed, budget == "quick", progress)
     best = track.best_x
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
@@ -254,4 +271,4 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
                       reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
-                      history=track.history)
+                      history=track.history, pulse_s=obj.pulse_s, tolerance=obj.tolerance)

@@ -37,8 +37,11 @@ import numpy as np
 from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, cone_period_s,
-                         even_row, validate_row, validate_rows)
+                         validate_row, validate_rows)
 from ..checks import check_choice, check_int, check_real, renamed_keywords
+from .pulse import PulseEnergy, check_pulse_s
+from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
+from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_pulse_and_tolerance, check_tolerance
 
 __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
@@ -298,10 +301,24 @@ class PeriodicEnergy:
 
 
 @lru_cache(maxsize=128)
-def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0) -> PeriodicEnergy:
-    """Cached :class:`PeriodicEnergy` for a drillstring and mode."""
+def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, pulse_s: float = 0.0,
+                 tolerance=None):
+    """Cached energy model for a drillstring and mode.
+
+    ``pulse_s = 0`` (default): the thesis's point impulses, :class:`PeriodicEnergy` (exact).
+    ``pulse_s > 0``: half-sine contact pulses of that duration (s), :class:`bitlab.vibration.pulse.PulseEnergy`
+    (exact) when ``tolerance`` is None, else :class:`bitlab.vibration.reduced.ReducedPulseEnergy` with that
+    relative RMS tolerance (exact itself for models of up to 48 modes).
+    """
     check_choice("mode", mode, MODES)
-    return PeriodicEnergy(string.modal(mode), damping, impulse)
+    d = check_pulse_s(pulse_s)
+    if tolerance is not None:
+        check_tolerance(tolerance)
+    if d == 0.0:
+        return PeriodicEnergy(string.modal(mode), damping, impulse)
+    if tolerance is None:
+        return PulseEnergy(string.modal(mode), damping, d, impulse)
+    return ReducedPulseEnergy(string.modal(mode), damping, d, tolerance, impulse)
 
 
 def damping_key(damping_ratio):
@@ -314,7 +331,8 @@ def damping_key(damping_ratio):
 @renamed_keywords(string="drillstring", mode="motion")
 def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-               min_gap_deg: float = 0.0) -> float:
+               min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
+               tolerance=DEFAULT_TOLERANCE) -> float:
     """Steady-state RMS of total vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
 
     Parameters
@@ -327,6 +345,11 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
+    pulse_s : contact duration of each insert's half-sine pulse (s), in [0, one cone revolution];
+        0 (default) is the thesis's point impulse (:mod:`bitlab.vibration.pulse`)
+    tolerance : relative error of the RMS energy allowed to the reduced evaluation of large models
+        under a pulse (:mod:`bitlab.vibration.reduced`), in (0, 0.1), default 1e-6; None: exact. Point
+        impulses are always evaluated exactly.
 
     Examples
     --------
@@ -337,64 +360,33 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     """
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
-    model = energy_model(drillstring, motion, damping_key(damping_ratio))
+    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    if d == 0.0:
+        model = energy_model(drillstring, motion, damping_key(damping_ratio))
+    else:
+        model = energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
 @renamed_keywords(string="drillstring", mode="motion")
 def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-                     min_gap_deg: float = 0.0) -> np.ndarray:
+                     min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
+                     tolerance=DEFAULT_TOLERANCE) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J.
 
     Parameters
     ----------
-    drillstring, motion, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg
+    drillstring, motion, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg, pulse_s, tolerance
         As for :func:`energy_rms`.
     patterns_deg : array_like
         Rows of insert angles, degrees, shape (B, N).
     """
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = energy_model(drillstring, motion, damping_key(damping_ratio))
+    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    if d == 0.0:
+        model = energy_model(drillstring, motion, damping_key(damping_ratio))
+    else:
+        model = energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
-
-
-def reduction_pct(energy: float, baseline: float) -> float:
-    """Percentage reduction of ``energy`` against ``baseline``: 100 (1 - E / E0).
-
-    Parameters
-    ----------
-    energy, baseline : float or array_like
-        E and E0, in the same unit (e.g. J); E0 != 0.
-    """
-    return 100.0 * (1.0 - energy / baseline)
-
-
-def change_pct(energy: float, baseline: float) -> float:
-    """Percentage change of ``energy`` against ``baseline``: 100 (E / E0 - 1); + is an increase
-    (the thesis's "Change in Total Absorbed Energy" rows of Tables 6-2..6-11).
-
-    Parameters
-    ----------
-    energy, baseline : float or array_like
-        E and E0, in the same unit (e.g. J); E0 != 0.
-    """
-    return 100.0 * (energy / baseline - 1.0)
-
-
-def cross_speed_changes_pct(model: PeriodicEnergy, angles_deg, rpms,
-                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
-    """{rpm: :func:`change_pct` of the RMS energy of ``angles_deg`` against the even row of as many inserts}.
-
-    Parameters
-    ----------
-    model : PeriodicEnergy
-        The closed-form steady-state energy of one motion (:func:`energy_model`).
-    angles_deg, rpms, cone_to_bit_ratio
-        The row (degrees), the bit speeds (rpm), cone revolutions per bit revolution (default 2).
-    """
-    a = np.asarray(angles_deg, dtype=float)
-    even = even_row(a.size)
-    return {float(r): float(change_pct(model.rms(a, r, cone_to_bit_ratio), model.rms(even, r, cone_to_bit_ratio)))
-            for r in rpms}
