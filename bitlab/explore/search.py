@@ -45,6 +45,14 @@ def _red(text: str) -> str:
     return f'<span style="color:#b00020">{html.escape(text)}</span>'
 
 
+def _shown_folder(results_dir) -> str:
+    """The Save folder as the field shows it: relative to the repository when inside it (no machine paths
+    in a stored notebook); a relative folder is taken from the repository root."""
+    folder = Path(results_dir) if results_dir else paths.output_dir() / "results" / "explorer"
+    return str(folder.relative_to(paths.ROOT)) if folder.is_absolute() and folder.is_relative_to(paths.ROOT) \
+        else str(folder)
+
+
 class OptimisePanel:
     """Method, budget, seed, *Optimise*, *Cancel*, progress bar, result folder and *Save* (``.widget``).
 
@@ -63,7 +71,7 @@ class OptimisePanel:
         self.progress = w.FloatProgress(value=0.0, min=0.0, max=1.0, layout=w.Layout(width="200px"))
         self.status = w.HTML()
         self.status.add_class("bitlab-optimise-status")
-        self.folder = w.Text(value=str(results_dir or paths.output_dir() / "results" / "explorer"), description="folder",
+        self.folder = w.Text(value=_shown_folder(results_dir), description="folder",
                              layout=w.Layout(width="420px"))
         self.save_button = w.Button(description="Save result", icon="save", disabled=True)
         self.saved = w.HTML()
@@ -166,7 +174,8 @@ class OptimisePanel:
 
     def save(self, folder=None) -> Path:
         """Write :meth:`record` into ``folder`` (default: the folder field); returns the file."""
-        return write_record(self.record(), self.folder.value if folder is None else folder)
+        folder = Path(self.folder.value if folder is None else folder)
+        return write_record(self.record(), folder if folder.is_absolute() else paths.ROOT / folder)
 
     def _save_clicked(self):
         try:

@@ -35,8 +35,14 @@ Methods (all seeded and deterministic):
     (:meth:`bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the
     phasor recursion; checked against central differences in the tests).
 ``"best"`` (default)
-    differential evolution, then SLSQP polish of the best distinct members of
-    its final population; returns the best feasible row found.
+    the GA port (the thesis's own search), differential evolution, then SLSQP polish from the best
+    distinct rows found and random feasible rows; returns the best feasible row found.
+``"vnd"``
+    the screened variable-neighbourhood descent of :mod:`bitlab.patterns.relocation` (Sobol screening,
+    single-insert relocation sweeps with SLSQP polish, mirror and kick restarts, a deterministic
+    tie-break in a canonical rotation); budgets "quick", "normal" and "long". Slower (about 25-40 s a
+    case) and better on the cases measured, but not yet seed-independent to 0.5 pp on all 24 chapter-6
+    cases (issue 10), so it is not the default.
 """
 from __future__ import annotations
 
@@ -54,10 +60,11 @@ from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
 from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, Tracker, check_rpms
+from .relocation import SearchTracker, global_search
 
 __all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
 
-METHODS = ("best", "de", "ga", "polish")
+METHODS = ("best", "de", "ga", "polish", "vnd")
 
 
 @dataclass(frozen=True)
@@ -205,8 +212,9 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, prog
         polish_from(track, s, maxiter=100 if quick else 200)
 
 
-def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, quick: bool, progress: bool) -> None:
+def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budget: str, progress: bool) -> None:
     """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row)."""
+    quick = budget == "quick"
     if obj.slack <= 1e-12:
         track(even_row(obj.n)[None, :])
     elif method == "ga":
@@ -215,6 +223,9 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, quick
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
         _search_polish(obj, track, seed, quick)
+    elif method == "vnd":
+        row, value, found = global_search(obj, seed, budget, SearchTracker(obj))
+        track.best, track.best_x, track.history = value, row, found.history
     else:
         _search_best(obj, track, seed, quick, progress)
 
@@ -235,7 +246,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     motion : ``"lateral"``, ``"axial"`` or ``"torsional"`` (old keyword ``mode=`` warns)
     n_inserts : inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
     rpm : one bit speed (rpm) or a list of speeds (then the mean energy over them, section 6.3)
-    method : ``"best"`` (default), ``"de"``, ``"ga"`` or ``"polish"`` (see the module docstring)
+    method : ``"best"`` (default), ``"de"``, ``"ga"``, ``"polish"`` or ``"vnd"`` (see the module docstring)
     seed : random seed; the same seed gives the same result bit for bit
     min_gap_deg : minimum cyclic gap between inserts (degrees), default 9 (section 5.4)
     damping_ratio : modal damping ratio in (0, 1) or a damping model
@@ -255,13 +266,13 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     """
     check_choice("motion", motion, MOTIONS)
     check_choice("method", method, METHODS)
-    check_choice("budget", budget, ("normal", "quick"))
+    check_choice("budget", budget, ("normal", "quick", "long") if method == "vnd" else ("normal", "quick"))
     seed = check_seed("seed", seed)
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
                        pulse_s=pulse_s, tolerance=tolerance)
     track = Tracker(obj, callback)
     n = obj.n
-    _run_method(obj, track, method, seed, budget == "quick", progress)
+    _run_method(obj, track, method, seed, budget, progress)
     best = track.best_x
     value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction

@@ -64,6 +64,9 @@ def cmd_reproduce(args, parser) -> int:
         print(f"[{i}/{len(books)}] {nb.name} done in {runtimes[nb.stem]:.1f} s", flush=True)
     if args.record_runtimes:   # off by default: timings vary with the machine's load, results do not
         execution.update_runtimes(runtimes)
+    if not args.only:          # the figure list is made from every notebook's caption cells
+        from .book import write_figures_readme
+        write_figures_readme()
     print(f"reproduced {len(books)} notebooks in {time.perf_counter() - total:.1f} s; "
           f"figures in {paths.output_dir() / 'figures'}, tables in {paths.output_dir() / 'results'}")
     return 0
@@ -179,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--mode", required=True, choices=["lateral", "axial", "torsional"])
     op.add_argument("--inserts", required=True, type=int, help="inserts in the row")
     op.add_argument("--rpm", required=True, type=float, nargs="+", help="bit speed(s); several = mean energy")
-    op.add_argument("--method", default="best", choices=["best", "de", "ga", "polish"])
+    op.add_argument("--method", default="best", choices=["best", "de", "ga", "polish", "vnd"])
     op.add_argument("--seed", type=int, default=0)
     op.add_argument("--min-gap", type=float, default=9.0, help="minimum gap between inserts (deg)")
     op.add_argument("--damping", type=float, default=0.01, help="modal damping ratio")
