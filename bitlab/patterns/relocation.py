@@ -42,6 +42,7 @@ import scipy.stats.qmc as qmc
 
 from ..checks import check_int, check_positive
 from ..vibration.excitation import cyclic_gaps_deg, even_row
+from .local import gap_constraint_matrix
 
 __all__ = ["GlobalBudget", "BUDGETS", "SMALL_ROW", "SearchTracker", "canonical_row", "same_row", "polish_row",
            "relocation_moves", "descend", "global_search"]
@@ -149,16 +150,10 @@ def same_row(a, b, tol_deg: float = 1e-3) -> bool:
 
 
 def _constraints(n: int, gap: float):
-    """A x >= b for x = angles 2..N: x_1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g."""
-    m = n - 1
-    A = np.zeros((n, m))
-    A[0, 0] = 1.0
-    for k in range(1, m):
-        A[k, k], A[k, k - 1] = 1.0, -1.0
-    A[m, m - 1] = -1.0
+    """A x >= b for x = angles 2..N (:func:`bitlab.patterns.local.gap_constraint_matrix`)."""
     b = np.full(n, gap)
     b[-1] = gap - 360.0
-    return A, b
+    return gap_constraint_matrix(n), b
 
 
 def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float = 1e-12) -> tuple:

@@ -10,20 +10,8 @@ against the evenly spaced row under the same objective.
 Methods (all seeded and deterministic):
 
 ``"ga"``
-    a port of MATLAB's ``ga`` as the thesis ran it (Table 5-1 and the era's
-    defaults, ``shared/reference/README.md``): population 20, 2 elites, crossover
-    fraction 0.8 (14 scattered-crossover and 4 mutation children), rank fitness
-    scaling (expectation proportional to 1/sqrt(rank)), stochastic uniform
-    selection followed by a shuffle, 100 generations, stall limit 50 generations
-    with TolFun 1e-6. Because the gap constraint is linear, MATLAB replaces the
-    Gaussian mutation of Table 5-1 by ``mutationadaptfeasible`` and keeps every
-    individual feasible: an infeasible crossover child is replaced by a random
-    convex combination of its parents, and a mutation moves a parent along a
-    random positive-basis direction (+-e_i) with the adaptive step (x4 after an
-    improving generation, /4 otherwise, at most 1 = the PopInitRange width),
-    halved until feasible. The initial population is the even row (the
-    thesis's starting "Original" pattern) plus 19 rows drawn uniformly from the
-    feasible set. Variables are the angles in degrees.
+    the port of MATLAB's ``ga`` as the thesis ran it (Table 5-1 with the era's defaults and
+    ``mutationadaptfeasible`` under the linear gap constraints): :mod:`bitlab.patterns.ga`.
 ``"de"``
     :func:`scipy.optimize.differential_evolution` on a feasible
     reparametrisation: u in [0, 1]^(N-1), sorted, gives angle_k = k g + s u_(k)
