@@ -13,7 +13,7 @@ import difflib
 import hashlib
 import re
 
-from ..checks import check_choice, check_int, check_real
+from ..checks import check_choice, check_int, check_real, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
@@ -62,7 +62,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
          "n_inserts": check_int("n_inserts", n_inserts, lo=2),
          "rpm": list(check_rpms(rpm)),
          "method": check_choice("method", method, METHODS),
-         "seed": check_int("seed", seed, lo=0),
+         "seed": check_seed("seed", seed),
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),
          "cone_to_bit_ratio": check_real("cone_to_bit_ratio", cone_to_bit_ratio, lo=0.0, lo_open=True),
          "damping_ratio": check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True),
