@@ -19,7 +19,7 @@ from pathlib import Path
 from .. import paths
 from ..provenance import BLAS_THREAD_VARIABLES, write_text_atomic
 
-__all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "BLAS_THREAD_VARIABLES", "strip_volatile",
+__all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "WIDGET_VIEW_MIME", "BLAS_THREAD_VARIABLES", "strip_volatile",
            "strip_file", "pinned_environment", "kernel_manager", "execute_notebook", "RUNTIMES_FILE",
            "read_runtimes", "update_runtimes"]
 
@@ -27,6 +27,10 @@ __all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "BLAS_THREAD_VARIABLE
 VOLATILE_NOTEBOOK_KEYS = ("start_time", "end_time", "duration", "exception", "environment_variables")
 #: Cell metadata that change on every run (papermill's timing, Jupyter's execution timestamps).
 VOLATILE_CELL_KEYS = ("papermill", "execution", "ExecuteTime", "collapsed", "scrolled")
+
+
+#: The output type of a live ipywidget; its model id is random, so stored notebooks keep only the fallback.
+WIDGET_VIEW_MIME = "application/vnd.jupyter.widget-view+json"
 
 
 def _relative(path: str, root: Path) -> str:
@@ -79,7 +83,12 @@ def strip_volatile(nb: dict, root=None) -> dict:
         for key in ("input_path", "output_path"):
             if pm.get(key):
                 pm[key] = _relative(pm[key], root)
+    # live widgets get new random model ids at every run: keep their text fallback, not the widget state
+    meta.pop("widgets", None)
     for cell in nb["cells"]:
+        for out in cell.get("outputs", []):
+            if isinstance(out.get("data"), dict):
+                out["data"].pop(WIDGET_VIEW_MIME, None)
         cmeta = cell.get("metadata", {})
         for key in VOLATILE_CELL_KEYS:
             cmeta.pop(key, None)
