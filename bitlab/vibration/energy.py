@@ -328,6 +328,14 @@ def damping_key(damping_ratio):
     return as_damping(damping_ratio)
 
 
+def _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio):
+    """The cached energy model of the public calls: point impulses, or pulses of a checked duration."""
+    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
+    if d == 0.0:
+        return energy_model(drillstring, motion, damping_key(damping_ratio))
+    return energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
+
+
 @renamed_keywords(string="drillstring", mode="motion")
 def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
@@ -360,11 +368,7 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     """
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
-    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
-    if d == 0.0:
-        model = energy_model(drillstring, motion, damping_key(damping_ratio))
-    else:
-        model = energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
+    model = _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio)
     return model.rms(a, rpm, cone_to_bit_ratio)
 
 
@@ -384,9 +388,5 @@ def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping
     """
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     p = validate_rows(patterns_deg, min_gap_deg)
-    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
-    if d == 0.0:
-        model = energy_model(drillstring, motion, damping_key(damping_ratio))
-    else:
-        model = energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
+    model = _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio)
     return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
