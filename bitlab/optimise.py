@@ -35,8 +35,13 @@ Methods (all seeded and deterministic):
     (:meth:`bitlab.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the
     phasor recursion; checked against central differences in the tests).
 ``"best"`` (default)
-    differential evolution, then SLSQP polish of the best distinct members of
-    its final population; returns the best feasible row found.
+    the screened variable-neighbourhood descent of :mod:`bitlab.search_global`
+    (Sobol screening, single-insert relocation sweeps with SLSQP polish, mirror
+    and kick restarts, deterministic tie-breaking in a canonical rotation); chosen
+    from the comparison in :mod:`bitlab.optimise_compare` (issue 10).
+``"mixed"``
+    the earlier default: the GA port, differential evolution, then SLSQP polish of
+    the best distinct rows; returns the best feasible row found.
 """
 from __future__ import annotations
 
@@ -49,7 +54,7 @@ from .energy import MODES, _damping_key, energy_model
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, validate_row
 from .validation import check_choice, check_int, check_positive, check_real
 
-METHODS = ("best", "de", "ga", "polish")
+METHODS = ("best", "mixed", "de", "ga", "polish")
 
 
 def _check_rpms(rpm):
@@ -395,27 +400,34 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
     mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
     n_inserts : inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
     rpm : one bit speed (rpm) or a list of speeds (then the mean energy over them, section 6.3)
-    method : ``"best"`` (default), ``"de"``, ``"ga"`` or ``"polish"`` (see the module docstring)
+    method : ``"best"`` (default), ``"mixed"``, ``"de"``, ``"ga"`` or ``"polish"`` (see the module docstring)
     seed : random seed; the same seed gives the same result bit for bit
     min_gap_deg : minimum cyclic gap between inserts (degrees), default 9 (section 5.4)
     damping_ratio : modal damping ratio in (0, 1) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
-    budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    budget : ``"normal"``, ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests) or
+        ``"long"`` (method ``"best"`` only: the budget of the best-known table, ``results/best_known_rows.csv``)
 
     Returns
     -------
     RowOptimum
     """
     check_choice("method", method, METHODS)
-    check_choice("budget", budget, ("normal", "quick"))
+    check_choice("budget", budget, ("normal", "quick", "long") if method == "best" else ("normal", "quick"))
     seed = check_int("seed", seed, lo=0)
     obj = RowObjective(string, mode, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg)
     track = _Tracker(obj)
     n = obj.n
     quick = budget == "quick"
+    best = None
     if obj.slack <= 1e-12:
         best = even_row(n)
         track(best[None, :])
+    elif method == "best":
+        from .search_global import SearchTracker, global_search   # lazy: search_global builds on this module
+        gtrack = SearchTracker(obj)
+        best, value, gtrack = global_search(obj, seed, budget, gtrack)
+        track.history = gtrack.history
     elif method == "ga":
         _run_ga(track, seed)
     elif method == "de":
@@ -428,7 +440,7 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
             s = np.sort(s)
             s[0] = 0.0
             _polish_one(track, _repair(obj, s) if not obj.feasible(s[None, :])[0] else s)
-    else:  # best: GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows
+    else:  # mixed: GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows
         rng = np.random.default_rng(seed)
         ga_best = _run_ga(track, seed, GaOptions(generations=40 if quick else 100))
         small = n <= 8
@@ -443,8 +455,9 @@ def optimise_row(string, mode: str, n_inserts: int, rpm, method: str = "best", s
         starts += list(obj.random_feasible(rng, n_starts - len(starts)))
         for s in starts:
             _polish_one(track, s, maxiter=100 if quick else 200)
-    best = track.best_x
-    value = track.best
+    if method != "best" or best is None or obj.slack <= 1e-12:
+        best = track.best_x
+        value = track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
         raise RuntimeError("optimiser returned an infeasible row")
     validate_row(best, obj.gap - 1e-7)

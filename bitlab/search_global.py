@@ -1,0 +1,309 @@
+"""A seed- and round-off-robust global search for one insert row (issue 10; to become ``bitlab/patterns/``).
+
+The objective of :mod:`bitlab.optimise` (the RMS energy of eqs. 3-20..3-22 under a
+row of impulses, section 5.3, with the 9-degree gap constraint of section 5.4) is
+very rugged: SLSQP with the exact gradient from 128 uniform feasible starts lands
+within 0.5 percentage points of the best known row in 1-2 % of the starts
+(measured for torsional 20 inserts at 90 rpm, lateral 20 at 45 rpm, axial 20 at
+120 rpm, lateral 6 at 75 rpm). The energy is, to first order, a sum of pair
+interactions between inserts (its mean over a revolution is exactly
+``sum_{j,l} C(theta_j - theta_l)`` by Parseval), so a move that takes *one* insert
+out of the row and puts it back anywhere else is the natural neighbourhood, as
+in particle-placement problems. The search here is a variable-neighbourhood
+descent (Mladenovic & Hansen 1997) on that neighbourhood, with SLSQP polish on
+the exact adjoint gradient:
+
+1. **screen**: ``screen`` points of a scrambled Sobol sequence (``scipy.stats.qmc``,
+   scrambled with ``seed``) in the unit cube, mapped to feasible rows by the sorted-uniform
+   map of :class:`bitlab.optimise.RowObjective`, evaluated in batches;
+2. **descend** from each of the ``chains`` best distinct screened rows: polish with
+   SLSQP; then evaluate every single-insert relocation on a ``step_deg`` grid (one batch,
+   ``N * 360 / step_deg`` rows), polish the ``polish_per_sweep`` best distinct ones and
+   move to the best polished row if it is lower; stop when a sweep finds nothing lower
+   (a local minimum for both the continuous and the relocation neighbourhood);
+3. **mirror**: the row's mirror image has nearly the same energy (damping breaks the
+   time-reversal symmetry by ~1 %), so the best row's mirror is descended too;
+4. **decide deterministically**: every result is put in a canonical rotation
+   (:func:`canonical_row`), its objective rounded to a relative 1e-9 of the even row's
+   energy; the lowest rounded value wins and ties go to the lexicographically smallest
+   canonical gap sequence, so round-off in the last bits (another BLAS kernel or thread
+   count) cannot pick a different optimum among equivalent ones.
+
+The seed changes the screened points, so seed agreement is a real test of the search;
+everything else is deterministic. Evidence for the choice of method:
+:mod:`bitlab.optimise_compare`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+import scipy.stats.qmc as qmc
+
+from .excitation import cyclic_gaps_deg, even_row
+from .validation import check_int, check_positive
+
+__all__ = ["GlobalBudget", "BUDGETS", "SearchTracker", "canonical_row", "same_row", "polish_row",
+           "relocation_moves", "descend", "global_search"]
+
+_BATCH = 2048          # rows per objective call when evaluating large batches
+_REL_TIE = 1e-9        # objective values closer than this (relative to the even row) are ties
+
+
+@dataclass(frozen=True)
+class GlobalBudget:
+    """Settings of :func:`global_search`.
+
+    ``screen`` Sobol points (a power of two), ``chains`` descents, relocation grid ``step_deg``
+    (degrees), ``polish_per_sweep`` SLSQP polishes per relocation sweep, at most ``max_sweeps``
+    sweeps per descent, SLSQP ``maxiter`` and ``ftol`` (relative to the even row's energy) for the
+    polishes inside the descents (the winner gets a final polish to 1e-12), a descent from the best
+    row's ``mirror`` image, then ``kicks`` restarts from the best row with ``kick_inserts`` inserts moved.
+    """
+
+    screen: int = 4096
+    chains: int = 4
+    step_deg: float = 2.0
+    polish_per_sweep: int = 4
+    max_sweeps: int = 40
+    maxiter: int = 100
+    ftol: float = 1e-9
+    mirror: bool = True
+    kicks: int = 8
+    kick_inserts: int = 2
+
+
+BUDGETS = {"normal": GlobalBudget(),
+           "quick": GlobalBudget(screen=1024, chains=2, step_deg=3.0, polish_per_sweep=3, max_sweeps=15, maxiter=100,
+                                 kicks=2),
+           "long": GlobalBudget(screen=16384, chains=12, step_deg=1.0, polish_per_sweep=8, max_sweeps=60, kicks=40,
+                                maxiter=200)}
+
+
+class SearchTracker:
+    """Evaluates an objective in batches and records the best value against the evaluation count.
+
+    ``history`` is a list of (evaluations, best objective so far) pairs, as in
+    :class:`bitlab.optimise.RowOptimum`.
+    """
+
+    def __init__(self, obj):
+        self.obj = obj
+        self.best = np.inf
+        self.best_x = None
+        self.history = []
+
+    def note(self, rows, values):
+        k = int(np.argmin(values))
+        if values[k] < self.best:
+            self.best = float(values[k])
+            self.best_x = np.atleast_2d(rows)[k].copy()
+        self.history.append((self.obj.evaluations, self.best))
+
+    def __call__(self, rows) -> np.ndarray:
+        rows = np.atleast_2d(rows)
+        out = np.concatenate([self.obj(rows[i:i + _BATCH]) for i in range(0, rows.shape[0], _BATCH)])
+        self.note(rows, out)
+        return out
+
+
+def canonical_row(angles_deg) -> np.ndarray:
+    """The row turned so that its first insert follows its largest gap (degrees, ascending, first 0).
+
+    Among rotations whose preceding gaps tie within 1e-6 degree, the one whose gap sequence is
+    lexicographically largest is taken, so every rotation of a row gives the same result.
+    """
+    a = np.sort(np.mod(np.asarray(angles_deg, dtype=float), 360.0))
+    gaps = cyclic_gaps_deg(a)                      # gaps[k]: from a[k] to a[k+1]
+    n = a.size
+    before = np.roll(gaps, 1)                      # before[k]: gap ending at a[k]
+    cands = np.flatnonzero(before >= before.max() - 1e-6)
+    if cands.size > 1:
+        seqs = [tuple(np.round(np.roll(gaps, -k), 6)) for k in cands]
+        k0 = int(cands[max(range(len(cands)), key=lambda i: seqs[i])])
+    else:
+        k0 = int(cands[0])
+    out = np.mod(np.roll(a, -k0) - a[k0], 360.0)
+    out[0] = 0.0
+    out[1:] = np.where(out[1:] == 0.0, 360.0, out[1:])   # guard round-off at the wrap
+    return np.sort(out) if np.any(np.diff(out) < 0) else out
+
+
+def same_row(a, b, tol_deg: float = 1e-3) -> bool:
+    """Whether rows ``a`` and ``b`` are the same up to a rotation, every gap within ``tol_deg``."""
+    ga, gb = cyclic_gaps_deg(np.sort(np.mod(a, 360.0))), cyclic_gaps_deg(np.sort(np.mod(b, 360.0)))
+    if ga.size != gb.size:
+        return False
+    return any(np.abs(ga - np.roll(gb, k)).max() <= tol_deg for k in range(ga.size))
+
+
+def _constraints(n: int, gap: float):
+    """A x >= b for x = angles 2..N: x_1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g."""
+    m = n - 1
+    A = np.zeros((n, m))
+    A[0, 0] = 1.0
+    for k in range(1, m):
+        A[k, k], A[k, k - 1] = 1.0, -1.0
+    A[m, m - 1] = -1.0
+    b = np.full(n, gap)
+    b[-1] = gap - 360.0
+    return A, b
+
+
+def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float = 1e-12) -> tuple:
+    """SLSQP from one feasible row with the exact adjoint gradient; returns (row, objective).
+
+    Variables are the angles of inserts 2..N (degrees), the gap constraints linear, the objective
+    scaled by the even row's energy (so its values are O(1)). A result that violates a gap by
+    round-off is mapped back through the unit cube.
+    """
+    obj = track.obj
+    n = obj.n
+    A, b = _constraints(n, obj.gap)
+    scale = obj.even_value
+    cache = {}
+
+    def evaluate(x):
+        key = x.tobytes()
+        if key not in cache:
+            row = np.concatenate([[0.0], x])[None, :]
+            v, g = obj.value_and_gradient(row)
+            track.note(row, v)
+            cache.clear()
+            cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
+        return cache[key]
+
+    x0 = np.asarray(start_deg, dtype=float)[1:]
+    res = scipy.optimize.minimize(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], method="SLSQP",
+                                  constraints=[{"type": "ineq", "fun": lambda x: A @ x - b, "jac": lambda x: A}],
+                                  bounds=[(obj.gap, 360.0 - obj.gap)] * (n - 1),
+                                  options={"maxiter": maxiter, "ftol": ftol})
+    row = np.concatenate([[0.0], res.x])
+    if not obj.feasible(row[None, :], tol=1e-9)[0]:
+        row = obj.angles_from_unit(obj.unit_from_angles(row[None, :]))[0]
+    value = float(obj(row[None, :], count=False)[0])
+    track.note(row[None, :], np.array([value]))
+    return row, value
+
+
+def relocation_moves(row_deg, min_gap_deg: float, step_deg: float = 1.0) -> np.ndarray:
+    """Every row obtained by taking one insert out and putting it on a ``step_deg`` grid point
+    that keeps all gaps >= ``min_gap_deg``; rows sorted, first at 0 (shape (M, N))."""
+    x = np.sort(np.asarray(row_deg, dtype=float))
+    n = x.size
+    grid = np.arange(0.0, 360.0, check_positive("step_deg", step_deg))
+    out = []
+    for j in range(n):
+        rest = np.delete(x, j)
+        d = np.abs((grid[:, None] - rest[None, :] + 180.0) % 360.0 - 180.0).min(axis=1)
+        ok = grid[d >= min_gap_deg - 1e-9]
+        if ok.size:
+            rows = np.sort(np.concatenate([np.repeat(rest[None, :], ok.size, 0), ok[:, None]], axis=1), axis=1)
+            out.append(np.mod(rows - rows[:, :1], 360.0))
+    return np.concatenate(out) if out else np.empty((0, n))
+
+
+def _distinct(rows, values, k: int, min_dist_deg: float) -> list:
+    """Indices of the k lowest values whose rows differ by more than ``min_dist_deg`` somewhere."""
+    picked = []
+    for i in np.lexsort((np.arange(len(values)), values)):
+        if all(np.abs(rows[i] - rows[j]).max() > min_dist_deg for j in picked):
+            picked.append(int(i))
+        if len(picked) == k:
+            break
+    return picked
+
+
+def _better(v_new: float, v_old: float, scale: float) -> bool:
+    return v_new < v_old - _REL_TIE * scale
+
+
+def descend(track: SearchTracker, start_deg, budget: GlobalBudget) -> tuple:
+    """Variable-neighbourhood descent from one row: SLSQP polish, then single-insert relocation
+    sweeps until none gives a lower polished row. Returns (row, objective, sweeps)."""
+    obj = track.obj
+    x, fx = polish_row(track, start_deg, budget.maxiter, budget.ftol)
+    sweeps = 0
+    for sweeps in range(1, budget.max_sweeps + 1):
+        cand = relocation_moves(x, obj.gap, budget.step_deg)
+        v = track(cand)
+        best = (fx, x)
+        for i in _distinct(cand, v, budget.polish_per_sweep, 2.0 * budget.step_deg):
+            y, fy = polish_row(track, cand[i], budget.maxiter, budget.ftol)
+            if _better(fy, best[0], obj.even_value):
+                best = (fy, y)
+        if not _better(best[0], fx, obj.even_value):
+            break
+        fx, x = best
+    return x, fx, sweeps
+
+
+def _kick(row, gap: float, k: int, rng) -> np.ndarray:
+    """Move ``k`` randomly chosen inserts to random positions that keep every gap >= ``gap``."""
+    x = np.sort(np.asarray(row, dtype=float))
+    for j in rng.choice(x.size, size=min(k, x.size), replace=False):
+        rest = np.delete(x, np.flatnonzero(x == x[j])[:1])
+        grid = rng.uniform(0.0, 360.0, 256)
+        d = np.abs((grid[:, None] - rest[None, :] + 180.0) % 360.0 - 180.0).min(axis=1)
+        ok = grid[d >= gap]
+        x = np.sort(np.append(rest, ok[0] if ok.size else x[j]))
+    return np.mod(x - x[0], 360.0)
+
+
+def _key(value: float, row, scale: float):
+    """Deterministic ordering: objective rounded to a relative 1e-9, then the canonical gap sequence."""
+    c = canonical_row(row)
+    return (round(value / scale / _REL_TIE), tuple(np.round(cyclic_gaps_deg(c), 6)))
+
+
+def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", track: SearchTracker | None = None):
+    """Global minimum of ``obj`` (a :class:`bitlab.optimise.RowObjective`) by screened VND.
+
+    Parameters
+    ----------
+    obj : RowObjective (its ``evaluations`` counter is advanced)
+    seed : scrambles the Sobol screening set (integer >= 0)
+    budget : a :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"``
+    track : optional :class:`SearchTracker` to record the history in
+
+    Returns
+    -------
+    (row, value, track): the best row in canonical rotation (degrees), its objective (J) and the tracker
+    """
+    seed = check_int("seed", seed, lo=0)
+    if isinstance(budget, str):
+        if budget not in BUDGETS:
+            raise ValueError(f"budget = {budget!r} is not one of {sorted(BUDGETS)}")
+        budget = BUDGETS[budget]
+    track = track or SearchTracker(obj)
+    n, scale = obj.n, obj.even_value
+    if obj.slack <= 1e-12:
+        row = even_row(n)
+        return row, float(track(row[None, :])[0]), track
+    m = int(2 ** np.ceil(np.log2(max(budget.screen, 2))))
+    u = qmc.Sobol(n - 1, scramble=True, seed=seed).random(m)
+    rows = obj.angles_from_unit(u)
+    values = track(rows)
+    results = []
+    for i in _distinct(rows, values, budget.chains, 5.0):
+        x, fx, _ = descend(track, rows[i], budget)
+        results.append((fx, x))
+    if budget.mirror:
+        fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))
+        mirror = np.sort(np.mod(-x, 360.0))
+        mirror = np.mod(mirror - mirror[0], 360.0)
+        y, fy, _ = descend(track, mirror, budget)
+        results.append((fy, y))
+    fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))
+    rng = np.random.default_rng(seed)
+    for _ in range(budget.kicks):
+        y, fy, _ = descend(track, _kick(x, obj.gap, budget.kick_inserts, rng), budget)
+        if _key(fy, y, scale) < _key(fx, x, scale):
+            fx, x = fy, y
+    y, fy = polish_row(track, x, 200, 1e-12)
+    if _key(fy, y, scale) < _key(fx, x, scale):
+        fx, x = fy, y
+    row = canonical_row(x)
+    value = float(obj(row[None, :], count=False)[0])
+    return row, value, track
