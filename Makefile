@@ -12,7 +12,7 @@ export OPENBLAS_NUM_THREADS = 1
 export OMP_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 
-.PHONY: install reproduce test test-fast lab bench kernel clean
+.PHONY: install reproduce test test-fast test-portability lab bench kernel clean
 
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +27,11 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest tests notebooks --nbval -p no:cacheprovider
+
+# issue 10: the stored outputs of notebooks 06 and 11 must not depend on the BLAS thread count or kernel
+test-portability: $(STAMP)
+	OPENBLAS_NUM_THREADS=2 $(BIN)/python -m pytest --nbval notebooks/06-*.ipynb notebooks/11-*.ipynb -p no:cacheprovider
+	OPENBLAS_CORETYPE=Haswell $(BIN)/python -m pytest --nbval notebooks/06-*.ipynb notebooks/11-*.ipynb -p no:cacheprovider
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests -p no:cacheprovider

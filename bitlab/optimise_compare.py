@@ -26,7 +26,7 @@ from .search_global import SearchTracker, polish_row
 from .validation import check_choice, check_int
 
 __all__ = ["COMPARE_METHODS", "multistart_slsqp", "method_histories", "compare_methods", "final_values",
-           "plot_method_comparison", "write_comparison"]
+           "plot_method_comparison", "write_comparison", "ga_settings_table"]
 
 COMPARE_METHODS = ("ga", "de", "msl", "mixed", "best")
 _COLORS = {"ga": "tab:blue", "de": "tab:orange", "msl": "tab:green", "mixed": "tab:purple", "best": "tab:red"}
@@ -140,6 +140,42 @@ def write_comparison(table: pd.DataFrame, path, command: str) -> None:
     provenance.write_text_atomic(path, table.to_csv(index=False))
     provenance.write_json_atomic(path.with_suffix(".provenance.json"),
                                  provenance.stamp() | {"command": command, "date_utc": _now()})
+
+
+def ga_settings_table() -> pd.DataFrame:
+    """Table 5-1 (the thesis's GA settings, from ``data/thesis/``) beside the settings of bitlab's GA port
+    (:class:`bitlab.optimise.GaOptions`), plus the settings Table 5-1 does not print (MATLAB defaults of
+    the era, marked as such). The last row is the resulting evaluation count: an inference, not printed."""
+    from .optimise import GaOptions
+    from .thesis_data import load_table
+
+    o = GaOptions()
+    t51 = load_table("5-1").set_index("specification")["description"]
+    n_kids = o.population_size - o.elite_count
+    port = {"Population type": "double vector (angles in degrees)",
+            "Population size": str(o.population_size),
+            "Fitness scaling": "rank (expectation 1/sqrt(rank))",
+            "Selection": "stochastic uniform, then shuffled",
+            "Mutation function": "mutationadaptfeasible (MATLAB's replacement under linear constraints)",
+            "Mutation scale": f"{o.init_range_width:g} (largest adaptive step, degrees)",
+            "Mutation shrink": "adaptive: x4 after an improving generation, /4 otherwise",
+            "Cross over": "scattered; infeasible child -> convex combination of its parents",
+            "Stall time Limit": "not used (deterministic limits below)"}
+    rows = [{"setting": k, "Table 5-1 (thesis)": v, "bitlab GA port": port.get(k, "")} for k, v in t51.items()]
+    default = "not printed (MATLAB default)"
+    rows += [{"setting": "Elite count", "Table 5-1 (thesis)": default, "bitlab GA port": str(o.elite_count)},
+             {"setting": "Crossover fraction", "Table 5-1 (thesis)": default,
+              "bitlab GA port": f"{o.crossover_fraction:g} ({round(o.crossover_fraction * n_kids)} crossover, "
+                                f"{n_kids - round(o.crossover_fraction * n_kids)} mutation children)"},
+             {"setting": "Generations", "Table 5-1 (thesis)": default, "bitlab GA port": str(o.generations)},
+             {"setting": "Stall generations / TolFun", "Table 5-1 (thesis)": default,
+              "bitlab GA port": f"{o.stall_generations} / {o.tol_fun:g}"},
+             {"setting": "Initial population", "Table 5-1 (thesis)": "not printed",
+              "bitlab GA port": "even row (assumed: the thesis's 'Original') + 19 uniform feasible rows"},
+             {"setting": "Evaluations (inferred)", "Table 5-1 (thesis)": "not printed",
+              "bitlab GA port": f"at most {o.population_size} + {n_kids} x {o.generations} = "
+                                f"{o.population_size + n_kids * o.generations:,}"}]
+    return pd.DataFrame(rows).set_index("setting")
 
 
 def _now() -> str:

@@ -63,22 +63,22 @@ class GlobalBudget:
     """
 
     screen: int = 4096
-    chains: int = 4
+    chains: int = 3
     step_deg: float = 2.0
-    polish_per_sweep: int = 4
+    polish_per_sweep: int = 3
     max_sweeps: int = 40
-    maxiter: int = 100
+    maxiter: int = 60
     ftol: float = 1e-9
     mirror: bool = True
-    kicks: int = 8
+    kicks: int = 4
     kick_inserts: int = 2
 
 
 BUDGETS = {"normal": GlobalBudget(),
            "quick": GlobalBudget(screen=1024, chains=2, step_deg=3.0, polish_per_sweep=3, max_sweeps=15, maxiter=100,
                                  kicks=2),
-           "long": GlobalBudget(screen=16384, chains=12, step_deg=1.0, polish_per_sweep=8, max_sweeps=60, kicks=40,
-                                maxiter=200)}
+           "long": GlobalBudget(screen=16384, chains=8, step_deg=2.0, polish_per_sweep=6, max_sweeps=60, kicks=16,
+                                maxiter=100)}
 
 
 class SearchTracker:
