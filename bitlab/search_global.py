@@ -44,7 +44,7 @@ import scipy.stats.qmc as qmc
 from .excitation import cyclic_gaps_deg, even_row
 from .validation import check_int, check_positive
 
-__all__ = ["GlobalBudget", "BUDGETS", "SearchTracker", "canonical_row", "same_row", "polish_row",
+__all__ = ["GlobalBudget", "BUDGETS", "SMALL_ROW", "SearchTracker", "canonical_row", "same_row", "polish_row",
            "relocation_moves", "descend", "global_search"]
 
 _BATCH = 2048          # rows per objective call when evaluating large batches
@@ -74,7 +74,16 @@ class GlobalBudget:
     kick_inserts: int = 2
 
 
+#: budgets by name; rows of at most ``SMALL_ROW`` inserts use the ``"<name>-small"`` entry: their
+#: descents are cheap (N * 180 relocations) and their landscape has many narrow basins in few
+#: dimensions, so they get a larger screen and more descents for the same time
+SMALL_ROW = 8
 BUDGETS = {"normal": GlobalBudget(),
+           "normal-small": GlobalBudget(screen=16384, chains=12, kicks=8),
+           "quick-small": GlobalBudget(screen=4096, chains=4, step_deg=3.0, polish_per_sweep=3, max_sweeps=15,
+                                       maxiter=60, kicks=2),
+           "long-small": GlobalBudget(screen=65536, chains=32, polish_per_sweep=6, max_sweeps=60, kicks=24,
+                                      maxiter=100),
            "quick": GlobalBudget(screen=1024, chains=2, step_deg=3.0, polish_per_sweep=3, max_sweeps=15, maxiter=100,
                                  kicks=2),
            "long": GlobalBudget(screen=16384, chains=8, step_deg=2.0, polish_per_sweep=6, max_sweeps=60, kicks=16,
@@ -264,7 +273,8 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
     ----------
     obj : RowObjective (its ``evaluations`` counter is advanced)
     seed : scrambles the Sobol screening set (integer >= 0)
-    budget : a :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"``
+    budget : a :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
+        ``SMALL_ROW`` inserts the ``"-small"`` variant of that name)
     track : optional :class:`SearchTracker` to record the history in
 
     Returns
@@ -273,9 +283,9 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
     """
     seed = check_int("seed", seed, lo=0)
     if isinstance(budget, str):
-        if budget not in BUDGETS:
-            raise ValueError(f"budget = {budget!r} is not one of {sorted(BUDGETS)}")
-        budget = BUDGETS[budget]
+        if budget not in ("quick", "normal", "long"):
+            raise ValueError(f"budget = {budget!r} is not one of ['long', 'normal', 'quick']")
+        budget = BUDGETS[budget + "-small"] if obj.n <= SMALL_ROW else BUDGETS[budget]
     track = track or SearchTracker(obj)
     n, scale = obj.n, obj.even_value
     if obj.slack <= 1e-12:

@@ -58,7 +58,7 @@ def test_rank_scaling_and_stochastic_uniform_selection():
     assert np.all(np.abs(counts - e) < 1.0)
 
 
-@pytest.mark.parametrize("method", ["ga", "de", "polish", "best"])
+@pytest.mark.parametrize("method", ["ga", "de", "polish", "mixed", "best"])
 def test_methods_are_feasible_deterministic_and_beat_even(thesis, method):
     a = optimise_row(thesis, "axial", 6, 150.0, method=method, seed=3, budget="quick")
     b = optimise_row(thesis, "axial", 6, 150.0, method=method, seed=3, budget="quick")
