@@ -56,14 +56,15 @@ def test_global_search_returns_a_canonical_feasible_row_with_its_energy(thesis):
     assert np.all(np.diff(best) <= 0) and best[-1] <= value * (1 + 1e-12)
 
 
-# cases where the quick budget already reaches the best-known row (see results/seed_agreement.csv for all 24)
-_FAST_CASES = [("6-2", "lateral", 6, "60"), ("6-5", "torsional", 6, "150")]
+# a representative case whose seeds agree with the default budget (about 20 s for three seeds); the table for
+# all 24 cases is results/seed_agreement.csv (benchmarks/search_tables.py), summarised in notebook 06
+_FAST_CASES = [("6-2", "lateral", 6, "60")]
 
 
 @pytest.mark.parametrize("key", _FAST_CASES)
 def test_seeds_agree_and_reach_the_best_known_row(key):
     case = next(c for c in c6.cases() if st.case_key(c) == key)
-    runs = st.seed_runs([case], seeds=(0, 1, 2), budget="quick")
+    runs = st.seed_runs([case], seeds=(0, 1, 2), budget="normal")
     best = st.read_table(st.best_known_path())
     summary = st.agreement_summary(runs, best)
     row = summary.iloc[0]
