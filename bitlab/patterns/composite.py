@@ -9,11 +9,13 @@ the single-motion objective.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..checks import check_int, check_positive, check_seed
+from ..checks import check_int, check_positive, check_seed, renamed_keywords
+from ..records import Record
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..vibration.energy import energy_model, reduction_pct
 from ..vibration.excitation import even_row
@@ -24,13 +26,31 @@ __all__ = ["CompositeObjective", "CompositeOptimum", "Term", "optimise_composite
 
 
 @dataclass(frozen=True)
-class Term:
-    """One part of a composite objective: the RMS energy of ``mode`` at ``rpm`` (rev/min) with ``weight``."""
+class Term(Record):
+    """One part of a composite objective: the RMS energy of ``motion`` at ``rpm`` with ``weight``.
 
-    mode: str
+    Attributes
+    ----------
+    motion : {"lateral", "axial", "torsional"}
+        The motion whose energy the term holds.
+    rpm : float
+        Bit speed, rev/min.
+    weight : float
+        Weight of the even-row-normalised energy (dimensionless, default 1).
+    damping_ratio : float
+        Modal damping ratio (default 0.01).
+    """
+
+    motion: str
     rpm: float
     weight: float = 1.0
     damping_ratio: float = DEFAULT_DAMPING_RATIO
+
+    @property
+    def mode(self) -> str:
+        """Deprecated alias of :attr:`motion` (one release)."""
+        warnings.warn("Term.mode is deprecated; use .motion", DeprecationWarning, stacklevel=2)
+        return self.motion
 
 
 class CompositeObjective(GapConstrainedRows):
@@ -38,7 +58,8 @@ class CompositeObjective(GapConstrainedRows):
 
     Parameters
     ----------
-    string : :class:`bitlab.Drillstring`
+    drillstring : :class:`bitlab.Drillstring`
+        The string (old keyword ``string=`` warns).
     n_inserts : int
     terms : sequence of :class:`Term`
     perturbations : array (S, N) or None
@@ -47,9 +68,10 @@ class CompositeObjective(GapConstrainedRows):
         As for :class:`bitlab.patterns.objective.RowObjective`.
     """
 
-    def __init__(self, string, n_inserts: int, terms, perturbations=None, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
+    @renamed_keywords(string="drillstring")
+    def __init__(self, drillstring, n_inserts: int, terms, perturbations=None, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-        self.string = string
+        self.drillstring = string = drillstring
         self.terms = list(terms)
         if not self.terms:
             raise ValueError("terms = [] is empty; allowed: at least one Term")
@@ -57,7 +79,7 @@ class CompositeObjective(GapConstrainedRows):
         self.delta = np.zeros((1, n)) if perturbations is None else np.atleast_2d(np.asarray(perturbations, float))
         if self.delta.shape[1] != n or np.any(self.delta[:, 0] != 0):
             raise ValueError(f"perturbations must have shape (S, {n}) with a zero first column")
-        self.models = [energy_model(string, t.mode, t.damping_ratio) for t in self.terms]
+        self.models = [energy_model(string, t.motion, t.damping_ratio) for t in self.terms]
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.norm = [float(m.rms_batch(even_row(n)[None, :], t.rpm, self.ratio, validate=False)[0])
                      for m, t in zip(self.models, self.terms)]
@@ -98,12 +120,12 @@ class CompositeObjective(GapConstrainedRows):
 
 
 @dataclass(frozen=True)
-class CompositeOptimum:
-    """Result of :func:`optimise_composite`.
+class CompositeOptimum(Record):
+    """Result of :func:`optimise_composite` (a :class:`bitlab.records.Record`: ``to_dict`` / ``from_dict``).
 
     ``objective`` and ``even_objective`` are dimensionless (the even row scores sum of weights without
-    perturbations); ``reduction_pct`` = 100 (1 - objective / even_objective); ``history`` holds
-    (evaluations, best objective so far) pairs.
+    perturbations); ``reduction_pct`` = 100 (1 - objective / even_objective); ``terms`` are :class:`Term`
+    records; ``history`` holds (evaluations, best objective so far) pairs and is not written by ``to_dict``.
     """
 
     angles_deg: np.ndarray
@@ -116,16 +138,25 @@ class CompositeOptimum:
     min_gap_deg: float
     cone_to_bit_ratio: float
     evaluations: int
-    history: list = field(default_factory=list, repr=False)
+    history: list = field(default_factory=list, repr=False, compare=False, metadata={"record": False})
 
-    def to_dict(self) -> dict:
-        """Plain-JSON fields (the history left out)."""
-        return {"angles_deg": [float(a) for a in self.angles_deg], "objective": self.objective,
-                "even_objective": self.even_objective, "reduction_pct": self.reduction_pct,
-                "terms": [vars(t) if not hasattr(t, "__dataclass_fields__") else
-                          {k: getattr(t, k) for k in t.__dataclass_fields__} for t in self.terms],
-                "n_inserts": self.n_inserts, "seed": self.seed, "min_gap_deg": self.min_gap_deg,
-                "cone_to_bit_ratio": self.cone_to_bit_ratio, "evaluations": self.evaluations}
+    @classmethod
+    def from_dict(cls, data: dict) -> "CompositeOptimum":
+        """Rebuild from :meth:`to_dict`'s dict, the terms as :class:`Term` records.
+
+        Parameters
+        ----------
+        data : dict
+            Keys as :meth:`to_dict` writes them.
+
+        Returns
+        -------
+        CompositeOptimum
+        """
+        out = super().from_dict(data)
+        terms = tuple(t if isinstance(t, Term) else Term.from_dict(t) for t in out.terms)
+        object.__setattr__(out, "terms", terms)
+        return out
 
 
 def optimise_composite(obj: CompositeObjective, starts=(), random_starts: int = 8, seed: int = 0,

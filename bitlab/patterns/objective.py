@@ -12,9 +12,11 @@ records the best value against the evaluation count for any of them.
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
-from ..checks import check_choice, check_int
+from ..checks import check_choice, check_int, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..vibration.energy import damping_key, energy_model
 from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, check_min_gap, cone_period_s,
@@ -86,8 +88,10 @@ class RowObjective(GapConstrainedRows):
 
     Parameters
     ----------
-    string : :class:`bitlab.Drillstring`
-    mode : {"lateral", "axial", "torsional"}
+    drillstring : :class:`bitlab.Drillstring`
+        The string (old keyword ``string=`` warns).
+    motion : {"lateral", "axial", "torsional"}
+        The motion whose energy is minimised (old keyword ``mode=`` warns; attribute ``motion``).
     n_inserts : int
         Inserts in the row.
     rpms : float or sequence of float
@@ -104,11 +108,12 @@ class RowObjective(GapConstrainedRows):
         Relative RMS error allowed to the reduced evaluation under a pulse (default 1e-6; None: exact).
     """
 
-    def __init__(self, string, mode: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
+    @renamed_keywords(string="drillstring", mode="motion")
+    def __init__(self, drillstring, motion: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
                  pulse_s: float = 0.0, tolerance=DEFAULT_TOLERANCE):
-        check_drillstring(string)
-        self.mode = check_choice("mode", mode, MOTIONS)
+        string = check_drillstring(drillstring, "drillstring")
+        mode = self.motion = check_choice("motion", motion, MOTIONS)
         super().__init__(n_inserts, min_gap_deg)
         self.rpms = check_rpms(rpms)
         self.ratio = check_cone_to_bit_ratio(cone_to_bit_ratio)
@@ -122,6 +127,12 @@ class RowObjective(GapConstrainedRows):
         else:   # half-sine pulses; the reduced evaluation of bitlab.vibration.reduced when it pays
             self.model = energy_model(string, mode, self.damping, 1.0, self.pulse_s, self.tolerance)
         self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])
+
+    @property
+    def mode(self) -> str:
+        """Deprecated alias of :attr:`motion` (one release)."""
+        warnings.warn("RowObjective.mode is deprecated; use .motion", DeprecationWarning, stacklevel=2)
+        return self.motion
 
     # ---- evaluation
     def __call__(self, angles: np.ndarray, count: bool = True) -> np.ndarray:

@@ -62,7 +62,7 @@ class RowOptimum(Record):
     Attributes
     ----------
     mode : str
-        "lateral", "torsional" or "axial".
+        The motion, "lateral", "torsional" or "axial" (the stored records' key; read it as :attr:`motion`).
     n_inserts : int
         Inserts of the row.
     rpms : tuple of float
@@ -104,14 +104,20 @@ class RowOptimum(Record):
     pulse_s: float = 0.0
     tolerance: object = DEFAULT_TOLERANCE
 
-    def cross_speed(self, string, rpms) -> dict:
+    @property
+    def motion(self) -> str:
+        """The motion optimised: "lateral", "torsional" or "axial" (stored under the record key ``mode``)."""
+        return self.mode
+
+    @renamed_keywords(string="drillstring")
+    def cross_speed(self, drillstring, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed (the thesis's "Change in Total
         Absorbed Energy" rows of Tables 6-2 ... 6-11), under the optimum's own excitation.
 
         Parameters
         ----------
-        string : Drillstring
-            The model the row is evaluated on.
+        drillstring : Drillstring
+            The model the row is evaluated on (old keyword ``string=`` warns).
         rpms : float or sequence of float
             Bit speeds, rpm.
 
@@ -121,9 +127,9 @@ class RowOptimum(Record):
             {rpm: change in %}, positive for more energy than the even row.
         """
         if self.pulse_s == 0.0:
-            model = energy_model(string, self.mode, self.damping_ratio)
+            model = energy_model(drillstring, self.mode, self.damping_ratio)
         else:
-            model = energy_model(string, self.mode, self.damping_ratio, 1.0, self.pulse_s, self.tolerance)
+            model = energy_model(drillstring, self.mode, self.damping_ratio, 1.0, self.pulse_s, self.tolerance)
         return cross_speed_changes_pct(model, self.angles_deg, check_rpms(rpms), self.cone_to_bit_ratio)
 
     def to_dict(self) -> dict:
@@ -267,7 +273,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         raise RuntimeError("optimiser returned an infeasible row")
     validate_row(best, max(obj.gap - 1e-7, 0.0))
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
-                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.mode, n_inserts=n,
+                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.motion, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
                       history=track.history, pulse_s=obj.pulse_s, tolerance=obj.tolerance)

@@ -29,7 +29,6 @@ an independent state-space solution with composite Gauss-Legendre quadrature).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -39,6 +38,7 @@ from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, cone_period_s,
                          validate_row, validate_rows)
 from ..checks import check_choice, check_int, check_real, renamed_keywords
+from .curves import BuildUp, EnergyCurve
 from .pulse import PulseEnergy, check_pulse_s
 from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
 from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_pulse_and_tolerance, check_tolerance
@@ -47,36 +47,6 @@ __all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "c
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]
 
 MODES = MOTIONS  #: the motions an energy model is built for (alias of :data:`bitlab.defaults.MOTIONS`)
-
-
-@dataclass(frozen=True)
-class EnergyCurve:
-    """Total energy sampled on ``t`` (s): ``energy`` (J). ``period_s`` is the cone period."""
-
-    t: np.ndarray
-    energy: np.ndarray
-    period_s: float
-
-
-@dataclass(frozen=True)
-class BuildUp:
-    """Per-revolution RMS and mean of the total energy from rest (J).
-
-    ``t_end[r]`` is the end time of revolution r (s); ``rms[r]``, ``mean[r]`` are the
-    RMS and mean of E over that revolution; ``steady_rms`` is the exact limit.
-    """
-
-    t_end: np.ndarray
-    rms: np.ndarray
-    mean: np.ndarray
-    steady_rms: float
-    period_s: float
-
-    def revolutions_to_within(self, rel_tol: float) -> int:
-        """First revolution (1-based count) after which the RMS stays within ``rel_tol`` of steady state."""
-        err = np.abs(self.rms / self.steady_rms - 1.0)
-        bad = np.flatnonzero(err > rel_tol)
-        return int(bad[-1] + 2) if bad.size else 1
 
 
 class PeriodicEnergy:
@@ -300,25 +270,52 @@ class PeriodicEnergy:
         return BuildUp((np.arange(r_count) + 1) * period, rms, mean, steady, period)
 
 
-@lru_cache(maxsize=128)
-def energy_model(string, mode: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, pulse_s: float = 0.0,
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, pulse_s: float = 0.0,
                  tolerance=None):
-    """Cached energy model for a drillstring and mode.
+    """Cached energy model for a drillstring and a motion (lateral, axial or torsional).
 
     ``pulse_s = 0`` (default): the thesis's point impulses, :class:`PeriodicEnergy` (exact).
     ``pulse_s > 0``: half-sine contact pulses of that duration (s), :class:`bitlab.vibration.pulse.PulseEnergy`
     (exact) when ``tolerance`` is None, else :class:`bitlab.vibration.reduced.ReducedPulseEnergy` with that
     relative RMS tolerance (exact itself for models of up to 48 modes).
+
+    Parameters
+    ----------
+    drillstring : :class:`bitlab.Drillstring`
+        The string whose modes are used (old keyword ``string=`` warns).
+    motion : {"lateral", "axial", "torsional"}
+        The motion modelled (old keyword ``mode=`` warns).
+    damping : float or damping model
+        Modal damping ratio in (0, 1) (default 0.01) or a model of :mod:`bitlab.vibration.damping`.
+    impulse : float
+        Impulse per insert (N s or N m s; default 1, the thesis's unit impulse, eq. 4-2).
+    pulse_s : float
+        Contact duration of the half-sine pulse (s); 0 = point impulse.
+    tolerance : float or None
+        Relative RMS error allowed to the reduced pulse evaluation; None = exact.
+
+    Returns
+    -------
+    PeriodicEnergy, PulseEnergy or ReducedPulseEnergy
+        One model per distinct argument tuple (cached, however the arguments were passed).
     """
-    check_choice("mode", mode, MODES)
+    return _cached_energy_model(drillstring, motion, damping, impulse, pulse_s, tolerance)
+
+
+@lru_cache(maxsize=128)
+def _cached_energy_model(drillstring, motion, damping, impulse, pulse_s, tolerance):
+    """:func:`energy_model` on positional arguments (one cache key per model)."""
+    check_choice("motion", motion, MODES)
     d = check_pulse_s(pulse_s)
     if tolerance is not None:
         check_tolerance(tolerance)
+    modal = drillstring.modal(motion)
     if d == 0.0:
-        return PeriodicEnergy(string.modal(mode), damping, impulse)
+        return PeriodicEnergy(modal, damping, impulse)
     if tolerance is None:
-        return PulseEnergy(string.modal(mode), damping, d, impulse)
-    return ReducedPulseEnergy(string.modal(mode), damping, d, tolerance, impulse)
+        return PulseEnergy(modal, damping, d, impulse)
+    return ReducedPulseEnergy(modal, damping, d, tolerance, impulse)
 
 
 def damping_key(damping_ratio):
