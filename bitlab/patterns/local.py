@@ -11,7 +11,7 @@ import scipy.optimize
 
 from .objective import GapConstrainedRows, RowObjective, Tracker
 
-__all__ = ["distinct_best", "fd_gradient", "gap_constraint_matrix", "polish_from"]
+__all__ = ["distinct_best", "fd_gradient", "gap_constraint_matrix", "polish_from", "slsqp_row"]
 
 
 def gap_constraint_matrix(n: int):
@@ -42,9 +42,28 @@ def fd_gradient(obj: RowObjective, x: np.ndarray, h: float = 1e-4) -> np.ndarray
     return (v[:m] - v[m:]) / (2 * h)
 
 
-def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
-    """SLSQP from one feasible start with the exact adjoint gradient (gap constraints linear)."""
-    obj = track.obj
+def slsqp_row(obj: GapConstrainedRows, start_angles, note, maxiter: int = 200, ftol: float = 1e-12) -> np.ndarray:
+    """SLSQP from one feasible row with the exact adjoint gradient; the one local solver of the searches.
+
+    Parameters
+    ----------
+    obj : :class:`bitlab.patterns.objective.GapConstrainedRows` with ``value_and_gradient``
+        The objective; variables are the angles of inserts 2..N (degrees), the gap constraints linear
+        (:func:`gap_constraint_matrix`), the objective scaled by the even row's value (so it is O(1)).
+    start_angles : array (N,)
+        The feasible start, degrees, first 0.
+    note : callable
+        ``note(row (1, N), values (1,))`` is called for every new objective evaluation.
+    maxiter : int
+        SLSQP iterations.
+    ftol : float
+        SLSQP's tolerance on the scaled objective.
+
+    Returns
+    -------
+    numpy.ndarray (N,)
+        The row SLSQP ends on, degrees; it may violate a gap by round-off (the caller maps it back).
+    """
     n = obj.n
     A = gap_constraint_matrix(n)
     b = np.full(n, obj.gap)
@@ -57,9 +76,7 @@ def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
         if key not in cache:
             row = np.concatenate([[0.0], x])[None, :]
             v, g = obj.value_and_gradient(row)
-            if v[0] < track.best:
-                track.best, track.best_x = float(v[0]), row[0].copy()
-            track.record()
+            note(row, v)
             cache.clear()
             cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
         return cache[key]
@@ -68,8 +85,35 @@ def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
     cons = [{"type": "ineq", "fun": lambda x: A @ x - b, "jac": lambda x: A}]
     res = scipy.optimize.minimize(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], method="SLSQP",
                                   constraints=cons, bounds=[(obj.gap, 360.0 - obj.gap)] * (n - 1),
-                                  options={"maxiter": maxiter, "ftol": 1e-12})
-    x = np.concatenate([[0.0], res.x])
+                                  options={"maxiter": maxiter, "ftol": ftol})
+    return np.concatenate([[0.0], res.x])
+
+
+def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
+    """SLSQP (:func:`slsqp_row`) from one feasible start, recording the best row in ``track``.
+
+    Parameters
+    ----------
+    track : :class:`bitlab.patterns.objective.Tracker`
+        Holds the objective and the best row so far.
+    start_angles : array (N,)
+        The feasible start, degrees.
+    maxiter : int
+        SLSQP iterations.
+
+    Returns
+    -------
+    numpy.ndarray (N,)
+        The polished feasible row, degrees.
+    """
+    obj = track.obj
+
+    def note(row, v):
+        if v[0] < track.best:
+            track.best, track.best_x = float(v[0]), row[0].copy()
+        track.record()
+
+    x = slsqp_row(obj, start_angles, note, maxiter)
     if not obj.feasible(x[None, :], tol=1e-9)[0]:
         x = obj.repair(x)
     return x

@@ -37,12 +37,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 import scipy.stats.qmc as qmc
 
 from ..checks import check_int, check_positive
 from ..vibration.excitation import cyclic_gaps_deg, even_row
-from .local import gap_constraint_matrix
+from .local import slsqp_row
 
 __all__ = ["GlobalBudget", "BUDGETS", "SMALL_ROW", "SearchTracker", "canonical_row", "same_row", "polish_row",
            "relocation_moves", "descend", "global_search"]
@@ -149,13 +148,6 @@ def same_row(a, b, tol_deg: float = 1e-3) -> bool:
     return any(np.abs(ga - np.roll(gb, k)).max() <= tol_deg for k in range(ga.size))
 
 
-def _constraints(n: int, gap: float):
-    """A x >= b for x = angles 2..N (:func:`bitlab.patterns.local.gap_constraint_matrix`)."""
-    b = np.full(n, gap)
-    b[-1] = gap - 360.0
-    return gap_constraint_matrix(n), b
-
-
 def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float = 1e-12) -> tuple:
     """SLSQP from one feasible row with the exact adjoint gradient; returns (row, objective).
 
@@ -164,27 +156,7 @@ def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float 
     round-off is mapped back through the unit cube.
     """
     obj = track.obj
-    n = obj.n
-    A, b = _constraints(n, obj.gap)
-    scale = obj.even_value
-    cache = {}
-
-    def evaluate(x):
-        key = x.tobytes()
-        if key not in cache:
-            row = np.concatenate([[0.0], x])[None, :]
-            v, g = obj.value_and_gradient(row)
-            track.note(row, v)
-            cache.clear()
-            cache[key] = (float(v[0]) / scale, g[0, 1:] / scale)
-        return cache[key]
-
-    x0 = np.asarray(start_deg, dtype=float)[1:]
-    res = scipy.optimize.minimize(lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], method="SLSQP",
-                                  constraints=[{"type": "ineq", "fun": lambda x: A @ x - b, "jac": lambda x: A}],
-                                  bounds=[(obj.gap, 360.0 - obj.gap)] * (n - 1),
-                                  options={"maxiter": maxiter, "ftol": ftol})
-    row = np.concatenate([[0.0], res.x])
+    row = slsqp_row(obj, start_deg, track.note, maxiter, ftol)
     if not obj.feasible(row[None, :], tol=1e-9)[0]:
         row = obj.angles_from_unit(obj.unit_from_angles(row[None, :]))[0]
     value = float(obj(row[None, :], count=False)[0])
