@@ -55,6 +55,17 @@ def check_real(name: str, value, *, lo=None, hi=None, lo_open=False, hi_open=Fal
 
     A string, bool or sequence raises :class:`BadTypeError`; NaN, inf or a value outside the
     bounds raise ``ValueError``; both messages give the allowed range.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    lo, hi : float or None
+        Bounds (None: unbounded).
+    lo_open, hi_open : bool
+        Whether a bound itself is excluded.
     """
     kind = type(value)
     if kind is float or kind is int or kind is np.float64:      # fast path: checks run inside search loops
@@ -76,17 +87,43 @@ def check_real(name: str, value, *, lo=None, hi=None, lo_open=False, hi_open=Fal
 
 
 def check_positive(name: str, value) -> float:
-    """A finite real > 0."""
+    """A finite real > 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    """
     return check_real(name, value, lo=0.0, lo_open=True)
 
 
 def check_nonnegative(name: str, value) -> float:
-    """A finite real >= 0."""
+    """A finite real >= 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    """
     return check_real(name, value, lo=0.0)
 
 
 def check_int(name: str, value, *, lo=None, hi=None) -> int:
-    """An integer (not bool; a NumPy integer or a 0-d integer array is fine) within ``[lo, hi]``."""
+    """An integer (not bool; a NumPy integer or a 0-d integer array is fine) within ``[lo, hi]``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    lo, hi : int or None
+        Inclusive bounds (None: unbounded).
+    """
     if type(value) is int:
         v = value
     else:
@@ -101,12 +138,30 @@ def check_int(name: str, value, *, lo=None, hi=None) -> int:
 
 
 def check_seed(name: str, value) -> int:
-    """A random seed: an integer in [0, 2**32 - 1] (what NumPy's and SciPy's generators all accept)."""
+    """A random seed: an integer in [0, 2**32 - 1] (what NumPy's and SciPy's generators all accept).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    """
     return check_int(name, value, lo=0, hi=SEED_MAX)
 
 
 def check_choice(name: str, value, choices) -> str:
-    """One of a fixed set of names."""
+    """One of a fixed set of names.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it (used in the message).
+    value : object
+        The value given.
+    choices : collection of str
+        The allowed values.
+    """
     try:
         ok = value in choices
     except TypeError:          # unhashable value against a set
@@ -149,7 +204,19 @@ def renamed_keywords(**old_to_new):
         return inner
     return wrap
 def check_instance(name: str, value, cls, allowed: str):
-    """``value`` if it is a ``cls``; otherwise :class:`BadTypeError` saying what is allowed."""
+    """``value`` if it is a ``cls``; otherwise :class:`BadTypeError` saying what is allowed.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given.
+    cls : type
+        The class required.
+    allowed : str
+        What to say is allowed, e.g. "a Drillstring, e.g. bitlab.thesis_drillstring()".
+    """
     if not isinstance(value, cls):
         raise BadTypeError(f"{name} = {_fmt(value)} is not a {cls.__name__} (a {type(value).__name__}); "
                            f"allowed: {allowed}")
@@ -162,6 +229,21 @@ def check_plausible(name: str, value, lo: float, hi: float, unit: str, why: str,
     ``why`` says where the range comes from; ``slips`` is a sequence of (label, factor): if
     ``value * factor`` falls in the range, the message suggests the caller gave the value in
     ``label`` (e.g. ``("millimetres", 1e-3)`` for a length in metres).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The value given, in ``unit``.
+    lo, hi : float
+        The plausible range, in ``unit``.
+    unit : str
+        The unit of the range, e.g. "m".
+    why : str
+        Where the range comes from.
+    slips : sequence of (str, float)
+        Likely unit slips as (label, factor to ``unit``).
     """
     v = check_real(name, value)
     if lo <= v <= hi:

@@ -89,7 +89,15 @@ def text_values() -> dict:
 
 
 def bit_specification(quantity: str, bound: str = "high") -> float:
-    """One value of Table 8-1 in its printed unit (``bound`` "low" or "high")."""
+    """One value of Table 8-1 in its printed unit (``bound`` "low" or "high").
+
+    Parameters
+    ----------
+    quantity : str
+        The row of ``data/thesis/table_8-1_bit_specifications.csv``.
+    bound : {"low", "high"}
+        Which end of the printed range.
+    """
     df = load_table("8-1").set_index("quantity")
     if quantity not in df.index:
         raise ValueError(f"quantity = {quantity!r} is not in Table 8-1; allowed: {sorted(df.index)}")

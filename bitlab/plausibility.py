@@ -48,31 +48,73 @@ _MATERIALS = "drillstring materials, composites to tungsten carbide"
 
 
 def check_bearing_length_m(name: str, value) -> float:
-    """A bearing length or diameter (m) in :data:`BIT_BEARING_LENGTH_RANGE_M`."""
+    """A bearing length or diameter (m) in :data:`BIT_BEARING_LENGTH_RANGE_M`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The length, m.
+    """
     return check_plausible(name, value, *BIT_BEARING_LENGTH_RANGE_M, "m",
                            "bearings of roller-cone bits, 3 7/8 to 26 in", _LENGTH_SLIPS)
 
 
 def check_bearing_angle_deg(name: str, value) -> float:
-    """A cone or cup half-angle (degrees) in :data:`BEARING_ANGLE_RANGE_DEG`."""
+    """A cone or cup half-angle (degrees) in :data:`BEARING_ANGLE_RANGE_DEG`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The half-angle, degrees.
+    """
     return check_plausible(name, value, *BEARING_ANGLE_RANGE_DEG, "degrees", "tapered roller bearings: ISO 355 "
                            "contact angles about 10-30 degrees, steep designs to 60", (("radians", 57.29577951308232),))
 
 
 def check_modulus_pa(name: str, value) -> float:
-    """A Young's modulus (Pa) in :data:`CONTACT_MODULUS_RANGE_PA`."""
+    """A Young's modulus (Pa) in :data:`CONTACT_MODULUS_RANGE_PA`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The modulus, Pa.
+    """
     return check_plausible(name, value, *CONTACT_MODULUS_RANGE_PA, "Pa", "contact materials, glass-fibre cages to "
                            "tungsten carbide", _PA_SLIPS)
 
 
 def check_tube_material(youngs_modulus_pa, shear_modulus_pa, density_kgm3) -> None:
-    """The three constants of a drillstring material, each in its plausible range."""
+    """The three constants of a drillstring material, each in its plausible range.
+
+    Parameters
+    ----------
+    youngs_modulus_pa : float
+        Young's modulus, Pa.
+    shear_modulus_pa : float
+        Shear modulus, Pa.
+    density_kgm3 : float
+        Density, kg/m^3.
+    """
     check_plausible("youngs_modulus_pa", youngs_modulus_pa, *YOUNGS_MODULUS_RANGE_PA, "Pa", _MATERIALS, _PA_SLIPS)
     check_plausible("shear_modulus_pa", shear_modulus_pa, *SHEAR_MODULUS_RANGE_PA, "Pa", _MATERIALS, _PA_SLIPS)
     check_plausible("density_kgm3", density_kgm3, *DENSITY_RANGE_KGM3, "kg/m^3", _MATERIALS, (("g/cm^3", 1000.0),))
 
 
 def check_tube_diameter_m(name: str, value) -> float:
-    """A tube's outer diameter (m) in :data:`OUTER_DIAMETER_RANGE_M`."""
+    """A tube's outer diameter (m) in :data:`OUTER_DIAMETER_RANGE_M`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The outer diameter, m.
+    """
     return check_plausible(name, value, *OUTER_DIAMETER_RANGE_M, "m",
                            "drillstring tubulars, 1 in coiled tubing to 20 in casing", _LENGTH_SLIPS)

@@ -67,7 +67,19 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
 
 
 def panel_letters(axes, x: float = -0.02, y: float = 1.02, start: int = 0, **kwargs):
-    """Write (a), (b), ... at the top left of each axis in ``axes`` (any nesting); return the letters."""
+    """Write (a), (b), ... at the top left of each axis in ``axes`` (any nesting); return the letters.
+
+    Parameters
+    ----------
+    axes : Axes or nested sequence of Axes
+        The panels, in reading order.
+    x, y : float
+        Position in axes coordinates.
+    start : int
+        Index of the first letter (0 = "a").
+    **kwargs
+        Passed to ``Axes.text``.
+    """
     flat = list(np.ravel(np.asarray(axes, dtype=object)))
     letters = []
     for i, ax in enumerate(flat):
@@ -79,14 +91,32 @@ def panel_letters(axes, x: float = -0.02, y: float = 1.02, start: int = 0, **kwa
 
 
 def synthetic_mark(ax, text: str = "SYNTHETIC"):
-    """A faint diagonal watermark marking a panel whose data are not measurements."""
+    """A faint diagonal watermark marking a panel whose data are not measurements.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The panel.
+    text : str
+        The watermark.
+    """
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", rotation=20, fontsize=22,
             color="tab:red", alpha=0.18, fontweight="bold", zorder=0)
     return ax
 
 
 def draw_drillstring(ax, string, title: str | None = None):
-    """Side view of a drillstring: depth down the page, tube width to scale (x10), supports marked."""
+    """Side view of a drillstring: depth down the page, tube width to scale (x10), supports marked.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    string : Drillstring
+        The string drawn (depth in m).
+    title : str or None
+        Axis title.
+    """
     z = string.node_depths_m
     x0 = 0.0
     for seg, (top, bot) in zip(string.element_segments(), zip(z[:-1], z[1:])):
@@ -111,7 +141,19 @@ def draw_drillstring(ax, string, title: str | None = None):
 
 
 def plot_mode_shapes(ax, modal, n: int = 4, component: int = 0):
-    """The first ``n`` mode shapes against depth, each scaled to unit maximum."""
+    """The first ``n`` mode shapes against depth, each scaled to unit maximum.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    modal : ModalModel
+        The modes (frequencies in Hz in the legend).
+    n : int
+        Modes drawn.
+    component : int
+        Degree of freedom per node drawn (0: displacement).
+    """
     z = modal.node_depths_m
     for k in range(min(n, modal.n_modes)):
         y = modal.shape_on_nodes(k, component)
@@ -134,7 +176,21 @@ def use_style():
 
 
 def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):
-    """Inserts of a cone row on a polar axis (``ax`` made with ``projection="polar"``)."""
+    """Inserts of a cone row on a polar axis (``ax`` made with ``projection="polar"``).
+
+    Parameters
+    ----------
+    ax : matplotlib.projections.polar.PolarAxes
+        Where to draw.
+    angles_deg : array (N,)
+        The insert angles, degrees.
+    label : str
+        Legend label.
+    color : colour or None
+        Marker colour.
+    radius : float
+        Radius of the markers.
+    """
     a = np.deg2rad(np.asarray(angles_deg, dtype=float))
     ax.plot(np.r_[a, a[:1]], np.full(a.size + 1, radius), "-", color=color, lw=0.6, alpha=0.5)
     ax.plot(a, np.full(a.size, radius), "o", color=color, ms=4, label=label)

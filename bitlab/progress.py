@@ -34,6 +34,19 @@ def progress(iterable=None, total=None, desc: str | None = None, disable: bool |
 
     Off (a silent pass-through with the same interface) when ``disable`` is true or, if ``disable`` is
     None, when ``BITLAB_PROGRESS`` is "0".
+
+    Parameters
+    ----------
+    iterable : iterable or None
+        What to iterate over (None: a manual bar of ``total`` steps).
+    total : int or None
+        Number of steps.
+    desc : str or None
+        Label of the bar.
+    disable : bool or None
+        True: no bar; None: follow ``BITLAB_PROGRESS``.
+    **kwargs
+        Passed to ``tqdm``.
     """
     off = (not enabled()) if disable is None else bool(disable)
     if off:

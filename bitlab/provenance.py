@@ -91,7 +91,15 @@ def run_info(start: float | None = None) -> dict:
 
 
 def write_text_atomic(path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file written.
+    text : str
+        Its content.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -110,5 +118,13 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def write_json_atomic(path, data) -> Path:
-    """Write ``data`` as indented JSON to ``path`` atomically (:func:`write_text_atomic`); NumPy numbers as floats."""
+    """Write ``data`` as indented JSON to ``path`` atomically (:func:`write_text_atomic`); NumPy numbers as floats.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file written.
+    data : object
+        JSON-serialisable content (NumPy numbers allowed).
+    """
     return write_text_atomic(path, json.dumps(data, indent=1, sort_keys=False, default=float) + "\n")

@@ -75,7 +75,15 @@ def format_value(x, kind: str = "auto", digits: int = 3) -> str:
 
 
 def column_format(name, values) -> str:
-    """The ``kind`` :func:`format_value` uses for a column called ``name`` holding ``values``."""
+    """The ``kind`` :func:`format_value` uses for a column called ``name`` holding ``values``.
+
+    Parameters
+    ----------
+    name : str
+        Column name (its unit suffix decides the kind: "(%)" percentages, "(J)" energies, ...).
+    values : sequence
+        The column's values.
+    """
     label = " ".join(map(str, name)) if isinstance(name, tuple) else str(name)
     vals = pd.Series(values)
     numeric = pd.to_numeric(vals, errors="coerce")

@@ -127,9 +127,18 @@ def test_module_declares_all_and_stays_small(module):
     names = [t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets if isinstance(t, ast.Name)]
     assert "__all__" in names, f"{module} declares no __all__"
     assert len(src.splitlines()) <= MAX_MODULE_LINES, f"{module}: {len(src.splitlines())} lines > {MAX_MODULE_LINES}"
-    long = [f"{n.name} ({n.end_lineno - n.lineno + 1} lines)" for n in ast.walk(tree)
-            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.end_lineno - n.lineno + 1 > MAX_FUNCTION_LINES]
-    assert not long, f"{module}: functions over {MAX_FUNCTION_LINES} lines: {long}"
+    long = [f"{n.name} ({function_code_lines(n)} lines)" for n in ast.walk(tree)
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and function_code_lines(n) > MAX_FUNCTION_LINES]
+    assert not long, f"{module}: functions over {MAX_FUNCTION_LINES} lines (docstring not counted): {long}"
+
+
+def function_code_lines(node) -> int:
+    """Lines of a function without its docstring (a full NumPy docstring must not push code out)."""
+    n = node.end_lineno - node.lineno + 1
+    first = node.body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        n -= first.end_lineno - first.lineno + 1
+    return n
 
 
 def test_all_names_exist():

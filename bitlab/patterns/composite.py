@@ -161,7 +161,21 @@ class CompositeOptimum(Record):
 
 def optimise_composite(obj: CompositeObjective, starts=(), random_starts: int = 8, seed: int = 0,
                        maxiter: int = 200) -> CompositeOptimum:
-    """SLSQP with the exact gradient from the given starts, the even row (perturbed) and random feasible rows."""
+    """SLSQP with the exact gradient from the given starts, the even row (perturbed) and random feasible rows.
+
+    Parameters
+    ----------
+    obj : CompositeObjective
+        The objective.
+    starts : sequence of arrays (N,)
+        Rows to polish first, degrees.
+    random_starts : int
+        Seeded random feasible starts added.
+    seed : int
+        Seed of the random starts and of the even row's perturbation.
+    maxiter : int
+        SLSQP iterations per start.
+    """
     rng = np.random.default_rng(check_seed("seed", seed))
     track = Tracker(obj)
     n = obj.n

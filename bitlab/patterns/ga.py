@@ -42,7 +42,15 @@ class GaOptions:
 
 
 def rank_expectation(values: np.ndarray, n_parents: int) -> np.ndarray:
-    """fitscalingrank: expectation proportional to 1/sqrt(rank), summing to n_parents."""
+    """fitscalingrank: expectation proportional to 1/sqrt(rank), summing to n_parents.
+
+    Parameters
+    ----------
+    values : numpy.ndarray (P,)
+        Objective values of the population (lower is better).
+    n_parents : int
+        Parents to select.
+    """
     ranks = np.empty(len(values))
     ranks[np.argsort(values, kind="stable")] = np.arange(1, len(values) + 1)
     e = 1.0 / np.sqrt(ranks)
@@ -50,7 +58,17 @@ def rank_expectation(values: np.ndarray, n_parents: int) -> np.ndarray:
 
 
 def stochastic_uniform(expectation: np.ndarray, n_parents: int, rng) -> np.ndarray:
-    """selectionstochunif: one random start, equal steps along the cumulative expectation; then shuffled."""
+    """selectionstochunif: one random start, equal steps along the cumulative expectation; then shuffled.
+
+    Parameters
+    ----------
+    expectation : numpy.ndarray (P,)
+        Expected number of selections of each individual (sums to ``n_parents``).
+    n_parents : int
+        Parents to select.
+    rng : numpy.random.Generator
+        The GA's generator.
+    """
     wheel = np.cumsum(expectation) / expectation.sum()
     step = 1.0 / n_parents
     marks = rng.random() * step + step * np.arange(n_parents)
@@ -60,7 +78,17 @@ def stochastic_uniform(expectation: np.ndarray, n_parents: int, rng) -> np.ndarr
 
 
 def run_ga(track: Tracker, seed: int, opts: GaOptions = GaOptions()):
-    """Run the GA on ``track``'s objective from ``seed``; returns the best row of the final population."""
+    """Run the GA on ``track``'s objective from ``seed``; returns the best row of the final population.
+
+    Parameters
+    ----------
+    track : Tracker
+        Holds the objective (a :class:`bitlab.patterns.objective.GapConstrainedRows`) and the best row.
+    seed : int
+        Seed of the GA's generator.
+    opts : GaOptions
+        Population, elite, crossover fraction, generations, stall limit (Table 5-1 beside MATLAB defaults).
+    """
     obj = track.obj
     rng = np.random.default_rng(seed)
     n_pop = opts.population_size

@@ -31,6 +31,15 @@ def fd_gradient(obj: RowObjective, x: np.ndarray, h: float = 1e-4) -> np.ndarray
 
     The closed-form objective is exact to ~1e-13, so h = 1e-4 degree gives the
     gradient to ~1e-8 relative (checked against Richardson extrapolation in the tests).
+
+    Parameters
+    ----------
+    obj : RowObjective
+        The objective (J).
+    x : numpy.ndarray (N,)
+        The row, degrees, first 0.
+    h : float
+        Central-difference step, degrees.
     """
     m = x.size
     pts = np.repeat(x[None, :], 2 * m, axis=0)
@@ -120,7 +129,19 @@ def polish_from(track: Tracker, start_angles: np.ndarray, maxiter: int = 200):
 
 
 def distinct_best(rows: np.ndarray, values: np.ndarray, k: int, min_dist_deg: float = 1.0) -> np.ndarray:
-    """The ``k`` best rows (lowest ``values``) that differ pairwise by more than ``min_dist_deg`` in some angle."""
+    """The ``k`` best rows (lowest ``values``) that differ pairwise by more than ``min_dist_deg`` in some angle.
+
+    Parameters
+    ----------
+    rows : numpy.ndarray (B, N)
+        Candidate rows, degrees.
+    values : numpy.ndarray (B,)
+        Their objective values (lower is better).
+    k : int
+        Rows wanted.
+    min_dist_deg : float
+        Minimum largest-angle difference between two returned rows, degrees.
+    """
     order = np.argsort(values)
     picked = []
     for i in order:

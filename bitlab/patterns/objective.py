@@ -195,5 +195,13 @@ class Tracker:
 
 
 def repair_row(obj: GapConstrainedRows, angles: np.ndarray) -> np.ndarray:
-    """Nearest-in-spirit feasible row of ``obj`` (see :meth:`GapConstrainedRows.repair`)."""
+    """Nearest-in-spirit feasible row of ``obj`` (see :meth:`GapConstrainedRows.repair`).
+
+    Parameters
+    ----------
+    obj : GapConstrainedRows
+        The feasible set (inserts and minimum gap).
+    angles : numpy.ndarray (N,)
+        A row, degrees, possibly violating a gap.
+    """
     return obj.repair(angles)

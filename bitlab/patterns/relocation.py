@@ -141,7 +141,15 @@ def canonical_row(angles_deg) -> np.ndarray:
 
 
 def same_row(a, b, tol_deg: float = 1e-3) -> bool:
-    """Whether rows ``a`` and ``b`` are the same up to a rotation, every gap within ``tol_deg``."""
+    """Whether rows ``a`` and ``b`` are the same up to a rotation, every gap within ``tol_deg``.
+
+    Parameters
+    ----------
+    a, b : array (N,)
+        Rows, degrees.
+    tol_deg : float
+        Largest allowed gap difference, degrees.
+    """
     ga, gb = cyclic_gaps_deg(np.sort(np.mod(a, 360.0))), cyclic_gaps_deg(np.sort(np.mod(b, 360.0)))
     if ga.size != gb.size:
         return False
@@ -154,6 +162,17 @@ def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float 
     Variables are the angles of inserts 2..N (degrees), the gap constraints linear, the objective
     scaled by the even row's energy (so its values are O(1)). A result that violates a gap by
     round-off is mapped back through the unit cube.
+
+    Parameters
+    ----------
+    track : SearchTracker
+        Holds the objective and the best rows.
+    start_deg : array (N,)
+        The feasible start, degrees.
+    maxiter : int
+        SLSQP iterations.
+    ftol : float
+        SLSQP tolerance on the objective scaled by the even row's.
     """
     obj = track.obj
     row = slsqp_row(obj, start_deg, track.note, maxiter, ftol)
@@ -166,7 +185,17 @@ def polish_row(track: SearchTracker, start_deg, maxiter: int = 200, ftol: float 
 
 def relocation_moves(row_deg, min_gap_deg: float, step_deg: float = 1.0) -> np.ndarray:
     """Every row obtained by taking one insert out and putting it on a ``step_deg`` grid point
-    that keeps all gaps >= ``min_gap_deg``; rows sorted, first at 0 (shape (M, N))."""
+    that keeps all gaps >= ``min_gap_deg``; rows sorted, first at 0 (shape (M, N)).
+
+    Parameters
+    ----------
+    row_deg : array (N,)
+        The row, degrees.
+    min_gap_deg : float
+        Minimum gap, degrees.
+    step_deg : float
+        Grid step of the new positions, degrees.
+    """
     x = np.sort(np.asarray(row_deg, dtype=float))
     n = x.size
     grid = np.arange(0.0, 360.0, check_positive("step_deg", step_deg))
@@ -198,7 +227,17 @@ def _better(v_new: float, v_old: float, scale: float) -> bool:
 
 def descend(track: SearchTracker, start_deg, budget: GlobalBudget) -> tuple:
     """Variable-neighbourhood descent from one row: SLSQP polish, then single-insert relocation
-    sweeps until none gives a lower polished row. Returns (row, objective, sweeps)."""
+    sweeps until none gives a lower polished row. Returns (row, objective, sweeps).
+
+    Parameters
+    ----------
+    track : SearchTracker
+        Holds the objective and the best rows.
+    start_deg : array (N,)
+        The feasible start, degrees.
+    budget : GlobalBudget
+        Sweeps, polishes per sweep, step and SLSQP settings.
+    """
     obj = track.obj
     x, fx = polish_row(track, start_deg, budget.maxiter, budget.ftol)
     sweeps = 0
