@@ -43,16 +43,25 @@ import numpy as np
 from ..bearings import cone_loads
 from ..bearings.design import thesis_bearings, thesis_loads
 from ..bearings.rating import equivalent_dynamic_load_n
+from .. import data
+from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
 from ..records import Record
 
-__all__ = ["WEIBULL_SLOPE_BEARINGS", "LIFE_EXPONENT", "success_run_hours", "demonstrated_confidence",
+__all__ = ["WEIBULL_SLOPE_BEARINGS", "LIFE_EXPONENT", "WOB_PER_CONE_RANGE_LBF", "TORQUE_RANGE_FTLBF", "success_run_hours", "demonstrated_confidence",
            "PressEquivalence", "press_equivalence", "TestPlan", "test_plan", "rig_structure"]
 
 WEIBULL_SLOPE_BEARINGS = 1.5
 LIFE_EXPONENT = 10.0 / 3.0
+#: Table 8-1's weight on bit per cone, (low, high), lbf: 7,100 and 17,700 (``data/thesis/table_8-1_*.csv``).
+WOB_PER_CONE_RANGE_LBF = (data.bit_specification("total_wob_per_cone", "low"),
+                          data.bit_specification("total_wob_per_cone", "high"))
+#: Table 8-1's rotary torque, (low, high), ft-lbf: 7,500 and 15,300.
+TORQUE_RANGE_FTLBF = (data.bit_specification("rotary_torque", "low"), data.bit_specification("rotary_torque", "high"))
+_WOB_LO, _WOB_HI = WOB_PER_CONE_RANGE_LBF
+_TORQUE_LO, _TORQUE_HI = TORQUE_RANGE_FTLBF
 
 
 def success_run_hours(target_l10_h: float, n_units: int, confidence: float,
@@ -107,15 +116,32 @@ class PressEquivalence(Record):
         return max(f, key=f.get)
 
 
-def press_equivalence(press_force_lbf: float = 17700.0, wob_per_cone_lbf: float = 17700.0,
-                      torque_ftlbf: float = 15300.0) -> PressEquivalence:
+def press_equivalence(press_force_lbf: float = _WOB_HI, wob_per_cone_lbf: float = _WOB_HI,
+                      torque_ftlbf: float = _TORQUE_HI) -> PressEquivalence:
     """The rig's press loads (the press force per cone shared by its two bearings, eqs. 9-1..9-3) against the
     field's at ``wob_per_cone_lbf`` and rotary torque ``torque_ftlbf`` (eqs. 9-8..9-11, bitlab's cone geometry),
     for Table 8-4's bearings. Ranges: Table 8-1 (WOB 7,100-17,700 lbf per cone, torque 7,500-15,300 ft-lbf);
-    the press force in (0, 60,000] lbf."""
+    the press force in (0, 60,000] lbf. The defaults are Table 8-1's maxima, read from ``data/thesis/``
+    (:data:`WOB_PER_CONE_RANGE_LBF`, :data:`TORQUE_RANGE_FTLBF`).
+
+    Parameters
+    ----------
+    press_force_lbf : float
+        Force of the rig's press on the cone, lbf.
+    wob_per_cone_lbf : float
+        The field's weight on bit per cone, lbf.
+    torque_ftlbf : float
+        The field's rotary torque, ft-lbf.
+
+    Examples
+    --------
+    >>> eq = press_equivalence()
+    >>> round(eq.matching_factors["front"], 3), eq.governing_bearing
+    (1.452, 'front')
+    """
     press = check_real("press_force_lbf", press_force_lbf, lo=0.0, hi=60000.0, lo_open=True)
-    wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=7100.0, hi=17700.0)
-    torque = check_real("torque_ftlbf", torque_ftlbf, lo=7500.0, hi=15300.0)
+    wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=_WOB_LO, hi=_WOB_HI)
+    torque = check_real("torque_ftlbf", torque_ftlbf, lo=_TORQUE_LO, hi=_TORQUE_HI)
     field = thesis_loads(3.0 * wob, torque)
     split = cone_loads.wob_split(lbf_to_n(3.0 * press))
     on_press = cone_loads.combine(split, 0.0)
@@ -188,9 +214,9 @@ class TestPlan(Record):
 
 
 def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = WEIBULL_SLOPE_BEARINGS,
-              target_l10_h: float = 200.0, bit_rpm: float = 110.0, cone_to_bit_ratio: float = 2.0,
-              wob_per_cone_lbf: float = 17700.0, seal_pressure_psi: float = 500.0,
-              load_factor: float = 1.0, torque_ftlbf: float = 15300.0) -> TestPlan:
+              target_l10_h: float = REQUIRED_LIFE_H, bit_rpm: float = BEARING_BIT_RPM,
+              cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, wob_per_cone_lbf: float = _WOB_HI,
+              seal_pressure_psi: float = 500.0, load_factor: float = 1.0, torque_ftlbf: float = _TORQUE_HI) -> TestPlan:
     """What the rig must apply, and for how long, to demonstrate the bearings' L10 life (module docstring).
 
     ``wob_per_cone_lbf`` and ``torque_ftlbf`` are the field's (Table 8-1 ranges 7,100-17,700 lbf and
@@ -198,7 +224,7 @@ def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = 
     bearing its field equivalent load (the weight per cone times :attr:`PressEquivalence.matching_factors`),
     times ``load_factor`` in [0.5, 3]: k > 1 accelerates the test (time / k^(10/3)), k < 1 slows it.
     """
-    wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=7100.0, hi=17700.0)
+    wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=_WOB_LO, hi=_WOB_HI)
     k = check_real("load_factor", load_factor, lo=0.5, hi=3.0)
     rpm = check_positive("bit_rpm", bit_rpm) * check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
     p = check_real("seal_pressure_psi", seal_pressure_psi, lo=0.0, hi=20000.0)

@@ -25,7 +25,7 @@ import scipy.signal
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
-from ..checks import check_int, check_positive, check_real, check_seed
+from ..checks import check_int, check_positive, check_real, check_seed, renamed_keywords
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record", "UNIFORM_REL_TOL",
            "UNIFORM_TOL", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
@@ -266,21 +266,26 @@ def broken_copies(path) -> dict:
             "an absurd sample": head + body[:50] + [body[50].split(",")[0] + ",1e308"] + body[51:]}
 
 
-def refusals(path, folder) -> dict:
+def refusals(path, folder=None) -> dict:
     """What :func:`read_record` says about each of :func:`broken_copies` of ``path``.
 
     Parameters
     ----------
     path : str or Path
         A good record.
-    folder : str or Path
-        An existing folder (e.g. a temporary one) for the broken file, ``broken.csv``, rewritten per case.
+    folder : str or Path, optional
+        An existing folder for the broken file, ``broken.csv``, rewritten per case; default a temporary folder,
+        removed afterwards.
 
     Returns
     -------
     dict
         {case: the ``ValueError`` message}, or "accepted (unexpected)" if a broken copy was read.
     """
+    if folder is None:
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            return refusals(path, tmp)
     out = {}
     target = Path(folder) / "broken.csv"
     for name, lines in broken_copies(path).items():
@@ -331,14 +336,17 @@ def order_spectrum(record: Record, cone_rpm: float | None = None, max_order: int
     return orders[keep], spec[keep]
 
 
+@renamed_keywords(string="drillstring")
 def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: float = 5000.0,
-                   noise_rms: float = 0.0, seed: int = 0, string=None, damping=0.02, impulse_ns: float = 1.0,
+                   noise_rms: float = 0.0, seed: int = 0, drillstring=None, damping=0.02, impulse_ns: float = 1.0,
                    settle_s: float = 2.0):
     """Base acceleration (m/s^2) of the virtual rig under a cone row turning at ``cone_rpm``.
 
     Exact modal superposition of the impulse responses (bit-end acceleration of every mode),
     sampled at ``fs`` after ``settle_s`` seconds of running, plus Gaussian noise of RMS
     ``noise_rms`` from ``numpy.random.default_rng(seed)``. Returns (t, acceleration).
+    ``drillstring`` is the structure struck (default :func:`bitlab.rig.plan.rig_structure`); the old
+    keyword ``string=`` still works for one release with a ``DeprecationWarning``.
     """
     from .plan import rig_structure
 
@@ -348,8 +356,7 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     check_positive("fs", fs)
     check_real("noise_rms", noise_rms, lo=0.0)
     check_seed("seed", seed)
-    string = string or rig_structure()
-    modal = string.modal("axial")
+    modal = (drillstring or rig_structure()).modal("axial")
     zeta = as_damping(damping).ratios(modal.omega)
     w = modal.omega
     wd = w * np.sqrt(1 - zeta**2)
