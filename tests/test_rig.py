@@ -67,7 +67,7 @@ def test_virtual_record_is_seeded_and_matches_the_sdof_response():
     # one insert, one mode: m a = -c v - k x with x, v of eq. 3-10 (an SDOF oscillator between impulses)
     from bitlab.fe.drillstring import Drillstring, RigidBody, Segment
     s = Drillstring((Segment(1.0, 0.1, 0.05, 1),), rigid_bodies=(RigidBody(1.0, mass_kg=200.0),))
-    t, acc = rs.virtual_record([0.0], 6.0, duration_s=0.2, fs=20000.0, string=s, damping=0.05, settle_s=0.0)
+    t, acc = rs.virtual_record([0.0], 6.0, duration_s=0.2, fs=20000.0, drillstring=s, damping=0.05, settle_s=0.0)
     m = s.modal("axial")
     k, mass = m.K[0, 0], m.M[0, 0]
     from bitlab.vibration.response import sdof_impulse_response, sdof_impulse_velocity
