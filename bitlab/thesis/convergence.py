@@ -17,7 +17,7 @@ from ..fe.models import thesis_drillstring
 from ..vibration.energy import energy_model, energy_rms
 from ..vibration.excitation import even_row
 from ..patterns.search import optimise_row
-from ..checks import check_int
+from ..checks import check_int, renamed_keywords
 
 __all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "damping_convergence",
            "CONVERGENCE_CASE"]
@@ -26,7 +26,8 @@ __all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "da
 CONVERGENCE_CASE = {"n_inserts": 20, "rpm": 150.0}
 
 
-def mesh_convergence(mode: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
+@renamed_keywords(mode="motion")
+def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
                      rpm: float = 150.0, damping_ratio=0.01, seed: int = 0, tolerance: float = 1e-6,
                      method: str = "polish", budget: str = "quick", point_optimum: bool = False):
     """Even-row energy and optimum reduction on the thesis model refined to each of ``elements``.
@@ -41,17 +42,17 @@ def mesh_convergence(mode: str, elements=(256, 512), pulse_s: float = DEFAULT_PU
     rows = []
     for ne in elements:
         s = thesis_drillstring(int(ne))
-        rec = {"elements": int(ne), "modes": s.modal(mode).n_modes}
-        model = energy_model(s, mode, float(damping_ratio), 1.0, float(pulse_s), tolerance)
+        rec = {"elements": int(ne), "modes": s.modal(motion).n_modes}
+        model = energy_model(s, motion, float(damping_ratio), 1.0, float(pulse_s), tolerance)
         rec["modes_kept"] = model.modes_kept(rpm, n) if hasattr(model, "modes_kept") else rec["modes"]
-        rec["even_pulse_j"] = energy_rms(s, mode, even_row(n), rpm, damping_ratio, pulse_s=pulse_s,
+        rec["even_pulse_j"] = energy_rms(s, motion, even_row(n), rpm, damping_ratio, pulse_s=pulse_s,
                                          tolerance=tolerance)
-        opt = optimise_row(s, mode, n, rpm, method=method, seed=seed, budget=budget, damping_ratio=damping_ratio,
+        opt = optimise_row(s, motion, n, rpm, method=method, seed=seed, budget=budget, damping_ratio=damping_ratio,
                            pulse_s=pulse_s, tolerance=tolerance)
         rec["reduction_pulse_pct"] = opt.reduction_pct
-        rec["even_point_j"] = energy_rms(s, mode, even_row(n), rpm, damping_ratio)
+        rec["even_point_j"] = energy_rms(s, motion, even_row(n), rpm, damping_ratio)
         if point_optimum:
-            rec["reduction_point_pct"] = optimise_row(s, mode, n, rpm, method=method, seed=seed, budget=budget,
+            rec["reduction_point_pct"] = optimise_row(s, motion, n, rpm, method=method, seed=seed, budget=budget,
                                                       damping_ratio=damping_ratio).reduction_pct
         rows.append(rec)
     return pd.DataFrame(rows)
@@ -86,7 +87,8 @@ def plot_mesh_convergence(tables: dict, pulse_s: float = DEFAULT_PULSE_S):
     return fig
 
 
-def pulse_sensitivity(string, mode: str, n_inserts: int, rpm, durations_s, method: str = "polish",
+@renamed_keywords(string="drillstring", mode="motion")
+def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s, method: str = "polish",
                       seed: int = 0, budget: str = "quick", damping_ratio=0.01, tolerance: float = 1e-6):
     """How the conclusions move with the contact duration: for each duration (s), the even row's
     energy, the optimum's reduction and its angles. ``0`` in ``durations_s`` is the point impulse.
@@ -97,17 +99,18 @@ def pulse_sensitivity(string, mode: str, n_inserts: int, rpm, durations_s, metho
 
     rows = []
     for d in durations_s:
-        res = optimise_row(string, mode, n_inserts, rpm, method=method, seed=seed, budget=budget,
+        res = optimise_row(drillstring, motion, n_inserts, rpm, method=method, seed=seed, budget=budget,
                            damping_ratio=damping_ratio, pulse_s=float(d), tolerance=tolerance)
         r0 = res.rpms[0]
         rows.append({"pulse_s": float(d), "even_energy_j": res.even_energy_j,
-                     "even_energy_at_first_rpm_j": energy_rms(string, mode, even_row(n_inserts), r0,
+                     "even_energy_at_first_rpm_j": energy_rms(drillstring, motion, even_row(n_inserts), r0,
                                                               damping_ratio, pulse_s=float(d), tolerance=tolerance),
                      "reduction_pct": res.reduction_pct, "angles_deg": np.round(res.angles_deg, 2).tolist()})
     return pd.DataFrame(rows)
 
 
-def damping_convergence(mode: str, n_inserts: int, rpm: float, ratios, angles_16, elements: int = 256,
+@renamed_keywords(mode="motion")
+def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_16, elements: int = 256,
                         point_elements: int = 128, pulse_s: float = DEFAULT_PULSE_S, seed: int = 0,
                         tolerance: float = 1e-4):
     """The damping study on both models: for each modal damping ratio, the reduction of ``angles_16`` (the
@@ -124,12 +127,12 @@ def damping_convergence(mode: str, n_inserts: int, rpm: float, ratios, angles_16
         z = float(z)
         rec = {"damping ratio": z}
         for label, s in (("16 el., point", coarse), (f"{point_elements} el., point", fine)):
-            e0 = energy_rms(s, mode, even_row(n_inserts), rpm, z)
-            rec[f"{label}: 1 % optimum (%)"] = 100 * (1 - energy_rms(s, mode, a, rpm, z) / e0)
-        rec[f"{elements} el., pulse: even (J)"] = energy_rms(conv, mode, even_row(n_inserts), rpm, z, pulse_s=pulse_s,
+            e0 = energy_rms(s, motion, even_row(n_inserts), rpm, z)
+            rec[f"{label}: 1 % optimum (%)"] = 100 * (1 - energy_rms(s, motion, a, rpm, z) / e0)
+        rec[f"{elements} el., pulse: even (J)"] = energy_rms(conv, motion, even_row(n_inserts), rpm, z, pulse_s=pulse_s,
                                                           tolerance=tolerance)
         rec[f"{elements} el., pulse: re-optimised (%)"] = optimise_row(
-            conv, mode, n_inserts, rpm, method="polish", seed=seed, budget="quick", damping_ratio=z, pulse_s=pulse_s,
+            conv, motion, n_inserts, rpm, method="polish", seed=seed, budget="quick", damping_ratio=z, pulse_s=pulse_s,
             tolerance=tolerance).reduction_pct
         rows.append(rec)
     return pd.DataFrame(rows).set_index("damping ratio")

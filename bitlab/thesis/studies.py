@@ -24,7 +24,7 @@ from ..vibration.energy import energy_model
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
 from ..patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
 from ..vibration.energy import reduction_pct
-from ..checks import check_int, check_positive, check_real, check_seed
+from ..checks import check_int, check_positive, check_real, check_seed, renamed_keywords
 
 __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "multi_mode_objective",
            "resonance_speeds", "robust_optimum", "speed_map", "tolerance_reductions", "whole_bit_angles",
@@ -32,10 +32,11 @@ __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "mul
 
 
 # ---------------------------------------------------------------------- speed maps
-def speed_map(string, mode: str, rows: dict, rpm, damping_ratio: float = 0.01,
+@renamed_keywords(string="drillstring", mode="motion")
+def speed_map(drillstring, motion: str, rows: dict, rpm, damping_ratio: float = 0.01,
               cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> pd.DataFrame:
     """RMS energy (J) of each named row at every speed of ``rpm`` (one column per row)."""
-    m = energy_model(string, mode, damping_ratio)
+    m = energy_model(drillstring, motion, damping_ratio)
     rpm = np.asarray(rpm, dtype=float)
     out = {"rpm": rpm}
     for name, angles in rows.items():
@@ -44,10 +45,11 @@ def speed_map(string, mode: str, rows: dict, rpm, damping_ratio: float = 0.01,
     return pd.DataFrame(out).set_index("rpm")
 
 
-def resonance_speeds(string, mode: str, n_inserts: int, rpm_range, harmonics=(1, 2),
+@renamed_keywords(string="drillstring", mode="motion")
+def resonance_speeds(drillstring, motion: str, n_inserts: int, rpm_range, harmonics=(1, 2),
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> list:
     """(rpm, mode number, harmonic) where an even row's impulse rate (or harmonic) meets a natural frequency."""
-    f = string.natural_frequencies(mode)
+    f = drillstring.natural_frequencies(motion)
     lo, hi = rpm_range
     out = []
     for h in harmonics:
@@ -57,14 +59,15 @@ def resonance_speeds(string, mode: str, n_inserts: int, rpm_range, harmonics=(1,
     return sorted(out)
 
 
-def band_objective(string, mode: str, n_inserts: int, rpm_lo: float, rpm_hi: float, points: int = 16,
+@renamed_keywords(string="drillstring", mode="motion")
+def band_objective(drillstring, motion: str, n_inserts: int, rpm_lo: float, rpm_hi: float, points: int = 16,
                    min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
     """Mean normalised energy over ``points`` equally spaced speeds of the band (a quadrature of its average)."""
     lo = check_positive("rpm_lo", rpm_lo)
     hi = check_real("rpm_hi", rpm_hi, lo=lo, lo_open=True)
     p = check_int("points", points, lo=2)
     speeds = np.linspace(lo, hi, p)
-    return CompositeObjective(string, n_inserts, [Term(mode, float(r), 1.0 / p) for r in speeds], None, min_gap_deg)
+    return CompositeObjective(drillstring, n_inserts, [Term(motion, float(r), 1.0 / p) for r in speeds], None, min_gap_deg)
 
 
 # ---------------------------------------------------------------------- tolerance
@@ -77,10 +80,11 @@ def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int 
     return d
 
 
-def tolerance_reductions(string, mode: str, angles, rpm: float, errors: np.ndarray, damping_ratio: float = 0.01,
+@renamed_keywords(string="drillstring", mode="motion")
+def tolerance_reductions(drillstring, motion: str, angles, rpm: float, errors: np.ndarray, damping_ratio: float = 0.01,
                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
     """Reduction (%) against the even row of ``angles + errors[s]`` for every error sample."""
-    m = energy_model(string, mode, damping_ratio)
+    m = energy_model(drillstring, motion, damping_ratio)
     a = np.asarray(angles, dtype=float)
     rows = np.sort(a[None, :] + errors, axis=1)
     e = m.rms_batch(rows, rpm, cone_to_bit_ratio, validate=False)
@@ -88,11 +92,12 @@ def tolerance_reductions(string, mode: str, angles, rpm: float, errors: np.ndarr
     return reduction_pct(e, e0)
 
 
-def robust_optimum(string, mode: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
+@renamed_keywords(string="drillstring", mode="motion")
+def robust_optimum(drillstring, motion: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
                    seed: int = 0, starts=(), random_starts: int = 6) -> CompositeOptimum:
     """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``."""
     delta = angle_errors(n_inserts, half_width_deg, samples, seed)
-    obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm))], delta,
+    obj = CompositeObjective(drillstring, n_inserts, [Term(motion, float(rpm))], delta,
                              min_gap_deg=DEFAULT_MIN_GAP_DEG)
     return optimise_composite(obj, starts, random_starts, seed)
 
@@ -105,11 +110,12 @@ def whole_bit_angles(rows_per_cone, cone_phases_deg=(0.0, 120.0, 240.0)) -> np.n
     return np.sort(np.concatenate(angs))
 
 
-def whole_bit_energy(string, mode: str, rows_per_cone, rpm: float, phase_samples: int = 32, seed: int = 0,
+@renamed_keywords(string="drillstring", mode="motion")
+def whole_bit_energy(drillstring, motion: str, rows_per_cone, rpm: float, phase_samples: int = 32, seed: int = 0,
                      damping_ratio: float = 0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Mean and spread of the whole bit's RMS energy over random cone phases (cones roll independently):
     (mean J, 5th percentile, 95th percentile)."""
-    m = energy_model(string, mode, damping_ratio)
+    m = energy_model(drillstring, motion, damping_ratio)
     rng = np.random.default_rng(check_seed("seed", seed))
     vals = []
     for _ in range(check_int("phase_samples", phase_samples, lo=1)):
@@ -119,16 +125,18 @@ def whole_bit_energy(string, mode: str, rows_per_cone, rpm: float, phase_samples
     return float(vals.mean()), float(np.percentile(vals, 5)), float(np.percentile(vals, 95))
 
 
-def multi_mode_objective(string, n_inserts: int, rpm: float, weights=None,
+@renamed_keywords(string="drillstring")
+def multi_mode_objective(drillstring, n_inserts: int, rpm: float, weights=None,
                          min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
     """Weighted sum of the lateral, torsional and axial energies, each normalised by its even row."""
     weights = weights or {"lateral": 1 / 3, "torsional": 1 / 3, "axial": 1 / 3}
-    return CompositeObjective(string, n_inserts, [Term(m, float(rpm), float(w)) for m, w in weights.items()], None,
+    return CompositeObjective(drillstring, n_inserts, [Term(m, float(rpm), float(w)) for m, w in weights.items()], None,
                               min_gap_deg)
 
 
 # ---------------------------------------------------------------------- mesh and damping
-def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), starts=(), seed: int = 0,
+@renamed_keywords(mode="motion")
+def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), starts=(), seed: int = 0,
                random_starts: int = 4) -> pd.DataFrame:
     """Objective and optimum on refined meshes: even-row energy, the reduction of the 16-element optimum on each
     mesh, the reduction of a re-optimised row, and how far its angles moved from the 16-element optimum."""
@@ -137,32 +145,33 @@ def mesh_study(mode: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), 
     base = None
     for n_el in progress(meshes, desc="mesh study", unit="mesh"):
         s = thesis_drillstring(n_el)
-        obj = CompositeObjective(s, n_inserts, [Term(mode, float(rpm))])
+        obj = CompositeObjective(s, n_inserts, [Term(motion, float(rpm))])
         seeds = list(starts) + ([base.angles_deg] if base is not None else [])
         opt = optimise_composite(obj, seeds, random_starts, seed)
         if base is None:
             base = opt
-        m = energy_model(s, mode, 0.01)
+        m = energy_model(s, motion, 0.01)
         e0 = m.rms(even_row(n_inserts), rpm)
-        rows.append({"elements": n_el, "modes": len(s.natural_frequencies(mode)), "even energy (J)": e0,
+        rows.append({"elements": n_el, "modes": len(s.natural_frequencies(motion)), "even energy (J)": e0,
                      "16-element optimum, reduction (%)": reduction_pct(m.rms(base.angles_deg, rpm), e0),
                      "re-optimised, reduction (%)": opt.reduction_pct,
                      "max angle change vs 16 elements (deg)": float(np.abs(opt.angles_deg - base.angles_deg).max())})
     return pd.DataFrame(rows).set_index("elements")
 
 
-def damping_study(string, mode: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
+@renamed_keywords(string="drillstring", mode="motion")
+def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
                   reoptimise: bool = True, seed: int = 0) -> pd.DataFrame:
     """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio."""
     from ..progress import progress
     rows = []
     for z in progress(ratios, desc="damping study", unit="ratio"):
-        m = energy_model(string, mode, float(z))
+        m = energy_model(drillstring, motion, float(z))
         e0 = m.rms(even_row(n_inserts), rpm)
         row = {"damping ratio": z, "even energy (J)": e0,
                "1 % optimum, reduction (%)": reduction_pct(m.rms(np.asarray(angles, float), rpm), e0)}
         if reoptimise:
-            obj = CompositeObjective(string, n_inserts, [Term(mode, float(rpm), 1.0, float(z))])
+            obj = CompositeObjective(drillstring, n_inserts, [Term(motion, float(rpm), 1.0, float(z))])
             row["re-optimised, reduction (%)"] = optimise_composite(obj, [angles], 3, seed).reduction_pct
         rows.append(row)
     return pd.DataFrame(rows).set_index("damping ratio")
