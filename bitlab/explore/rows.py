@@ -24,7 +24,7 @@ import ipywidgets as w
 import numpy as np
 from matplotlib.ticker import NullLocator
 
-from ..checks import check_choice, check_int, check_positive, check_real
+from ..checks import check_choice, check_int, check_positive, check_real, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..fe.models import thesis_drillstring
 from ..thesis import chapter6
@@ -49,15 +49,17 @@ CASES = {"60 rpm": "60", "90 rpm": "90", "150 rpm": "150", "60/75/90 rpm": "60-7
 class RowExplorer:
     """The insert-row explorer; display ``.widget``. Every value can be set from Python (``.fields[name].value``).
 
-    Parameters are the initial values; ``string`` defaults to :func:`bitlab.thesis_drillstring`;
+    Parameters are the initial values; ``drillstring`` (old keyword ``string=``, deprecated) defaults to
+    :func:`bitlab.thesis_drillstring`;
     ``results_dir`` is where *Save* writes (default ``results/explorer``).
     """
 
-    def __init__(self, string=None, *, mode: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
+    @renamed_keywords(string="drillstring")
+    def __init__(self, drillstring=None, *, mode: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
                  damping_ratio: float = DEFAULT_DAMPING_RATIO, row: str = "thesis", case: str = "150 rpm", angles: str = "",
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, speed_range=(30.0, 250.0), results_dir=None,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, speeds: int = 160):
-        self.string = string if string is not None else thesis_drillstring()
+        self.string = drillstring if drillstring is not None else thesis_drillstring()
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.n_speeds = check_int("speeds", speeds, lo=10, hi=2000)
         self.pulse = pulse_available()

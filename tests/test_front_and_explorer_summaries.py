@@ -1,0 +1,65 @@
+"""Notebooks 00 and 12: the reading-order and figure lists, and the explorer's and calculator's summaries."""
+import numpy as np
+import pytest
+
+import bitlab
+from bitlab.bearings.design import thesis_bearings, thesis_loads
+from bitlab.explore import BearingCalculator, RowExplorer, summaries
+from bitlab.runs import book, front_matter
+from bitlab.thesis import chapter6
+
+
+def test_reading_order_table_lists_every_notebook_with_a_link():
+    t = front_matter.reading_order_table()
+    order = book.reading_order()
+    assert list(t.index) == [o["number"] for o in order]
+    assert list(t.columns) == ["notebook", "thesis sections", "runtime (s)"]
+    first = order[0]
+    assert t.iloc[0]["notebook"] == f'<a href="{first["file"]}">{first["title"]}</a>'
+
+
+def test_figure_list_has_one_bullet_per_captioned_figure():
+    lines = front_matter.figure_list_markdown().splitlines()
+    index = book.figure_index()
+    assert len(lines) == len(index)
+    f = index[0]
+    assert lines[0] == (f"* **Figure {f['figure']}** ({f['thesis']}): [{f['file']}.svg](../figures/{f['file']}.svg) · "
+                        f"[PNG](../figures/{f['file']}.png), in [{f['notebook']}]({f['notebook']}), "
+                        f"cell {f['figure_cell']}")
+
+
+def test_row_summary_is_energy_rms_of_the_thesis_row(thesis):
+    ex = RowExplorer(thesis, mode="axial", n_inserts=20, rpm=150.0, row="thesis", case="150 rpm")
+    case = next(c for c in chapter6.cases() if (c.mode, c.n_inserts, c.pattern) == ("axial", 20, "150"))
+    e = bitlab.energy_rms(thesis, "axial", chapter6.thesis_pattern(case), 150.0, 0.01)
+    e0 = bitlab.energy_rms(thesis, "axial", bitlab.even_row(20), 150.0, 0.01)
+    lines = summaries.row_summary(ex).splitlines()
+    assert lines[0] == "thesis, Table 6-9: axial, 20 inserts, 150 rpm, damping 1 %"
+    assert lines[1] == f"  steady RMS energy  {e:.6g} J" == "  steady RMS energy  0.00360183 J"
+    assert lines[2] == f"  even row           {e0:.6g} J"
+    assert lines[3] == f"  reduction          {100 * (1 - e / e0):.2f} %" == "  reduction          83.06 %"
+    assert lines[4].endswith("True")
+    images = summaries.panel_images(ex)
+    assert len(images) == len(ex.panels) and images[0].data[:8] == b"\x89PNG\r\n\x1a\n"
+    ex.fields["damping_ratio"].widget.value = 1.5      # refused: nothing shown, the summary says why
+    with pytest.raises(ValueError, match="explorer.shown is empty"):
+        summaries.row_summary(ex)
+
+
+def test_bearing_summary_numbers():
+    calc = BearingCalculator("front")
+    text = summaries.bearing_summary(calc).splitlines()
+    ld = thesis_loads()["front"]
+    b = thesis_bearings()["front"]
+    assert text[0] == f"front bearing, radial {ld.radial_n / 1e3:.2f} kN, axial {ld.axial_n / 1e3:.2f} kN"
+    s0 = b.static_safety_factor(ld.radial_n, ld.axial_n)
+    assert text[3].startswith(f"  S0 = {s0:.3g} (meets S0 >= 1: {s0 >= 1})")
+    d = calc.shown["design"]
+    assert f"= {d['L10_h']:.4g} h at 220 cone rpm (meets 200 h: {d['L10_h'] >= 200})" in text[2]
+    assert np.isclose(d["L10_h"], d["L10_rev"] / (60 * 220))
+
+
+def test_row_explorer_old_keyword_string_warns(thesis):
+    with pytest.warns(DeprecationWarning, match="drillstring="):
+        ex = RowExplorer(string=thesis, n_inserts=6, row="even")
+    assert ex.string is thesis and ex.shown["energy_j"] == bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 150.0)
