@@ -116,3 +116,10 @@ def test_virtual_record_old_keyword_string_warns():
         old = rs.virtual_record(even_row(4), 220.0, duration_s=0.1, fs=1000.0, string=s)[1]
     assert np.array_equal(old, new)
     assert [x.category for x in w] == [DeprecationWarning] and "drillstring=" in str(w[0].message)
+
+
+def test_field_conditions_fill_the_thesis_values_from_data():
+    assert report.field_conditions() == (data.operating_point()["bearing_bit_rpm"],
+                                         data.bit_specification("total_wob_per_cone", "high"),
+                                         data.bit_specification("rotary_torque", "high")) == (110.0, 17700.0, 15300.0)
+    assert report.field_conditions(90, None, 8000) == (90.0, 17700.0, 8000.0)

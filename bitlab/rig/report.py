@@ -10,12 +10,12 @@ import pandas as pd
 
 from .. import data, paths
 from ..checks import check_int, check_real
-from ..defaults import REQUIRED_LIFE_H
+from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
 from ..units import n_to_lbf
-from .plan import PressEquivalence, TestPlan, demonstrated_confidence
+from .plan import TORQUE_RANGE_FTLBF, WOB_PER_CONE_RANGE_LBF, PressEquivalence, TestPlan, demonstrated_confidence
 from .records import Record, order_spectrum
 
-__all__ = ["check_parameters", "parts_table", "subsystems_table", "press_summary", "press_table", "plan_table",
+__all__ = ["check_parameters", "field_conditions", "parts_table", "subsystems_table", "press_summary", "press_table", "plan_table",
            "order_amplitudes"]
 
 _BEARINGS = ("front", "back")
@@ -38,6 +38,31 @@ def check_parameters(confidence: float, noise_rms: float) -> None:
     """
     check_real("confidence", confidence, lo=0.0, hi=1.0)
     check_real("noise_rms", noise_rms, lo=0.0, hi=1e3)
+
+
+def field_conditions(bit_rpm=None, wob_per_cone_lbf=None, torque_ftlbf=None) -> tuple:
+    """The field conditions the rig reproduces, each ``None`` replaced by the thesis's value read from
+    ``data/thesis/``: the bit speed of Table 8-5's hours (110 rpm), Table 8-1's upper weight on bit per cone
+    (17,700 lbf) and upper rotary torque (15,300 ft-lbf).
+
+    Parameters
+    ----------
+    bit_rpm : float, optional
+        Field bit speed, rpm.
+    wob_per_cone_lbf : float, optional
+        Field weight on bit per cone, lbf.
+    torque_ftlbf : float, optional
+        Field rotary torque, ft-lbf.
+
+    Returns
+    -------
+    (float, float, float)
+        (bit rpm, weight per cone lbf, torque ft-lbf); given values are returned as floats, unchecked
+        (:func:`bitlab.rig.plan.test_plan` checks them).
+    """
+    pick = lambda v, default: float(default if v is None else v)  # noqa: E731
+    return (pick(bit_rpm, BEARING_BIT_RPM), pick(wob_per_cone_lbf, WOB_PER_CONE_RANGE_LBF[1]),
+            pick(torque_ftlbf, TORQUE_RANGE_FTLBF[1]))
 
 
 def parts_table() -> pd.DataFrame:

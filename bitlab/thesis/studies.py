@@ -11,6 +11,10 @@
 The composite objectives (:mod:`bitlab.patterns.composite`) are sums of terms
 w_t * mean_s E_t(angles + delta_s) / E_t(even row), each with its exact adjoint gradient, optimised by
 SLSQP from several starts under the gap constraints.
+
+Keywords: ``drillstring`` is the model and ``motion`` one of "lateral", "axial", "torsional"; the old
+keywords ``string=`` and ``mode=`` still work for one release with a ``DeprecationWarning``. Notebook 11
+calls these through :mod:`bitlab.thesis.chapter11`.
 """
 from __future__ import annotations
 
