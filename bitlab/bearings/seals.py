@@ -17,7 +17,14 @@ from ..data import read_csv
 from ..units import celsius_to_fahrenheit, fahrenheit_to_celsius, pa_to_psi, psi_to_pa
 from ..checks import check_real
 
-__all__ = ["catalogue", "elastomers", "SealChoice", "select_seal", "select_seal_psi_f"]
+__all__ = ["catalogue", "elastomers", "EXAMPLE_APPLICATIONS", "SealChoice", "seal_selection_table", "seal_table",
+           "select_seal", "select_seal_psi_f"]
+
+#: Example applications (name, gauge pressure psi, temperature F): bitlab's, spanning blasthole drilling
+#: (hundreds of psi, section 8.2) to oil wells, and two beyond the catalogue's limits.
+EXAMPLE_APPLICATIONS = (("blasthole, air-cooled", 300, 150), ("blasthole, hot rock", 500, 300),
+                        ("oil well, 3 km", 4500, 250), ("oil well, HPHT", 15000, 350), ("geothermal", 3000, 390),
+                        ("ultra-deep", 25000, 350), ("too hot", 3000, 450))
 
 
 def catalogue() -> pd.DataFrame:
@@ -76,3 +83,41 @@ def select_seal_psi_f(pressure_psi: float, temperature_f: float) -> SealChoice:
     """:func:`select_seal` in the thesis's units (psi, F)."""
     return select_seal(psi_to_pa(check_real("pressure_psi", pressure_psi, lo=0.0)),
                        fahrenheit_to_celsius(check_real("temperature_f", temperature_f, lo=-459.67)))
+
+
+def seal_table() -> pd.DataFrame:
+    """Tables 9-4, 9-5: each seal's application, size, inner diameter and cross-section (inch) and maximum
+    pressure in psi and MPa (``"max_pressure_mpa"``)."""
+    cat = catalogue()[["seal", "application", "size", "inner_diameter_in", "cross_section_in", "max_pressure_psi",
+                       "max_pressure_pa"]]
+    return cat.assign(max_pressure_mpa=cat["max_pressure_pa"] / 1e6).drop(columns="max_pressure_pa")
+
+
+def seal_selection_table(applications=EXAMPLE_APPLICATIONS) -> pd.DataFrame:
+    """:func:`select_seal_psi_f` for each application, with the limit named where the catalogue has nothing.
+
+    Parameters
+    ----------
+    applications : sequence of (str, float, float)
+        (name, gauge pressure in psi, temperature in F); default :data:`EXAMPLE_APPLICATIONS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by "application": "pressure (psi)", "temperature (F)", "seal" ("none" if no seal holds),
+        "elastomers (max F)" (best first), "pressure margin" (rated / applied pressure) and "limit exceeded"
+        ("pressure" above the catalogue's highest rating, else "temperature"; empty when a seal is found).
+    """
+    p_limit = float(catalogue()["max_pressure_psi"].max())
+    rows = []
+    for name, p_psi, t_f in applications:
+        row = {"application": name, "pressure (psi)": p_psi, "temperature (F)": t_f}
+        try:
+            c = select_seal_psi_f(p_psi, t_f)
+            row.update({"seal": c.seal, "elastomers (max F)": ", ".join(f"{e} ({t:.0f})" for e, t in c.elastomers),
+                        "pressure margin": c.pressure_margin, "limit exceeded": ""})
+        except ValueError:   # nothing in the catalogue: say which limit, not the exception's text
+            row.update({"seal": "none", "elastomers (max F)": "",
+                        "limit exceeded": "pressure" if p_psi > p_limit else "temperature"})
+        rows.append(row)
+    return pd.DataFrame(rows).set_index("application")
