@@ -7,6 +7,7 @@ naming it.
 """
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import pandas as pd
@@ -66,11 +67,12 @@ def bearing_load_equations() -> pd.DataFrame:
 def operating_point() -> dict:
     """Scalar settings stated in the thesis text (``operating_point.csv``): {quantity: float}.
 
-    ``min_gap_deg`` (section 5.4), ``damping_ratio`` (5.5), ``required_life_h`` (8.2) and
-    ``bearing_bit_rpm`` (Table 8-5).
+    ``min_gap_deg`` (section 5.4), ``damping_ratio`` (5.5), ``required_life_h`` (8.2),
+    ``bearing_bit_rpm`` (Table 8-5) and ``life_exponent_roller`` (Table 8-2's 10/3; values written as a
+    fraction are read exactly, as the nearest float to the fraction).
     """
-    df = read_csv(paths.THESIS_DATA / "operating_point.csv")
-    return {r.quantity: float(r.value) for r in df.itertuples()}
+    df = read_csv(paths.THESIS_DATA / "operating_point.csv", dtype={"value": str})
+    return {r.quantity: float(Fraction(r.value)) for r in df.itertuples()}
 
 
 def text_values() -> dict:

@@ -10,6 +10,7 @@ Thesis numbers are read from ``data/thesis/`` (``operating_point.csv`` and Table
 * :data:`DEFAULT_DAMPING_RATIO`: 1 % modal damping (section 5.5).
 * :data:`REQUIRED_LIFE_H`: the 200-hour bearing requirement (section 8.2).
 * :data:`BEARING_BIT_RPM`: the 110 rpm of Table 8-5's hours.
+* :data:`LIFE_EXPONENT_ROLLER`: the exponent 10/3 of the roller-bearing life relation (Table 8-2, eq. 8-5).
 * :func:`operating_loads`: the maximum weight on bit and torque of Table 8-1, SI.
 """
 from __future__ import annotations
@@ -20,7 +21,7 @@ from . import data
 from .units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
 __all__ = ["BEARING_BIT_RPM", "DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_DAMPING_RATIO", "DEFAULT_MIN_GAP_DEG",
-           "MOTIONS", "OperatingLoads", "REQUIRED_LIFE_H", "operating_loads"]
+           "LIFE_EXPONENT_ROLLER", "MOTIONS", "OperatingLoads", "REQUIRED_LIFE_H", "operating_loads"]
 
 #: The drillstring motions of the FE model.
 MOTIONS = ("lateral", "axial", "torsional")
@@ -36,6 +37,8 @@ DEFAULT_DAMPING_RATIO = _STATED["damping_ratio"]
 REQUIRED_LIFE_H = _STATED["required_life_h"]
 #: Bit speed of Table 8-5's hours, rpm.
 BEARING_BIT_RPM = _STATED["bearing_bit_rpm"]
+#: Exponent of the life relation L = (C / Q)^(10/3) of roller bearings (Table 8-2, eq. 8-5; ISO 281).
+LIFE_EXPONENT_ROLLER = _STATED["life_exponent_roller"]
 
 
 @dataclass(frozen=True)

@@ -277,3 +277,29 @@ def test_seal_tables():
     assert t.loc["oil well, HPHT", "seal"] == "S-seal"
     one = seals.seal_selection_table([("x", 100, 100)])
     assert one.loc["x", "seal"] == "O-ring"
+
+
+# ---- thesis numbers read from data/thesis/, not retyped
+def test_life_exponent_is_table_8_2s_fraction():
+    from bitlab.data import operating_point
+    from bitlab.defaults import LIFE_EXPONENT_ROLLER
+    assert LIFE_EXPONENT_ROLLER == 10 / 3 == operating_point()["life_exponent_roller"] == br.LIFE_EXPONENT_ROLLER
+    assert br.life_ratio(1.0, 2.0) == pytest.approx(2 ** (10 / 3), rel=1e-15)
+
+
+def test_cone_load_defaults_come_from_table_8_1_and_8_4():
+    from bitlab.bearings import cone_loads
+    from bitlab.bearings.design import thesis_total_roller_length_in
+    theta = bit_specification("cone_orientation_to_horizon")
+    w = cone_loads.wob_split(1.0e5)
+    assert w.radial_n == pytest.approx(1.0e5 / 6 * np.sin(np.deg2rad(theta)))
+    assert w.axial_n == pytest.approx(1.0e5 / 6 * np.cos(np.deg2rad(theta)))
+    assert thesis_total_roller_length_in() == pytest.approx(load_table("8-4")["roller_length_in"].sum())
+    from bitlab.bearings.design import thesis_torque_geometry
+    assert thesis_torque_geometry().r1_m == pytest.approx(inch_to_m(1.0))
+
+
+def test_design_search_refuses_a_bad_total_length():
+    from bitlab.bearings.design import design_search
+    with pytest.raises(ValueError, match="total_length_in"):
+        design_search(1.0, total_length_in=-1.0)

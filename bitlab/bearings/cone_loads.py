@@ -2,7 +2,7 @@
 
 Weight on bit (eqs. 9-1..9-3 as printed): the WOB is shared by three cones and two
 bearings per cone, and each share is projected on the cone axis, which is tilted
-``cone_orientation_deg`` (56 degrees, Table 8-1) from the horizontal:
+``cone_orientation_deg`` (Table 8-1's cone orientation, read from ``data/thesis/``) from the horizontal:
 radial = F sin(theta), axial = F cos(theta).
 
 Rotary torque (eqs. 9-4..9-7): the torque along the cone axis is constant, so the
@@ -25,6 +25,8 @@ import numpy as np
 import scipy.optimize
 
 from ..checks import check_int, check_positive, check_real
+from ..data import bit_specification
+from ..units import inch_to_m
 
 __all__ = ["BearingLoads", "combine", "fit_torque_geometry", "torque_split", "TorqueGeometry", "TorqueSplit",
            "wob_split", "WobSplit"]
@@ -38,11 +40,26 @@ class WobSplit:
 
 
 def wob_split(total_wob_n: float, cones: int = 3, bearings_per_cone: int = 2,
-              cone_orientation_deg: float = 56.0) -> WobSplit:
-    """Eqs. (9-1)..(9-3): the share of the WOB on one bearing and its radial and axial components (N)."""
+              cone_orientation_deg: float | None = None) -> WobSplit:
+    """Eqs. (9-1)..(9-3): the share of the WOB on one bearing and its radial and axial components (N).
+
+    Parameters
+    ----------
+    total_wob_n : float
+        Weight on bit, N.
+    cones : int
+        Cones sharing it (a tricone bit: 3).
+    bearings_per_cone : int
+        Bearings per cone sharing each cone's part.
+    cone_orientation_deg : float, optional
+        Tilt of the cone axis from the horizontal, degrees in [0, 90]; default Table 8-1's
+        ``cone_orientation_to_horizon``.
+    """
     w = check_positive("total_wob_n", total_wob_n)
     c = check_int("cones", cones, lo=1)
     b = check_int("bearings_per_cone", bearings_per_cone, lo=1)
+    if cone_orientation_deg is None:
+        cone_orientation_deg = bit_specification("cone_orientation_to_horizon")
     th = np.deg2rad(check_real("cone_orientation_deg", cone_orientation_deg, lo=0.0, hi=90.0))
     f = w / (c * b)
     return WobSplit(f, f * np.sin(th), f * np.cos(th))
@@ -96,11 +113,11 @@ class TorqueGeometry:
 
 
 def fit_torque_geometry(bit_torque_nm: float, front_n: float, back_n: float, gauge_radius_m: float,
-                        r1_m: float = 0.0254, cones: int = 3) -> TorqueGeometry:
+                        r1_m: float = inch_to_m(1.0), cones: int = 3) -> TorqueGeometry:
     """A :class:`TorqueGeometry` whose :func:`torque_split` gives the ``front_n`` and ``back_n`` forces.
 
-    The radii ratio fixes front/back (the scale of r cancels); the spread of X along the bit radius
-    fixes their size. Raises ``ValueError`` if no point inside the bit radius can do it.
+    The radii ratio fixes front/back (the scale of r cancels, so ``r1_m`` defaults to 1 inch); the spread
+    of X along the bit radius fixes their size. Raises ``ValueError`` if no point inside the bit radius can do it.
     """
     ratio = check_positive("front_n", front_n) / check_positive("back_n", back_n)
     R = check_positive("gauge_radius_m", gauge_radius_m)

@@ -13,7 +13,7 @@ thinner than the wall it is made of, and the thesis's own back bearing, designed
 cages, leaves 0.115 in between its 14 rollers. Assumed cone-cavity limit (the insert holes bound the cavity, section
 8.5, and the thesis's designs were found against it): each bearing's envelope radius d'_max
 may not exceed that of the thesis's design, and the two roller lengths together may not
-exceed the thesis's 1.8 inch. Constraints: static safety factor >= ``min_safety`` for both,
+exceed the thesis's (the sum of Table 8-4's, 1.8 inch). Constraints: static safety factor >= ``min_safety`` for both,
 back life >= the 200-hour requirement. Objective: the front bearing's L10 life (ISO 281).
 Solved with :func:`scipy.optimize.differential_evolution` and the constraints as a
 ``NonlinearConstraint`` (feasibility rules, no penalty).
@@ -35,7 +35,8 @@ from ..records import Record
 from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
 __all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DEFAULT_CAGE", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM",
-           "cage_wall_thickness_m", "design_search", "thesis_bearings", "thesis_loads", "thesis_torque_geometry"]
+           "cage_wall_thickness_m", "design_search", "thesis_bearings", "thesis_loads", "thesis_torque_geometry",
+           "thesis_total_roller_length_in"]
 
 REQUIRED_HOURS = REQUIRED_LIFE_H      #: section 8.2 (from :mod:`bitlab.defaults`)
 THESIS_BIT_RPM = BEARING_BIT_RPM      #: Table 8-5 (from :mod:`bitlab.defaults`)
@@ -51,6 +52,11 @@ def thesis_bearings(assumptions: RatingAssumptions = ISO) -> dict:
                                               inch_to_m(r.roller_min_diameter_in), int(r.rollers), 1, assumptions,
                                               r.bearing)
     return out
+
+
+def thesis_total_roller_length_in() -> float:
+    """The sum of Table 8-4's two roller lengths l_t, inch: the design search's limit on the roller lengths."""
+    return round(float(load_table("8-4")["roller_length_in"].sum()), 9)   # to the transcription's precision
 
 
 def thesis_loads(wob_lbf: float | None = None, torque_ftlbf: float | None = None, geometry=None) -> dict:
@@ -137,16 +143,19 @@ def _evolve(objective, constraints, seed, maxiter, popsize, s_min):
 
 
 def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, popsize: int = 20,
-                  assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float = 1.8,
+                  assumptions: RatingAssumptions = ISO, loads=None, total_length_in: float | None = None,
                   cage_web_m: float | None = None) -> DesignResult:
     """Maximise the front bearing's life under the cavity limit and room for a cage (module docstring).
 
     ``cage_web_m``: least clearance between neighbouring rollers (m), default the wall of Table 9-3's
-    moulded cage (0.1 in = 2.54 mm); 0 packs the rollers touching.
+    moulded cage (0.1 in = 2.54 mm); 0 packs the rollers touching. ``total_length_in``: the two roller
+    lengths' largest sum, inch; default :func:`thesis_total_roller_length_in` (Table 8-4).
     """
     s_min = check_positive("min_safety", min_safety)
     seed = check_seed("seed", seed)
     web = cage_wall_thickness_m() if cage_web_m is None else check_nonnegative("cage_web_m", cage_web_m)
+    total_length_in = thesis_total_roller_length_in() if total_length_in is None else \
+        check_positive("total_length_in", total_length_in)
     loads = loads or thesis_loads()
     ref = thesis_bearings(assumptions)
     env_lim = {k: ref[k].envelope_radius_max_m for k in ref}

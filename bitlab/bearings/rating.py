@@ -24,7 +24,7 @@ import numpy as np
 
 from .. import paths
 from ..data import read_csv
-from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, LIFE_EXPONENT_ROLLER
 from ..checks import check_choice, check_instance, check_int, check_nonnegative, check_positive, check_real
 from ..plausibility import check_bearing_angle_deg, check_bearing_length_m
 from ..records import Record
@@ -37,7 +37,6 @@ __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent
            "TaperedRollerBearing", "THESIS_READING"]
 
 B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
-LIFE_EXPONENT_ROLLER = 10.0 / 3.0
 ISO76_STRESS_PA = 4000e6     #: contact stress that ISO 76's static rating corresponds to
 M_TO_MM = 1000.0
 
