@@ -1,5 +1,7 @@
 """The tables and figures of notebooks 07-09 (bitlab.bearings.chapter7, figures, design_tables, parts, plots, seals;
 bitlab.thesis.chapter8, chapter9) against closed forms, independent computations and data/thesis/."""
+import ast
+
 import matplotlib
 import numpy as np
 import pandas as pd
@@ -135,7 +137,7 @@ def test_load_tables_reproduce_eqs_9_1_to_9_11():
 
 def test_torque_geometry_summary_balances_the_torque():
     s = chapter8.torque_geometry_summary()
-    forces = np.array(eval(s.split("point forces (lbf): ")[1]))
+    forces = np.array(ast.literal_eval(s.split("point forces (lbf): ")[1]))
     assert 0.5 * (forces[0] + forces[1]) == pytest.approx(EQS["9-6"], abs=1)
     assert 0.5 * (forces[2] + forces[3]) == pytest.approx(EQS["9-7"], abs=1)
 
