@@ -44,7 +44,7 @@ from ..bearings import cone_loads
 from ..bearings.design import thesis_bearings, thesis_loads
 from ..bearings.rating import equivalent_dynamic_load_n
 from .. import data
-from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H
+from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, LIFE_EXPONENT_ROLLER, REQUIRED_LIFE_H
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
@@ -54,7 +54,7 @@ __all__ = ["WEIBULL_SLOPE_BEARINGS", "LIFE_EXPONENT", "WOB_PER_CONE_RANGE_LBF", 
            "PressEquivalence", "press_equivalence", "TestPlan", "test_plan", "rig_structure"]
 
 WEIBULL_SLOPE_BEARINGS = 1.5
-LIFE_EXPONENT = 10.0 / 3.0
+LIFE_EXPONENT = float(LIFE_EXPONENT_ROLLER)  #: roller-bearing life exponent (Table 8-2, from data)
 #: Table 8-1's weight on bit per cone, (low, high), lbf: 7,100 and 17,700 (``data/thesis/table_8-1_*.csv``).
 WOB_PER_CONE_RANGE_LBF = (data.bit_specification("total_wob_per_cone", "low"),
                           data.bit_specification("total_wob_per_cone", "high"))
