@@ -14,7 +14,7 @@ import pandas as pd
 
 from . import paths
 
-__all__ = ["bearing_load_equations", "bit_specification", "chevallier_properties", "load_table",
+__all__ = ["bearing_load_equations", "bit_specification", "chevallier_properties", "estimates", "load_table",
            "natural_frequencies", "new_model_settings", "operating_point", "read_csv", "table_path", "text_values"]
 
 
@@ -34,6 +34,32 @@ def read_csv(path, **kwargs) -> pd.DataFrame:
         if not pd.api.types.is_numeric_dtype(df[c]):
             df[c] = df[c].map(lambda v: v.strip() if isinstance(v, str) else v)
     return df
+
+
+def estimates(name: str) -> dict:
+    """Values of ``data/estimates/<name>.csv`` (numbers bitlab needs that the thesis does not print).
+
+    Parameters
+    ----------
+    name : str
+        The file's stem, e.g. ``"bearing_steel"``.
+
+    Returns
+    -------
+    dict
+        quantity -> value (float, in the row's unit; see the file's ``basis`` column for the source).
+
+    Examples
+    --------
+    >>> estimates("bearing_steel")["poissons_ratio"]
+    0.3
+    """
+    folder = paths.DATA / "estimates"
+    if not (folder / f"{name}.csv").exists():
+        known = sorted(p.stem for p in folder.glob("*.csv"))
+        raise ValueError(f"name = {name!r} is not in data/estimates; allowed: {known}")
+    df = read_csv(folder / f"{name}.csv")
+    return {q: float(v) for q, v in zip(df["quantity"], df["value"])}
 
 
 def table_path(table: str):

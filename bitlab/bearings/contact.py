@@ -11,12 +11,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..checks import check_nonnegative, check_positive
+from ..data import estimates
 from ..plausibility import check_modulus_pa
 
 __all__ = ["LineContact", "STEEL_E_PA", "STEEL_NU", "hertz_line_contact"]
 
-STEEL_E_PA = 207e9   #: Young's modulus of bearing steel, Pa
-STEEL_NU = 0.3       #: Poisson's ratio of bearing steel
+_STEEL = estimates("bearing_steel")
+STEEL_E_PA = _STEEL["youngs_modulus"]   #: Young's modulus of bearing steel, Pa (``data/estimates/bearing_steel.csv``)
+STEEL_NU = _STEEL["poissons_ratio"]     #: Poisson's ratio of bearing steel (an assumption, same file)
 
 
 @dataclass(frozen=True)
