@@ -3,6 +3,7 @@
 #   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/
 #                    (the JupyterLab browser test runs too when a Chromium is installed; else it is skipped)
 #   make test-browser  only the browser test (tests/browser), verbose
+#   make test-portability  nbval of notebooks 06 and 11 under 2 OpenBLAS threads and under the Haswell kernel
 #   make html        build the compendium as a static web site in build/html (offline, nbconvert)
 #   make lab         JupyterLab at the repository root, opened on notebooks/00-summary.ipynb
 PYTHON ?= python3
@@ -20,7 +21,7 @@ export BITLAB_PROGRESS ?= 0
 # JupyterLab refuses to run as root unless told; containers and CI machines often run as root
 LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-.PHONY: install reproduce test test-fast test-browser lab bench kernel clean html check-clean
+.PHONY: install reproduce test test-fast test-browser test-portability lab bench kernel clean html check-clean
 
 # the venv's own python3 kernel spec carries the pinned BLAS setting: Lab, papermill and nbval kernels all get it
 $(STAMP): requirements.lock pyproject.toml
@@ -41,6 +42,13 @@ test: $(STAMP)
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests bitlab --doctest-modules -p no:cacheprovider
+
+# the stored outputs must not depend on the BLAS thread count or kernel (issue 10): each variant gets its own
+# kernel spec (the pinned python3 kernel's spec would override the environment)
+PORTABLE_NOTEBOOKS := notebooks/06-optimisation-results.ipynb notebooks/11-conclusions-and-future-work.ipynb
+test-portability: $(STAMP)
+	BIN=$(BIN) .ci/nbval-variant OPENBLAS_NUM_THREADS=2 -- $(PORTABLE_NOTEBOOKS)
+	BIN=$(BIN) .ci/nbval-variant OPENBLAS_CORETYPE=Haswell -- $(PORTABLE_NOTEBOOKS)
 
 test-browser: $(STAMP)
 	$(BIN)/python -m pytest tests/browser -p no:cacheprovider -v -rs
