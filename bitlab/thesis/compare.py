@@ -1,15 +1,33 @@
-"""Side-by-side tables: the thesis's number, bitlab's number and their difference."""
+"""Side-by-side tables: the thesis's number, bitlab's number and their difference (notebooks 03-05).
+
+Frequencies against Tables 6-1, 6-4, 6-7 and eqs. 6-1..6-4 (:func:`frequency_table`, :func:`rod_frequency_tables`,
+:func:`rod_checks`, :func:`chevallier_table`), mesh convergence against closed forms (:func:`mesh_convergence`,
+:func:`convergence_orders`), and independent methods side by side (:func:`impulse_method_table`,
+:func:`time_domain_table`). The steel constants are read from :data:`bitlab.fe.drillstring.STEEL` (Table 4-1,
+eq. 6-2) and the length from :data:`bitlab.fe.models.LENGTH_M` (section 4.4), never retyped.
+"""
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from ..fe import analytic
-
 from .. import data as thesis_data
-from ..fe.models import chevallier_bha, thesis_drillstring
+from ..fe import analytic
+from ..fe.drillstring import STEEL
+from ..fe.models import LENGTH_M, chevallier_bha, thesis_drillstring
+from ..vibration.excitation import even_row
+from ..vibration.response import impulse_response_modal, impulse_response_state_space
+from ..vibration.time_domain import method_comparison
 
-__all__ = ["chevallier_table", "frequency_table", "mesh_convergence", "rod_checks", "side_by_side", "small"]
+__all__ = ["TIME_DOMAIN_CASES", "chevallier_rms_differences", "chevallier_table", "convergence_orders",
+           "frequency_table", "impulse_method_table", "literal_chevallier_error", "mesh_convergence",
+           "rod_checks", "rod_frequency_tables", "side_by_side", "small", "time_domain_table",
+           "within_printed_precision"]
+
+#: The rod modulus of each motion: E for axial, G for torsional motion (Pa), of :data:`STEEL`.
+_ROD_MODULUS = {"axial": STEEL.youngs_modulus_pa, "torsional": STEEL.shear_modulus_pa}
+#: Thesis tables of the first frequencies of each motion.
+_TABLES = {"lateral": "6-1", "torsional": "6-4", "axial": "6-7"}
 
 
 def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "Hz", decimals: int = 3) -> pd.DataFrame:
@@ -40,16 +58,22 @@ def chevallier_table() -> pd.DataFrame:
     return df
 
 
-def rod_checks(length_m: float = 38.4) -> pd.DataFrame:
-    """Eqs. (6-1)..(6-4) and the exact (2k-1)c/4L against the FE first torsional and axial modes."""
+def rod_checks(length_m: float = LENGTH_M) -> pd.DataFrame:
+    """Eqs. (6-1)..(6-4) and the exact (2k-1)c/4L against the FE first torsional and axial modes.
+
+    The moduli and the density are those of :data:`bitlab.fe.drillstring.STEEL` (Table 4-1, eq. 6-2);
+    ``length_m`` defaults to the new model's 38.4 m (section 4.4). Frequencies in Hz.
+    """
     s = thesis_drillstring()
     stated = thesis_data.text_values()
+    rho = STEEL.density_kgm3
     rows = []
-    for mode, modulus in (("torsional", 79.3e9), ("axial", 207e9)):
+    for mode in ("torsional", "axial"):
+        modulus = _ROD_MODULUS[mode]
         rows.append({"mode": mode,
                      "thesis eq. 6-2/6-4 (Hz)": stated[f"eq_6-{2 if mode == 'torsional' else 4}_{mode}_estimate_hz"],
-                     "one-element estimate (Hz)": round(analytic.one_element_rod_estimate_hz(length_m, modulus, 7833.0), 2),
-                     "exact c/4L (Hz)": round(float(analytic.rod_fixed_free_frequencies_hz(length_m, modulus, 7833.0, 1)[0]), 3),
+                     "one-element estimate (Hz)": round(analytic.one_element_rod_estimate_hz(length_m, modulus, rho), 2),
+                     "exact c/4L (Hz)": round(float(analytic.rod_fixed_free_frequencies_hz(length_m, modulus, rho, 1)[0]), 3),
                      "FE, 16 elements (Hz)": round(float(s.natural_frequencies(mode)[0]), 3),
                      "thesis table (Hz)": float(thesis_data.natural_frequencies(mode).iloc[0])})
     return pd.DataFrame(rows).set_index("mode")
@@ -64,8 +88,7 @@ def mesh_convergence(mode: str, n_elements=(16, 32, 64, 128), n_modes: int = 3) 
         rows.append(f)
     rows = np.array(rows)
     if mode in ("axial", "torsional"):
-        modulus = 207e9 if mode == "axial" else 79.3e9
-        exact = analytic.rod_fixed_free_frequencies_hz(38.4, modulus, 7833.0, n_modes)
+        exact = analytic.rod_fixed_free_frequencies_hz(LENGTH_M, _ROD_MODULUS[mode], STEEL.density_kgm3, n_modes)
         ref_name = "exact"
     else:
         exact = thesis_drillstring(max(n_elements) * 4).natural_frequencies(mode)[:n_modes]
@@ -85,3 +108,144 @@ def small(x: float, floor: float = 1e-12) -> str:
     Keeps notebook outputs stable (nbval) where the exact round-off would vary.
     """
     return f"< {floor:.0e}" if abs(x) < floor else f"{x:.0e}"
+
+
+def within_printed_precision(table: pd.DataFrame, decimals: int, unit: str = "Hz") -> bool:
+    """Whether every ``bitlab - thesis`` difference of a :func:`side_by_side` table is within half the last
+    printed digit of the thesis, 0.5 10^-decimals (plus 1e-9 for binary round-off).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`frequency_table` (or :func:`side_by_side`).
+    decimals : int
+        Decimals the thesis prints (Table 6-1: 2; Tables 6-4, 6-7: 1).
+    unit : str
+        Unit in the column name.
+    """
+    return bool((table[f"bitlab - thesis ({unit})"].abs() <= 0.5 * 10.0 ** -decimals + 1e-9).all())
+
+
+def rod_frequency_tables(drillstring=None) -> pd.DataFrame:
+    """Tables 6-4 (torsional) and 6-7 (axial) against bitlab side by side, columns grouped by table (Hz)."""
+    return pd.concat({f"{mode} (Table {_TABLES[mode]})": frequency_table(mode, drillstring)
+                      for mode in ("torsional", "axial")}, axis=1)
+
+
+def literal_chevallier_error(element_length_m: float = 2.4) -> str:
+    """The error the literal reading of Table 4-1 (80 elements of ``element_length_m`` m) raises.
+
+    The literal 192 m string buckles under its 10 kN compression; returns the ValueError's message, or ""
+    if the model turns out stable.
+    """
+    try:
+        chevallier_bha(element_length_m=element_length_m).natural_frequencies("lateral")
+    except ValueError as err:
+        return str(err)
+    return ""
+
+
+def chevallier_rms_differences(table: pd.DataFrame) -> dict:
+    """RMS difference (Hz) of bitlab's reading and of the new model from Chevallier's column of Table 6-1.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`chevallier_table`.
+
+    Returns
+    -------
+    dict
+        ``{"bitlab's reading": Hz, "new model": Hz}``.
+    """
+    def rms(col):
+        return float(np.sqrt(np.mean((table[col] - table["thesis (Hz)"]) ** 2)))
+    return {"bitlab's reading": rms("bitlab (Hz)"), "new model": rms("new model, bitlab (Hz)")}
+
+
+def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)) -> dict:
+    """Observed order of convergence of each mode's frequency with the element length h = L / n_e.
+
+    Parameters
+    ----------
+    conv : dict
+        Motion -> :func:`mesh_convergence` table.
+    length_m : float
+        Length of the string (m), default 38.4 m (section 4.4).
+    modes_k : tuple of int
+        Mode numbers.
+
+    Returns
+    -------
+    dict
+        Motion -> list of orders p in error ~ h^p (:func:`bitlab.fe.analytic.observed_order`).
+    """
+    out = {}
+    for motion, df in conv.items():
+        h = length_m / df.index.to_numpy()
+        out[motion] = [analytic.observed_order(h, df[f"rel. error f{k}"].abs()) for k in modes_k]
+    return out
+
+
+def impulse_method_table(drillstring, t_s=None, damping_ratio: float = 0.01) -> pd.DataFrame:
+    """Modal superposition against state space after a unit impulse at the bit, every motion (section 3.6).
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    t_s : array, optional
+        Times (s); default 201 points over 0.5 s.
+    damping_ratio : float
+        Modal damping ratio of every mode.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``mode``: modes kept, E(0+) (J, text), the largest total-energy difference relative to
+        the peak (text via :func:`small`) and whether it is within 1e-9.
+    """
+    t = np.linspace(0.0, 0.5, 201) if t_s is None else np.asarray(t_s, dtype=float)
+    rows = []
+    for motion in ("lateral", "torsional", "axial"):
+        m = drillstring.modal(motion)
+        a = impulse_response_modal(m, t, damping_ratio)
+        b = impulse_response_state_space(m, t, damping_ratio)
+        diff = np.abs(a.total - b.total).max()
+        rows.append({"mode": motion, "modes kept": m.n_modes, "E(0+) (J)": f"{a.total[0]:.6e}",
+                     "max |E_modal - E_ss| / max E": small(diff / a.total.max(), 1e-11),
+                     "agree to 1e-9": bool(diff <= 1e-9 * a.total.max())})
+    return pd.DataFrame(rows).set_index("mode")
+
+
+#: The cases of notebook 05's comparison of the closed form with the time-domain references:
+#: (motion, angles in deg, rpm); the 6-insert rows are arbitrary feasible rows, not thesis rows.
+TIME_DOMAIN_CASES = (("lateral", tuple(even_row(20)), 150.0), ("torsional", (0, 50, 101, 132, 148, 268.0), 60.0),
+                     ("axial", (0, 14, 86, 169, 274, 299.0), 150.0))
+
+
+def time_domain_table(drillstring, cases=TIME_DOMAIN_CASES) -> pd.DataFrame:
+    """The closed-form steady state against state-space quadrature and lsim (section 5.5; notebook 05).
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    cases : tuple
+        (motion, angles in deg, rpm) per row.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``case``: both steady RMS energies (J, 10 digits, text), their relative difference
+        (text via :func:`small`) and lsim's relative error after 30 revolutions
+        (:func:`bitlab.vibration.time_domain.method_comparison`).
+    """
+    rows = []
+    for motion, angles, rpm in cases:
+        angles = np.asarray(angles, dtype=float)
+        d = method_comparison(drillstring, motion, angles, rpm)
+        rows.append({"case": f"{motion}, {len(angles)} inserts, {rpm:g} rpm",
+                     "closed form (J)": f"{d['steady closed form (J)']:.10g}",
+                     "state-space quadrature (J)": f"{d['steady state-space quadrature (J)']:.10g}",
+                     "rel. diff": small(d["steady rel. diff"], 1e-10),
+                     "rev 30: lsim / closed form - 1": f"{d['lsim rel. diff']:.1e}"})
+    return pd.DataFrame(rows).set_index("case")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..fe.models import LENGTH_M
 from ..plotting import panel_letters
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s
 
@@ -161,7 +162,7 @@ def _guide(ax, h, e, order, style, label):
     ax.loglog(hh, anchor_e * (hh / anchor_h) ** order, style, color="0.3", lw=1, label=label)
 
 
-def mesh_convergence(conv: dict, length_m: float, modes_k=(1, 3)):
+def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
     """Relative frequency error against element length: (a) the rods, (b) the lateral beam.
 
     Parameters
@@ -170,7 +171,7 @@ def mesh_convergence(conv: dict, length_m: float, modes_k=(1, 3)):
         ``"axial"``, ``"torsional"``, ``"lateral"`` -> DataFrame indexed by element count with columns
         ``"rel. error f<k>"`` (:func:`bitlab.compare.mesh_convergence`).
     length_m : float
-        Length of the string (m), for :math:`h = L / n_e`.
+        Length of the string (m), for :math:`h = L / n_e`; default the new model's 38.4 m (section 4.4).
     modes_k : tuple of int
         Modes drawn.
 
