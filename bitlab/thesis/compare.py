@@ -132,12 +132,15 @@ def rod_frequency_tables(drillstring=None) -> pd.DataFrame:
                       for mode in ("torsional", "axial")}, axis=1)
 
 
-def literal_chevallier_error(element_length_m: float = 2.4) -> str:
-    """The error the literal reading of Table 4-1 (80 elements of ``element_length_m`` m) raises.
+def literal_chevallier_error(element_length_m: float | None = None) -> str:
+    """The error the literal reading of Table 4-1 (80 elements of ``element_length_m`` m, default Table 4-1's
+    2.4 m) raises.
 
     The literal 192 m string buckles under its 10 kN compression; returns the ValueError's message, or ""
     if the model turns out stable.
     """
+    if element_length_m is None:
+        element_length_m = thesis_data.chevallier_properties("drill_collars")["element_length"]
     try:
         chevallier_bha(element_length_m=element_length_m).natural_frequencies("lateral")
     except ValueError as err:
@@ -156,11 +159,11 @@ def chevallier_rms_differences(table: pd.DataFrame) -> dict:
     Returns
     -------
     dict
-        ``{"bitlab's reading": Hz, "new model": Hz}``.
+        ``{"bitlab_reading_hz": ..., "new_model_hz": ...}``.
     """
     def rms(col):
         return float(np.sqrt(np.mean((table[col] - table["thesis (Hz)"]) ** 2)))
-    return {"bitlab's reading": rms("bitlab (Hz)"), "new model": rms("new model, bitlab (Hz)")}
+    return {"bitlab_reading_hz": rms("bitlab (Hz)"), "new_model_hz": rms("new model, bitlab (Hz)")}
 
 
 def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)) -> dict:
