@@ -6,22 +6,40 @@
 * :func:`result_name` names the result file after every parameter that differs from the default, so
   two runs never overwrite each other;
 * :func:`result_record` is the JSON record: parameters, result, cross-speed changes, provenance and
-  the run's start time, duration, host, Python and BLAS settings.
+  the run's start time, duration, host, Python and BLAS settings;
+* :func:`optimise`, :func:`optimum_text`, :func:`optimum_table`, :func:`cross_speed_change`,
+  :func:`cross_speed_table`, :func:`run_figure`, :func:`write_result` and :func:`run_table`: the run's
+  steps as notebooks 05 and 05a show them.
 """
 from __future__ import annotations
 
+from pathlib import Path
+
+import numpy as np
 import pandas as pd
 
-from ..provenance import run_info, stamp
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..patterns.search import optimise_row
+from ..provenance import run_info, stamp, write_json_atomic
 from ..thesis import chapter6 as c6
+from ..vibration.energy import energy_model
+from ..vibration.excitation import cyclic_gaps_deg, even_row
+from ..vibration.figures_run import row_comparison_figure
 from .parameters import optimisation_parameters, optimisation_result_name
 
-__all__ = ["DEFAULTS", "thesis_case", "case_table", "result_name", "result_record"]
+__all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "cross_speed_change", "cross_speed_table", "optimise",
+           "optimum_table", "optimum_text", "result_name", "result_record", "run_figure", "run_table",
+           "thesis_case", "write_result"]
+
+#: Speeds (rpm) at which a run's optimum is compared with the even row: the thesis's 60, 75, 90 and
+#: 150 rpm (Tables 6-2..6-11) and 120 rpm between them; a run's own speeds are added.
+CROSS_SPEEDS = (60.0, 75.0, 90.0, 120.0, 150.0)
 
 #: The defaults of :func:`bitlab.parameters.optimisation_parameters`, normalised (rpm as a list).
 DEFAULTS = optimisation_parameters()
 
-_THESIS_SETTINGS = {"min_gap_deg": 9.0, "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01}
+_THESIS_SETTINGS = {"min_gap_deg": DEFAULT_MIN_GAP_DEG, "cone_to_bit_ratio": DEFAULT_CONE_TO_BIT_RATIO,
+                    "damping_ratio": DEFAULT_DAMPING_RATIO}
 
 
 def thesis_case(params: dict):
@@ -71,3 +89,163 @@ def result_record(params: dict, optimum, cross: dict, start: float) -> dict:
             "thesis_case": ({"table": case.table, "label": case.label,
                              "claimed_reduction_pct": c6.thesis_reduction(case)} if case else None),
             "run": run_info(start), "provenance": stamp()}
+
+
+def optimise(drillstring, params: dict, **kwargs):
+    """:func:`bitlab.optimise_row` with a run's parameters.
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    params : dict
+        :func:`bitlab.runs.parameters.optimisation_parameters` (mode, n_inserts, rpm, method, seed,
+        min_gap_deg, damping_ratio, cone_to_bit_ratio, budget, pulse_s).
+    **kwargs
+        Passed on (e.g. ``progress=True``).
+
+    Returns
+    -------
+    bitlab.RowOptimum
+    """
+    return optimise_row(drillstring, params["mode"], params["n_inserts"], params["rpm"], method=params["method"],
+                        seed=params["seed"], min_gap_deg=params["min_gap_deg"], damping_ratio=params["damping_ratio"],
+                        cone_to_bit_ratio=params["cone_to_bit_ratio"], budget=params["budget"],
+                        pulse_s=params.get("pulse_s", 0.0), **kwargs)
+
+
+def optimum_text(params: dict, optimum) -> str:
+    """The run in four lines: case, reduction against the even row (%, energies in J), angles (deg, 0.1),
+    smallest gap (deg) against the limit.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters.
+    optimum : bitlab.RowOptimum
+    """
+    return "\n".join([
+        f"{params['mode']}, {params['n_inserts']} inserts at {params['rpm']} rpm, method {params['method']!r}, "
+        f"seed {params['seed']}:",
+        f"  reduction against the even row: {optimum.reduction_pct:.1f} %  "
+        f"({optimum.even_energy_j:.4g} J -> {optimum.energy_j:.4g} J)",
+        f"  angles (deg): {np.round(optimum.angles_deg, 1).tolist()}",
+        f"  smallest gap: {cyclic_gaps_deg(optimum.angles_deg).min():.2f} deg (limit {params['min_gap_deg']:g})"])
+
+
+def optimum_table(params: dict, optimum) -> pd.DataFrame:
+    """bitlab's optimum beside the even row and, for one of the thesis's 24 cases, the thesis's claim and
+    its published row evaluated by bitlab (Tables 6-2..6-11).
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters.
+    optimum : bitlab.RowOptimum
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows: bitlab optimum, even row[, thesis claim (Table x), thesis row (bitlab model)]; columns
+        reduction (%), RMS energy (J), smallest gap (deg), evaluations.
+    """
+    rows = {"bitlab optimum": {"reduction (%)": optimum.reduction_pct, "RMS energy (J)": optimum.energy_j,
+                               "smallest gap (deg)": float(cyclic_gaps_deg(optimum.angles_deg).min()),
+                               "evaluations": optimum.evaluations},
+            "even row": {"reduction (%)": 0.0, "RMS energy (J)": optimum.even_energy_j,
+                         "smallest gap (deg)": 360.0 / params["n_inserts"], "evaluations": None}}
+    case = thesis_case(params)
+    if case:
+        rows[f"thesis claim (Table {case.table})"] = {"reduction (%)": c6.thesis_reduction(case)}
+        th = c6.thesis_pattern(case)
+        rows["thesis row (bitlab model)"] = {"reduction (%)": c6.evaluate_pattern(case, th),
+                                             "smallest gap (deg)": float(cyclic_gaps_deg(th).min())}
+    return pd.DataFrame(rows).T
+
+
+def cross_speed_change(drillstring, params: dict, optimum) -> dict:
+    """{rpm: change (%) of the optimum's RMS energy against the even row} at :data:`CROSS_SPEEDS` and the
+    run's own speeds (:meth:`bitlab.RowOptimum.cross_speed`; negative is better).
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    params : dict
+        The run's parameters.
+    optimum : bitlab.RowOptimum
+    """
+    return optimum.cross_speed(drillstring, sorted(set(CROSS_SPEEDS) | set(params["rpm"])))
+
+
+def cross_speed_table(params: dict, cross: dict) -> pd.DataFrame:
+    """The cross-speed changes (%) by speed (rpm), beside the thesis's published changes for one of its cases.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters.
+    cross : dict
+        :func:`cross_speed_change`.
+    """
+    speeds = list(cross)
+    table = pd.DataFrame({"bitlab optimum (%)": cross}, index=pd.Index(speeds, name="applied at (rpm)"))
+    case = thesis_case(params)
+    if case:
+        pub = c6.thesis_cross_speed(case)
+        table["thesis, published (%)"] = [pub.get(s) for s in speeds]
+    return table
+
+
+def run_figure(drillstring, params: dict, optimum, labels=("even row", "bitlab optimum")):
+    """:func:`bitlab.vibration.figures_run.row_comparison_figure` of a run at its first speed: the even row
+    and the optimum, 60 s of build-up for lateral motion (first mode 1.4 Hz), 5 s otherwise.
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    params : dict
+        The run's parameters.
+    optimum : bitlab.RowOptimum
+    labels : tuple of str
+        Legend labels of the even row and the optimum.
+    """
+    model = energy_model(drillstring, params["mode"], params["damping_ratio"])
+    rpm = params["rpm"][0]
+    return row_comparison_figure(model, {labels[0]: even_row(params["n_inserts"]), labels[1]: optimum.angles_deg},
+                                 rpm, seconds=60.0 if params["mode"] == "lateral" else 5.0,
+                                 cone_to_bit_ratio=params["cone_to_bit_ratio"],
+                                 title=f"{params['mode']}, {params['n_inserts']} inserts, {rpm:g} rpm",
+                                 point_impulse=params.get("pulse_s", 0.0) == 0)
+
+
+def write_result(result_dir, params: dict, record: dict) -> str:
+    """Write ``record`` to ``result_dir`` / :func:`result_name` if ``result_dir`` is given; return what happened.
+
+    Parameters
+    ----------
+    result_dir : str or Path
+        Folder of the result; empty: nothing is written (a sweep passes one).
+    params : dict
+        The run's parameters.
+    record : dict
+        :func:`result_record`.
+    """
+    if not result_dir:
+        return "no result_dir given: nothing written (a sweep passes one)"
+    out = write_json_atomic(Path(result_dir) / result_name(params), record)
+    return f"result written to {out.name} in result_dir"
+
+
+def run_table(params: dict, record: dict) -> pd.DataFrame:
+    """Python version, BLAS threads and result file name of a run (start time, duration and host change
+    every run and are left out).
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters.
+    record : dict
+        :func:`result_record`.
+    """
+    return pd.Series({"Python": record["run"]["python"],
+                      "BLAS threads (OPENBLAS_NUM_THREADS)": record["run"]["blas"]["OPENBLAS_NUM_THREADS"],
+                      "result file name": result_name(params)}, name="value").to_frame()

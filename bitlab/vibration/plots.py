@@ -10,12 +10,13 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .. import data
 from ..fe.models import LENGTH_M
 from ..plotting import panel_letters
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s
+from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, insert_passing_frequency_hz
 
 __all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergence", "MODE_TEX", "plot_build_up",
-           "resolved_time_grid", "resonance_map", "ROW_STYLES"]
+           "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "ROW_STYLES", "thesis_resonance_map"]
 
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
@@ -104,6 +105,34 @@ def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=
     panel_letters(axes)
     fig.tight_layout()
     return fig
+
+
+#: Upper frequency limit of each panel of :func:`thesis_resonance_map` (Hz): a few modes each.
+RESONANCE_TOPS_HZ = {"lateral": 60, "torsional": 220, "axial": 330}
+
+
+def thesis_resonance_map(drillstring, motions=("lateral", "torsional", "axial"), **kwargs):
+    """:func:`resonance_map` of ``drillstring`` with chapter 11's example starred: 20 inserts at 150 rpm
+    excite 100 Hz, beside the second axial mode of Table 6-7 (read from ``data/thesis/``).
+
+    Parameters
+    ----------
+    drillstring : bitlab.Drillstring
+    motions : tuple of str
+        One panel per motion.
+    **kwargs
+        Passed to :func:`resonance_map` (default panel tops :data:`RESONANCE_TOPS_HZ`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    text = data.text_values()
+    n, rpm, hz = int(text["resonance_example_inserts"]), text["resonance_example_rpm"], text["resonance_example_excitation_hz"]
+    f2 = float(data.natural_frequencies("axial").iloc[1])
+    kwargs.setdefault("tops", RESONANCE_TOPS_HZ)
+    return resonance_map({m: drillstring.natural_frequencies(m) for m in motions}, insert_passing_frequency_hz,
+                         highlight=("axial", rpm, hz, f"{n} inserts, {rpm:g} rpm:\n{hz:g} Hz vs {f2:g} Hz"), **kwargs)
 
 
 def _settle_time(b, rel_tol=0.01):
