@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from .. import data as thesis_data
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..fe import analytic
 from ..fe.drillstring import STEEL
 from ..fe.models import LENGTH_M, chevallier_bha, thesis_drillstring
@@ -190,7 +191,7 @@ def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)
     return out
 
 
-def impulse_method_table(drillstring, t_s=None, damping_ratio: float = 0.01) -> pd.DataFrame:
+def impulse_method_table(drillstring, t_s=None, damping_ratio: float = DEFAULT_DAMPING_RATIO) -> pd.DataFrame:
     """Modal superposition against state space after a unit impulse at the bit, every motion (section 3.6).
 
     Parameters

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_positive, check_real
 
 __all__ = ["as_damping", "ConstantDamping", "DampingModel", "PowerLawDamping", "RayleighDamping"]
@@ -45,7 +46,7 @@ class DampingModel:
 class ConstantDamping(DampingModel):
     """The same ratio ``zeta`` (0 < zeta < 1) for every mode."""
 
-    zeta: float = 0.01
+    zeta: float = DEFAULT_DAMPING_RATIO
 
     def __post_init__(self):
         check_real("damping_ratio", self.zeta, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
@@ -69,7 +70,7 @@ class RayleighDamping(DampingModel):
             raise ValueError("alpha = 0 and beta = 0 give no damping; allowed: alpha, beta >= 0, not both 0")
 
     @classmethod
-    def fit(cls, f1_hz: float, f2_hz: float, zeta1: float = 0.01, zeta2: float | None = None) -> "RayleighDamping":
+    def fit(cls, f1_hz: float, f2_hz: float, zeta1: float = DEFAULT_DAMPING_RATIO, zeta2: float | None = None) -> "RayleighDamping":
         """Coefficients that give ``zeta1`` at ``f1_hz`` and ``zeta2`` (default zeta1) at ``f2_hz``."""
         f1 = check_positive("f1_hz", f1_hz)
         f2 = check_positive("f2_hz", f2_hz)

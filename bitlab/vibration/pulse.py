@@ -84,6 +84,7 @@ import numpy as np
 
 from .damping import as_damping
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row, validate_rows
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_real
 from .pulse_shape import check_pulse_s, half_sine_spectrum, pulse_events, pulse_force, real_quadratic_form
 
@@ -103,7 +104,7 @@ class PulseEnergy:
     residual_flexibility : G_r (m/N) of modes left out of ``modal`` for the static correction (default 0)
     """
 
-    def __init__(self, modal, damping=0.01, pulse_s: float = 1e-3, impulse: float = 1.0, dof: int | None = None,
+    def __init__(self, modal, damping=DEFAULT_DAMPING_RATIO, pulse_s: float = 1e-3, impulse: float = 1.0, dof: int | None = None,
                  residual_flexibility: float = 0.0):
         self.modal = modal
         self.damping = as_damping(damping)

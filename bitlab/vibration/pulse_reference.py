@@ -18,6 +18,7 @@ import scipy.linalg
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
 from .pulse import check_pulse_s
 from .response import state_space
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_positive
 
 __all__ = ["steady_rms_pulse_state_space"]
@@ -34,7 +35,7 @@ def _augmented(ss, big: float, c: float) -> np.ndarray:
     return Aa
 
 
-def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, damping=0.01,
+def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, damping=DEFAULT_DAMPING_RATIO,
                                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                                  panels_per_oscillation: float = 2.0, nodes: int = 12, impulse: float = 1.0):
     """Steady-state RMS and mean of E (J) under half-sine pulses, by state space and quadrature.

@@ -41,6 +41,7 @@ import numpy as np
 
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, even_row, validate_row, validate_rows
 from .pulse import PulseEnergy, check_pulse_s
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_real
 
 __all__ = ["ReducedPulseEnergy", "check_tolerance", "check_pulse_and_tolerance", "DEFAULT_TOLERANCE", "SMALL_MODEL_MODES"]
@@ -79,7 +80,7 @@ class ReducedPulseEnergy:
     probe_rows : random rows per check (default 6), seeded
     """
 
-    def __init__(self, modal, damping=0.01, pulse_s: float = 1e-3, tolerance: float = DEFAULT_TOLERANCE,
+    def __init__(self, modal, damping=DEFAULT_DAMPING_RATIO, pulse_s: float = 1e-3, tolerance: float = DEFAULT_TOLERANCE,
                  impulse: float = 1.0, probe_rows: int = 6):
         d = check_pulse_s(pulse_s)
         if d == 0.0:

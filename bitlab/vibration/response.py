@@ -17,6 +17,7 @@ import numpy as np
 import scipy.linalg
 
 from .damping import as_damping
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_positive, check_real
 
 __all__ = ["impulse_response_modal", "impulse_response_state_space", "ImpulseResponse",
@@ -86,7 +87,7 @@ def _time_vector(t):
     return t
 
 
-def impulse_response_modal(model, t, damping=0.01, dof=None, impulse: float = 1.0) -> ImpulseResponse:
+def impulse_response_modal(model, t, damping=DEFAULT_DAMPING_RATIO, dof=None, impulse: float = 1.0) -> ImpulseResponse:
     """MDOF impulse response by modal superposition, eqs. (3-12)..(3-22).
 
     Each mass-normalised modal coordinate (M' = I, K' = diag(omega^2)) responds as
@@ -132,7 +133,7 @@ class StateSpace:
         return ke, pe
 
 
-def state_space(model, damping=0.01, dof=None) -> StateSpace:
+def state_space(model, damping=DEFAULT_DAMPING_RATIO, dof=None) -> StateSpace:
     """State-space model of eq. (3-27) with input u the force at ``dof`` (default: the bit).
 
     The damping matrix is built in physical coordinates (:meth:`DampingModel.matrix`),
@@ -151,7 +152,7 @@ def state_space(model, damping=0.01, dof=None) -> StateSpace:
     return StateSpace(A, B, np.eye(2 * n), np.zeros((2 * n, 1)), M, K)
 
 
-def impulse_response_state_space(model, t, damping=0.01, dof=None, impulse: float = 1.0) -> ImpulseResponse:
+def impulse_response_state_space(model, t, damping=DEFAULT_DAMPING_RATIO, dof=None, impulse: float = 1.0) -> ImpulseResponse:
     """MDOF impulse response in state space, eqs. (3-23)..(3-30).
 
     An impulse f delta(t) sets the initial state to ``B f`` (velocity jump M^{-1} F);

@@ -21,6 +21,7 @@ import scipy.signal
 
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
 from .response import state_space
+from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_positive
 
 __all__ = ["lsim_steady_state_cost", "method_comparison", "rms_lsim", "steady_rms_state_space",
@@ -47,7 +48,7 @@ def _steady_state_before_first(ss, props):
     return np.linalg.solve(np.eye(n2) - P, c)
 
 
-def steady_state_initial(modal, angles_deg, rpm: float, damping=0.01,
+def steady_state_initial(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
     """Exact steady-state [x; xdot] just before the first impulse (physical coordinates)."""
     ss = state_space(modal, damping)
@@ -55,7 +56,7 @@ def steady_state_initial(modal, angles_deg, rpm: float, damping=0.01,
     return _steady_state_before_first(ss, [scipy.linalg.expm(ss.A * tk) for tk in tau])
 
 
-def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
+def steady_rms_state_space(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                            panels_per_oscillation: float = 2.0, nodes: int = 10):
     """Steady-state RMS and mean of E (J) by exact discretisation and quadrature.
@@ -94,7 +95,7 @@ def steady_rms_state_space(modal, angles_deg, rpm: float, damping=0.01,
     return float(np.sqrt(i2 / period)), float(i1 / period)
 
 
-def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+def rms_lsim(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
              dt: float = 1e-4, revolutions: int = 100, x0=None):
     """RMS of E over the last of ``revolutions`` revolutions simulated from rest with ``scipy.signal.lsim``.
 
@@ -122,7 +123,7 @@ def rms_lsim(modal, angles_deg, rpm: float, damping=0.01, cone_to_bit_ratio: flo
     return float(per_rev[-1]), per_rev
 
 
-def method_comparison(string, mode: str, angles_deg, rpm: float, damping=0.01,
+def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
                       cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, lsim_dt: float = 2.5e-5,
                       lsim_revolutions: int = 30) -> dict:
     """Steady RMS from the closed form and the state-space reference; revolution ``lsim_revolutions``
@@ -143,7 +144,7 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=0.01,
             "lsim rel. diff": float(per_rev[-1] / b.rms[-1] - 1)}
 
 
-def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=0.01, rel_tol: float = 1e-3,
+def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, rel_tol: float = 1e-3,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Wall time (s) of one lsim evaluation of the steady RMS to ``rel_tol``: the number of revolutions
     the transient needs (from the closed-form build-up) to fall below rel_tol / 2, at the largest time
