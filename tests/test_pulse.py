@@ -173,6 +173,25 @@ def test_cli_pulse_option(capsys):
     assert '"pulse_s": 0.004' in out
 
 
+def test_cli_converged_model_option(capsys):
+    """``--elements`` optimises on a refined thesis string; ``--motion`` is ``--mode``; bad counts refused."""
+    import json
+    from bitlab.runs.cli import main
+    for bad, words in (("100", "--elements = 100 must be a multiple of 16"), ("2048", "--elements = 2048")):
+        with pytest.raises(SystemExit) as exc:
+            main(["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "150", "--elements", bad])
+        assert exc.value.code == 2 and words in capsys.readouterr().err
+    assert main(["optimise", "--motion", "axial", "--inserts", "4", "--rpm", "150", "--elements", "64",
+                 "--pulse-s", "0.004", "--method", "polish", "--budget", "quick", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["elements"] == 64 and out["mode"] == "axial"
+    refined = bitlab.thesis_drillstring(64)
+    assert out["even_energy_j"] == pytest.approx(energy_rms(refined, "axial", even_row(4), 150.0, pulse_s=0.004),
+                                                 rel=1e-9)
+    assert out["energy_j"] == pytest.approx(energy_rms(refined, "axial", out["angles_deg"], 150.0, pulse_s=0.004),
+                                            rel=1e-9)
+
+
 # ---------------------------------------------------------------------- reduced evaluation
 @pytest.mark.parametrize("mode, pulse_s", [("lateral", DEFAULT_PULSE_S), ("lateral", 3e-3),
                                            ("axial", DEFAULT_PULSE_S), ("torsional", DEFAULT_PULSE_S),

@@ -17,9 +17,10 @@ import sys
 import time
 
 from .. import paths
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..provenance import pin_blas_threads
 
-__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags"]
+__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring"]
 
 
 def numbered_notebooks():
@@ -112,9 +113,31 @@ def in_flags(message: str) -> str:
     return re.sub(r"\b(" + "|".join(OPTIMISE_FLAGS) + r")\b(?= [=*<>])", lambda m: OPTIMISE_FLAGS[m.group(1)], message)
 
 
+def refined_thesis_drillstring(elements=None):
+    """The thesis drillstring (:func:`bitlab.thesis_drillstring`) with ``elements`` elements, for ``--elements``.
+
+    Parameters
+    ----------
+    elements : int or None
+        Finite elements: a multiple of 16, at most 1024 (2.4 m / 64 = 3.75 cm elements); None means 16.
+
+    Returns
+    -------
+    Drillstring
+    """
+    from ..checks import check_int
+    from ..fe.models import thesis_drillstring
+    if elements is None:
+        return thesis_drillstring()
+    n = check_int("--elements", elements, lo=16, hi=1024)
+    try:
+        return thesis_drillstring(n)
+    except ValueError as err:
+        raise ValueError(str(err).replace("n_elements", "--elements")) from None
+
+
 def cmd_optimise(args, parser) -> int:
     from ..checks import check_real
-    from ..fe.models import thesis_drillstring
     from ..patterns.search import optimise_row
     from .parameters import optimisation_parameters
 
@@ -125,9 +148,9 @@ def cmd_optimise(args, parser) -> int:
         optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
         for v in args.cross or []:
             check_real("--cross", v, lo=0.0, lo_open=True)
+        string = refined_thesis_drillstring(args.elements)
     except ValueError as err:
         parser.error(in_flags(str(err)))
-    string = thesis_drillstring()
     try:
         res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, **kwargs)
     except ValueError as err:
@@ -135,10 +158,11 @@ def cmd_optimise(args, parser) -> int:
     speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(res.rpms))
     cross = res.cross_speed(string, speeds)
     if args.json:
-        print(json.dumps(res.to_dict() | {"cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()}}, indent=1))
+        print(json.dumps(res.to_dict() | {"elements": string.n_elements,
+                                          "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()}}, indent=1))
         return 0
     print(f"{res.mode}, {res.n_inserts} inserts, {', '.join(f'{r:g}' for r in res.rpms)} rpm "
-          f"(method {res.method}, seed {res.seed}, {res.evaluations} evaluations)")
+          f"(method {res.method}, seed {res.seed}, {res.evaluations} evaluations, {string.n_elements} elements)")
     if res.pulse_s > 0:
         print(f"half-sine contact pulses of {res.pulse_s * 1e3:g} ms")
     print(f"reduction against the even row: {res.reduction_pct:.2f} %  ({res.even_energy_j:.5g} J -> {res.energy_j:.5g} J)")
@@ -179,14 +203,19 @@ def build_parser() -> argparse.ArgumentParser:
     sw.set_defaults(func=cmd_sweep, parser=sw)
 
     op = sub.add_parser("optimise", help="optimise one insert row of the thesis drillstring")
-    op.add_argument("--mode", required=True, choices=["lateral", "axial", "torsional"])
+    op.add_argument("--mode", "--motion", required=True, choices=list(MOTIONS), dest="mode",
+                    help="the motion optimised (--motion is the same flag)")
     op.add_argument("--inserts", required=True, type=int, help="inserts in the row")
     op.add_argument("--rpm", required=True, type=float, nargs="+", help="bit speed(s); several = mean energy")
     op.add_argument("--method", default="best", choices=["best", "de", "ga", "polish", "vnd"])
     op.add_argument("--seed", type=int, default=0)
-    op.add_argument("--min-gap", type=float, default=9.0, help="minimum gap between inserts (deg)")
-    op.add_argument("--damping", type=float, default=0.01, help="modal damping ratio")
-    op.add_argument("--cone-ratio", type=float, default=2.0, help="cone revolutions per bit revolution")
+    op.add_argument("--min-gap", type=float, default=DEFAULT_MIN_GAP_DEG, help="minimum gap between inserts (deg)")
+    op.add_argument("--damping", type=float, default=DEFAULT_DAMPING_RATIO, help="modal damping ratio")
+    op.add_argument("--cone-ratio", type=float, default=DEFAULT_CONE_TO_BIT_RATIO,
+                    help="cone revolutions per bit revolution")
+    op.add_argument("--elements", type=int, default=None,
+                    help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
+                         "a converged model needs a contact pulse (--pulse-s) and 256 or more")
     op.add_argument("--budget", default="normal", choices=["normal", "quick"])
     op.add_argument("--pulse-s", type=float, default=0.0, dest="pulse_s",
                     help="contact duration of each insert's half-sine pulse (s); 0 = point impulse (default)")
