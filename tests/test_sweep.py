@@ -128,3 +128,17 @@ def test_pure_python_sweep_records_failures():
     df = sweep.sweep("optimise", {"mode": ["axial"], "n_inserts": [6, 50], "rpm": [60.0], "method": ["ga"]})
     assert list(df["status"]) == ["ok", "failed"]
     assert "n_inserts * min_gap_deg" in df["error"].iloc[1]
+
+
+def test_sweep_kernels_use_encrypted_transport(nb, tmp_path):
+    """The kernels of a sweep run over CurveZMQ (no "running over TCP without encryption" warning)."""
+    import subprocess
+    import sys
+    code = ("import sys; from bitlab.runs import sweep; "
+            "s = sweep.sweep_notebook(sys.argv[1], {'x': [2]}, workers=1, out=sys.argv[2], progress=False); "
+            "print(s.ok)")
+    r = subprocess.run([sys.executable, "-c", code, str(nb), str(tmp_path / "out")], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().endswith("1")
+    assert "without encryption" not in r.stderr

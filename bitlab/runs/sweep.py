@@ -37,6 +37,7 @@ import pandas as pd
 from .. import paths, provenance
 from . import store
 from .engine import SweepSummary, run_grid
+from .execution import kernel_manager
 from .parameters import optimisation_parameters, slug
 
 __all__ = ["PROVENANCE_FILE", "TASKS", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
@@ -181,13 +182,17 @@ def run_notebook(spec: RunSpec) -> dict:
     start, t0 = _dt.datetime.now(_dt.timezone.utc), time.time_ns()
     tmp_nb = run_dir / f".{nb.stem}.running.ipynb"
     status, error = "ok", None
+    km = kernel_manager("python3")          # CurveZMQ-encrypted kernel transport when available
     try:
         papermill.execute_notebook(str(nb), str(tmp_nb), parameters=params, cwd=str(paths.NOTEBOOKS),
-                                   kernel_name="python3", progress_bar=False, log_output=False)
+                                   kernel_name="python3", progress_bar=False, log_output=False, km=km)
     except papermill.PapermillExecutionError as exc:
         status, error = "failed", {"cell": exc.exec_count, "ename": exc.ename, "evalue": exc.evalue}
     except Exception as exc:  # noqa: BLE001 - kernel died, bad parameter injection, ...
         status, error = "failed", {"cell": None, "ename": type(exc).__name__, "evalue": str(exc)}
+    finally:
+        if km.has_kernel:                   # papermill does not own a kernel manager it was given
+            km.shutdown_kernel(now=False)
     if tmp_nb.exists():
         os.replace(tmp_nb, run_dir / nb.name)
     end = _dt.datetime.now(_dt.timezone.utc)
