@@ -45,7 +45,7 @@ def test_initial_numbers_are_energy_rms_of_the_thesis_row(thesis, explorer):
 
 
 def test_speed_slider_and_typed_row(thesis):
-    ex = RowExplorer(thesis, mode="torsional", n_inserts=6, rpm=60.0, row="even")
+    ex = RowExplorer(thesis, motion="torsional", n_inserts=6, rpm=60.0, row="even")
     ex.fields["rpm"].value = 87.5
     ex.fields["damping_ratio"].value = 0.02
     ex.fields["angles_deg"].value = "0, 50, 101, 132, 148, 268"     # typing switches the row to "typed"
@@ -72,7 +72,7 @@ def test_speed_slider_and_typed_row(thesis):
 
 
 def test_bad_values_show_bitlabs_message_beside_the_widget(thesis):
-    ex = RowExplorer(thesis, mode="lateral", n_inserts=6, rpm=90.0, row="even")
+    ex = RowExplorer(thesis, motion="lateral", n_inserts=6, rpm=90.0, row="even")
     ex.fields["damping_ratio"].value = 1.5
     with pytest.raises(ValueError) as err:
         bitlab.energy_rms(thesis, "lateral", bitlab.even_row(6), 90.0, 1.5)
@@ -96,7 +96,7 @@ def test_bad_values_show_bitlabs_message_beside_the_widget(thesis):
 
 
 def test_bitlab_optimum_row_is_the_stored_chapter6_optimum(thesis):
-    ex = RowExplorer(thesis, mode="lateral", n_inserts=6, rpm=60.0, row="bitlab optimum", case="60 rpm")
+    ex = RowExplorer(thesis, motion="lateral", n_inserts=6, rpm=60.0, row="bitlab optimum", case="60 rpm")
     rec = next(r for r in json.loads((paths.RESULTS / "chapter6_optima.json").read_text())
                if (r["mode"], r["n_inserts"], r["rpm"]) == ("lateral", 6, [60.0]))
     assert np.array_equal(stored_optimum("lateral", 6, "60"), rec["angles_deg"])
@@ -104,7 +104,7 @@ def test_bitlab_optimum_row_is_the_stored_chapter6_optimum(thesis):
 
 
 def test_optimise_in_background_then_save_the_sweep_record(thesis, tmp_path):
-    ex = RowExplorer(thesis, mode="torsional", n_inserts=6, rpm=60.0, row="even", results_dir=str(tmp_path))
+    ex = RowExplorer(thesis, motion="torsional", n_inserts=6, rpm=60.0, row="even", results_dir=str(tmp_path))
     ex.search.method.value, ex.search.budget.value, ex.search.seed.value = "polish", "quick", 3
     ex.optimise(wait=True)
     direct = bitlab.optimise_row(thesis, "torsional", 6, 60.0, method="polish", seed=3, budget="quick")
@@ -123,7 +123,7 @@ def test_optimise_in_background_then_save_the_sweep_record(thesis, tmp_path):
 
 
 def test_cancel_stops_the_search(thesis):
-    ex = RowExplorer(thesis, mode="axial", n_inserts=20, rpm=150.0, row="even")
+    ex = RowExplorer(thesis, motion="axial", n_inserts=20, rpm=150.0, row="even")
     ex.search.budget.value = "normal"
     ex.search._cancel.set()            # as if Cancel were pressed before the first evaluation returns
     thread = ex.search.start()
@@ -147,7 +147,7 @@ def test_optimise_row_callback_sees_every_evaluation_and_can_stop(thesis):
 def test_contact_pulse_reaches_the_energy(thesis):
     """With the contact pulse selected, the shown energy is bitlab.energy_rms under that pulse."""
     assert pulse_available()
-    ex = RowExplorer(thesis, mode="axial", n_inserts=6, rpm=90.0, row="even")
+    ex = RowExplorer(thesis, motion="axial", n_inserts=6, rpm=90.0, row="even")
     point = shown(ex.summary.value, "energy")[0]
     ex.fields["excitation"].value = "contact pulse"
     ex.fields["pulse_ms"].value = 4.0
@@ -213,3 +213,9 @@ def test_bearing_calculator_bad_values():
     assert calc.fields["wob_lbf"].message == "wob_lbf = -5.0 is outside the allowed range (0, inf]"
     calc.fields["wob_lbf"].value = 53125.0
     assert calc.shown["design"]["S0"] == pytest.approx(2.80, abs=0.01)     # Table 8-5's back bearing again
+
+
+def test_explorer_old_mode_keyword_warns(thesis):
+    with pytest.warns(DeprecationWarning, match="mode="):
+        ex = RowExplorer(thesis, mode="torsional", n_inserts=6, row="even")
+    assert ex.fields["mode"].widget.value == "torsional"

@@ -54,8 +54,8 @@ class RowExplorer:
     ``results_dir`` is where *Save* writes (default ``results/explorer``).
     """
 
-    @renamed_keywords(string="drillstring")
-    def __init__(self, drillstring=None, *, mode: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
+    @renamed_keywords(string="drillstring", mode="motion")
+    def __init__(self, drillstring=None, *, motion: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
                  damping_ratio: float = DEFAULT_DAMPING_RATIO, row: str = "thesis", case: str = "150 rpm", angles: str = "",
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, speed_range=(30.0, 250.0), results_dir=None,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, speeds: int = 160):
@@ -64,7 +64,7 @@ class RowExplorer:
         self.n_speeds = check_int("speeds", speeds, lo=10, hi=2000)
         self.pulse = pulse_available()
         lay = w.Layout(width="220px")
-        f = [Field("mode", "motion", w.Dropdown(options=MODES, value=mode, layout=lay)),
+        f = [Field("mode", "motion", w.Dropdown(options=MODES, value=motion, layout=lay)),
              Field("n_inserts", "inserts", w.IntText(value=n_inserts, layout=lay)),
              Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, readout_format=".1f",
                                                      continuous_update=False, layout=w.Layout(width="320px")), unit="rpm"),
