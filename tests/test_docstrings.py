@@ -1,10 +1,12 @@
-"""Every public name has a docstring; the main API documents its parameters (after python-control's docstrings_test).
+"""Every public name has a docstring, every function of 2+ arguments a Parameters section (after python-control's test).
 
 Public: in a module's ``__all__``, defined in that module (re-exports are checked where they are defined), and the
-public methods and properties of public classes. In the main API modules (the calls a reader starts from) a
-function of two or more arguments must have a NumPy-style ``Parameters`` section.
+public methods and properties of public classes. In every module a public function of two or more arguments
+must have a NumPy-style ``Parameters`` section (issue 11), except the names on the two allowlists below, which
+may only shrink.
 """
 import importlib
+import importlib.util
 import inspect
 import pkgutil
 
@@ -13,10 +15,38 @@ import pytest
 import bitlab
 
 MODULES = ["bitlab"] + sorted(m.name for m in pkgutil.walk_packages(bitlab.__path__, "bitlab."))
-#: modules whose functions of 2+ arguments must carry a Parameters section
-MAIN_API = ("bitlab.vibration.energy", "bitlab.vibration.excitation", "bitlab.patterns.search", "bitlab.fe.models",
-            "bitlab.bearings.ansi", "bitlab.records", "bitlab.runs.records", "bitlab.thesis.claims",
-            "bitlab.thesis.verdicts")
+#: Functions of 2+ arguments still without a Parameters section, by reason. Each list may only shrink
+#: (test_allowlists_only_shrink): document a function, then delete its name here.
+#: PENDING: modules helper A owns while notebook 06 is rewritten (bitlab/thesis/chapter6.py and the modules
+#: A's branch adds); the names of modules not merged yet are skipped by the shrink test until they exist.
+PENDING = {
+    # bitlab/thesis/chapter6.py
+    "bitlab.thesis.chapter6.cross_speed_changes", "bitlab.thesis.chapter6.evaluate_pattern",
+    "bitlab.thesis.chapter6.optimise_cases", "bitlab.thesis.chapter6.optimiser_histories",
+    "bitlab.thesis.chapter6.rounding_spread", "bitlab.thesis.chapter6.thesis_pattern",
+    "bitlab.thesis.chapter6.time_stepped_reduction",
+    # helper A's new modules (branch nb06, not merged yet)
+    "bitlab.thesis.chapter6_figures.method_comparison_figure",
+    "bitlab.thesis.search_evidence.append_row", "bitlab.thesis.search_evidence.one_run",
+    "bitlab.thesis.chapter6_tables.agreement_counts", "bitlab.thesis.chapter6_tables.agreement_table",
+    "bitlab.thesis.chapter6_tables.optima_records", "bitlab.thesis.chapter6_tables.time_step_table",
+    "bitlab.thesis.converged.converged_spread", "bitlab.thesis.converged.motion_verdicts",
+    "bitlab.thesis.converged.passing_table",
+}
+#: OVER_LENGTH: the section would push the module past the 400-line limit of tests/test_architecture.py
+#: (rating.py 379, rig/records.py 384, runs/book.py 399 lines); they get it when the module is split.
+OVER_LENGTH = {
+    # bitlab/bearings/rating.py: the standard-level ISO 281 / ISO 76 functions
+    "bitlab.bearings.rating.axial_roller_load_n", "bitlab.bearings.rating.dynamic_rating_n",
+    "bitlab.bearings.rating.equivalent_dynamic_load_n", "bitlab.bearings.rating.equivalent_static_load_n",
+    "bitlab.bearings.rating.life_mrev", "bitlab.bearings.rating.life_ratio",
+    "bitlab.bearings.rating.static_rating_n", "bitlab.bearings.rating.stribeck_radial_roller_load_n",
+    # bitlab/rig/records.py
+    "bitlab.rig.records.order_spectrum", "bitlab.rig.records.virtual_record", "bitlab.rig.records.welch_psd",
+    "bitlab.rig.records.write_record",
+    # bitlab/runs/book.py
+    "bitlab.runs.book.build", "bitlab.runs.book.link_notebook_mentions",
+}
 
 
 def public_objects(module_name):
@@ -43,12 +73,27 @@ def test_every_public_name_has_a_docstring(module_name):
     assert not missing, f"public names without a docstring: {missing}"
 
 
-@pytest.mark.parametrize("module_name", MAIN_API)
-def test_main_api_functions_document_their_parameters(module_name):
-    bad = [name for name, obj in public_objects(module_name)
-           if inspect.isfunction(obj) and name.count(".") == module_name.count(".") + 1
-           and n_arguments(obj) >= 2 and "Parameters\n" not in inspect.getdoc(obj)]
+def undocumented_functions(module_name):
+    """Public functions of ``module_name`` (not methods) of 2+ arguments without a ``Parameters`` section."""
+    return [name for name, obj in public_objects(module_name)
+            if inspect.isfunction(obj) and name.count(".") == module_name.count(".") + 1
+            and n_arguments(obj) >= 2 and "Parameters\n" not in (inspect.getdoc(obj) or "")]
+
+
+@pytest.mark.parametrize("module_name", MODULES)
+def test_functions_document_their_parameters(module_name):
+    bad = [name for name in undocumented_functions(module_name) if name not in PENDING | OVER_LENGTH]
     assert not bad, f"functions of 2+ arguments without a Parameters section: {bad}"
+
+
+def test_allowlists_only_shrink():
+    """Every allowlisted name still exists and still lacks the section (so a documented one must leave the list)."""
+    missing = {name for m in MODULES for name in undocumented_functions(m)}
+    present = {name for name in PENDING | OVER_LENGTH
+               if importlib.util.find_spec(name.rsplit(".", 1)[0]) is not None}
+    stale = sorted(present - missing)
+    assert not stale, f"documented or gone; remove from PENDING / OVER_LENGTH: {stale}"
+    assert not PENDING & OVER_LENGTH
 
 
 def test_the_main_calls_carry_examples():

@@ -41,14 +41,30 @@ def _clearances(bearing, z: np.ndarray) -> np.ndarray:
 
 def roller_clearance_m(bearing, rollers: int | None = None) -> float:
     """Smallest clearance (m) between neighbouring rollers of a :class:`~bitlab.bearings.rating.TaperedRollerBearing`
-    with ``rollers`` of them (default: its own count): 2 R sin(pi / Z) - D at the tighter roller end."""
+    with ``rollers`` of them (default: its own count): 2 R sin(pi / Z) - D at the tighter roller end.
+
+    Parameters
+    ----------
+    bearing : TaperedRollerBearing
+        The bearing (appendix-A geometry: R_max, D_max, R_min, D_min).
+    rollers : int, optional
+        Roller count Z, >= 2; default the bearing's own count.
+    """
     z = bearing.rollers if rollers is None else check_int("rollers", rollers, lo=2)
     return float(_clearances(bearing, np.array([z]))[0])
 
 
 def max_rollers_with_web(bearing, web_m: float) -> int:
     """Largest roller count, at most appendix A's :attr:`max_rollers`, that leaves at least ``web_m`` (m) between
-    neighbouring rollers at both ends (room for a cage web of that width); 0 if not even two rollers fit."""
+    neighbouring rollers at both ends (room for a cage web of that width); 0 if not even two rollers fit.
+
+    Parameters
+    ----------
+    bearing : TaperedRollerBearing
+        The bearing (appendix-A geometry).
+    web_m : float
+        Least clearance between neighbouring rollers, the cage web width (m), >= 0.
+    """
     w = check_nonnegative("web_m", web_m)
     z = np.arange(2, max(bearing.max_rollers, 2) + 1)
     ok = z[_clearances(bearing, z) >= w]

@@ -76,7 +76,19 @@ class TorqueSplit:
 def torque_split(bit_torque_nm: float, r_m, x_m, cones: int = 3) -> TorqueSplit:
     """Eqs. (9-4)..(9-7) for four contact points with distances ``r_m`` from the cone axis and ``x_m``
     from the bit axis (m). ``cones`` share the bit torque (the thesis's safety assumption that the
-    whole rotary torque reaches the bit)."""
+    whole rotary torque reaches the bit).
+
+    Parameters
+    ----------
+    bit_torque_nm : float
+        Rotary torque at the bit T (N m), > 0.
+    r_m : array_like, shape (4,)
+        Distances r_i of the four contact points from the cone axis (m), > 0.
+    x_m : array_like, shape (4,)
+        Distances X_i of the same points from the bit axis (m), > 0.
+    cones : int, default 3
+        Number of cones sharing the bit torque, >= 1.
+    """
     T = check_positive("bit_torque_nm", bit_torque_nm) / check_int("cones", cones, lo=1)
     r = np.asarray(r_m, dtype=float)
     x = np.asarray(x_m, dtype=float)
@@ -118,6 +130,20 @@ def fit_torque_geometry(bit_torque_nm: float, front_n: float, back_n: float, gau
 
     The radii ratio fixes front/back (the scale of r cancels, so ``r1_m`` defaults to 1 inch); the spread
     of X along the bit radius fixes their size. Raises ``ValueError`` if no point inside the bit radius can do it.
+
+    Parameters
+    ----------
+    bit_torque_nm : float
+        Rotary torque at the bit T (N m), > 0.
+    front_n, back_n : float
+        Target torque forces on the front and back bearings (N), > 0, ``front_n > back_n``
+        (the thesis's 7725 and 4575 lbf, eqs. 9-6, 9-7).
+    gauge_radius_m : float
+        Bit (gauge) radius, the distance x_4 of the outermost contact point from the bit axis (m), > 0.
+    r1_m : float, default 1 inch
+        Smallest contact-point distance from the cone axis (m); it cancels from the forces.
+    cones : int, default 3
+        Number of cones sharing the bit torque, >= 1.
     """
     ratio = check_positive("front_n", front_n) / check_positive("back_n", back_n)
     R = check_positive("gauge_radius_m", gauge_radius_m)
@@ -148,6 +174,14 @@ class BearingLoads:
 
 
 def combine(wob: WobSplit, torque_force_n: float) -> BearingLoads:
-    """Eqs. (9-8)..(9-11): radial = sqrt(WOB radial^2 + torque force^2), axial = WOB axial (N)."""
+    """Eqs. (9-8)..(9-11): radial = sqrt(WOB radial^2 + torque force^2), axial = WOB axial (N).
+
+    Parameters
+    ----------
+    wob : WobSplit
+        Weight-on-bit share of one bearing, eqs. (9-1)..(9-3) (radial and axial components in N).
+    torque_force_n : float
+        Rotary-torque force on the bearing, eq. (9-6) or (9-7) (N), >= 0.
+    """
     t = check_real("torque_force_n", torque_force_n, lo=0.0)
     return BearingLoads(float(np.hypot(wob.radial_n, t)), wob.axial_n)

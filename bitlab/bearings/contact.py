@@ -40,6 +40,21 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
 
     b = sqrt(4 Q R / (pi l E*)), 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2, 1/R = 1/R1 + 1/R2,
     sigma_max = 2 Q / (pi b l).
+
+    Parameters
+    ----------
+    load_n : float
+        Contact load Q (N), >= 0.
+    length_m : float
+        Contact (roller) length l (m), > 0.
+    radius_1_m : float
+        Radius R1 of the first cylinder (m), > 0.
+    radius_2_m : float, default inf
+        Radius R2 of the second body (m): inf for a flat, negative for a concave raceway, never 0.
+    e1_pa, e2_pa : float, default bearing steel
+        Young's moduli E1, E2 of the two bodies (Pa).
+    nu1, nu2 : float, default bearing steel
+        Poisson's ratios of the two bodies (dimensionless).
     """
     q = check_nonnegative("load_n", load_n)
     l = check_positive("length_m", length_m)

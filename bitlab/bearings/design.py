@@ -65,6 +65,15 @@ def thesis_loads(wob_lbf: float | None = None, torque_ftlbf: float | None = None
     ``wob_lbf`` and ``torque_ftlbf`` default to the maxima of Table 8-1 (53,125 lbf, 15,300 ft-lbf);
     ``geometry`` is a :class:`bitlab.bearings.cone_loads.TorqueGeometry`, by default the one fitted to
     the thesis's 7725 / 4575 lbf of eqs. (9-6), (9-7) at the maximum torque.
+
+    Parameters
+    ----------
+    wob_lbf : float, optional
+        Weight on bit per bit (lbf); default Table 8-1's maximum.
+    torque_ftlbf : float, optional
+        Rotary torque (ft lbf); default Table 8-1's maximum.
+    geometry : TorqueGeometry, optional
+        Contact-point geometry of eqs. (9-4)..(9-7); default the one fitted to eqs. (9-6), (9-7).
     """
     wob_lbf = bit_specification("total_wob_per_bit") if wob_lbf is None else wob_lbf
     torque_ftlbf = bit_specification("rotary_torque") if torque_ftlbf is None else torque_ftlbf
@@ -150,6 +159,23 @@ def design_search(min_safety: float = 1.0, seed: int = 0, maxiter: int = 150, po
     ``cage_web_m``: least clearance between neighbouring rollers (m), default the wall of Table 9-3's
     moulded cage (0.1 in = 2.54 mm); 0 packs the rollers touching. ``total_length_in``: the two roller
     lengths' largest sum, inch; default :func:`thesis_total_roller_length_in` (Table 8-4).
+
+    Parameters
+    ----------
+    min_safety : float, default 1
+        Least static safety factor S_0 = C_0 / P_0 of both bearings, > 0.
+    seed : int, default 0
+        Seed of the differential evolution.
+    maxiter, popsize : int, default 150, 20
+        Generations and population-size multiplier of :func:`scipy.optimize.differential_evolution`.
+    assumptions : RatingAssumptions, default ISO
+        How the bearings are rated (:mod:`bitlab.bearings.rating`).
+    loads : dict, optional
+        ``{"front": BearingLoads, "back": BearingLoads}`` in N; default :func:`thesis_loads`.
+    total_length_in : float, optional
+        Largest sum of the two roller lengths (inch), > 0; default Table 8-4's sum.
+    cage_web_m : float, optional
+        Least clearance between neighbouring rollers (m), >= 0; default Table 9-3's moulded-cage wall.
     """
     s_min = check_positive("min_safety", min_safety)
     seed = check_seed("seed", seed)

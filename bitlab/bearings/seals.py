@@ -55,6 +55,13 @@ def select_seal(pressure_pa: float, temperature_c: float) -> SealChoice:
 
     Raises ``ValueError`` naming the exceeded limit: above 20,000 psi no seal of the
     catalogue holds; above 400 F no elastomer does.
+
+    Parameters
+    ----------
+    pressure_pa : float
+        Gauge pressure across the seal (Pa), >= 0.
+    temperature_c : float
+        Operating temperature (deg C), >= -273.15.
     """
     p = check_real("pressure_pa", pressure_pa, lo=0.0)
     t = check_real("temperature_c", temperature_c, lo=-273.15)
@@ -80,7 +87,15 @@ def select_seal(pressure_pa: float, temperature_c: float) -> SealChoice:
 
 
 def select_seal_psi_f(pressure_psi: float, temperature_f: float) -> SealChoice:
-    """:func:`select_seal` in the thesis's units (psi, F)."""
+    """:func:`select_seal` in the thesis's units (psi, F).
+
+    Parameters
+    ----------
+    pressure_psi : float
+        Gauge pressure across the seal (psi), >= 0.
+    temperature_f : float
+        Operating temperature (deg F), >= -459.67.
+    """
     return select_seal(psi_to_pa(check_real("pressure_psi", pressure_psi, lo=0.0)),
                        fahrenheit_to_celsius(check_real("temperature_f", temperature_f, lo=-459.67)))
 

@@ -1,6 +1,6 @@
 """Bearing calculator: one tapered roller bearing of the cone, rated live as widgets (chapters 7-8).
 
-Loads come from the weight on bit and rotary torque (eqs. 9-1..9-11, :func:`bitlab.bearing_design.thesis_loads`)
+Loads come from the weight on bit and rotary torque (eqs. 9-1..9-11, :func:`bitlab.bearings.design.thesis_loads`)
 or are typed in. The geometry is the thesis's design parameters (Table 8-3: mean diameter, cone and cup
 half-angles, roller length, small-end roller diameter, roller count, rows), in inches at the edge
 (:mod:`bitlab.units`); the rating reading is a :class:`bitlab.RatingAssumptions`. Shown: the dynamic and
@@ -34,7 +34,19 @@ _GEOMETRY = ("mean_diameter_in", "cone_angle_deg", "cup_angle_deg", "roller_leng
 
 def bearing_numbers(bearing: TaperedRollerBearing, radial_n: float, axial_n: float, bit_rpm: float,
                     cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
-    """Every number the calculator shows for ``bearing`` under the loads (N) at ``bit_rpm`` (SI, via bitlab's calls)."""
+    """Every number the calculator shows for ``bearing`` under the loads (N) at ``bit_rpm`` (SI, via bitlab's calls).
+
+    Parameters
+    ----------
+    bearing : TaperedRollerBearing
+        The bearing rated (Table 8-3 parameters, SI).
+    radial_n, axial_n : float
+        Radial and axial loads on the bearing (N), >= 0.
+    bit_rpm : float
+        Bit speed (rpm = rev/min), > 0.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution (chapter 5).
+    """
     q = bearing.max_roller_load_n(radial_n)
     life_mrev = bearing.life_mrev(radial_n, axial_n)
     return {"C_n": bearing.dynamic_capacity_n(), "C0_n": bearing.static_capacity_n(),

@@ -68,7 +68,15 @@ class Field:
 
 
 def error_argument(message: str, names) -> str | None:
-    """Which of ``names`` the bitlab error ``message`` is about (it starts with the argument's name)."""
+    """Which of ``names`` the bitlab error ``message`` is about (it starts with the argument's name).
+
+    Parameters
+    ----------
+    message : str
+        A bitlab ``ValueError``/``TypeError`` message.
+    names : iterable of str
+        Candidate argument names; the longest match wins.
+    """
     for name in sorted(names, key=len, reverse=True):
         if re.match(rf"{re.escape(name)}\b", message):
             return name
@@ -76,7 +84,15 @@ def error_argument(message: str, names) -> str | None:
 
 
 def accepts(fn, keyword: str) -> bool:
-    """True if callable ``fn`` takes ``keyword`` (by name or through ``**kwargs``)."""
+    """True if callable ``fn`` takes ``keyword`` (by name or through ``**kwargs``).
+
+    Parameters
+    ----------
+    fn : callable
+        The function asked.
+    keyword : str
+        Keyword argument name.
+    """
     try:
         params = inspect.signature(fn).parameters
     except (TypeError, ValueError):
@@ -85,7 +101,15 @@ def accepts(fn, keyword: str) -> bool:
 
 
 def parse_angles(text: str, name: str = "angles_deg"):
-    """Angles typed as ``"0, 18, 40.5"`` (commas, semicolons or spaces) -> list of floats (degrees)."""
+    """Angles typed as ``"0, 18, 40.5"`` (commas, semicolons or spaces) -> list of floats (degrees).
+
+    Parameters
+    ----------
+    text : str
+        Typed angles (degrees), separated by commas, semicolons or spaces.
+    name : str, default "angles_deg"
+        Argument name used in the error message.
+    """
     parts = [p for p in re.split(r"[,;\s]+", str(text).strip()) if p]
     if not parts:
         raise ValueError(f"{name} = {text!r} is empty; allowed: at least one angle in degrees, e.g. '0, 40, 95'")
@@ -100,7 +124,17 @@ def parse_angles(text: str, name: str = "angles_deg"):
 
 
 def number_span(key: str, value: float, text: str) -> str:
-    """HTML for a shown number: ``text`` visible, the full-precision value in ``data-value``."""
+    """HTML for a shown number: ``text`` visible, the full-precision value in ``data-value``.
+
+    Parameters
+    ----------
+    key : str
+        Name put in the span's CSS class ``bitlab-<key>``.
+    value : float
+        Full-precision value (any unit), written to ``data-value``.
+    text : str
+        Visible text (HTML-escaped).
+    """
     return f'<span class="bitlab-{key}" data-value="{float(value)!r}">{html.escape(text)}</span>'
 
 

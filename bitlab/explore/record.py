@@ -24,6 +24,15 @@ def optimisation_record(string, params: dict, opt) -> dict:
     ``params`` are notebook 05's parameters (mode, n_inserts, rpm, method, seed, min_gap_deg,
     cone_to_bit_ratio, damping_ratio, budget), checked by :func:`bitlab.runs.parameters.optimisation_parameters`;
     any further key (e.g. ``pulse_s``) is kept as given.
+
+    Parameters
+    ----------
+    string : Drillstring
+        The drillstring the optimum was found on (for its cross-speed changes).
+    params : dict
+        Notebook 05's parameters (rpm in rev/min, angles in degrees, SI otherwise).
+    opt : RowOptimum
+        The optimisation result.
     """
     known = set(inspect.signature(optimisation_parameters).parameters)
     extra = {k: v for k, v in params.items() if k not in known}
@@ -38,7 +47,15 @@ def record_file_name(params: dict) -> str:
 
 
 def write_record(record: dict, folder) -> Path:
-    """Write ``record`` atomically into ``folder`` (created) under :func:`record_file_name`; returns the path."""
+    """Write ``record`` atomically into ``folder`` (created) under :func:`record_file_name`; returns the path.
+
+    Parameters
+    ----------
+    record : dict
+        A record from :func:`optimisation_record`.
+    folder : str or path
+        Output folder (created if missing), non-empty.
+    """
     if not str(folder).strip():
         raise ValueError("folder = '' is empty; allowed: a folder path for the result file")
     return provenance.write_json_atomic(Path(folder) / record_file_name(record["parameters"]), record)

@@ -32,7 +32,17 @@ class OptimisationCancelled(Exception):
 
 
 def pulse_kw(fn, pulse_s, label: str = "contact pulse"):
-    """``{"pulse_s": pulse_s}`` if ``fn`` takes it, ``{}`` for a point impulse (``pulse_s`` None); else ValueError."""
+    """``{"pulse_s": pulse_s}`` if ``fn`` takes it, ``{}`` for a point impulse (``pulse_s`` None); else ValueError.
+
+    Parameters
+    ----------
+    fn : callable
+        The energy call to be given the keyword.
+    pulse_s : float or None
+        Contact-pulse duration (s); None for a point impulse.
+    label : str, default "contact pulse"
+        Excitation name used in the error message.
+    """
     if pulse_s is None:
         return {}
     if not accepts(fn, "pulse_s"):

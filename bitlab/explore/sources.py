@@ -23,7 +23,17 @@ def pulse_available() -> bool:
 
 
 def thesis_case(mode: str, n: int, pattern: str):
-    """The chapter-6 case of ``mode``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90")."""
+    """The chapter-6 case of ``mode``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90").
+
+    Parameters
+    ----------
+    mode : str
+        Motion: "axial", "torsional" or "lateral".
+    n : int
+        Number of inserts (the thesis publishes 6 and 20).
+    pattern : str
+        Speed pattern: "60", "90", "150" (rpm) or "60-75-90".
+    """
     for c in chapter6.cases():
         if (c.mode, c.n_inserts, c.pattern) == (mode, n, pattern):
             return c
@@ -32,7 +42,17 @@ def thesis_case(mode: str, n: int, pattern: str):
 
 
 def stored_optimum(mode: str, n_inserts: int, pattern: str):
-    """bitlab's stored chapter-6 optimum (notebook 06, ``results/chapter6_optima.json``) or None."""
+    """bitlab's stored chapter-6 optimum (notebook 06, ``results/chapter6_optima.json``) or None.
+
+    Parameters
+    ----------
+    mode : str
+        Motion: "axial", "torsional" or "lateral".
+    n_inserts : int
+        Number of inserts in the row.
+    pattern : str
+        Speed pattern: "60", "90", "150" (rpm) or "60-75-90".
+    """
     f = paths.RESULTS / "chapter6_optima.json"
     try:
         records = json.loads(f.read_text())
@@ -59,7 +79,15 @@ class PrecomputedBuildUps:
 
 
 def check_n_inserts(n, gap: float) -> int:
-    """Number of inserts, >= 2 and fitting the minimum gap ``gap`` (degrees) around the cone."""
+    """Number of inserts, >= 2 and fitting the minimum gap ``gap`` (degrees) around the cone.
+
+    Parameters
+    ----------
+    n : int
+        Number of inserts in the row, 2..200.
+    gap : float
+        Minimum gap between neighbouring inserts (degrees); ``n * gap`` must not exceed 360.
+    """
     n = check_int("n_inserts", n, lo=2, hi=200)
     if n * gap > 360.0 + 1e-9:
         raise ValueError(f"n_inserts * min_gap_deg = {n} * {gap:g} = {n * gap:g} degrees exceeds 360; "

@@ -21,7 +21,19 @@ __all__ = ["cantilever_beta_l", "cantilever_frequencies_hz", "observed_order", "
 
 
 def rod_fixed_free_frequencies_hz(length_m: float, modulus_pa: float, density_kgm3: float, n: int = 5) -> np.ndarray:
-    """Exact fixed-free rod frequencies (2k - 1) c / (4 L), k = 1..n (Hz)."""
+    """Exact fixed-free rod frequencies (2k - 1) c / (4 L), k = 1..n (Hz).
+
+    Parameters
+    ----------
+    length_m : float
+        Rod length L (m), > 0.
+    modulus_pa : float
+        Young's modulus E (axial) or shear modulus G (torsion) (Pa), > 0.
+    density_kgm3 : float
+        Density rho (kg/m^3), > 0.
+    n : int, default 5
+        Number of frequencies, >= 1.
+    """
     L = check_positive("length_m", length_m)
     c = np.sqrt(check_positive("modulus_pa", modulus_pa) / check_positive("density_kgm3", density_kgm3))
     k = np.arange(1, check_int("n", n, lo=1) + 1)
@@ -29,7 +41,17 @@ def rod_fixed_free_frequencies_hz(length_m: float, modulus_pa: float, density_kg
 
 
 def one_element_rod_estimate_hz(length_m: float, modulus_pa: float, density_kgm3: float) -> float:
-    """Eqs. (6-1)/(6-3): sqrt(k_e / m_e) with k_e = E/l and m_e = rho l / 3, in Hz (eqs. 6-2, 6-4)."""
+    """Eqs. (6-1)/(6-3): sqrt(k_e / m_e) with k_e = E/l and m_e = rho l / 3, in Hz (eqs. 6-2, 6-4).
+
+    Parameters
+    ----------
+    length_m : float
+        Rod length L (m), > 0.
+    modulus_pa : float
+        Young's modulus E (or shear modulus G for torsion) (Pa); not checked.
+    density_kgm3 : float
+        Density rho (kg/m^3); not checked.
+    """
     L = check_positive("length_m", length_m)
     return float(np.sqrt(3 * modulus_pa / density_kgm3) / (2 * np.pi * L))
 
@@ -43,7 +65,19 @@ def cantilever_beta_l(n: int = 5) -> np.ndarray:
 
 
 def cantilever_frequencies_hz(length_m: float, ei_nm2: float, mass_per_length_kgm: float, n: int = 5) -> np.ndarray:
-    """Clamped-free Euler-Bernoulli beam frequencies (Hz), no axial load or rotary inertia."""
+    """Clamped-free Euler-Bernoulli beam frequencies (Hz), no axial load or rotary inertia.
+
+    Parameters
+    ----------
+    length_m : float
+        Beam length L (m), > 0.
+    ei_nm2 : float
+        Bending rigidity E I (N m^2), > 0.
+    mass_per_length_kgm : float
+        Mass per unit length rho A (kg/m), > 0.
+    n : int, default 5
+        Number of frequencies, >= 1.
+    """
     L = check_positive("length_m", length_m)
     ei = check_positive("ei_nm2", ei_nm2)
     m = check_positive("mass_per_length_kgm", mass_per_length_kgm)
@@ -57,6 +91,21 @@ def pinned_beam_frequencies_hz(length_m: float, ei_nm2: float, mass_per_length_k
     """Pinned-pinned Rayleigh beam under axial force P (tension positive), Hz.
 
     ``radius_of_gyration_m`` r = sqrt(I/A) adds rotary inertia (0: Euler-Bernoulli).
+
+    Parameters
+    ----------
+    length_m : float
+        Beam length L (m), > 0.
+    ei_nm2 : float
+        Bending rigidity E I (N m^2), > 0.
+    mass_per_length_kgm : float
+        Mass per unit length rho A (kg/m), > 0.
+    axial_force_n : float, default 0
+        Axial force P (N), tension positive; must stay above the Euler buckling load.
+    radius_of_gyration_m : float, default 0
+        r = sqrt(I/A) (m), >= 0.
+    n : int, default 5
+        Number of frequencies, >= 1.
     """
     L = check_positive("length_m", length_m)
     ei = check_positive("ei_nm2", ei_nm2)
@@ -71,7 +120,15 @@ def pinned_beam_frequencies_hz(length_m: float, ei_nm2: float, mass_per_length_k
 
 
 def observed_order(h, errors) -> float:
-    """Convergence order p of errors ~ C h^p, from a least-squares fit in log-log."""
+    """Convergence order p of errors ~ C h^p, from a least-squares fit in log-log.
+
+    Parameters
+    ----------
+    h : array_like
+        Mesh sizes (any consistent unit, e.g. m or 1/elements), positive.
+    errors : array_like
+        Errors at those sizes (same length, >= 2 values, nonzero; their absolute value is used).
+    """
     h = np.asarray(h, dtype=float)
     e = np.abs(np.asarray(errors, dtype=float))
     if h.shape != e.shape or h.size < 2 or np.any(h <= 0) or np.any(e <= 0):

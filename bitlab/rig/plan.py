@@ -66,7 +66,19 @@ _TORQUE_LO, _TORQUE_HI = TORQUE_RANGE_FTLBF
 
 def success_run_hours(target_l10_h: float, n_units: int, confidence: float,
                       weibull_slope: float = WEIBULL_SLOPE_BEARINGS) -> float:
-    """Test time per unit (h) for a zero-failure test of ``n_units`` to demonstrate L10 >= ``target_l10_h``."""
+    """Test time per unit (h) for a zero-failure test of ``n_units`` to demonstrate L10 >= ``target_l10_h``.
+
+    Parameters
+    ----------
+    target_l10_h : float
+        L10 life to demonstrate (h), > 0.
+    n_units : int
+        Units tested without a failure, >= 1.
+    confidence : float
+        Confidence level, in (0, 1).
+    weibull_slope : float, default 1.5
+        Weibull slope b of the bearings' lives, > 0.
+    """
     L = check_positive("target_l10_h", target_l10_h)
     n = check_int("n_units", n_units, lo=1)
     c = check_real("confidence", confidence, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
@@ -76,7 +88,19 @@ def success_run_hours(target_l10_h: float, n_units: int, confidence: float,
 
 def demonstrated_confidence(test_hours: float, target_l10_h: float, n_units: int,
                             weibull_slope: float = WEIBULL_SLOPE_BEARINGS) -> float:
-    """Confidence that L10 >= target after ``n_units`` ran ``test_hours`` each without a failure."""
+    """Confidence that L10 >= target after ``n_units`` ran ``test_hours`` each without a failure.
+
+    Parameters
+    ----------
+    test_hours : float
+        Test time per unit (h), > 0.
+    target_l10_h : float
+        L10 life to demonstrate (h), > 0.
+    n_units : int
+        Units tested without a failure, >= 1.
+    weibull_slope : float, default 1.5
+        Weibull slope b, > 0.
+    """
     t = check_positive("test_hours", test_hours)
     L = check_positive("target_l10_h", target_l10_h)
     n = check_int("n_units", n_units, lo=1)
@@ -223,6 +247,29 @@ def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = 
     7,500-15,300 ft-lbf; a ``ValueError`` otherwise). The press force is the one that gives the governing
     bearing its field equivalent load (the weight per cone times :attr:`PressEquivalence.matching_factors`),
     times ``load_factor`` in [0.5, 3]: k > 1 accelerates the test (time / k^(10/3)), k < 1 slows it.
+
+    Parameters
+    ----------
+    n_cones : int, default 4
+        Cones tested without a failure.
+    confidence : float, default 0.9
+        Confidence of the demonstration, in (0, 1).
+    weibull_slope : float, default 1.5
+        Weibull slope b, > 0.
+    target_l10_h : float, default 200
+        L10 life to demonstrate (h) (section 8.2's requirement).
+    bit_rpm : float, default 110
+        Field bit speed (rpm = rev/min), > 0 (Table 8-5).
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution (chapter 5).
+    wob_per_cone_lbf : float, default 17,700
+        Field weight on bit per cone (lbf), Table 8-1 range 7,100-17,700.
+    seal_pressure_psi : float, default 500
+        Drum (seal test) pressure (psi), 0..20,000.
+    load_factor : float, default 1
+        Press-force factor k, in [0.5, 3] (test time / k^(10/3)).
+    torque_ftlbf : float, default 15,300
+        Field rotary torque (ft lbf), Table 8-1 range 7,500-15,300.
     """
     wob = check_real("wob_per_cone_lbf", wob_per_cone_lbf, lo=_WOB_LO, hi=_WOB_HI)
     k = check_real("load_factor", load_factor, lo=0.5, hi=3.0)
@@ -240,7 +287,17 @@ def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = 
 
 def rig_structure(column_length_m: float = 1.2, lumped_mass_kg: float = 25.0, n_elements: int = 12) -> Drillstring:
     """Axial FE model of the rig's pressing column (module docstring): 3 1/2 inch schedule-40 pipe, clamped at
-    the cylinder head, the cone assembly as a lumped mass where the inserts strike."""
+    the cylinder head, the cone assembly as a lumped mass where the inserts strike.
+
+    Parameters
+    ----------
+    column_length_m : float, default 1.2
+        Length of the pressing column (m), > 0.
+    lumped_mass_kg : float, default 25
+        Mass of the cone assembly at the struck end (kg), > 0.
+    n_elements : int, default 12
+        Finite elements along the column, >= 2.
+    """
     L = check_positive("column_length_m", column_length_m)
     m = check_positive("lumped_mass_kg", lumped_mass_kg)
     n = check_int("n_elements", n_elements, lo=2)

@@ -16,6 +16,25 @@ def rig_spectra(records: dict, psd: dict, orders: dict, modes_hz, nyquist_hz: fl
     Every panel carries the SYNTHETIC watermark. ``records``: label -> (t, x); ``psd``: label -> (f, p);
     ``orders``: label -> (order, amplitude); ``modes_hz``: the rig's natural frequencies (all below the
     Nyquist frequency are marked and numbered).
+
+    Parameters
+    ----------
+    records : dict
+        Label -> (t in s, x in ``unit``), one per row.
+    psd : dict
+        Label -> (f in Hz, PSD in ``unit``^2/Hz).
+    orders : dict
+        Label -> (order of cone rotation, amplitude in ``unit``).
+    modes_hz : array_like
+        The rig's natural frequencies (Hz); those below ``nyquist_hz`` are marked.
+    nyquist_hz : float
+        Nyquist frequency of the records (Hz), the PSD axis limit.
+    n_inserts : int
+        Inserts per row (order ticks at its multiples).
+    window_s : float, default 0.1
+        Length of the time traces shown (s).
+    unit : str, default "m/s$^2$"
+        Signal unit for the axis labels.
     """
     colours = {label: c for label, c in zip(records, ("0.25", "tab:red"))}
     fig, axes = plt.subplots(2, 2, figsize=(11, 6.2))

@@ -106,7 +106,15 @@ def strip_volatile(nb: dict, root=None) -> dict:
 
 
 def strip_file(path, root=None) -> bool:
-    """Strip the notebook file ``path`` in place; return whether it changed."""
+    """Strip the notebook file ``path`` in place; return whether it changed.
+
+    Parameters
+    ----------
+    path : str or path
+        The ``.ipynb`` file, rewritten atomically when it changes.
+    root : path, optional
+        Repository root whose absolute path is removed (see :func:`strip_volatile`).
+    """
     import nbformat
 
     path = Path(path)
@@ -143,6 +151,23 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
 
     The kernel gets :func:`pinned_environment`; ``kwargs`` go to :func:`papermill.execute_notebook`.
     Returns the executed notebook (``nbformat.NotebookNode``).
+
+    Parameters
+    ----------
+    src : str or path
+        The notebook to execute.
+    dst : str or path, optional
+        Where the executed notebook goes; default ``src`` (in place).
+    parameters : dict, optional
+        Papermill parameters for the cell tagged ``parameters``.
+    kernel_name : str, default "python3"
+        Jupyter kernel spec.
+    cwd : path, optional
+        Working directory of the kernel; default the notebook's folder.
+    strip : bool, default True
+        Strip volatile metadata from ``dst`` afterwards (:func:`strip_file`).
+    **kwargs
+        Passed to :func:`papermill.execute_notebook`.
     """
     import papermill
 
@@ -187,7 +212,15 @@ def _round_runtime(seconds: float) -> float:
 def update_runtimes(measured: dict, factor: float = 1.5) -> bool:
     """Record ``measured`` runtimes (stem -> s), rounded; rewrite the file only when a stored value is
     missing or off by more than ``factor``, so a normal re-run leaves it untouched. Returns whether it
-    was written."""
+    was written.
+
+    Parameters
+    ----------
+    measured : dict
+        Notebook stem -> measured runtime (s).
+    factor : float, default 1.5
+        Tolerated ratio to a stored runtime, > 1.
+    """
     if not factor > 1:
         raise ValueError(f"factor = {factor!r}; allowed: > 1")
     stored = read_runtimes()

@@ -82,7 +82,19 @@ def result_name(params: dict) -> str:
 
 
 def result_record(params: dict, optimum, cross: dict, start: float) -> dict:
-    """The run's JSON record (``start``: :func:`time.time` at the start of the run)."""
+    """The run's JSON record (``start``: :func:`time.time` at the start of the run).
+
+    Parameters
+    ----------
+    params : dict
+        The run's checked parameters (rpm in rev/min, angles in degrees, SI otherwise).
+    optimum : RowOptimum
+        The run's optimum.
+    cross : dict
+        Speed (rpm) -> change of the energy at that speed (%).
+    start : float
+        :func:`time.time` at the start of the run (s since the epoch).
+    """
     case = thesis_case(params)
     return {"parameters": params, "result": optimum.to_dict(),
             "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()},

@@ -101,6 +101,13 @@ def remove_empty(folders) -> None:
 def lock_folder(folder, argument: str = "--out"):
     """Hold an exclusive ``flock`` on ``folder/.sweep.lock`` (the folder is created).
 
+    Parameters
+    ----------
+    folder : str or path
+        The sweep folder (created if missing).
+    argument : str, default "--out"
+        Name of the command-line argument, used in the messages.
+
     Raises
     ------
     FolderLocked
@@ -145,7 +152,17 @@ def read_record(run_dir):
 
 
 def write_record(run_dir, record: dict, files=()) -> dict:
-    """Checksum ``files`` (names in ``run_dir``), add them as ``record["files"]``, write atomically."""
+    """Checksum ``files`` (names in ``run_dir``), add them as ``record["files"]``, write atomically.
+
+    Parameters
+    ----------
+    run_dir : str or path
+        The run's folder.
+    record : dict
+        The provenance record (copied, not changed).
+    files : iterable of str, default ()
+        File names in ``run_dir`` to checksum (SHA-256); missing ones are skipped.
+    """
     run_dir = Path(run_dir)
     record = dict(record, files={n: sha256_file(run_dir / n) for n in files if (run_dir / n).is_file()})
     provenance.write_json_atomic(run_dir / PROVENANCE_FILE, record)
@@ -204,7 +221,15 @@ def assess(run_dir, params: dict, policy: str, stamp: dict):
 
 
 def read_results(run_dir, record: dict) -> dict:
-    """The flat result fields of a run: ``result`` of every JSON result file (checksummed) merged."""
+    """The flat result fields of a run: ``result`` of every JSON result file (checksummed) merged.
+
+    Parameters
+    ----------
+    run_dir : str or path
+        The run's folder.
+    record : dict or None
+        Its provenance record; the JSON files under ``record["files"]`` are read.
+    """
     out = {}
     for name in (record or {}).get("files", {}):
         if not name.endswith(".json"):
@@ -226,7 +251,15 @@ def clean_temporaries(run_dir) -> None:
 
 
 def foreign_problems(sweep_dir, grid_runs) -> list:
-    """Messages about unreadable records of run folders of ``sweep_dir`` that are not in ``grid_runs``."""
+    """Messages about unreadable records of run folders of ``sweep_dir`` that are not in ``grid_runs``.
+
+    Parameters
+    ----------
+    sweep_dir : str or path
+        The sweep folder.
+    grid_runs : container of str
+        Run-folder names of the current grid (these are skipped).
+    """
     out = []
     for prov in sorted(Path(sweep_dir).glob(f"*/{PROVENANCE_FILE}")):
         if prov.parent.name not in grid_runs:
@@ -237,7 +270,15 @@ def foreign_problems(sweep_dir, grid_runs) -> list:
 
 
 def write_table(df: pd.DataFrame, sweep_dir) -> list:
-    """Write ``sweep.csv`` (and ``sweep.parquet`` when pyarrow is installed) atomically."""
+    """Write ``sweep.csv`` (and ``sweep.parquet`` when pyarrow is installed) atomically.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The sweep's table.
+    sweep_dir : str or path
+        The sweep folder.
+    """
     sweep_dir = Path(sweep_dir)
     written = [provenance.write_text_atomic(sweep_dir / "sweep.csv", df.to_csv(index=False))]
     try:

@@ -59,7 +59,15 @@ def _typed(text: str):
 
 
 def parse_grid(items, argument: str = "--grid") -> dict:
-    """``["rpm=60,75,90", "mode=lateral,axial"]`` -> ``{"rpm": [60, 75, 90], "mode": ["lateral", "axial"]}``."""
+    """``["rpm=60,75,90", "mode=lateral,axial"]`` -> ``{"rpm": [60, 75, 90], "mode": ["lateral", "axial"]}``.
+
+    Parameters
+    ----------
+    items : list of str, optional
+        ``NAME=V1,V2,...`` items; values are typed (int, float, bool, str).
+    argument : str, default "--grid"
+        Name of the command-line argument, used in the messages.
+    """
     grid = {}
     for item in items or []:
         if "=" not in item:
@@ -125,6 +133,13 @@ def _validator(notebook: Path):
 
 def validate_runs(notebook: Path, runs: list) -> None:
     """Check every run's parameter names (and, for known notebooks, values) before any kernel starts.
+
+    Parameters
+    ----------
+    notebook : Path
+        The notebook swept (its cell tagged ``parameters`` is read).
+    runs : list of dict
+        Parameter sets, one per run.
 
     Raises
     ------

@@ -32,7 +32,21 @@ _TABLES = {"lateral": "6-1", "torsional": "6-4", "axial": "6-7"}
 
 
 def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "Hz", decimals: int = 3) -> pd.DataFrame:
-    """A table with columns ``thesis``, ``bitlab``, ``difference`` and ``relative %``."""
+    """A table with columns ``thesis``, ``bitlab``, ``difference`` and ``relative %``.
+
+    Parameters
+    ----------
+    index : sequence
+        Row labels (e.g. mode numbers).
+    thesis, bitlab : array_like
+        The thesis's and bitlab's values, in ``unit``.
+    index_name : str, default "mode"
+        Name of the index.
+    unit : str, default "Hz"
+        Unit shown in the column names.
+    decimals : int, default 3
+        Decimals of the bitlab and difference columns.
+    """
     th = np.asarray(thesis, dtype=float)
     bl = np.asarray(bitlab, dtype=float)
     df = pd.DataFrame({f"thesis ({unit})": th, f"bitlab ({unit})": np.round(bl, decimals),
@@ -43,7 +57,15 @@ def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "H
 
 
 def frequency_table(mode: str, string=None) -> pd.DataFrame:
-    """Tables 6-1 (new model), 6-4 and 6-7 against bitlab's FE model."""
+    """Tables 6-1 (new model), 6-4 and 6-7 against bitlab's FE model.
+
+    Parameters
+    ----------
+    mode : str
+        Motion: "axial", "torsional" or "lateral" (Tables 6-1, 6-4, 6-7).
+    string : Drillstring, optional
+        The FE model; default :func:`bitlab.fe.models.thesis_drillstring`.
+    """
     string = string or thesis_drillstring()
     ref = thesis_data.natural_frequencies(mode)
     f = string.natural_frequencies(mode)[: len(ref)]
@@ -82,7 +104,17 @@ def rod_checks(length_m: float = LENGTH_M) -> pd.DataFrame:
 
 def mesh_convergence(mode: str, n_elements=(16, 32, 64, 128), n_modes: int = 3) -> pd.DataFrame:
     """FE frequencies of the thesis string for refined meshes, against the exact rod solution
-    (axial, torsional) or the finest mesh (lateral, no closed form with stabilisers)."""
+    (axial, torsional) or the finest mesh (lateral, no closed form with stabilisers).
+
+    Parameters
+    ----------
+    mode : str
+        Motion: "axial", "torsional" (against the exact rod) or "lateral" (against a 4x finer mesh).
+    n_elements : sequence of int, default (16, 32, 64, 128)
+        Element counts of the thesis string.
+    n_modes : int, default 3
+        Frequencies compared per mesh.
+    """
     rows = []
     for n in n_elements:
         f = thesis_drillstring(n).natural_frequencies(mode)[:n_modes]
@@ -107,6 +139,13 @@ def small(x: float, floor: float = 1e-12) -> str:
     """A round-off-sized number for printing: ``"< floor"`` below ``floor``, else one significant digit.
 
     Keeps notebook outputs stable (nbval) where the exact round-off would vary.
+
+    Parameters
+    ----------
+    x : float
+        The number (any unit).
+    floor : float, default 1e-12
+        Below ``abs(x) < floor`` the text is ``"< floor"``.
     """
     return f"< {floor:.0e}" if abs(x) < floor else f"{x:.0e}"
 

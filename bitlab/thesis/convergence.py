@@ -35,6 +35,29 @@ def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_
     Columns: ``elements``, ``modes``, ``modes_kept`` (reduced pulse model), ``even_pulse_j``,
     ``reduction_pulse_pct``, ``even_point_j`` and, if ``point_optimum``, ``reduction_point_pct``
     (the point-impulse optimum needs the full model: slow on fine meshes).
+
+    Parameters
+    ----------
+    motion : str
+        "lateral", "axial" or "torsional" (old keyword ``mode``).
+    elements : sequence of int, default (256, 512)
+        Element counts of the thesis string.
+    pulse_s : float, default ``DEFAULT_PULSE_S``
+        Half-sine contact-pulse duration (s).
+    n_inserts : int, default 20
+        Inserts in the row, >= 2.
+    rpm : float, default 150
+        Bit speed (rpm = rev/min).
+    damping_ratio : float, default 0.01
+        Modal damping ratio (section 5.5).
+    seed : int, default 0
+        Optimiser seed.
+    tolerance : float, default 1e-6
+        Relative tolerance of the reduced pulse model (:mod:`bitlab.vibration.reduced`).
+    method, budget : str, default "polish", "quick"
+        Optimiser and evaluation budget of :func:`bitlab.optimise_row`.
+    point_optimum : bool, default False
+        Also optimise under the point impulse (full model; slow on fine meshes).
     """
     import pandas as pd
 
@@ -60,7 +83,15 @@ def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_
 
 def plot_mesh_convergence(tables: dict, pulse_s: float = DEFAULT_PULSE_S):
     """Figure: per motion (``tables[mode]`` from :func:`mesh_convergence`), the even row's energy relative
-    to its finest-mesh value and the optimum's reduction against the element count, pulse beside point impulse."""
+    to its finest-mesh value and the optimum's reduction against the element count, pulse beside point impulse.
+
+    Parameters
+    ----------
+    tables : dict
+        Motion -> table from :func:`mesh_convergence`.
+    pulse_s : float, default ``DEFAULT_PULSE_S``
+        Contact-pulse duration (s), for the legend.
+    """
     import matplotlib.pyplot as plt
 
     modes = list(tables)
@@ -94,6 +125,27 @@ def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s
     energy, the optimum's reduction and its angles. ``0`` in ``durations_s`` is the point impulse.
 
     Returns a pandas DataFrame with one row per duration.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model (old keyword ``string``).
+    motion : str
+        "lateral", "axial" or "torsional" (old keyword ``mode``).
+    n_inserts : int
+        Inserts in the row.
+    rpm : float or sequence of float
+        Bit speed(s) (rpm = rev/min).
+    durations_s : iterable of float
+        Contact-pulse durations (s); 0 is the point impulse.
+    method, budget : str, default "polish", "quick"
+        Optimiser and evaluation budget of :func:`bitlab.optimise_row`.
+    seed : int, default 0
+        Optimiser seed.
+    damping_ratio : float, default 0.01
+        Modal damping ratio.
+    tolerance : float, default 1e-6
+        Relative tolerance of the reduced pulse model.
     """
     import pandas as pd
 
@@ -116,7 +168,31 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
     """The damping study on both models: for each modal damping ratio, the reduction of ``angles_16`` (the
     16-element point-impulse optimum at 1 %) on the 16-element and on a ``point_elements`` point-impulse model,
     and, on the ``elements``-element model under the pulse, the even row's energy and a re-optimised row's
-    reduction (``method="polish"``, quick budget, seeded). Returns a DataFrame indexed by the ratio."""
+    reduction (``method="polish"``, quick budget, seeded). Returns a DataFrame indexed by the ratio.
+
+    Parameters
+    ----------
+    motion : str
+        "lateral", "axial" or "torsional" (old keyword ``mode``).
+    n_inserts : int
+        Inserts in the row.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    ratios : iterable of float
+        Modal damping ratios.
+    angles_16 : array_like
+        The 16-element point-impulse optimum at 1 % damping (degrees).
+    elements : int, default 256
+        Elements of the model under the pulse.
+    point_elements : int, default 128
+        Elements of the finer point-impulse model.
+    pulse_s : float, default ``DEFAULT_PULSE_S``
+        Contact-pulse duration (s).
+    seed : int, default 0
+        Optimiser seed.
+    tolerance : float, default 1e-4
+        Relative tolerance of the reduced pulse model.
+    """
     import pandas as pd
 
     coarse, fine = thesis_drillstring(16), thesis_drillstring(int(point_elements))

@@ -39,7 +39,23 @@ __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "mul
 @renamed_keywords(string="drillstring", mode="motion")
 def speed_map(drillstring, motion: str, rows: dict, rpm, damping_ratio: float = 0.01,
               cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> pd.DataFrame:
-    """RMS energy (J) of each named row at every speed of ``rpm`` (one column per row)."""
+    """RMS energy (J) of each named row at every speed of ``rpm`` (one column per row).
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    rows : dict
+        Name -> insert angles (degrees).
+    rpm : array_like
+        Bit speeds (rpm = rev/min).
+    damping_ratio : float, default 0.01
+        Modal damping ratio.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     m = energy_model(drillstring, motion, damping_ratio)
     rpm = np.asarray(rpm, dtype=float)
     out = {"rpm": rpm}
@@ -52,7 +68,23 @@ def speed_map(drillstring, motion: str, rows: dict, rpm, damping_ratio: float = 
 @renamed_keywords(string="drillstring", mode="motion")
 def resonance_speeds(drillstring, motion: str, n_inserts: int, rpm_range, harmonics=(1, 2),
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> list:
-    """(rpm, mode number, harmonic) where an even row's impulse rate (or harmonic) meets a natural frequency."""
+    """(rpm, mode number, harmonic) where an even row's impulse rate (or harmonic) meets a natural frequency.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    n_inserts : int
+        Inserts in the (even) row.
+    rpm_range : (float, float)
+        Lowest and highest bit speed searched (rpm = rev/min).
+    harmonics : sequence of int, default (1, 2)
+        Harmonics of the impulse rate.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     f = drillstring.natural_frequencies(motion)
     lo, hi = rpm_range
     out = []
@@ -66,7 +98,23 @@ def resonance_speeds(drillstring, motion: str, n_inserts: int, rpm_range, harmon
 @renamed_keywords(string="drillstring", mode="motion")
 def band_objective(drillstring, motion: str, n_inserts: int, rpm_lo: float, rpm_hi: float, points: int = 16,
                    min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
-    """Mean normalised energy over ``points`` equally spaced speeds of the band (a quadrature of its average)."""
+    """Mean normalised energy over ``points`` equally spaced speeds of the band (a quadrature of its average).
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    n_inserts : int
+        Inserts in the row.
+    rpm_lo, rpm_hi : float
+        Ends of the speed band (rpm = rev/min), 0 < rpm_lo < rpm_hi.
+    points : int, default 16
+        Speeds in the band, >= 2.
+    min_gap_deg : float, default 9
+        Least gap between neighbouring inserts (degrees).
+    """
     lo = check_positive("rpm_lo", rpm_lo)
     hi = check_real("rpm_hi", rpm_hi, lo=lo, lo_open=True)
     p = check_int("points", points, lo=2)
@@ -76,7 +124,19 @@ def band_objective(drillstring, motion: str, n_inserts: int, rpm_lo: float, rpm_
 
 # ---------------------------------------------------------------------- tolerance
 def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int = 0) -> np.ndarray:
-    """Seeded uniform angle errors in [-w, w] (S, N), the first insert (the reference) exact."""
+    """Seeded uniform angle errors in [-w, w] (S, N), the first insert (the reference) exact.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Inserts per row N, >= 2.
+    half_width_deg : float
+        Half-width w of the uniform error (degrees), >= 0.
+    samples : int
+        Error samples S, >= 1.
+    seed : int, default 0
+        Seed of :func:`numpy.random.default_rng`.
+    """
     w = check_real("half_width_deg", half_width_deg, lo=0.0)
     rng = np.random.default_rng(check_seed("seed", seed))
     d = rng.uniform(-w, w, size=(check_int("samples", samples, lo=1), check_int("n_inserts", n_inserts, lo=2)))
@@ -87,7 +147,25 @@ def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int 
 @renamed_keywords(string="drillstring", mode="motion")
 def tolerance_reductions(drillstring, motion: str, angles, rpm: float, errors: np.ndarray, damping_ratio: float = 0.01,
                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
-    """Reduction (%) against the even row of ``angles + errors[s]`` for every error sample."""
+    """Reduction (%) against the even row of ``angles + errors[s]`` for every error sample.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    angles : array_like
+        The nominal row (degrees), N angles.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    errors : numpy.ndarray, shape (S, N)
+        Angle errors (degrees), e.g. from :func:`angle_errors`.
+    damping_ratio : float, default 0.01
+        Modal damping ratio.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     m = energy_model(drillstring, motion, damping_ratio)
     a = np.asarray(angles, dtype=float)
     rows = np.sort(a[None, :] + errors, axis=1)
@@ -99,7 +177,29 @@ def tolerance_reductions(drillstring, motion: str, angles, rpm: float, errors: n
 @renamed_keywords(string="drillstring", mode="motion")
 def robust_optimum(drillstring, motion: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
                    seed: int = 0, starts=(), random_starts: int = 6) -> CompositeOptimum:
-    """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``."""
+    """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    n_inserts : int
+        Inserts in the row.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    half_width_deg : float, default 0.5
+        Half-width of the uniform angle errors (degrees).
+    samples : int, default 16
+        Error samples averaged.
+    seed : int, default 0
+        Seed of the errors and the optimiser.
+    starts : sequence of array_like, default ()
+        Start rows (degrees).
+    random_starts : int, default 6
+        Random feasible starts added.
+    """
     delta = angle_errors(n_inserts, half_width_deg, samples, seed)
     obj = CompositeObjective(drillstring, n_inserts, [Term(motion, float(rpm))], delta,
                              min_gap_deg=DEFAULT_MIN_GAP_DEG)
@@ -109,7 +209,15 @@ def robust_optimum(drillstring, motion: str, n_inserts: int, rpm: float, half_wi
 # ---------------------------------------------------------------------- whole bit
 def whole_bit_angles(rows_per_cone, cone_phases_deg=(0.0, 120.0, 240.0)) -> np.ndarray:
     """All impulse angles (degrees of cone rotation) of a bit whose identical cones carry ``rows_per_cone``
-    (a list of rows, each a list of angles), the cones offset by ``cone_phases_deg``."""
+    (a list of rows, each a list of angles), the cones offset by ``cone_phases_deg``.
+
+    Parameters
+    ----------
+    rows_per_cone : sequence of array_like
+        The rows of one cone, each a list of insert angles (degrees).
+    cone_phases_deg : sequence of float, default (0, 120, 240)
+        Angular offset of each cone (degrees).
+    """
     angs = [np.mod(np.asarray(r, dtype=float) + ph, 360.0) for ph in cone_phases_deg for r in rows_per_cone]
     return np.sort(np.concatenate(angs))
 
@@ -118,7 +226,27 @@ def whole_bit_angles(rows_per_cone, cone_phases_deg=(0.0, 120.0, 240.0)) -> np.n
 def whole_bit_energy(drillstring, motion: str, rows_per_cone, rpm: float, phase_samples: int = 32, seed: int = 0,
                      damping_ratio: float = 0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Mean and spread of the whole bit's RMS energy over random cone phases (cones roll independently):
-    (mean J, 5th percentile, 95th percentile)."""
+    (mean J, 5th percentile, 95th percentile).
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    rows_per_cone : sequence of array_like
+        The rows of one cone (degrees); the bit has three identical cones.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    phase_samples : int, default 32
+        Random cone-phase samples, >= 1.
+    seed : int, default 0
+        Seed of the phases.
+    damping_ratio : float, default 0.01
+        Modal damping ratio.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     m = energy_model(drillstring, motion, damping_ratio)
     rng = np.random.default_rng(check_seed("seed", seed))
     vals = []
@@ -132,7 +260,21 @@ def whole_bit_energy(drillstring, motion: str, rows_per_cone, rpm: float, phase_
 @renamed_keywords(string="drillstring")
 def multi_mode_objective(drillstring, n_inserts: int, rpm: float, weights=None,
                          min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
-    """Weighted sum of the lateral, torsional and axial energies, each normalised by its even row."""
+    """Weighted sum of the lateral, torsional and axial energies, each normalised by its even row.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    n_inserts : int
+        Inserts in the row.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    weights : dict, optional
+        Motion -> weight; default 1/3 each for lateral, torsional and axial.
+    min_gap_deg : float, default 9
+        Least gap between neighbouring inserts (degrees).
+    """
     weights = weights or {"lateral": 1 / 3, "torsional": 1 / 3, "axial": 1 / 3}
     return CompositeObjective(drillstring, n_inserts, [Term(m, float(rpm), float(w)) for m, w in weights.items()], None,
                               min_gap_deg)
@@ -143,7 +285,25 @@ def multi_mode_objective(drillstring, n_inserts: int, rpm: float, weights=None,
 def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), starts=(), seed: int = 0,
                random_starts: int = 4) -> pd.DataFrame:
     """Objective and optimum on refined meshes: even-row energy, the reduction of the 16-element optimum on each
-    mesh, the reduction of a re-optimised row, and how far its angles moved from the 16-element optimum."""
+    mesh, the reduction of a re-optimised row, and how far its angles moved from the 16-element optimum.
+
+    Parameters
+    ----------
+    motion : str
+        "lateral", "axial" or "torsional".
+    n_inserts : int
+        Inserts in the row.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    meshes : sequence of int, default (16, 32, 64, 128)
+        Element counts of the thesis string; the first gives the reference optimum.
+    starts : sequence of array_like, default ()
+        Start rows (degrees).
+    seed : int, default 0
+        Optimiser seed.
+    random_starts : int, default 4
+        Random feasible starts added.
+    """
     from ..progress import progress
     rows = []
     base = None
@@ -166,7 +326,27 @@ def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128)
 @renamed_keywords(string="drillstring", mode="motion")
 def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
                   reoptimise: bool = True, seed: int = 0) -> pd.DataFrame:
-    """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio."""
+    """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The FE model.
+    motion : str
+        "lateral", "axial" or "torsional".
+    n_inserts : int
+        Inserts in the row.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    angles : array_like
+        The row optimised at 1 % damping (degrees).
+    ratios : sequence of float
+        Modal damping ratios.
+    reoptimise : bool, default True
+        Also re-optimise a row at each ratio.
+    seed : int, default 0
+        Optimiser seed.
+    """
     from ..progress import progress
     rows = []
     for z in progress(ratios, desc="damping study", unit="ratio"):

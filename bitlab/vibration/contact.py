@@ -63,7 +63,19 @@ ASSUMED_PENETRATION_M = bit_body_estimates()["penetration_per_insert"][0] * 1e-3
 def contact_duration_s(rpm: float = REFERENCE_RPM, penetration_m: float = ASSUMED_PENETRATION_M,
                        bit_diameter: float | None = None,
                        cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-    """Insert-rock contact time (s) from the contact arc over the cone's angular speed (module docstring)."""
+    """Insert-rock contact time (s) from the contact arc over the cone's angular speed (module docstring).
+
+    Parameters
+    ----------
+    rpm : float, default 110
+        Bit speed (rpm = rev/min), > 0; the cone turns ``cone_to_bit_ratio`` times faster.
+    penetration_m : float, default ``ASSUMED_PENETRATION_M``
+        Crater depth delta one insert cuts (m), > 0 and below the row radius.
+    bit_diameter : float, optional
+        Bit diameter D (m), > 0; default Table 8-1's 10 5/8 in.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution; the row radius is D / (2 ratio) (eq. 4-1).
+    """
     r_rpm = check_positive("rpm", rpm)
     delta = check_positive("penetration_m", penetration_m)
     k = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)

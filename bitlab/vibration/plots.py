@@ -20,7 +20,23 @@ __all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergenc
 
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles)."""
+    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes drawn on.
+    energy_model : PeriodicEnergy or PulseEnergy
+        Model with a ``build_up(angles, rpm, cone_to_bit_ratio, revolutions=)`` method.
+    rows : dict
+        Name -> insert angles (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    seconds : float, default 60
+        Simulated time from rest (s), at least two cone revolutions.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     revs = max(2, int(seconds / cone_period_s(rpm, cone_to_bit_ratio)))
     for name, angles in rows.items():
         b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)
@@ -244,6 +260,15 @@ def resolved_time_grid(f_max_hz: float, duration_s: float, points_per_period: in
 
     Energy oscillates at twice the modal frequency, so 20 points per period of the highest mode keep
     10 per energy oscillation, well clear of aliasing.
+
+    Parameters
+    ----------
+    f_max_hz : float
+        Highest natural frequency to resolve (Hz), > 0.
+    duration_s : float
+        End time (s), > 0.
+    points_per_period : int, default 20
+        Samples per period of ``f_max_hz``, >= 4.
     """
     if not (f_max_hz > 0 and duration_s > 0 and points_per_period >= 4):
         raise ValueError(f"f_max_hz = {f_max_hz!r}, duration_s = {duration_s!r}, points_per_period = "
@@ -255,8 +280,15 @@ def resolved_time_grid(f_max_hz: float, duration_s: float, points_per_period: in
 def impulse_energy(responses: dict, f_max_hz: dict | None = None):
     """Kinetic, potential and total energy after a unit impulse at the bit, one panel per mode.
 
-    ``responses``: mode -> :class:`bitlab.response.ImpulseResponse` (sampled finely enough, see
+    ``responses``: mode -> :class:`bitlab.vibration.response.ImpulseResponse` (sampled finely enough, see
     :func:`resolved_time_grid`); ``f_max_hz``: mode -> highest natural frequency, shown in the title.
+
+    Parameters
+    ----------
+    responses : dict
+        Motion -> :class:`bitlab.vibration.response.ImpulseResponse` (t in s, energies in J).
+    f_max_hz : dict, optional
+        Motion -> highest natural frequency (Hz), shown in the panel title.
     """
     fig, axes = plt.subplots(1, len(responses), figsize=(11, 3.2))
     axes = np.atleast_1d(axes)

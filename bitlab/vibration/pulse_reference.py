@@ -41,6 +41,27 @@ def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, 
     """Steady-state RMS and mean of E (J) under half-sine pulses, by state space and quadrature.
 
     Returns ``(rms, mean)``.
+
+    Parameters
+    ----------
+    modal : ModalModel
+        Modal model of one motion (its M, K and bit DOF are used).
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    pulse_s : float
+        Half-sine pulse duration d (s), > 0 and at most one cone revolution.
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model (section 5.5).
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    panels_per_oscillation : float, default 2
+        Quadrature panels per period of the fastest energy oscillation, > 0.
+    nodes : int, default 12
+        Gauss-Legendre nodes per panel, 2..64.
+    impulse : float, default 1
+        Area I of each pulse (N s, or N m s in torsion).
     """
     check_positive("panels_per_oscillation", panels_per_oscillation)
     check_int("nodes", nodes, lo=2, hi=64)

@@ -11,7 +11,15 @@ __all__ = ["check_pulse_s", "pulse_force", "half_sine_spectrum", "real_quadratic
 
 
 def check_pulse_s(pulse_s, period_s: float | None = None) -> float:
-    """Validate a contact-pulse duration (s): a finite real >= 0, at most one cone revolution ``period_s``."""
+    """Validate a contact-pulse duration (s): a finite real >= 0, at most one cone revolution ``period_s``.
+
+    Parameters
+    ----------
+    pulse_s : float
+        Contact-pulse duration (s), >= 0 (0 = the thesis's point impulse).
+    period_s : float, optional
+        Cone revolution period (s), the upper limit.
+    """
     if isinstance(pulse_s, bool) or not isinstance(pulse_s, (int, float, np.integer, np.floating)):
         raise ValueError(f"pulse_s = {pulse_s!r} is not a real number; allowed: a duration in seconds >= 0 "
                          "(0 = the thesis's point impulse)")
@@ -25,7 +33,17 @@ def check_pulse_s(pulse_s, period_s: float | None = None) -> float:
 
 
 def pulse_force(t, pulse_s: float, impulse: float = 1.0):
-    """Force of one half-sine pulse starting at t = 0 (N): (pi / 2d) I sin(pi t / d) on [0, d], 0 elsewhere."""
+    """Force of one half-sine pulse starting at t = 0 (N): (pi / 2d) I sin(pi t / d) on [0, d], 0 elsewhere.
+
+    Parameters
+    ----------
+    t : array_like
+        Times from the pulse start (s).
+    pulse_s : float
+        Pulse duration d (s), > 0.
+    impulse : float, default 1
+        Pulse area I (N s).
+    """
     d = check_pulse_s(pulse_s)
     if d == 0.0:
         raise ValueError("pulse_s = 0 is a point impulse, which has no force history; allowed: pulse_s > 0")
@@ -39,6 +57,13 @@ def half_sine_spectrum(omega, pulse_s: float) -> np.ndarray:
 
     |F| = |Omega^2 cos(omega d / 2) / (Omega^2 - omega^2)|, Omega = pi / d (pi / 4 at omega = Omega); above
     Omega it falls as (Omega / omega)^2: the modes far above Omega are barely excited.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies (rad/s).
+    pulse_s : float
+        Pulse duration d (s), >= 0 (0: a flat spectrum of 1).
     """
     d = check_pulse_s(pulse_s)
     w = np.asarray(omega, dtype=float)
@@ -56,6 +81,13 @@ def real_quadratic_form(Hc: np.ndarray, H4: np.ndarray) -> np.ndarray:
 
     With H1 = P + jQ1, H2 = S + jA, H3 = U + jV and g = a + jb:
     Psi = a^T (P + S) a / 2 + b^T (S - P) b / 2 + a^T (A - Q1) b + 2 a^T U r - 2 b^T V r + r^T H4 r.
+
+    Parameters
+    ----------
+    Hc : numpy.ndarray, shape (Mc, 2 Mc + Mr)
+        Complex blocks [H1 / 2, H2 / 2, H3] (already halved).
+    H4 : numpy.ndarray, shape (Mr, Mr)
+        Real block of the r-r coupling.
     """
     Mr = H4.shape[0]
     Mc = (Hc.shape[1] - Mr) // 2
@@ -81,6 +113,15 @@ def pulse_events(angles_sorted: np.ndarray, period: float, d: float):
     Returns the sorted event times from the first start (B, 2N), the segment lengths, the permutation from
     [ends, starts] to sorted order, the active mask (B, 2N, N: pulse k acts on segment j), the age of each
     pulse at each event (s) and the start times.
+
+    Parameters
+    ----------
+    angles_sorted : numpy.ndarray, shape (B, N)
+        Sorted insert angles of B rows (degrees).
+    period : float
+        Cone revolution period (s).
+    d : float
+        Pulse duration (s), at most ``period``.
     """
     B, N = angles_sorted.shape
     t = angles_sorted / 360.0 * period

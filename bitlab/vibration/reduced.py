@@ -58,7 +58,19 @@ def check_tolerance(tolerance) -> float:
 
 
 def check_pulse_and_tolerance(pulse_s, tolerance, rpm: float, cone_to_bit_ratio: float) -> float:
-    """Validate ``pulse_s`` (at most one cone revolution at ``rpm``) and ``tolerance`` (or None); returns pulse_s."""
+    """Validate ``pulse_s`` (at most one cone revolution at ``rpm``) and ``tolerance`` (or None); returns pulse_s.
+
+    Parameters
+    ----------
+    pulse_s : float
+        Contact-pulse duration (s), >= 0.
+    tolerance : float or None
+        Relative tolerance of the reduced model.
+    rpm : float
+        Bit speed (rpm = rev/min).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution.
+    """
     d = check_pulse_s(pulse_s)
     if tolerance is not None:
         check_tolerance(tolerance)

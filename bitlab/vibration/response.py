@@ -28,6 +28,19 @@ def sdof_impulse_response(t, mass_kg: float, stiffness_npm: float, damping_ratio
     """Displacement of an SDOF oscillator after an impulse at t = 0, eq. (3-10) (m).
 
     x(t) = f exp(-zeta omega_n t) sin(omega_d t) / (m omega_d) for t >= 0, 0 before.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s); the response is 0 before t = 0.
+    mass_kg : float
+        Mass m (kg), > 0.
+    stiffness_npm : float
+        Stiffness k (N/m), > 0.
+    damping_ratio : float
+        Damping ratio zeta, in [0, 1).
+    impulse : float, default 1
+        Impulse f (N s).
     """
     m = check_positive("mass_kg", mass_kg)
     k = check_positive("stiffness_npm", stiffness_npm)
@@ -42,7 +55,21 @@ def sdof_impulse_response(t, mass_kg: float, stiffness_npm: float, damping_ratio
 
 
 def sdof_impulse_velocity(t, mass_kg: float, stiffness_npm: float, damping_ratio: float, impulse: float = 1.0):
-    """Velocity of the SDOF impulse response, the time derivative of eq. (3-10) (m/s)."""
+    """Velocity of the SDOF impulse response, the time derivative of eq. (3-10) (m/s).
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s); the velocity is 0 before t = 0.
+    mass_kg : float
+        Mass m (kg); not checked.
+    stiffness_npm : float
+        Stiffness k (N/m); not checked.
+    damping_ratio : float
+        Damping ratio zeta, in [0, 1); not checked.
+    impulse : float, default 1
+        Impulse f (N s).
+    """
     m, k, z, f = float(mass_kg), float(stiffness_npm), float(damping_ratio), float(impulse)
     t = np.asarray(t, dtype=float)
     wn = np.sqrt(k / m)
@@ -92,6 +119,19 @@ def impulse_response_modal(model, t, damping=DEFAULT_DAMPING_RATIO, dof=None, im
 
     Each mass-normalised modal coordinate (M' = I, K' = diag(omega^2)) responds as
     eq. (3-19) with Q = X^T F (eq. 3-17); energies from eqs. (3-20)..(3-21).
+
+    Parameters
+    ----------
+    model : ModalModel
+        Modal model (mass-normalised shapes, omega in rad/s).
+    t : array_like
+        Times after the impulse (s).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    dof : int, optional
+        DOF struck; default the bit's.
+    impulse : float, default 1
+        Impulse f (N s, or N m s in torsion).
     """
     t = _time_vector(t)
     zeta = as_damping(damping).ratios(model.omega)
@@ -138,6 +178,15 @@ def state_space(model, damping=DEFAULT_DAMPING_RATIO, dof=None) -> StateSpace:
 
     The damping matrix is built in physical coordinates (:meth:`DampingModel.matrix`),
     and ``M^{-1}`` is applied through a Cholesky solve rather than an explicit inverse.
+
+    Parameters
+    ----------
+    model : ModalModel
+        Model with M, K (SI) and the bit DOF.
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model, turned into a physical damping matrix.
+    dof : int, optional
+        DOF of the input force; default the bit's.
     """
     M, K = model.M, model.K
     C = as_damping(damping).matrix(model)
@@ -157,6 +206,19 @@ def impulse_response_state_space(model, t, damping=DEFAULT_DAMPING_RATIO, dof=No
 
     An impulse f delta(t) sets the initial state to ``B f`` (velocity jump M^{-1} F);
     the free response is ``expm(A t) B f``, evaluated exactly at every time in ``t``.
+
+    Parameters
+    ----------
+    model : ModalModel
+        Model with M, K (SI) and the bit DOF.
+    t : array_like
+        Times after the impulse (s).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model (physical damping matrix).
+    dof : int, optional
+        DOF struck; default the bit's.
+    impulse : float, default 1
+        Impulse f (N s, or N m s in torsion).
     """
     t = _time_vector(t)
     ss = state_space(model, damping, dof)

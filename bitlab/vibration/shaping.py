@@ -18,7 +18,15 @@ __all__ = ["residual_vibration", "zv_shaper"]
 
 
 def zv_shaper(frequency_hz: float, damping_ratio: float):
-    """Times (s) and amplitudes of the ZV shaper for a mode (amplitudes sum to 1)."""
+    """Times (s) and amplitudes of the ZV shaper for a mode (amplitudes sum to 1).
+
+    Parameters
+    ----------
+    frequency_hz : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio zeta, in [0, 1).
+    """
     f = check_positive("frequency_hz", frequency_hz)
     z = check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, hi_open=True)
     k = np.exp(-z * np.pi / np.sqrt(1 - z * z))
@@ -30,6 +38,17 @@ def residual_vibration(times_s, amplitudes, frequency_hz, damping_ratio: float):
     """Residual vibration amplitude ratio V of an impulse sequence for a mode (1 = one unit impulse).
 
     ``frequency_hz`` may be an array (a sensitivity curve).
+
+    Parameters
+    ----------
+    times_s : array_like
+        Impulse times t_j (s).
+    amplitudes : array_like
+        Impulse amplitudes A_j (relative to a unit impulse).
+    frequency_hz : float or array_like
+        Natural frequency of the mode (Hz); an array gives a sensitivity curve.
+    damping_ratio : float
+        Damping ratio zeta, in [0, 1).
     """
     t = np.asarray(times_s, dtype=float)
     a = np.asarray(amplitudes, dtype=float)

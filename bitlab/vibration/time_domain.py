@@ -50,7 +50,21 @@ def _steady_state_before_first(ss, props):
 
 def steady_state_initial(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
-    """Exact steady-state [x; xdot] just before the first impulse (physical coordinates)."""
+    """Exact steady-state [x; xdot] just before the first impulse (physical coordinates).
+
+    Parameters
+    ----------
+    modal : ModalModel
+        Model of one motion.
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     ss = state_space(modal, damping)
     _, tau = _intervals(angles_deg, rpm, cone_to_bit_ratio)
     return _steady_state_before_first(ss, [scipy.linalg.expm(ss.A * tk) for tk in tau])
@@ -65,6 +79,23 @@ def steady_rms_state_space(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPIN
     ``panels_per_oscillation`` per period of the fastest energy oscillation
     (2 omega_max), each integrated with ``nodes``-point Gauss-Legendre.
     Returns ``(rms, mean)``.
+
+    Parameters
+    ----------
+    modal : ModalModel
+        Model of one motion.
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    panels_per_oscillation : float, default 2
+        Panels per period of the fastest energy oscillation, > 0.
+    nodes : int, default 10
+        Gauss-Legendre nodes per panel, 2..64.
     """
     check_positive("panels_per_oscillation", panels_per_oscillation)
     check_int("nodes", nodes, lo=2, hi=64)
@@ -102,6 +133,25 @@ def rms_lsim(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, cone_
     The time step ``dt`` is adjusted down so a revolution holds a whole number of
     steps; each impulse is a one-step pulse of height 1/dt on the nearest sample.
     ``x0`` is the initial state (default: rest). Returns ``(rms, per_revolution_rms)``.
+
+    Parameters
+    ----------
+    modal : ModalModel
+        Model of one motion.
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    dt : float, default 1e-4
+        Largest time step (s), > 0.
+    revolutions : int, default 100
+        Cone revolutions simulated, >= 1.
+    x0 : numpy.ndarray, optional
+        Initial state [x; xdot] (SI); default rest.
     """
     check_positive("dt", dt)
     r_count = check_int("revolutions", revolutions, lo=1)
@@ -127,7 +177,27 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT
                       cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, lsim_dt: float = 2.5e-5,
                       lsim_revolutions: int = 30) -> dict:
     """Steady RMS from the closed form and the state-space reference; revolution ``lsim_revolutions``
-    from rest by the closed-form build-up and by lsim. Relative differences included."""
+    from rest by the closed-form build-up and by lsim. Relative differences included.
+
+    Parameters
+    ----------
+    string : Drillstring
+        The FE model.
+    mode : str
+        "lateral", "axial" or "torsional".
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    lsim_dt : float, default 2.5e-5
+        lsim time step (s).
+    lsim_revolutions : int, default 30
+        Cone revolutions simulated from rest.
+    """
     from .energy import PeriodicEnergy
 
     modal = string.modal(mode)
@@ -149,7 +219,25 @@ def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DE
     """Wall time (s) of one lsim evaluation of the steady RMS to ``rel_tol``: the number of revolutions
     the transient needs (from the closed-form build-up) to fall below rel_tol / 2, at the largest time
     step (halving from 0.2 ms) whose discretisation error alone, measured from the exact steady state,
-    is below rel_tol / 2. Returns ``(seconds, dt, revolutions, rel_error)``."""
+    is below rel_tol / 2. Returns ``(seconds, dt, revolutions, rel_error)``.
+
+    Parameters
+    ----------
+    string : Drillstring
+        The FE model.
+    mode : str
+        "lateral", "axial" or "torsional".
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or model.
+    rel_tol : float, default 1e-3
+        Relative accuracy aimed at.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     import time
 
     from .energy import PeriodicEnergy
