@@ -1,9 +1,9 @@
-"""Every public name has a docstring, every function of 2+ arguments a Parameters section (after python-control's test).
+"""Every public name has a docstring; every function or method of 2+ arguments a Parameters section.
 
-Public: in a module's ``__all__``, defined in that module (re-exports are checked where they are defined), and the
-public methods and properties of public classes. In every module a public function of two or more arguments
-must have a NumPy-style ``Parameters`` section (issue 11), except the names on the two allowlists below, which
-may only shrink.
+After python-control's docstrings_test. Public: in a module's ``__all__``, defined in that module (re-exports are
+checked where they are defined), and the public methods and properties of public classes. In every module a
+public function or method of two or more arguments must have a NumPy-style ``Parameters`` section (issue 11),
+except the names on the two allowlists below, which may only shrink.
 """
 import importlib
 import importlib.util
@@ -15,7 +15,7 @@ import pytest
 import bitlab
 
 MODULES = ["bitlab"] + sorted(m.name for m in pkgutil.walk_packages(bitlab.__path__, "bitlab."))
-#: Functions of 2+ arguments still without a Parameters section, by reason. Each list may only shrink
+#: Functions and methods of 2+ arguments still without a Parameters section, by reason. Each list may only shrink
 #: (test_allowlists_only_shrink): document a function, then delete its name here.
 #: PENDING: modules helper A owns while notebook 06 is rewritten (bitlab/thesis/chapter6.py and the modules
 #: A's branch adds); the names of modules not merged yet are skipped by the shrink test until they exist.
@@ -46,6 +46,19 @@ OVER_LENGTH = {
     "bitlab.rig.records.write_record",
     # bitlab/runs/book.py
     "bitlab.runs.book.build", "bitlab.runs.book.link_notebook_mentions",
+    # methods: bitlab/bearings/rating.py (379 lines), bitlab/vibration/energy.py (389), bitlab/vibration/pulse.py (398)
+    "bitlab.bearings.rating.TaperedRollerBearing.contact_stress",
+    "bitlab.bearings.rating.TaperedRollerBearing.equivalent_dynamic_load_n",
+    "bitlab.bearings.rating.TaperedRollerBearing.equivalent_static_load_n",
+    "bitlab.bearings.rating.TaperedRollerBearing.life_hours", "bitlab.bearings.rating.TaperedRollerBearing.life_mrev",
+    "bitlab.bearings.rating.TaperedRollerBearing.static_safety_factor",
+    "bitlab.vibration.energy.PeriodicEnergy.build_up", "bitlab.vibration.energy.PeriodicEnergy.mean",
+    "bitlab.vibration.energy.PeriodicEnergy.mean_batch", "bitlab.vibration.energy.PeriodicEnergy.rms",
+    "bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient", "bitlab.vibration.energy.PeriodicEnergy.rms_batch",
+    "bitlab.vibration.energy.PeriodicEnergy.steady_curve",
+    "bitlab.vibration.pulse.PulseEnergy.mean", "bitlab.vibration.pulse.PulseEnergy.mean_batch",
+    "bitlab.vibration.pulse.PulseEnergy.rms", "bitlab.vibration.pulse.PulseEnergy.rms_and_gradient",
+    "bitlab.vibration.pulse.PulseEnergy.rms_batch",
 }
 
 
@@ -74,23 +87,23 @@ def test_every_public_name_has_a_docstring(module_name):
 
 
 def undocumented_functions(module_name):
-    """Public functions of ``module_name`` (not methods) of 2+ arguments without a ``Parameters`` section."""
+    """Public functions and methods of ``module_name`` of 2+ arguments without a ``Parameters`` section."""
     return [name for name, obj in public_objects(module_name)
-            if inspect.isfunction(obj) and name.count(".") == module_name.count(".") + 1
-            and n_arguments(obj) >= 2 and "Parameters\n" not in (inspect.getdoc(obj) or "")]
+            if inspect.isfunction(obj) and n_arguments(obj) >= 2 and "Parameters\n" not in (inspect.getdoc(obj) or "")]
 
 
 @pytest.mark.parametrize("module_name", MODULES)
 def test_functions_document_their_parameters(module_name):
     bad = [name for name in undocumented_functions(module_name) if name not in PENDING | OVER_LENGTH]
-    assert not bad, f"functions of 2+ arguments without a Parameters section: {bad}"
+    assert not bad, f"functions or methods of 2+ arguments without a Parameters section: {bad}"
 
 
 def test_allowlists_only_shrink():
     """Every allowlisted name still exists and still lacks the section (so a documented one must leave the list)."""
     missing = {name for m in MODULES for name in undocumented_functions(m)}
+    # names are bitlab.<subpackage>.<module>.<function or Class.method>
     present = {name for name in PENDING | OVER_LENGTH
-               if importlib.util.find_spec(name.rsplit(".", 1)[0]) is not None}
+               if importlib.util.find_spec(".".join(name.split(".")[:3])) is not None}
     stale = sorted(present - missing)
     assert not stale, f"documented or gone; remove from PENDING / OVER_LENGTH: {stale}"
     assert not PENDING & OVER_LENGTH

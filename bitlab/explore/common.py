@@ -190,7 +190,19 @@ class Panel:
     def show(self, key, draw_frame, update=None, state=None) -> bool:
         """Show the panel; ``draw_frame(ax)`` draws the frame and returns the animated artists,
         ``update(artists)`` sets their data. Nothing is drawn if neither the frame ``key`` nor the
-        animated artists' ``state`` changed. Returns True if the frame was redrawn."""
+        animated artists' ``state`` changed. Returns True if the frame was redrawn.
+
+        Parameters
+        ----------
+        key : hashable
+            Identity of the static frame; a new key redraws it.
+        draw_frame : callable
+            ``draw_frame(ax)`` draws the frame and returns the animated artists.
+        update : callable, optional
+            ``update(artists)`` sets the animated artists' data.
+        state : hashable, optional
+            Identity of the animated state; unchanged key and state draw nothing.
+        """
         new = key != self.key
         if not new and state is not None and state == self.state:
             return False

@@ -374,7 +374,13 @@ class RowExplorer:
 
     # ------------------------------------------------------------------ optimisation (see .search)
     def set_optimum(self, opt, params: dict) -> None:
-        """Make ``opt`` the "bitlab optimum" row and show it."""
+        """Make ``opt`` the "bitlab optimum" row and show it.
+
+        Parameters
+        ----------
+        opt, params : RowOptimum, dict
+            The optimum (angles in degrees) and the parameters of the Optimise run that found it (kept with it).
+        """
         self.optimum = (opt, params)
         if self.fields["row"].value == "bitlab optimum":
             self.update()

@@ -72,7 +72,19 @@ class PrecomputedBuildUps:
         self._by_row = {tuple(np.asarray(rows[k], dtype=float)): b for k, b in builds.items()}
 
     def build_up(self, angles, rpm, cone_to_bit_ratio, revolutions):
-        """The stored build-up from rest of ``angles`` at ``rpm`` (same call as :meth:`bitlab.PeriodicEnergy.build_up`)."""
+        """The stored build-up from rest of ``angles`` at ``rpm`` (same call as :meth:`bitlab.PeriodicEnergy.build_up`).
+
+        Parameters
+        ----------
+        angles : array_like
+            A stored row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min), as in :meth:`bitlab.PeriodicEnergy.build_up`.
+        cone_to_bit_ratio : float
+            Cone revolutions per bit revolution.
+        revolutions : int
+            Cone revolutions; must equal the stored build-up's.
+        """
         b = self._by_row[tuple(np.asarray(angles, dtype=float))]
         assert len(b.rms) == revolutions, (len(b.rms), revolutions)
         return b

@@ -231,7 +231,15 @@ class Drillstring:
         return len(self.node_depths_m) - 1
 
     def node_at(self, depth_m: float, parameter: str = "depth_m") -> int:
-        """Index of the node at ``depth_m``; ``ValueError`` if no node lies there."""
+        """Index of the node at ``depth_m``; ``ValueError`` if no node lies there.
+
+        Parameters
+        ----------
+        depth_m : float
+            Depth along the string from the top (m).
+        parameter : str, default "depth_m"
+            Argument name used in the error message.
+        """
         z = self.node_depths_m
         j = int(np.argmin(np.abs(z - depth_m)))
         tol = 1e-9 * max(1.0, self.length_m)

@@ -81,6 +81,13 @@ class ModalModel:
         """Mode ``k`` (0-based) on all nodes, constrained DOFs set to zero.
 
         For the lateral mode ``component`` 0 is the displacement, 1 the slope.
+
+        Parameters
+        ----------
+        k : int
+            Mode index, 0-based, in [0, n_modes - 1].
+        component : int, default 0
+            Lateral modes: 0 the displacement (m), 1 the slope (rad); 0 for rods.
         """
         check_int("k", k, lo=0, hi=self.n_modes - 1)
         per = 2 if self.mode == "lateral" else 1

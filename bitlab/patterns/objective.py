@@ -68,11 +68,27 @@ class GapConstrainedRows:
         return (a - k * self.gap) / self.slack if self.slack > 0 else np.zeros_like(a)
 
     def random_feasible(self, rng, count: int) -> np.ndarray:
-        """Rows drawn uniformly from the feasible set (uniform spacings of the slack)."""
+        """Rows drawn uniformly from the feasible set (uniform spacings of the slack).
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            Random generator.
+        count : int
+            Rows drawn.
+        """
         return self.angles_from_unit(rng.random((count, self.n - 1)))
 
     def feasible(self, angles: np.ndarray, tol: float = 1e-7) -> np.ndarray:
-        """Which rows (B, N) are feasible: first angle 0, ascending, below 360 degrees, every cyclic gap >= the minimum gap - ``tol`` (degrees)."""
+        """Which rows (B, N) are feasible: first angle 0, ascending, below 360 degrees, every cyclic gap >= the minimum gap - ``tol`` (degrees).
+
+        Parameters
+        ----------
+        angles : numpy.ndarray, shape (B, N) or (N,)
+            Rows (degrees).
+        tol : float, default 1e-7
+            Tolerance on the minimum gap (degrees).
+        """
         a = np.atleast_2d(angles)
         ok_range = (a[:, 0] == 0.0) & np.all(np.diff(a, axis=1) > 0, axis=1) & (a[:, -1] < 360.0)
         return ok_range & np.all(cyclic_gaps_deg(a) >= self.gap - tol, axis=1)
@@ -157,7 +173,15 @@ class RowObjective(GapConstrainedRows):
         return total / len(self.rpms), grad / len(self.rpms)
 
     def at_speed(self, angles, rpm: float) -> float:
-        """Steady-state RMS of total energy (J) of one row (degrees) at one bit speed (rpm), uncounted."""
+        """Steady-state RMS of total energy (J) of one row (degrees) at one bit speed (rpm), uncounted.
+
+        Parameters
+        ----------
+        angles : array_like
+            One row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        """
         return float(self.model.rms_batch(np.atleast_2d(angles), rpm, self.ratio, validate=False)[0])
 
 

@@ -103,7 +103,15 @@ class SearchTracker:
         self.history = []
 
     def note(self, rows, values):
-        """Record the batch ``rows`` with their objective ``values`` (keeps the best)."""
+        """Record the batch ``rows`` with their objective ``values`` (keeps the best).
+
+        Parameters
+        ----------
+        rows : array_like, shape (B, N)
+            Rows evaluated (degrees).
+        values : array_like, shape (B,)
+            Their objective values.
+        """
         k = int(np.argmin(values))
         if values[k] < self.best:
             self.best = float(values[k])

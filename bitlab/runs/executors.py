@@ -158,7 +158,15 @@ class ProcessExecutor:
         return len(self._workers) - self.busy
 
     def submit(self, key, arg) -> None:
-        """Send ``arg`` to an idle worker; ``key`` comes back with its outcome."""
+        """Send ``arg`` to an idle worker; ``key`` comes back with its outcome.
+
+        Parameters
+        ----------
+        key : hashable
+            Run identity, returned with the outcome.
+        arg : object
+            Argument of the task function (picklable).
+        """
         i, w = next((i, w) for i, w in enumerate(self._workers) if w.key is None)
         if not w.proc.is_alive():           # died while idle: replace it before it takes a run
             w.stop(1.0)
@@ -238,7 +246,15 @@ class InlineExecutor:
         return 1 - self.busy
 
     def submit(self, key, arg) -> None:
-        """Start ``fn(arg)`` for the run ``key``."""
+        """Start ``fn(arg)`` for the run ``key``.
+
+        Parameters
+        ----------
+        key : hashable
+            Run identity, returned with the outcome.
+        arg : object
+            Argument of the task function.
+        """
         self._job = (key, arg)
 
     def poll(self, timeout: float) -> list:
@@ -305,7 +321,15 @@ class DaskExecutor:
         return self._limit - len(self._futures)
 
     def submit(self, key, arg) -> None:
-        """Start ``fn(arg)`` for the run ``key``."""
+        """Start ``fn(arg)`` for the run ``key``.
+
+        Parameters
+        ----------
+        key : hashable
+            Run identity, returned with the outcome.
+        arg : object
+            Argument of the task function (sent to the dask cluster).
+        """
         self._futures[self.client.submit(self._fn, arg, pure=False)] = key
 
     def poll(self, timeout: float) -> list:

@@ -42,7 +42,15 @@ class Evidence:
     chapter6_table: pd.DataFrame
 
     def frequencies(self, motion: str, n: int) -> np.ndarray:
-        """The first ``n`` natural frequencies (Hz) of ``motion`` ("lateral", "axial", "torsional")."""
+        """The first ``n`` natural frequencies (Hz) of ``motion`` ("lateral", "axial", "torsional").
+
+        Parameters
+        ----------
+        motion : str
+            "lateral", "axial" or "torsional".
+        n : int
+            Number of frequencies.
+        """
         return self.drillstring.natural_frequencies(motion)[:n]
 
     def case_row(self, table: str, **match) -> pd.Series:

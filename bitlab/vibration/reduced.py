@@ -128,7 +128,17 @@ class ReducedPulseEnergy:
         return self._models[m]
 
     def modes_kept(self, rpm: float, n_inserts: int, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> int:
-        """The mode count the tolerance check chooses at ``rpm`` for rows of ``n_inserts``."""
+        """The mode count the tolerance check chooses at ``rpm`` for rows of ``n_inserts``.
+
+        Parameters
+        ----------
+        rpm : float
+            Bit speed (rpm = rev/min).
+        n_inserts : int
+            Inserts per row, >= 1.
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         period = cone_period_s(rpm, cone_to_bit_ratio)
         return self._modes_for(period, check_int("n_inserts", n_inserts, lo=1))
 
@@ -202,7 +212,19 @@ class ReducedPulseEnergy:
     # ------------------------------------------------------------------ the PeriodicEnergy interface
     def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                   *, validate: bool = True) -> np.ndarray:
-        """Steady RMS energy (J) of rows (B, N) at ``rpm``, within the tolerance (as :meth:`PeriodicEnergy.rms_batch`)."""
+        """Steady RMS energy (J) of rows (B, N) at ``rpm``, within the tolerance (as :meth:`PeriodicEnergy.rms_batch`).
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        validate : bool, default True
+            Check the rows (False: only sort them).
+        """
         period = cone_period_s(rpm, cone_to_bit_ratio)
         check_pulse_s(self.pulse_s, period)
         p = validate_rows(patterns_deg, 0.0) if validate else np.sort(np.atleast_2d(np.asarray(patterns_deg, float)), axis=1)
@@ -210,18 +232,48 @@ class ReducedPulseEnergy:
         return self.model(m).rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
 
     def rms_and_gradient(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-        """RMS energy (B,) J and its exact gradient (B, N) J per degree of the reduced model."""
+        """RMS energy (B,) J and its exact gradient (B, N) J per degree of the reduced model.
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         p = np.atleast_2d(np.asarray(patterns_deg, dtype=float))
         m = self._modes_for(cone_period_s(rpm, cone_to_bit_ratio), p.shape[1])
         return self.model(m).rms_and_gradient(p, rpm, cone_to_bit_ratio)
 
     def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady RMS energy (J) of one row at ``rpm``."""
+        """Steady RMS energy (J) of one row at ``rpm``.
+
+        Parameters
+        ----------
+        angles_deg : array_like
+            One row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         a = validate_row(angles_deg, 0.0)
         return float(self.rms_batch(a[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady mean energy (J) of one row at ``rpm``."""
+        """Steady mean energy (J) of one row at ``rpm``.
+
+        Parameters
+        ----------
+        angles_deg : array_like
+            One row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         a = validate_row(angles_deg, 0.0)
         m = self._modes_for(cone_period_s(rpm, cone_to_bit_ratio), a.size)
         return self.model(m).mean(a, rpm, cone_to_bit_ratio)
