@@ -11,7 +11,7 @@ re-exported here:
   :func:`chevallier_bha` (chapters 3-4);
 * the steady-state vibratory energy under a cone row: :func:`energy_rms`,
   :func:`energy_rms_batch` (chapters 3.6, 4.5, 5);
-* finite half-sine contact pulses (``pulse_s``, :mod:`bitlab.pulse`), the reduced evaluation of
+* finite half-sine contact pulses (``pulse_s``, :mod:`bitlab.vibration.pulse`), the reduced evaluation of
   converged meshes (:mod:`bitlab.vibration.reduced`) and the contact duration and bit body (:mod:`bitlab.vibration.contact`);
 * the insert-pattern optimisation: :func:`optimise_row` (chapters 5-6);
 * the cone bearings: :class:`TaperedRollerBearing` (chapters 7-9).

@@ -40,6 +40,8 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
     formats : tuple of str
         Any of "png", "svg", "pdf".
 
+    Notes
+    -----
     The files carry no date, no software version and a fixed SVG hash salt, so they are byte-identical
     from run to run.
     """

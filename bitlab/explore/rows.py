@@ -4,12 +4,12 @@ Inputs: motion (lateral, axial, torsional), number of inserts, bit speed, modal 
 excitation (the point impulse of section 4.5, or a finite contact pulse when bitlab's
 :func:`bitlab.energy_rms` takes ``pulse_s``), minimum gap (section 5.4) and the row: evenly spaced,
 the thesis's published row for a chapter-6 case (Tables 6-2..6-11, through
-:func:`bitlab.chapter6.thesis_pattern`), bitlab's optimum (the last *Optimise* run, else the stored
+:func:`bitlab.thesis.chapter6.thesis_pattern`), bitlab's optimum (the last *Optimise* run, else the stored
 chapter-6 optimum of notebook 06), or angles typed in.
 
 Shown: the steady RMS of total energy (J, eqs. 3-20..3-22, :func:`bitlab.energy_rms`) and its reduction
 against the even row, the row on a polar plot with the minimum-gap wedges, the energy over a speed
-range with the insert-passing resonances of the natural frequencies (:func:`bitlab.excitation.resonance_rpm`)
+range with the insert-passing resonances of the natural frequencies (:func:`bitlab.vibration.excitation.resonance_rpm`)
 marked, and the build-up from rest (:meth:`bitlab.PeriodicEnergy.build_up`). *Optimise* runs
 :func:`bitlab.optimise_row` in a background thread with a progress bar and a cooperative *Cancel*; the
 result is saved as the JSON record notebook 05 (and so every sweep) writes.

@@ -66,7 +66,7 @@ def stored_optimum(mode: str, n_inserts: int, pattern: str):
 
 
 class PrecomputedBuildUps:
-    """Stands in for the energy model in :func:`bitlab.plotting.plot_build_up`: hands back build-ups already computed."""
+    """Stands in for the energy model in :func:`bitlab.vibration.plots.plot_build_up`: hands back build-ups already computed."""
 
     def __init__(self, builds: dict, rows: dict):
         self._by_row = {tuple(np.asarray(rows[k], dtype=float)): b for k, b in builds.items()}

@@ -335,7 +335,7 @@ class Drillstring:
 
     # ------------------------------------------------------------------ modal
     def modal(self, mode: str):
-        """The :class:`bitlab.modal.ModalModel` of ``mode`` (cached)."""
+        """The :class:`bitlab.fe.modal.ModalModel` of ``mode`` (cached)."""
         from .modal import ModalModel
         asm = self.matrices(mode)
         if ("modal", mode) not in self._cache:

@@ -8,7 +8,7 @@ NaN, infinite or implausibly large samples, time that does not increase, or non-
 recorded in g (or mm/s^2, ft/s^2) is converted to m/s^2.
 
 :func:`virtual_record` produces records from bitlab's impulse-train model (a cone row striking
-the drum base of :func:`bitlab.rig.rig_structure`) plus seeded Gaussian sensor noise; such files
+the drum base of :func:`bitlab.rig.plan.rig_structure`) plus seeded Gaussian sensor noise; such files
 carry ``source: SYNTHETIC`` in their metadata and are never mistaken for measurements.
 """
 from __future__ import annotations

@@ -35,7 +35,7 @@ __all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "cross_speed_change", "cros
 #: 150 rpm (Tables 6-2..6-11) and 120 rpm between them; a run's own speeds are added.
 CROSS_SPEEDS = (60.0, 75.0, 90.0, 120.0, 150.0)
 
-#: The defaults of :func:`bitlab.parameters.optimisation_parameters`, normalised (rpm as a list).
+#: The defaults of :func:`bitlab.runs.parameters.optimisation_parameters`, normalised (rpm as a list).
 DEFAULTS = optimisation_parameters()
 
 _THESIS_SETTINGS = {"min_gap_deg": DEFAULT_MIN_GAP_DEG, "cone_to_bit_ratio": DEFAULT_CONE_TO_BIT_RATIO,
@@ -43,7 +43,7 @@ _THESIS_SETTINGS = {"min_gap_deg": DEFAULT_MIN_GAP_DEG, "cone_to_bit_ratio": DEF
 
 
 def thesis_case(params: dict):
-    """The :class:`bitlab.chapter6.Case` with these mode, inserts and speeds under the thesis's settings
+    """The :class:`bitlab.thesis.chapter6.Case` with these mode, inserts and speeds under the thesis's settings
     (9 degree gap, ratio 2, 1 % damping), or None."""
     if any(abs(float(params[k]) - v) > 1e-12 for k, v in _THESIS_SETTINGS.items()):
         return None

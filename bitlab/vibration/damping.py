@@ -36,7 +36,7 @@ class DampingModel:
         raise NotImplementedError
 
     def matrix(self, model) -> np.ndarray:
-        """Physical damping matrix C (N s/m) of a :class:`bitlab.modal.ModalModel` (all modes)."""
+        """Physical damping matrix C (N s/m) of a :class:`bitlab.fe.modal.ModalModel` (all modes)."""
         z = self.ratios(model.omega)
         Mphi = model.M @ model.shapes
         return Mphi @ np.diag(2.0 * z * model.omega) @ Mphi.T

@@ -54,8 +54,8 @@ class PeriodicEnergy:
 
     Parameters
     ----------
-    modal : :class:`bitlab.modal.ModalModel` (every mode is used)
-    damping : modal damping ratio (float) or a :class:`bitlab.damping.DampingModel`
+    modal : :class:`bitlab.fe.modal.ModalModel` (every mode is used)
+    damping : modal damping ratio (float) or a :class:`bitlab.vibration.damping.DampingModel`
     impulse : magnitude of each impulse (N s, or N m s for torsion), default 1
     dof : loaded DOF (default: the bit)
     """

@@ -71,7 +71,7 @@ def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=
         Mode name -> natural frequencies (Hz), one panel per mode.
     passing_hz : callable
         ``passing_hz(n_inserts, rpm)`` -> insert-passing frequency (Hz), e.g.
-        :func:`bitlab.excitation.insert_passing_frequency_hz`.
+        :func:`bitlab.vibration.excitation.insert_passing_frequency_hz`.
     inserts : tuple of int
         Row sizes drawn (first harmonic solid, second dotted).
     rpm : array, optional
@@ -81,9 +81,14 @@ def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=
     tolerance : float
         Half-width of the resonance band around each natural frequency, relative (default 5 %).
     marks : tuple of float
-        Speeds marked by vertical lines; ``highlight``: ``(mode, rpm, hz, text)`` annotated with a star.
+        Speeds marked by vertical lines (rpm).
+    highlight : tuple, optional
+        ``(mode, rpm, hz, text)`` annotated with a star.
 
-    Returns the figure; grey bands are f_k (1 +- tolerance), and a line is thick inside a band.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Grey bands are f_k (1 +- tolerance), and a line is thick inside a band.
     """
     rpm = np.linspace(30, 200, 400) if rpm is None else np.asarray(rpm, dtype=float)
     modes = list(natural_hz)
@@ -161,7 +166,7 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
     Parameters
     ----------
     build_ups : dict
-        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.energy.BuildUp`}; panels in rows of two
+        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.vibration.energy.BuildUp`}; panels in rows of two
         (one row per mode).
     rel_tol : float
         The settling band drawn around 1 (default 1 %).
@@ -169,7 +174,10 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
         Each panel's time axis runs to 1.5 times the slowest settling time, and at least this many
         revolutions of the fastest speed, so no curve is a flat line on a long axis.
 
-    Returns the figure. The exact steady state is the line at 1, drawn on top of the curves.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The exact steady state is the line at 1, drawn on top of the curves.
     """
     keys = list(build_ups)
     ncol = 2
@@ -214,12 +222,14 @@ def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
     ----------
     conv : dict
         ``"axial"``, ``"torsional"``, ``"lateral"`` -> DataFrame indexed by element count with columns
-        ``"rel. error f<k>"`` (:func:`bitlab.compare.mesh_convergence`).
+        ``"rel. error f<k>"`` (:func:`bitlab.thesis.compare.mesh_convergence`).
     length_m : float
         Length of the string (m), for :math:`h = L / n_e`; default the new model's 38.4 m (section 4.4).
     modes_k : tuple of int
         Modes drawn.
 
+    Notes
+    -----
     The slope guides pass a factor 2 below the coarsest mesh's error of mode 1, so their position is
     tied to the data. The axial and torsional errors coincide (a uniform rod's relative error does not
     depend on its wave speed): axial is drawn with filled markers, torsional with open ones on top.
@@ -314,12 +324,14 @@ def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, nco
     Parameters
     ----------
     panels : list of (title, dict)
-        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.energy.BuildUp`;
+        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.vibration.energy.BuildUp`;
         the even row's steady state normalises the panel, so the right-hand levels read as
         1 - reduction.
     rel_tol, min_revolutions
         The time axis runs to 1.3 times the slowest settling time (to ``rel_tol``) and at least
         ``min_revolutions`` revolutions; per-revolution points are marked when there are few.
+    ncols : int, default 3
+        Panels per row of the figure.
     """
     nrow = int(np.ceil(len(panels) / ncols))
     fig, axes = plt.subplots(nrow, ncols, figsize=(4.0 * ncols, 3.0 * nrow), squeeze=False)

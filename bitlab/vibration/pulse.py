@@ -96,8 +96,8 @@ class PulseEnergy:
 
     Parameters
     ----------
-    modal : :class:`bitlab.modal.ModalModel` (every mode it holds is used)
-    damping : modal damping ratio (float) or a :class:`bitlab.damping.DampingModel`
+    modal : :class:`bitlab.fe.modal.ModalModel` (every mode it holds is used)
+    damping : modal damping ratio (float) or a :class:`bitlab.vibration.damping.DampingModel`
     pulse_s : contact duration d of every pulse (s), > 0
     impulse : area of each pulse (N s, or N m s for torsion), default 1
     dof : loaded DOF (default: the bit)

@@ -84,7 +84,7 @@ class ReducedPulseEnergy:
 
     Parameters
     ----------
-    modal : :class:`bitlab.modal.ModalModel` with all modes
+    modal : :class:`bitlab.fe.modal.ModalModel` with all modes
     damping : modal damping ratio or a damping model
     pulse_s : contact duration (s), > 0
     tolerance : relative error of the RMS energy, in (0, 0.1), default 1e-6
