@@ -56,12 +56,18 @@ class Segment:
 
     Parameters
     ----------
-    length_m : segment length (m), > 0
-    outer_diameter_m, inner_diameter_m : tube diameters (m), 0 <= inner < outer
-    n_elements : number of equal finite elements, >= 1
-    material : :class:`Material`
-    axial_force_n : constant axial force P (N), positive in tension (eq. 3-1)
-    name : label, e.g. ``"drill collar"``
+    length_m : float
+        Segment length (m), > 0
+    outer_diameter_m, inner_diameter_m : float
+        Tube diameters (m), 0 <= inner < outer
+    n_elements : int, default 1
+        Number of equal finite elements, >= 1
+    material : Material, default STEEL
+        :class:`Material`
+    axial_force_n : float, default 0
+        Constant axial force P (N), positive in tension (eq. 3-1)
+    name : str, default ""
+        Label, e.g. ``"drill collar"``
     """
 
     length_m: float
@@ -158,15 +164,21 @@ class Drillstring:
 
     Parameters
     ----------
-    segments : sequence of :class:`Segment`, top to bottom
-    stabiliser_depths_m : depths (m, from the top) of pinned lateral supports;
+    segments : sequence of Segment
+        Sequence of :class:`Segment`, top to bottom
+    stabiliser_depths_m : sequence of float, default ()
+        Depths (m, from the top) of pinned lateral supports;
         each must coincide with a node, in (0, total length]
-    top : ``"clamped"`` (default, section 4.3) or ``"pinned"``
-    rigid_bodies : sequence of :class:`RigidBody` at nodes
-    mud_density_kgm3, added_mass_coefficient : fluid added mass of eq. (3-3) for the
+    top : str, default "clamped"
+        ``"clamped"`` (default, section 4.3) or ``"pinned"``
+    rigid_bodies : sequence of RigidBody, default ()
+        Sequence of :class:`RigidBody` at nodes
+    mud_density_kgm3, added_mass_coefficient : float, default 0
+        Fluid added mass of eq. (3-3) for the
         lateral mode (M_i: mud inside the bore; C_m M_o: C_m times the mud the tube
         displaces); both 0 by default (section 4.4: no added mass)
-    name : label
+    name : str, default ""
+        Label
     """
 
     segments: tuple

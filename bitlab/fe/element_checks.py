@@ -49,7 +49,8 @@ def matrix_text(matrix, labels=BEAM_DOF_LABELS) -> str:
 
     Parameters
     ----------
-    matrix : array, n x n
+    matrix : numpy.ndarray
+        Array, n x n
     labels : sequence of str
         Row and column labels.
     """

@@ -29,8 +29,10 @@ def beam_elastic_stiffness(length_m: float, ei_nm2: float) -> np.ndarray:
 
     Parameters
     ----------
-    length_m : element length l_e (m)
-    ei_nm2 : bending rigidity E I_z (N m^2)
+    length_m : float
+        Element length l_e (m)
+    ei_nm2 : float
+        Bending rigidity E I_z (N m^2)
     """
     l = check_positive("length_m", length_m)
     ei = check_positive("ei_nm2", ei_nm2)

@@ -286,11 +286,15 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
 
     Parameters
     ----------
-    obj : RowObjective (its ``evaluations`` counter is advanced)
-    seed : scrambles the Sobol screening set (integer >= 0)
-    budget : a :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
+    obj : RowObjective
+        RowObjective (its ``evaluations`` counter is advanced)
+    seed : int, default 0
+        Scrambles the Sobol screening set (integer >= 0)
+    budget : GlobalBudget or str, default "normal"
+        A :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
         ``SMALL_ROW`` inserts the ``"-small"`` variant of that name)
-    track : optional :class:`SearchTracker` to record the history in
+    track : SearchTracker, optional
+        Optional :class:`SearchTracker` to record the history in
 
     Returns
     -------

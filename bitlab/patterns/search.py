@@ -236,21 +236,35 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
 
     Parameters
     ----------
-    drillstring : :class:`bitlab.Drillstring` (old keyword ``string=`` warns)
-    motion : ``"lateral"``, ``"axial"`` or ``"torsional"`` (old keyword ``mode=`` warns)
-    n_inserts : inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
-    rpm : one bit speed (rpm) or a list of speeds (then the mean energy over them, section 6.3)
-    method : ``"best"`` (default), ``"de"``, ``"ga"``, ``"polish"`` or ``"vnd"`` (see the module docstring)
-    seed : random seed; the same seed gives the same result bit for bit
-    min_gap_deg : minimum cyclic gap between inserts (degrees), default 9 (section 5.4)
-    damping_ratio : modal damping ratio in (0, 1) or a damping model
-    cone_to_bit_ratio : cone revolutions per bit revolution (default 2)
-    budget : ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
-    callback : optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
+    drillstring : Drillstring
+        :class:`bitlab.Drillstring` (old keyword ``string=`` warns)
+    motion : str
+        ``"lateral"``, ``"axial"`` or ``"torsional"`` (old keyword ``mode=`` warns)
+    n_inserts : int
+        Inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
+    rpm : float or list of float
+        One bit speed (rpm) or a list of speeds (then the mean energy over them, section 6.3)
+    method : str, default "best"
+        ``"best"`` (default), ``"de"``, ``"ga"``, ``"polish"`` or ``"vnd"`` (see the module docstring)
+    seed : int, default 0
+        Random seed; the same seed gives the same result bit for bit
+    min_gap_deg : float, default 9
+        Minimum cyclic gap between inserts (degrees), default 9 (section 5.4)
+    damping_ratio : float or DampingModel, default 0.01
+        Modal damping ratio in (0, 1) or a damping model
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution (default 2)
+    budget : str, default "normal"
+        ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+    callback : callable, optional
+        Optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
-    progress : a progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
-    pulse_s : half-sine contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis)
-    tolerance : relative RMS error of the reduced evaluation under a pulse, in (0, 0.1); None: exact
+    progress : bool, default False
+        A progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
+    pulse_s : float, default 0
+        Half-sine contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis)
+    tolerance : float or None, default 1e-6
+        Relative RMS error of the reduced evaluation under a pulse, in (0, 0.1); None: exact
 
     Examples
     --------

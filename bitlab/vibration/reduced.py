@@ -84,12 +84,18 @@ class ReducedPulseEnergy:
 
     Parameters
     ----------
-    modal : :class:`bitlab.fe.modal.ModalModel` with all modes
-    damping : modal damping ratio or a damping model
-    pulse_s : contact duration (s), > 0
-    tolerance : relative error of the RMS energy, in (0, 0.1), default 1e-6
-    impulse : area of each pulse
-    probe_rows : random rows per check (default 6), seeded
+    modal : ModalModel
+        :class:`bitlab.fe.modal.ModalModel` with all modes
+    damping : float or DampingModel, default 0.01
+        Modal damping ratio or a damping model
+    pulse_s : float, default 1e-3
+        Contact duration (s), > 0
+    tolerance : float, default 1e-6
+        Relative error of the RMS energy, in (0, 0.1), default 1e-6
+    impulse : float, default 1
+        Area of each pulse (N s, or N m s in torsion)
+    probe_rows : int, default 6
+        Random rows per check (default 6), seeded
     """
 
     def __init__(self, modal, damping=DEFAULT_DAMPING_RATIO, pulse_s: float = 1e-3, tolerance: float = DEFAULT_TOLERANCE,
