@@ -69,7 +69,7 @@ def thesis_loads(wob_lbf: float | None = None, torque_ftlbf: float | None = None
     Parameters
     ----------
     wob_lbf : float, optional
-        Weight on bit per bit (lbf); default Table 8-1's maximum.
+        Total weight on the bit, shared by its three cones (lbf); default Table 8-1's maximum.
     torque_ftlbf : float, optional
         Rotary torque (ft lbf); default Table 8-1's maximum.
     geometry : TorqueGeometry, optional

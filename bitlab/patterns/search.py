@@ -255,7 +255,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     cone_to_bit_ratio : float, default 2
         Cone revolutions per bit revolution (default 2)
     budget : str, default "normal"
-        ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests)
+        ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests);
+        ``method="vnd"`` also takes ``"long"``
     callback : callable, optional
         Optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)

@@ -39,7 +39,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
         Inserts in the row (>= 2).
     rpm : float or list of float
         Bit speed(s) (rpm, > 0); several give the mean energy over them.
-    method : {"best", "de", "ga", "polish"}
+    method : {"best", "de", "ga", "polish", "vnd"}
     seed : int
         Random seed (>= 0).
     min_gap_deg : float
