@@ -103,7 +103,15 @@ class SearchTracker:
         self.history = []
 
     def note(self, rows, values):
-        """Record the batch ``rows`` with their objective ``values`` (keeps the best)."""
+        """Record the batch ``rows`` with their objective ``values`` (keeps the best).
+
+        Parameters
+        ----------
+        rows : array_like, shape (B, N)
+            Rows evaluated (degrees).
+        values : array_like, shape (B,)
+            Their objective values.
+        """
         k = int(np.argmin(values))
         if values[k] < self.best:
             self.best = float(values[k])
@@ -278,11 +286,15 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
 
     Parameters
     ----------
-    obj : RowObjective (its ``evaluations`` counter is advanced)
-    seed : scrambles the Sobol screening set (integer >= 0)
-    budget : a :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
+    obj : RowObjective
+        RowObjective (its ``evaluations`` counter is advanced)
+    seed : int, default 0
+        Scrambles the Sobol screening set (integer >= 0)
+    budget : GlobalBudget or str, default "normal"
+        A :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
         ``SMALL_ROW`` inserts the ``"-small"`` variant of that name)
-    track : optional :class:`SearchTracker` to record the history in
+    track : SearchTracker, optional
+        Optional :class:`SearchTracker` to record the history in
 
     Returns
     -------

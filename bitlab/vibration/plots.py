@@ -20,7 +20,23 @@ __all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergenc
 
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
-    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles)."""
+    """Per-revolution RMS of total energy from rest for each named row (dict name -> angles).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes drawn on.
+    energy_model : PeriodicEnergy or PulseEnergy
+        Model with a ``build_up(angles, rpm, cone_to_bit_ratio, revolutions=)`` method.
+    rows : dict
+        Name -> insert angles (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    seconds : float, default 60
+        Simulated time from rest (s), at least two cone revolutions.
+    cone_to_bit_ratio : float, default 2
+        Cone revolutions per bit revolution.
+    """
     revs = max(2, int(seconds / cone_period_s(rpm, cone_to_bit_ratio)))
     for name, angles in rows.items():
         b = energy_model.build_up(angles, rpm, cone_to_bit_ratio, revolutions=revs)
@@ -55,7 +71,7 @@ def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=
         Mode name -> natural frequencies (Hz), one panel per mode.
     passing_hz : callable
         ``passing_hz(n_inserts, rpm)`` -> insert-passing frequency (Hz), e.g.
-        :func:`bitlab.excitation.insert_passing_frequency_hz`.
+        :func:`bitlab.vibration.excitation.insert_passing_frequency_hz`.
     inserts : tuple of int
         Row sizes drawn (first harmonic solid, second dotted).
     rpm : array, optional
@@ -65,9 +81,14 @@ def resonance_map(natural_hz: dict, passing_hz, inserts=(6, 20), rpm=None, tops=
     tolerance : float
         Half-width of the resonance band around each natural frequency, relative (default 5 %).
     marks : tuple of float
-        Speeds marked by vertical lines; ``highlight``: ``(mode, rpm, hz, text)`` annotated with a star.
+        Speeds marked by vertical lines (rpm).
+    highlight : tuple, optional
+        ``(mode, rpm, hz, text)`` annotated with a star.
 
-    Returns the figure; grey bands are f_k (1 +- tolerance), and a line is thick inside a band.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Grey bands are f_k (1 +- tolerance), and a line is thick inside a band.
     """
     rpm = np.linspace(30, 200, 400) if rpm is None else np.asarray(rpm, dtype=float)
     modes = list(natural_hz)
@@ -145,7 +166,7 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
     Parameters
     ----------
     build_ups : dict
-        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.energy.BuildUp`}; panels in rows of two
+        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.vibration.energy.BuildUp`}; panels in rows of two
         (one row per mode).
     rel_tol : float
         The settling band drawn around 1 (default 1 %).
@@ -153,7 +174,10 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
         Each panel's time axis runs to 1.5 times the slowest settling time, and at least this many
         revolutions of the fastest speed, so no curve is a flat line on a long axis.
 
-    Returns the figure. The exact steady state is the line at 1, drawn on top of the curves.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The exact steady state is the line at 1, drawn on top of the curves.
     """
     keys = list(build_ups)
     ncol = 2
@@ -198,12 +222,14 @@ def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
     ----------
     conv : dict
         ``"axial"``, ``"torsional"``, ``"lateral"`` -> DataFrame indexed by element count with columns
-        ``"rel. error f<k>"`` (:func:`bitlab.compare.mesh_convergence`).
+        ``"rel. error f<k>"`` (:func:`bitlab.thesis.compare.mesh_convergence`).
     length_m : float
         Length of the string (m), for :math:`h = L / n_e`; default the new model's 38.4 m (section 4.4).
     modes_k : tuple of int
         Modes drawn.
 
+    Notes
+    -----
     The slope guides pass a factor 2 below the coarsest mesh's error of mode 1, so their position is
     tied to the data. The axial and torsional errors coincide (a uniform rod's relative error does not
     depend on its wave speed): axial is drawn with filled markers, torsional with open ones on top.
@@ -244,6 +270,15 @@ def resolved_time_grid(f_max_hz: float, duration_s: float, points_per_period: in
 
     Energy oscillates at twice the modal frequency, so 20 points per period of the highest mode keep
     10 per energy oscillation, well clear of aliasing.
+
+    Parameters
+    ----------
+    f_max_hz : float
+        Highest natural frequency to resolve (Hz), > 0.
+    duration_s : float
+        End time (s), > 0.
+    points_per_period : int, default 20
+        Samples per period of ``f_max_hz``, >= 4.
     """
     if not (f_max_hz > 0 and duration_s > 0 and points_per_period >= 4):
         raise ValueError(f"f_max_hz = {f_max_hz!r}, duration_s = {duration_s!r}, points_per_period = "
@@ -255,8 +290,15 @@ def resolved_time_grid(f_max_hz: float, duration_s: float, points_per_period: in
 def impulse_energy(responses: dict, f_max_hz: dict | None = None):
     """Kinetic, potential and total energy after a unit impulse at the bit, one panel per mode.
 
-    ``responses``: mode -> :class:`bitlab.response.ImpulseResponse` (sampled finely enough, see
+    ``responses``: mode -> :class:`bitlab.vibration.response.ImpulseResponse` (sampled finely enough, see
     :func:`resolved_time_grid`); ``f_max_hz``: mode -> highest natural frequency, shown in the title.
+
+    Parameters
+    ----------
+    responses : dict
+        Motion -> :class:`bitlab.vibration.response.ImpulseResponse` (t in s, energies in J).
+    f_max_hz : dict, optional
+        Motion -> highest natural frequency (Hz), shown in the panel title.
     """
     fig, axes = plt.subplots(1, len(responses), figsize=(11, 3.2))
     axes = np.atleast_1d(axes)
@@ -282,12 +324,14 @@ def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, nco
     Parameters
     ----------
     panels : list of (title, dict)
-        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.energy.BuildUp`;
+        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.vibration.energy.BuildUp`;
         the even row's steady state normalises the panel, so the right-hand levels read as
         1 - reduction.
     rel_tol, min_revolutions
         The time axis runs to 1.3 times the slowest settling time (to ``rel_tol``) and at least
         ``min_revolutions`` revolutions; per-revolution points are marked when there are few.
+    ncols : int, default 3
+        Panels per row of the figure.
     """
     nrow = int(np.ceil(len(panels) / ncols))
     fig, axes = plt.subplots(nrow, ncols, figsize=(4.0 * ncols, 3.0 * nrow), squeeze=False)
