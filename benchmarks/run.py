@@ -66,7 +66,7 @@ def bench_chapter6():
     cost = {}
     for mode in ("lateral", "torsional", "axial"):
         cost[mode] = lsim_steady_state_cost(string, mode, even_row(20), 90.0)[0]
-    thesis_estimate = sum(ga_evals * cost[c.mode] * len(c.rpms) for c in cases)
+    thesis_estimate = sum(ga_evals * cost[c.motion] * len(c.rpms) for c in cases)
     print("== chapter 6 (issue 4): 24 optimisations, method='best', seed 0, 2 worker processes")
     print(f"wall time {wall:.1f} s (target <= 120 s); {evals:,} objective evaluations in all")
     print("one time-stepped (lsim) evaluation to 0.1 % at 90 rpm, 20 inserts: " +

@@ -36,17 +36,20 @@ def read_csv(path, **kwargs) -> pd.DataFrame:
 
 
 def table_path(table: str):
-    """The CSV of thesis table ``table`` (e.g. ``"6-1"``); ``ValueError`` if none."""
-    matches = sorted(paths.THESIS_DATA.glob(f"table_{table}_*.csv"))
+    """The CSV of thesis table ``table`` (e.g. ``"6-1"``, or a full stem such as ``"6-2-to-6-11_patterns"``);
+    ``ValueError`` if none."""
+    exact = paths.THESIS_DATA / f"table_{table}.csv"
+    matches = [exact] if exact.exists() else sorted(paths.THESIS_DATA.glob(f"table_{table}_*.csv"))
     if not matches:
         known = sorted(p.name.split("_")[1] for p in paths.THESIS_DATA.glob("table_*.csv"))
         raise ValueError(f"table = {table!r} is not transcribed; allowed: {known}")
     return matches[0]
 
 
-def load_table(table: str) -> pd.DataFrame:
-    """Thesis table ``table`` as a DataFrame, exactly as transcribed."""
-    return read_csv(table_path(table))
+def load_table(table: str, **kwargs) -> pd.DataFrame:
+    """Thesis table ``table`` (:func:`table_path`) as a DataFrame, exactly as transcribed; ``kwargs`` go to
+    :func:`read_csv` (e.g. ``dtype``)."""
+    return read_csv(table_path(table), **kwargs)
 
 
 def natural_frequencies(mode: str) -> pd.Series:

@@ -32,7 +32,7 @@ def explorer(thesis):
 
 
 def test_initial_numbers_are_energy_rms_of_the_thesis_row(thesis, explorer):
-    case = next(c for c in chapter6.cases() if (c.mode, c.n_inserts, c.pattern) == ("axial", 20, "150"))
+    case = next(c for c in chapter6.cases() if (c.motion, c.n_inserts, c.pattern) == ("axial", 20, "150"))
     a = chapter6.thesis_pattern(case)
     e = bitlab.energy_rms(thesis, "axial", a, 150.0, 0.01)
     e0 = bitlab.energy_rms(thesis, "axial", bitlab.even_row(20), 150.0, 0.01)

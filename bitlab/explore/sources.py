@@ -25,7 +25,7 @@ def pulse_available() -> bool:
 def thesis_case(mode: str, n: int, pattern: str):
     """The chapter-6 case of ``mode``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90")."""
     for c in chapter6.cases():
-        if (c.mode, c.n_inserts, c.pattern) == (mode, n, pattern):
+        if (c.motion, c.n_inserts, c.pattern) == (mode, n, pattern):
             return c
     raise ValueError(f"row = 'thesis' with n_inserts = {n}: the thesis (Tables 6-2..6-11) publishes rows of 6 and "
                      "20 inserts only; allowed: n_inserts 6 or 20")

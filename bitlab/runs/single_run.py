@@ -31,7 +31,7 @@ def thesis_case(params: dict):
         return None
     speeds = tuple(float(r) for r in params["rpm"])
     for case in c6.cases():
-        if case.mode == params["mode"] and case.n_inserts == params["n_inserts"] and case.rpms == speeds:
+        if case.motion == params["mode"] and case.n_inserts == params["n_inserts"] and case.rpms == speeds:
             return case
     return None
 

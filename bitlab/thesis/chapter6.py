@@ -19,8 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .. import paths
-from ..data import read_csv
+from ..data import load_table
 from ..fe.models import thesis_drillstring
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
@@ -29,7 +28,7 @@ from ..checks import check_int
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
 
-__all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimiser_histories", "reduction_of",
+__all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles", "optimiser_histories", "reduction_of",
            "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS", "thesis_cross_speed",
            "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
 
@@ -41,12 +40,21 @@ _TABLES = {("lateral", 6): "6-2", ("lateral", 20): "6-3", ("torsional", 6): "6-5
 
 @dataclass(frozen=True)
 class Case:
-    """One chapter-6 optimisation: ``pattern`` is "60", "90", "150" or "60-75-90"."""
+    """One chapter-6 optimisation: ``motion`` "lateral", "torsional" or "axial"; ``pattern`` "60", "90", "150"
+    or "60-75-90"."""
 
     table: str
-    mode: str
+    motion: str
     n_inserts: int
     pattern: str
+
+    @property
+    def mode(self) -> str:
+        """Deprecated name of :attr:`motion` (kept for one release; warns)."""
+        import warnings
+
+        warnings.warn("Case.mode is deprecated; use Case.motion", DeprecationWarning, stacklevel=2)
+        return self.motion
 
     @property
     def rpms(self) -> tuple:
@@ -57,7 +65,7 @@ class Case:
     def label(self) -> str:
         """Readable name, e.g. "axial, 20 inserts, 150 rpm"."""
         speed = "60/75/90 rpm" if self.pattern == "60-75-90" else f"{self.pattern} rpm"
-        return f"{self.mode}, {self.n_inserts} inserts, {speed}"
+        return f"{self.motion}, {self.n_inserts} inserts, {speed}"
 
 
 def cases() -> list:
@@ -73,16 +81,16 @@ def cases() -> list:
     return out
 
 
-def _read(name):
-    return read_csv(paths.THESIS_DATA / name, dtype={"pattern": str, "table": str})
+def _read(part):
+    return load_table(f"6-2-to-6-11_{part}", dtype={"pattern": str, "table": str})
 
 
 def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
     """Published angles (degrees) of ``case`` (or of its table's ``column``, e.g. "original")."""
-    df = _read("table_6-2-to-6-11_patterns.csv")
+    df = _read("patterns")
     col = column or case.pattern
     # the "original" column of Tables 6-10 and 6-11 is shared by the three modes (mode "all")
-    mode_ok = df["mode"].isin([case.mode, "all"])
+    mode_ok = df["mode"].isin([case.motion, "all"])
     sel = df[(df["table"] == case.table) & (df["pattern"] == col) & mode_ok].sort_values("insert")
     if len(sel) != case.n_inserts:
         raise ValueError(f"no published column {col!r} for {case}")
@@ -91,15 +99,15 @@ def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
 
 def thesis_reduction(case: Case) -> float:
     """The reduction (%) the thesis claims for ``case``."""
-    df = _read("table_6-2-to-6-11_reductions.csv")
-    sel = df[(df["table"] == case.table) & (df["mode"] == case.mode) & (df["pattern"] == case.pattern)]
+    df = _read("reductions")
+    sel = df[(df["table"] == case.table) & (df["mode"] == case.motion) & (df["pattern"] == case.pattern)]
     return float(sel["claimed_reduction_pct"].iloc[0])
 
 
 def thesis_cross_speed(case: Case) -> dict:
     """Published "Change in Total Absorbed Energy" (%) of the case's pattern at each listed speed."""
-    df = _read("table_6-2-to-6-11_cross_speed.csv")
-    sel = df[(df["table"] == case.table) & (df["mode"] == case.mode) & (df["pattern"] == case.pattern)]
+    df = _read("cross_speed")
+    sel = df[(df["table"] == case.table) & (df["mode"] == case.motion) & (df["pattern"] == case.pattern)]
     return {float(r): (None if pd.isna(v) else float(v)) for r, v in zip(sel["evaluated_rpm"], sel["change_pct"])}
 
 
@@ -153,7 +161,7 @@ def evaluate_pattern(case: Case, angles, string=None, cone_to_bit_ratio: float =
 
     :func:`reduction_of` with the case's mode, insert count and speeds (same parameters otherwise).
     """
-    return reduction_of(case.mode, case.n_inserts, case.rpms, angles, string, cone_to_bit_ratio, damping_ratio,
+    return reduction_of(case.motion, case.n_inserts, case.rpms, angles, string, cone_to_bit_ratio, damping_ratio,
                         baseline)
 
 
@@ -161,7 +169,7 @@ def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: 
                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
     """% change in RMS energy of ``angles`` against the even row at each speed."""
     string = string or thesis_drillstring()
-    return cross_speed_changes_pct(energy_model(string, case.mode, damping_ratio), angles, speeds, cone_to_bit_ratio)
+    return cross_speed_changes_pct(energy_model(string, case.motion, damping_ratio), angles, speeds, cone_to_bit_ratio)
 
 
 def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list=None) -> pd.DataFrame:
@@ -178,7 +186,7 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
     speeds : sequence of float
         Bit speeds the rows are applied at, rpm.
     optima : dict
-        {Case: RowOptimum} of bitlab's optima (:func:`optimise_cases`).
+        {Case: RowOptimum or angles (degrees)} of bitlab's optima (point impulse, the thesis's excitation).
     drillstring : Drillstring, optional
         The model (default :func:`bitlab.thesis_drillstring`).
     case_list : list of Case, optional
@@ -200,8 +208,8 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
     for c in chosen:
         pub = thesis_cross_speed(c)
         th = cross_speed_changes(c, thesis_pattern(c), speeds, string)
-        bl = optima[c].cross_speed(string, speeds)
-        col = f"optimised for {c.pattern} rpm" if c.pattern != "60-75-90" else c.mode
+        bl = cross_speed_changes(c, optimum_angles(optima[c]), speeds, string)
+        col = f"optimised for {c.pattern} rpm" if c.pattern != "60-75-90" else c.motion
         blocks[col] = pd.DataFrame({"thesis, published": [pub.get(s) for s in speeds],
                                     "thesis row (bitlab model)": [th[s] for s in speeds],
                                     "bitlab optimum": [bl[s] for s in speeds]},
@@ -211,7 +219,7 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
 
 def _run(args):
     case, method, seed, budget = args
-    res = optimise_row(thesis_drillstring(), case.mode, case.n_inserts, list(case.rpms), method=method,
+    res = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
                        seed=seed, budget=budget)
     return case, res
 
@@ -249,7 +257,7 @@ def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40,
     (``scipy.signal.lsim`` from rest, impulses on the nearest sample, RMS of the last revolution)."""
     from ..vibration.time_domain import rms_lsim
 
-    modal = thesis_drillstring().modal(case.mode)
+    modal = thesis_drillstring().modal(case.motion)
     e = np.mean([rms_lsim(modal, angles, r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0] for r in case.rpms])
     e0 = np.mean([rms_lsim(modal, even_row(case.n_inserts), r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0]
                   for r in case.rpms])
@@ -261,7 +269,7 @@ def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1,
     out = {}
     for method in methods:
         for seed in seeds:
-            r = optimise_row(thesis_drillstring(), case.mode, case.n_inserts, list(case.rpms), method=method,
+            r = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
                              seed=seed, budget=budget)
             ev = np.array([h[0] for h in r.history], dtype=float)
             best = np.array([h[1] for h in r.history])
@@ -269,15 +277,27 @@ def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1,
     return out
 
 
+def optimum_angles(optimum) -> np.ndarray:
+    """The angles (degrees) of an optimum given as a :class:`bitlab.RowOptimum` or as the angles themselves."""
+    return np.asarray(getattr(optimum, "angles_deg", optimum), dtype=float)
+
+
 def results_table(optima: dict) -> pd.DataFrame:
-    """One row per case: the thesis's claim, its pattern in bitlab's model, bitlab's optimum."""
+    """One row per case: the thesis's claim, its pattern in bitlab's model, bitlab's optimum (re-evaluated).
+
+    ``optima`` is {Case: RowOptimum or angles (degrees)}; every row is evaluated on the thesis model with
+    :func:`evaluate_pattern`, so a stored row gives the same number on any machine (to round-off).
+    Columns: table, mode, inserts, speeds, thesis claim (%), thesis pattern in bitlab (%), bitlab optimum (%),
+    optimum - thesis pattern, optimum - claim (rounded to 0.1; the column "mode" holds the motion).
+    """
     rows = []
     for case, res in optima.items():
         th = evaluate_pattern(case, thesis_pattern(case))
+        opt = evaluate_pattern(case, optimum_angles(res))
         claim = thesis_reduction(case)
-        rows.append({"table": case.table, "mode": case.mode, "inserts": case.n_inserts, "speeds": case.pattern,
+        rows.append({"table": case.table, "mode": case.motion, "inserts": case.n_inserts, "speeds": case.pattern,
                      "thesis claim (%)": claim, "thesis pattern in bitlab (%)": round(th, 1),
-                     "bitlab optimum (%)": round(res.reduction_pct, 1),
-                     "optimum - thesis pattern": round(res.reduction_pct - th, 1),
-                     "optimum - claim": round(res.reduction_pct - claim, 1)})
+                     "bitlab optimum (%)": round(opt, 1),
+                     "optimum - thesis pattern": round(opt - th, 1),
+                     "optimum - claim": round(opt - claim, 1)})
     return pd.DataFrame(rows)

@@ -180,7 +180,7 @@ def _drive_explorer(page, out, thesis):
     page.screenshot(path=str(out / "01-lab-explorer-initial.png"))
 
     # initial state: the thesis's Table 6-9 row, axial, 20 inserts, 150 rpm
-    case = next(c for c in chapter6.cases() if (c.mode, c.n_inserts, c.pattern) == ("axial", 20, "150"))
+    case = next(c for c in chapter6.cases() if (c.motion, c.n_inserts, c.pattern) == ("axial", 20, "150"))
     row = chapter6.thesis_pattern(case)
     e, e_text = _number(page, "energy")
     assert e == bitlab.energy_rms(thesis, "axial", row, 150.0) and e_text == f"{e:.6g}"
