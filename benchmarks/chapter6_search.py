@@ -50,6 +50,7 @@ def _parser():
         s.add_argument("--method", default="best")
         s.add_argument("--budget", default="normal")
         s.add_argument("--out", required=True)
+        s.add_argument("--checkpoint", default=None, help="CSV each finished run is appended to")
     sub.choices["converged"].add_argument("--elements", type=int, default=cv.CONVERGED_ELEMENTS)
     m = sub.add_parser("merge")
     m.add_argument("parts", nargs="+")
@@ -71,9 +72,10 @@ def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     cases = c6.cases()
     if a.cmd == "seeds":
-        t = se.seed_runs(cases[a.cases[0]:a.cases[1]], a.seeds, a.method, a.budget)
+        t = se.seed_runs(cases[a.cases[0]:a.cases[1]], a.seeds, a.method, a.budget, checkpoint=a.checkpoint)
     elif a.cmd == "converged":
-        t = cv.converged_runs(cases[a.cases[0]:a.cases[1]], a.seeds, a.method, a.elements, budget=a.budget)
+        t = cv.converged_runs(cases[a.cases[0]:a.cases[1]], a.seeds, a.method, a.elements, budget=a.budget,
+                             checkpoint=a.checkpoint)
     elif a.cmd == "merge":
         t = pd.concat([se.read_result(x) for x in a.parts], ignore_index=True)
     elif a.cmd == "best-known":

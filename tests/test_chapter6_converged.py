@@ -45,22 +45,31 @@ def test_five_way_table_evaluates_every_row_live():
     pat = c6.thesis_pattern(case)
     t = cv.five_way_table({case: pat}, {case: even_row(6)}, elements=32)
     row = t.loc[se.case_key(case)]
-    assert row["claim"] == 23.0 and row["thesis row, thesis model"] == pytest.approx(c6.evaluate_pattern(case, pat))
-    assert row["bitlab optimum, thesis model"] == row["thesis row, thesis model"]
-    assert row["bitlab optimum, converged model"] == pytest.approx(0.0, abs=1e-9)
+    assert row["claim (%)"] == 23.0 and row["thesis row, thesis model (%)"] == pytest.approx(c6.evaluate_pattern(case, pat))
+    assert row["bitlab optimum, thesis model (%)"] == row["thesis row, thesis model (%)"]
+    assert row["bitlab optimum, converged model (%)"] == pytest.approx(0.0, abs=1e-9)
     s = bitlab.thesis_drillstring(32)
     e = bitlab.energy_rms(s, "axial", pat, 150.0, pulse_s=bitlab.DEFAULT_PULSE_S, tolerance=1e-6)
     e0 = bitlab.energy_rms(s, "axial", even_row(6), 150.0, pulse_s=bitlab.DEFAULT_PULSE_S, tolerance=1e-6)
-    assert row["thesis row, converged model"] == pytest.approx(100 * (1 - e / e0), rel=1e-6)
+    assert row["thesis row, converged model (%)"] == pytest.approx(100 * (1 - e / e0), rel=1e-6)
+    # the passing frequency of 6 inserts at 150 rpm with the cone at twice the bit speed: 30 Hz
+    p = cv.passing_table(t, elements=32).loc[se.case_key(case)]
+    assert p["passing frequency (Hz)"] == pytest.approx(30.0)
+    d = bitlab.DEFAULT_PULSE_S
+    big = np.pi / d
+    w = 2 * np.pi * 30.0
+    assert p["pulse weight at it (-)"] == pytest.approx(abs(big**2 * np.cos(w * d / 2) / (big**2 - w**2)), rel=1e-12)
+    f = bitlab.thesis_drillstring(32).modal("axial").omega / (2 * np.pi)
+    assert p["nearest mode (Hz)"] == pytest.approx(f[np.argmin(abs(f - 30.0))])
 
 
 def test_motion_verdicts():
     idx = pd.MultiIndex.from_tuples([("6-2", "lateral", 6, "60"), ("6-2", "lateral", 6, "90"),
                                      ("6-8", "axial", 6, "60"), ("6-8", "axial", 6, "90")], names=se.KEY)
-    t = pd.DataFrame({"bitlab optimum, thesis model": [50.0, 40.0, 30.0, 20.0],
-                      "bitlab optimum, converged model": [10.0, 2.0, 1.0, 0.0]}, index=idx)
+    t = pd.DataFrame({"bitlab optimum, thesis model (%)": [50.0, 40.0, 30.0, 20.0],
+                      "bitlab optimum, converged model (%)": [10.0, 2.0, 1.0, 0.0]}, index=idx)
     v = cv.motion_verdicts(t)
-    assert v.loc["lateral", "median, converged model (%)"] == 6.0 and v.loc["lateral", "cases >= 5 %"] == 1
+    assert v.loc["lateral", "median, converged model (%)"] == 6.0 and v.loc["lateral", "cases at or above the threshold"] == 1
     assert bool(v.loc["lateral", "pays off"]) and not bool(v.loc["axial", "pays off"])
     assert v.loc["axial", "median, thesis model (%)"] == 25.0
 

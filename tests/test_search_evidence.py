@@ -75,6 +75,10 @@ def test_agreement_verdicts_are_computed_and_flip_when_a_value_moves():
     s2 = se.agreement_summary(moved, best).iloc[0]
     assert not s2["seeds agree within 0.5 pp"] and not s2["within 0.5 pp of best known"]
     assert not se.agreement_summary(_runs(), best, tolerance_pp=0.3).iloc[0]["seeds agree within 0.3 pp"]
+    side = t6.agreement_table(pd.concat([se.agreement_summary(moved, best),
+                                         se.agreement_summary(_runs().assign(method="vnd"), best)]))
+    assert side[("best", "spread (pp)")].iloc[0] == 0.6 and not side[("best", "both within tolerance")].iloc[0]
+    assert bool(side[("vnd", "both within tolerance")].iloc[0]) and side[("", "best known (%)")].iloc[0] == 40.45
     counts = t6.agreement_counts(se.agreement_summary(moved, best))
     assert counts.loc["best", "both"] == 0 and counts.loc["best", "worst spread (pp)"] == pytest.approx(0.6)
     with pytest.raises(ValueError, match="tolerance_pp"):
@@ -191,3 +195,13 @@ def test_optima_records_match_energy_rms(thesis):
     assert rec["energy_j"] == pytest.approx(bitlab.energy_rms(thesis, "lateral", a, 60.0), rel=1e-12)
     assert rec["reduction_pct"] == pytest.approx(c6.evaluate_pattern(case, a), rel=1e-9)
     assert (rec["mode"], rec["rpm"], rec["table"]) == ("lateral", [60.0], "6-2")
+
+
+def test_cross_speed_summary(thesis):
+    case = next(c for c in c6.cases() if c.table == "6-2" and c.pattern == "90")
+    pat = c6.thesis_pattern(case)
+    row = t6.cross_speed_summary({case: pat}).loc[case.label]
+    ref = 100 * (bitlab.energy_rms(thesis, "lateral", pat, 150.0)
+                 / bitlab.energy_rms(thesis, "lateral", even_row(6), 150.0) - 1)
+    assert row["at (rpm)"] == 150.0 and row["worst change at the table's speeds (%)"] == pytest.approx(ref, rel=1e-12)
+    assert round(ref, 1) == 70.7 and not row["lower at every speed"]

@@ -16,8 +16,8 @@ from ..vibration.excitation import even_row
 from . import chapter6 as c6
 from .search_evidence import TOLERANCE_PP, best_known_rows, case_key
 
-__all__ = ["KNIFE_EDGE_CASES", "TIME_STEPS_S", "agreement_counts", "baseline_table", "best_known_check",
-           "cone_ratio_summary", "decimal_columns", "discrepancy_table", "optima_records", "original_column_facts", "time_step_table"]
+__all__ = ["KNIFE_EDGE_CASES", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table", "best_known_check",
+           "cone_ratio_summary", "cross_speed_summary", "decimal_columns", "discrepancy_table", "optima_records", "original_column_facts", "time_step_table"]
 
 #: the cases whose time-stepped "matches" are tested for the step (motion, inserts, speeds): the three the
 #: 1 ms step seems to explain, then two the exact model already matches
@@ -75,13 +75,13 @@ def baseline_table() -> pd.DataFrame:
 def cone_ratio_summary(ratios=(2.0, 0.5)) -> pd.DataFrame:
     """Every published row under each reading of eq. 4-1: median |reduction - claim| (pp) and the rows that
     beat the even row, out of 24. Index: cone-to-bit ratio."""
-    out = {}
+    claim = np.array([c6.thesis_reduction(c) for c in c6.cases()])
+    rows = []
     for q in ratios:
         red = np.array([c6.evaluate_pattern(c, c6.thesis_pattern(c), cone_to_bit_ratio=q) for c in c6.cases()])
-        claim = np.array([c6.thesis_reduction(c) for c in c6.cases()])
-        out[q] = {"median |reduction - claim| (pp)": float(np.median(np.abs(red - claim))),
-                  "published rows beating the even row": int((red > 0).sum())}
-    return pd.DataFrame(out).T.rename_axis("cone-to-bit ratio")
+        rows.append({"cone-to-bit ratio": q, "median |reduction - claim| (pp)": float(np.median(np.abs(red - claim))),
+                     "published rows beating the even row": int((red > 0).sum())})
+    return pd.DataFrame(rows).set_index("cone-to-bit ratio")
 
 
 def discrepancy_table(results: pd.DataFrame, worst: int = 6, samples: int = 200) -> pd.DataFrame:
@@ -127,6 +127,22 @@ def time_step_table(case_keys=KNIFE_EDGE_CASES, steps_s=TIME_STEPS_S) -> pd.Data
         p = c6.thesis_pattern(c)
         rows.append({"case": c.label, "claim (%)": c6.thesis_reduction(c), "exact (%)": c6.evaluate_pattern(c, p)}
                     | {f"dt = {dt * 1e3:g} ms (%)": c6.time_stepped_reduction(c, p, dt) for dt in steps_s})
+    return pd.DataFrame(rows).set_index("case")
+
+
+def cross_speed_summary(optima: dict) -> pd.DataFrame:
+    """Each of bitlab's optima applied at its table's other speeds (thesis model): the largest change in RMS
+    energy against the even row there (%), and whether it lowers the energy at every speed of its table.
+
+    Index case label; columns "worst change at the table's speeds (%)", "at (rpm)", "lower at every speed".
+    """
+    rows = []
+    for c, a in optima.items():
+        speeds = c6.RANGE_SPEEDS if c.pattern == "60-75-90" else c6.SINGLE_SPEEDS
+        ch = c6.cross_speed_changes(c, c6.optimum_angles(a), speeds)
+        r = max(ch, key=ch.get)
+        rows.append({"case": c.label, "worst change at the table's speeds (%)": ch[r], "at (rpm)": r,
+                     "lower at every speed": all(v < 0 for v in ch.values())})
     return pd.DataFrame(rows).set_index("case")
 
 
@@ -180,6 +196,21 @@ def agreement_counts(summary: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) 
                          "both": g.apply(lambda s: int((s[a] & s[b]).sum())), "worst spread (pp)": g["spread (pp)"].max(),
                          "worst shortfall (pp)": g["worst shortfall (pp)"].max(),
                          "median time per run (s)": g["median time (s)"].median()})
+
+
+def agreement_table(summary: pd.DataFrame, methods=("best", "vnd")) -> pd.DataFrame:
+    """:func:`bitlab.thesis.search_evidence.agreement_summary` with the methods side by side: per case the
+    best-known reduction (%), then per method the seeds, the spread and the worst shortfall (pp, to 0.01) and
+    whether both verdicts hold."""
+    cols = [c for c in summary.columns if c.startswith("seeds agree") or c.startswith("within")]
+    blocks = {}
+    for m in methods:
+        s = summary.xs(m, level="method")
+        blocks[m] = pd.DataFrame({"seeds": s["seeds"], "spread (pp)": s["spread (pp)"].round(2),
+                                  "worst shortfall (pp)": s["worst shortfall (pp)"].round(2),
+                                  "both within tolerance": s[cols[0]] & s[cols[1]]})
+    best = summary.xs(methods[0], level="method")["best known (%)"]
+    return pd.concat({"": best.to_frame()} | blocks, axis=1)
 
 
 def optima_records(rows: dict, method: str = "best known", seed: int = 0) -> list:

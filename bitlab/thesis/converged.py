@@ -17,10 +17,10 @@ import pandas as pd
 from ..fe.models import thesis_drillstring
 from ..vibration.contact import DEFAULT_PULSE_S
 from .chapter6 import cases, evaluate_pattern, thesis_pattern, thesis_reduction
-from .search_evidence import KEY, case_key, one_run, parse_row
+from .search_evidence import KEY, append_row, case_key, one_run, parse_row
 
 __all__ = ["CONVERGED_ELEMENTS", "converged_drillstring", "converged_optima", "converged_runs", "converged_spread", "five_way_table",
-           "motion_verdicts", "time_ratio"]
+           "motion_verdicts", "passing_table", "time_ratio"]
 
 #: elements of the converged model (256 -> 512 moves the even row's energy and the optimum by < 1 %)
 CONVERGED_ELEMENTS = 256
@@ -32,7 +32,7 @@ def converged_drillstring(elements: int = CONVERGED_ELEMENTS):
 
 
 def converged_runs(case_list=None, seeds=(0, 1, 2), method: str = "best", elements: int = CONVERGED_ELEMENTS,
-                   pulse_s: float = DEFAULT_PULSE_S, budget: str = "normal") -> pd.DataFrame:
+                   pulse_s: float = DEFAULT_PULSE_S, budget: str = "normal", checkpoint=None) -> pd.DataFrame:
     """Optimise every case on the thesis model and on the converged model, seed by seed, interleaved.
 
     Parameters
@@ -47,6 +47,8 @@ def converged_runs(case_list=None, seeds=(0, 1, 2), method: str = "best", elemen
         Elements of the converged model.
     pulse_s : float
         Contact pulse of the converged model, s.
+    checkpoint : str or Path, optional
+        A CSV each finished run is appended to (seed by seed over all cases).
 
     Returns
     -------
@@ -56,10 +58,12 @@ def converged_runs(case_list=None, seeds=(0, 1, 2), method: str = "best", elemen
         under the same machine load.
     """
     rows = []
-    for c in list(case_list or cases()):
-        for s in seeds:
-            rows.append(one_run(c, method, int(s), budget, 16, 0.0) | {"model": "thesis"})
-            rows.append(one_run(c, method, int(s), budget, int(elements), float(pulse_s)) | {"model": "converged"})
+    for s in seeds:
+        for c in list(case_list or cases()):
+            for model, ne, p in (("thesis", 16, 0.0), ("converged", int(elements), float(pulse_s))):
+                rows.append(one_run(c, method, int(s), budget, ne, p) | {"model": model})
+                if checkpoint is not None:
+                    append_row(checkpoint, rows[-1])
     return pd.DataFrame(rows)
 
 
@@ -107,7 +111,8 @@ def five_way_table(thesis_optima: dict, converged: dict, elements: int = CONVERG
     thesis_optima : dict
         {Case: angles} of bitlab's optima on the thesis model (e.g. the best-known rows).
     converged : dict
-        {Case: angles} of bitlab's optima on the converged model (:func:`converged_optima`).
+        {Case: angles} of bitlab's optima on the converged model (:func:`converged_optima`); a case missing
+        from it gets NaN.
     elements : int
         Elements of the converged model.
     pulse_s : float
@@ -116,8 +121,8 @@ def five_way_table(thesis_optima: dict, converged: dict, elements: int = CONVERG
     Returns
     -------
     pandas.DataFrame
-        Index KEY; columns "claim", "thesis row, thesis model", "bitlab optimum, thesis model",
-        "thesis row, converged model", "bitlab optimum, converged model" (%).
+        Index KEY; columns "claim (%)", "thesis row, thesis model (%)", "bitlab optimum, thesis model (%)",
+        "thesis row, converged model (%)", "bitlab optimum, converged model (%)".
     """
     from ..vibration.energy import energy_model, reduction_pct
     from ..vibration.excitation import even_row
@@ -133,9 +138,44 @@ def five_way_table(thesis_optima: dict, converged: dict, elements: int = CONVERG
 
         p = thesis_pattern(c)
         rows.append(dict(zip(KEY, case_key(c))) | {
-            "claim": thesis_reduction(c), "thesis row, thesis model": evaluate_pattern(c, p),
-            "bitlab optimum, thesis model": evaluate_pattern(c, best),
-            "thesis row, converged model": conv(p), "bitlab optimum, converged model": conv(converged[c])})
+            "claim (%)": thesis_reduction(c), "thesis row, thesis model (%)": evaluate_pattern(c, p),
+            "bitlab optimum, thesis model (%)": evaluate_pattern(c, best),
+            "thesis row, converged model (%)": conv(p),
+            "bitlab optimum, converged model (%)": conv(converged[c]) if c in converged else np.nan})
+    return pd.DataFrame(rows).set_index(KEY)
+
+
+def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse_s: float = DEFAULT_PULSE_S,
+                  cone_to_bit_ratio: float = 2.0) -> pd.DataFrame:
+    """Why the converged model differs, per single-speed case of ``table`` (:func:`five_way_table`).
+
+    The even row excites only the harmonics of its insert-passing frequency f_p = N x cone speed; an uneven
+    row spreads the energy over all harmonics of the cone speed. Under the half-sine pulse a harmonic f is
+    weighted by the pulse spectrum |F(f)| (:func:`bitlab.vibration.pulse.half_sine_spectrum`, 1 at f = 0, its
+    first zero at 1.5 / pulse_s), so the even row's energy depends on |F(f_p)| and on how close f_p sits to a mode.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index KEY (single-speed cases); columns passing frequency (Hz), pulse weight |F| at it (-), nearest
+        mode of the converged model (Hz), its distance (%), and the two optima's reductions (%).
+    """
+    from ..vibration.pulse import half_sine_spectrum
+
+    string = converged_drillstring(elements)
+    freqs = {m: string.modal(m).omega / (2 * np.pi) for m in ("lateral", "torsional", "axial")}
+    rows = []
+    for key, r in table.iterrows():
+        if key[3] == "60-75-90":
+            continue
+        fp = key[2] * cone_to_bit_ratio * float(key[3]) / 60.0
+        f = freqs[key[1]]
+        near = float(f[np.argmin(np.abs(f - fp))])
+        rows.append(dict(zip(KEY, key)) | {
+            "passing frequency (Hz)": fp, "pulse weight at it (-)": float(half_sine_spectrum(2 * np.pi * fp, pulse_s)),
+            "nearest mode (Hz)": near, "distance to it (%)": 100.0 * (fp - near) / near,
+            "optimum, thesis model (%)": r["bitlab optimum, thesis model (%)"],
+            "optimum, converged model (%)": r["bitlab optimum, converged model (%)"]})
     return pd.DataFrame(rows).set_index(KEY)
 
 
@@ -143,13 +183,14 @@ def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFr
     """Per motion, from :func:`five_way_table`: does uneven spacing still pay off on the converged model?
 
     Columns: cases, median reduction of bitlab's optimum on the thesis model and on the converged model (%),
-    the largest converged reduction (%), cases whose converged optimum cuts the energy by at least
-    ``pays_off_pct`` %, and the verdict "pays off" (at least half of the motion's cases do).
+    the largest converged reduction (%), the threshold ``pays_off_pct`` (%), the cases whose converged optimum
+    cuts the energy by at least that much, and the verdict "pays off" (at least half of the motion's cases do).
     """
     g = table.groupby(level="motion", sort=False)
-    th, cv = "bitlab optimum, thesis model", "bitlab optimum, converged model"
+    th, cv = "bitlab optimum, thesis model (%)", "bitlab optimum, converged model (%)"
     out = pd.DataFrame({"cases": g.size(), "median, thesis model (%)": g[th].median(),
                         "median, converged model (%)": g[cv].median(), "max, converged model (%)": g[cv].max(),
-                        f"cases >= {pays_off_pct:g} %": g[cv].apply(lambda s: int((s >= pays_off_pct).sum()))})
-    out["pays off"] = out[f"cases >= {pays_off_pct:g} %"] >= out["cases"] / 2
+                        "cases at or above the threshold": g[cv].apply(lambda s: int((s >= pays_off_pct).sum()))})
+    out.insert(4, "threshold (%)", float(pays_off_pct))
+    out["pays off"] = out["cases at or above the threshold"] >= out["cases"] / 2
     return out

@@ -69,14 +69,13 @@ def comparison_runs(case_list, methods=("ga", "de", "polish", "best", "vnd"), se
 
 def final_values(table: pd.DataFrame) -> pd.DataFrame:
     """Per case and method of a :func:`comparison_runs` table: min, median and max over seeds of the final
-    reduction (%), the spread over seeds (pp), the median evaluations and the median wall time (s)."""
+    reduction (%), the spread over seeds (pp) and the median wall time (s)."""
     last = table.groupby(["case", "method", "seed"], sort=False).agg(
         final=("final_reduction_pct", "first"), seconds=("seconds", "first"),
         evaluations=("evaluations", "max")).reset_index()
     g = last.groupby(["case", "method"], sort=False)
     return pd.DataFrame({"min (%)": g["final"].min(), "median (%)": g["final"].median(), "max (%)": g["final"].max(),
-                         "spread (pp)": g["final"].max() - g["final"].min(),
-                         "median evaluations": g["evaluations"].median(), "median time (s)": g["seconds"].median()})
+                         "spread (pp)": g["final"].max() - g["final"].min(), "median time (s)": g["seconds"].median()})
 
 
 def ga_settings_table() -> pd.DataFrame:

@@ -32,7 +32,7 @@ from ..fe.models import thesis_drillstring
 from ..patterns.search import optimise_row
 from .chapter6 import Case, cases, evaluate_pattern
 
-__all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "best_known", "best_known_rows", "case_key",
+__all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
            "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "seed_runs",
            "write_result"]
 
@@ -124,8 +124,14 @@ def _run_job(job):
     return one_run(*job)
 
 
+def append_row(path, row: dict) -> None:
+    """Append one run (a dict) to the CSV ``path`` (header written when the file is new): a checkpoint."""
+    path = Path(path)
+    pd.DataFrame([row]).to_csv(path, mode="a", header=not path.exists(), index=False)
+
+
 def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str = "normal", workers: int = 1,
-              elements: int = 16, pulse_s: float = 0.0) -> pd.DataFrame:
+              elements: int = 16, pulse_s: float = 0.0, checkpoint=None) -> pd.DataFrame:
     """Optimise every case for every seed with :func:`bitlab.optimise_row`; one row per run.
 
     Parameters
@@ -142,6 +148,9 @@ def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str
         Elements of the thesis model (16: the thesis's mesh; else :func:`bitlab.thesis_drillstring` refined).
     pulse_s : float
         Contact pulse, s (0: the thesis's point impulse).
+    checkpoint : str or Path, optional
+        A CSV each finished run is appended to (seed by seed over all cases, so an interrupted study keeps
+        complete seeds); only with ``workers`` = 1.
 
     Returns
     -------
@@ -151,9 +160,13 @@ def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str
     """
     case_list = list(case_list or cases())
     check_int("elements", elements, lo=16)
-    jobs = [(c, method, check_int("seed", s, lo=0), budget, elements, float(pulse_s)) for c in case_list for s in seeds]
+    jobs = [(c, method, check_int("seed", s, lo=0), budget, elements, float(pulse_s)) for s in seeds for c in case_list]
     if check_int("workers", workers, lo=1) == 1:
-        rows = [one_run(*j) for j in jobs]
+        rows = []
+        for j in jobs:
+            rows.append(one_run(*j))
+            if checkpoint is not None:
+                append_row(checkpoint, rows[-1])
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             rows = list(pool.map(_run_job, jobs))
