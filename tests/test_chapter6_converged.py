@@ -71,6 +71,9 @@ def test_motion_verdicts():
     v = cv.motion_verdicts(t)
     assert v.loc["lateral", "median, converged model (%)"] == 6.0 and v.loc["lateral", "cases at or above the threshold"] == 1
     assert bool(v.loc["lateral", "pays off"]) and not bool(v.loc["axial", "pays off"])
+    assert "thesis rows worse than even, converged model" not in v
+    t["thesis row, converged model (%)"] = [-1.0, 2.0, -3.0, -0.5]
+    assert list(cv.motion_verdicts(t)["thesis rows worse than even, converged model"]) == [1, 2]
     assert v.loc["axial", "median, thesis model (%)"] == 25.0
 
 

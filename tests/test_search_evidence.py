@@ -205,3 +205,9 @@ def test_cross_speed_summary(thesis):
                  / bitlab.energy_rms(thesis, "lateral", even_row(6), 150.0) - 1)
     assert row["at (rpm)"] == 150.0 and row["worst change at the table's speeds (%)"] == pytest.approx(ref, rel=1e-12)
     assert round(ref, 1) == 70.7 and not row["lower at every speed"]
+
+
+def test_printed_column_table():
+    t = t6.printed_column_table()
+    assert t.loc["printed 'Original' column: the same column in Tables 6-3, 6-6, 6-9 and 6-11", "result"] == "True"
+    assert t.loc["printed with decimals: torsional, 6 inserts, 60/75/90 rpm", "result"] == "0, 60.02, 120, 180.08, 239.65, 299.59"

@@ -16,8 +16,9 @@ from ..vibration.excitation import even_row
 from . import chapter6 as c6
 from .search_evidence import TOLERANCE_PP, best_known_rows, case_key
 
-__all__ = ["KNIFE_EDGE_CASES", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table", "best_known_check",
-           "cone_ratio_summary", "cross_speed_summary", "decimal_columns", "discrepancy_table", "optima_records", "original_column_facts", "time_step_table"]
+__all__ = ["KNIFE_EDGE_CASES", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table",
+           "best_known_check", "cone_ratio_summary", "cross_speed_summary", "decimal_columns", "discrepancy_table",
+           "optima_records", "original_column_facts", "printed_column_table", "time_step_table"]
 
 #: the cases whose time-stepped "matches" are tested for the step (motion, inserts, speeds): the three the
 #: 1 ms step seems to explain, then two the exact model already matches
@@ -52,6 +53,13 @@ def decimal_columns() -> dict:
         if np.any(p != np.round(p)):
             out[c.label] = p
     return out
+
+
+def printed_column_table() -> pd.DataFrame:
+    """:func:`original_column_facts` and :func:`decimal_columns` as one table of text (index: the check)."""
+    rows = {f"printed 'Original' column: {k}": str(v) for k, v in original_column_facts().items()}
+    rows |= {f"printed with decimals: {k}": ", ".join(f"{a:g}" for a in v) for k, v in decimal_columns().items()}
+    return pd.DataFrame({"result": list(rows.values())}, index=pd.Index(list(rows), name="check"))
 
 
 def baseline_table() -> pd.DataFrame:

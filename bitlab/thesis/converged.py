@@ -184,7 +184,8 @@ def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFr
 
     Columns: cases, median reduction of bitlab's optimum on the thesis model and on the converged model (%),
     the largest converged reduction (%), the threshold ``pays_off_pct`` (%), the cases whose converged optimum
-    cuts the energy by at least that much, and the verdict "pays off" (at least half of the motion's cases do).
+    cuts the energy by at least that much, the verdict "pays off" (at least half of the motion's cases do) and,
+    if ``table`` has it, how many of the thesis's rows are worse than the even row on the converged model.
     """
     g = table.groupby(level="motion", sort=False)
     th, cv = "bitlab optimum, thesis model (%)", "bitlab optimum, converged model (%)"
@@ -193,4 +194,7 @@ def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFr
                         "cases at or above the threshold": g[cv].apply(lambda s: int((s >= pays_off_pct).sum()))})
     out.insert(4, "threshold (%)", float(pays_off_pct))
     out["pays off"] = out["cases at or above the threshold"] >= out["cases"] / 2
+    if "thesis row, converged model (%)" in table:
+        out["thesis rows worse than even, converged model"] = g["thesis row, converged model (%)"].apply(
+            lambda s: int((s < 0).sum()))
     return out
