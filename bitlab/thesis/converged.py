@@ -79,11 +79,11 @@ def converged_optima(runs: pd.DataFrame) -> dict:
 
 def converged_spread(runs: pd.DataFrame, model: str = "converged") -> pd.DataFrame:
     """Seed agreement of the ``model`` runs ("converged" or "thesis") of :func:`converged_runs`: per case (index
-    KEY) the seeds, min, max and spread (pp) of the reduction, the median evaluations and seconds per run."""
+    KEY) the seeds, min, max and spread (pp, to 0.01) of the reduction, the median evaluations and seconds per run."""
     g = runs[runs["model"] == model].groupby(KEY, sort=False)
     out = pd.DataFrame({"seeds": g["seed"].nunique(), "min (%)": g["reduction_pct"].min(),
                         "max (%)": g["reduction_pct"].max()})
-    out["spread (pp)"] = out["max (%)"] - out["min (%)"]
+    out["spread (pp)"] = (out["max (%)"] - out["min (%)"]).round(2)
     if "evaluations" in runs:
         out["median evaluations"] = g["evaluations"].median()
     out["median time (s)"] = g["seconds"].median()
