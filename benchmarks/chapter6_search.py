@@ -24,7 +24,9 @@ Run from the repository root, one BLAS thread, one core per command (the study i
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py compare --cases 0 10 \\
         --seeds 0 1 2 --out results/optimiser_comparison.csv
 
-``--cases FIRST LAST`` (0-based, chapter-6 order) limits ``seeds`` and ``converged`` to a slice.
+``--cases FIRST LAST`` (0-based, chapter-6 order) limits ``seeds`` and ``converged`` to a slice (the stored
+converged table was run as two slices, 0-12 and 12-24, in two processes, then merged); ``--checkpoint FILE``
+appends every finished run to FILE, seed by seed over the cases, so an interrupted study keeps complete seeds.
 """
 from __future__ import annotations
 

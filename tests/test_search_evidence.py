@@ -211,3 +211,16 @@ def test_printed_column_table():
     t = t6.printed_column_table()
     assert t.loc["printed 'Original' column: the same column in Tables 6-3, 6-6, 6-9 and 6-11", "result"] == "True"
     assert t.loc["printed with decimals: torsional, 6 inserts, 60/75/90 rpm", "result"] == "0, 60.02, 120, 180.08, 239.65, 299.59"
+
+
+def test_stored_verdict_flips_when_a_stored_value_is_perturbed():
+    runs, best = se.read_result("seed_agreement.csv"), se.read_result("best_known_rows.csv")
+    key = ("vnd", "6-2", "lateral", 6, "150")
+    ok = se.agreement_summary(runs, best).loc[key]
+    assert ok["seeds agree within 0.5 pp"] and ok["within 0.5 pp of best known"] and ok["seeds"] == 10
+    sel = ((runs["method"] == "vnd") & (runs["table"] == "6-2") & (runs["speeds"] == "150")).to_numpy()
+    moved = runs.copy()
+    moved.loc[np.flatnonzero(sel)[3], "reduction_pct"] -= 0.6
+    bad = se.agreement_summary(moved, best).loc[key]
+    assert not bad["seeds agree within 0.5 pp"] and not bad["within 0.5 pp of best known"]
+    assert bad["spread (pp)"] == pytest.approx(ok["spread (pp)"] + 0.6, abs=1e-6)
