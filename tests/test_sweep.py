@@ -131,7 +131,7 @@ def test_pure_python_sweep_records_failures():
 
 
 def test_sweep_kernels_use_encrypted_transport(nb, tmp_path):
-    """The kernels of a sweep run over CurveZMQ (no "running over TCP without encryption" warning)."""
+    """The kernels of a sweep talk over Unix sockets (no TCP port race, no "TCP without encryption" warning)."""
     import subprocess
     import sys
     code = ("import sys; from bitlab.runs import sweep; "

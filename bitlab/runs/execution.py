@@ -135,10 +135,26 @@ def pinned_environment(progress: bool = False) -> dict:
     return env
 
 
-def kernel_manager(kernel_name: str = "python3"):
-    """A Jupyter kernel manager with CurveZMQ transport encryption when available (else plain)."""
+def kernel_manager(kernel_name: str = "python3", ipc_dir=None):
+    """A Jupyter kernel manager: CurveZMQ-encrypted TCP when available (else plain TCP), or Unix sockets.
+
+    Parameters
+    ----------
+    kernel_name : str
+        The kernel spec.
+    ipc_dir : str or Path or None
+        A folder for the kernel's Unix-domain sockets (``transport="ipc"``): no TCP port is chosen at all,
+        so kernels started at the same moment by parallel sweep workers cannot race for one port (with TCP,
+        each picks a free port and binds it later; a second process can take it in between). None: TCP.
+
+    Returns
+    -------
+    jupyter_client.manager.KernelManager
+    """
     from jupyter_client.manager import KernelManager
 
+    if ipc_dir is not None:
+        return KernelManager(kernel_name=kernel_name, transport="ipc", ip=str(Path(ipc_dir) / "kernel"))
     try:
         return KernelManager(kernel_name=kernel_name, transport_encryption="auto")
     except Exception:  # older jupyter_client or pyzmq without curve: the plain manager

@@ -28,6 +28,8 @@ import itertools
 import json
 import os
 import pickle
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -197,7 +199,8 @@ def run_notebook(spec: RunSpec) -> dict:
     start, t0 = _dt.datetime.now(_dt.timezone.utc), time.time_ns()
     tmp_nb = run_dir / f".{nb.stem}.running.ipynb"
     status, error = "ok", None
-    km = kernel_manager("python3")          # CurveZMQ-encrypted kernel transport when available
+    ipc_dir = tempfile.mkdtemp(prefix="bitlab-kernel-")   # Unix sockets: no TCP port race between workers
+    km = kernel_manager("python3", ipc_dir=ipc_dir)
     try:
         papermill.execute_notebook(str(nb), str(tmp_nb), parameters=params, cwd=str(paths.NOTEBOOKS),
                                    kernel_name="python3", progress_bar=False, log_output=False, km=km)
@@ -208,6 +211,7 @@ def run_notebook(spec: RunSpec) -> dict:
     finally:
         if km.has_kernel:                   # papermill does not own a kernel manager it was given
             km.shutdown_kernel(now=False)
+        shutil.rmtree(ipc_dir, ignore_errors=True)
     if tmp_nb.exists():
         os.replace(tmp_nb, run_dir / nb.name)
     end = _dt.datetime.now(_dt.timezone.utc)
