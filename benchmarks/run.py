@@ -73,6 +73,23 @@ def bench_chapter6():
           ", ".join(f"{m} {t:.2f} s" for m, t in cost.items()))
     print(f"thesis-method estimate: {ga_evals} GA evaluations x that cost per speed, summed over the 24 cases = "
           f"{thesis_estimate / 3600:.1f} h; ratio to bitlab: {thesis_estimate / wall:,.0f} x")
+    bench_converged(cases, wall)
+
+
+def bench_converged(cases, wall_thesis: float):
+    """Issue 15: the same 24 optimisations on the converged model (reduced evaluation chosen automatically)."""
+    from bitlab.thesis import chapter6 as c6
+    from bitlab.thesis.converged import CONVERGED_ELEMENTS
+
+    t0 = time.perf_counter()
+    optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, elements=CONVERGED_ELEMENTS,
+                               pulse_s=bitlab.DEFAULT_PULSE_S)
+    wall = time.perf_counter() - t0
+    evals = sum(r.evaluations for r in optima.values())
+    print(f"== converged model (issue 15): the same 24 optimisations on {CONVERGED_ELEMENTS} elements under the "
+          f"{bitlab.DEFAULT_PULSE_S * 1e3:.1f} ms pulse (reduced evaluation, tolerance 1e-6), seed 0, 2 workers")
+    print(f"wall time {wall:.1f} s, {evals:,} evaluations; ratio to the thesis model above: {wall / wall_thesis:.2f} x "
+          f"(target <= 3 x)")
 
 
 def bench_sweep():
@@ -117,7 +134,7 @@ def bench_explore():
     from bitlab.explore import BearingCalculator, RowExplorer
 
     string = bitlab.thesis_drillstring()
-    ex = RowExplorer(string, mode="axial", n_inserts=20, rpm=150.0, row="thesis", case="150 rpm")
+    ex = RowExplorer(string, motion="axial", n_inserts=20, rpm=150.0, row="thesis", case="150 rpm")
     rng = np.random.default_rng(0)
 
     def timed(field, values, widget=ex):

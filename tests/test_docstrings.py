@@ -22,7 +22,7 @@ MODULES = ["bitlab"] + sorted(m.name for m in pkgutil.walk_packages(bitlab.__pat
 PENDING = {
     # bitlab/thesis/chapter6.py
     "bitlab.thesis.chapter6.cross_speed_changes", "bitlab.thesis.chapter6.evaluate_pattern",
-    "bitlab.thesis.chapter6.optimise_cases", "bitlab.thesis.chapter6.optimiser_histories",
+    "bitlab.thesis.chapter6.optimiser_histories",
     "bitlab.thesis.chapter6.rounding_spread", "bitlab.thesis.chapter6.thesis_pattern",
     "bitlab.thesis.chapter6.time_stepped_reduction",
     # helper A's new modules (branch nb06, not merged yet)

@@ -218,16 +218,39 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
 
 
 def _run(args):
-    case, method, seed, budget = args
-    res = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
-                       seed=seed, budget=budget)
+    case, method, seed, budget, elements, pulse_s = args
+    res = optimise_row(thesis_drillstring(elements), case.motion, case.n_inserts, list(case.rpms), method=method,
+                       seed=seed, budget=budget, pulse_s=pulse_s)
     return case, res
 
 
-def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers: int = 2, budget: str = "normal"):
-    """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}."""
+def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers: int = 2, budget: str = "normal",
+                   elements: int = 16, pulse_s: float = 0.0):
+    """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}.
+
+    Parameters
+    ----------
+    case_list : list of Case or None
+        The cases (default: all 24 of :func:`cases`).
+    method, budget : str
+        Of :func:`bitlab.optimise_row`.
+    seed : int
+        Seed of every optimisation.
+    workers : int
+        Worker processes (1: in this process).
+    elements : int
+        Elements of the thesis drillstring (16 = the thesis model; a multiple of 16).
+    pulse_s : float
+        Contact pulse duration, s (0 = the thesis's point impulse).
+
+    Returns
+    -------
+    dict
+        {Case: :class:`bitlab.RowOptimum`}.
+    """
     case_list = list(case_list or cases())
-    jobs = [(c, method, seed, budget) for c in case_list]
+    thesis_drillstring(elements)                       # a bad element count refused before any work
+    jobs = [(c, method, seed, budget, elements, pulse_s) for c in case_list]
     from ..progress import progress
     if workers <= 1:
         results = [_run(j) for j in progress(jobs, desc="chapter-6 optimisations", unit="case")]
