@@ -20,16 +20,16 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import scipy.signal
 
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
-from ..checks import check_int, check_positive, check_real, check_seed, renamed_keywords
+from ..checks import check_positive, check_real, check_seed, renamed_keywords
+from .spectra import order_spectrum, welch_psd
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record", "UNIFORM_REL_TOL",
            "UNIFORM_TOL", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
-           "welch_psd", "write_record"]
+           "welch_psd", "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
 
 #: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
 #: this fraction (plus the stamps' own printing resolution, see :func:`read_record`). A data-acquisition
@@ -301,39 +301,6 @@ def refusals(path, folder=None) -> dict:
 def rms(record: Record) -> float:
     """RMS of the signal about its mean."""
     return float(np.sqrt(np.mean((record.x - record.x.mean()) ** 2)))
-
-
-def welch_psd(record: Record, segment_s: float = 1.0):
-    """Welch power spectral density (unit^2/Hz) with Hann segments of ``segment_s`` seconds, 50 % overlap."""
-    n = min(len(record.x), int(round(check_positive("segment_s", segment_s) * record.fs)))
-    f, p = scipy.signal.welch(record.x, fs=record.fs, nperseg=n, detrend="constant")
-    return f, p
-
-
-def order_spectrum(record: Record, cone_rpm: float | None = None, max_order: int = 60):
-    """Amplitude spectrum against orders of cone rotation (order 1 = once per cone revolution).
-
-    Order tracking at the record's constant cone speed: the signal is resampled (linear
-    interpolation) at a whole number of samples per revolution over a whole number of
-    revolutions, so every integer order falls on an FFT bin. Returns (orders, single-sided peak
-    amplitude).
-    """
-    rpm = float(cone_rpm if cone_rpm is not None else record.meta.get("cone_rpm", "nan"))
-    check_positive("cone_rpm", rpm)
-    mo = check_int("max_order", max_order, lo=1)
-    f_rev = rpm / 60.0
-    n_rev = int(np.floor((record.t[-1] - record.t[0]) * f_rev))
-    if n_rev < 1:
-        raise ValueError("the record is shorter than one cone revolution")
-    per_rev = int(2 ** np.ceil(np.log2(4 * mo)))
-    n = n_rev * per_rev
-    t_angle = record.t[0] + np.arange(n) / (per_rev * f_rev)
-    x = np.interp(t_angle, record.t, record.x)
-    x = x - x.mean()
-    spec = np.abs(np.fft.rfft(x)) * 2 / n
-    orders = np.arange(spec.size) / n_rev
-    keep = orders <= mo
-    return orders[keep], spec[keep]
 
 
 @renamed_keywords(string="drillstring")

@@ -4,7 +4,8 @@
 page with a navigation bar (contents, previous, next), turns "notebook 06" in the text into a link,
 shows each figure as its SVG with the alt text of its caption, and adds an index (table of contents
 with runtimes), a figure list, a references page and a nomenclature page (``book/*.md``).
-:func:`check_site` then verifies that every internal link and image of the site resolves.
+:func:`check_site` then verifies that every internal link and image of the site resolves. The link rewriting
+(:func:`link_notebook_mentions`, re-exported here) lives in :mod:`bitlab.runs.links`.
 
 The figure list is also written to ``figures/README.md`` (``python -m bitlab.runs.book figures``), from
 the caption cells under each figure: a markdown cell whose paragraphs start with ``**Figure N.M**``
@@ -23,9 +24,10 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 from .. import paths
+from .links import link_notebook_mentions, notebook_files, number_to_file, site_links
 
 __all__ = ["BOOK_SOURCES", "reading_order", "notebook_title", "figure_index", "figures_readme",
-           "write_figures_readme", "link_notebook_mentions", "build", "check_site", "main"]
+           "write_figures_readme", "link_notebook_mentions", "build", "check_site", "main"]   # link_... from .links
 
 #: Markdown sources of the book's own pages (references, nomenclature).
 BOOK_SOURCES: Path = paths.ROOT / "book"
@@ -37,11 +39,6 @@ _FIG_ALT = re.compile(r"\*Alt text:\*\s*(?P<alt>.+?)\s*(?:\n\s*\n|\Z)", re.S)
 
 
 # ----------------------------------------------------------------------------------------- notebooks
-def _notebooks() -> list:
-    books = sorted(p for p in paths.NOTEBOOKS.glob("[0-9][0-9]*-*.ipynb") if p.name[:2].isdigit())
-    return books
-
-
 def _read(path: Path) -> dict:
     """A notebook as a dict with every ``source`` a single string."""
     nb = json.loads(Path(path).read_text())
@@ -84,33 +81,11 @@ def reading_order() -> list:
 
     runtimes = read_runtimes()
     out = []
-    for p in _notebooks():
+    for p in notebook_files():
         nb = _read(p)
         out.append({"file": p.name, "stem": p.stem, "number": p.name.split("-", 1)[0], "title": notebook_title(nb),
                     "sections": _header_field(nb, "Thesis sections"), "runtime_s": runtimes.get(p.stem)})
     return out
-
-
-def _number_to_file() -> dict:
-    return {p.name.split("-", 1)[0]: p.name for p in _notebooks()}
-
-
-_MENTION = re.compile(r"(?<![\[\w/`-])(?P<word>[Nn]otebooks?) (?P<num>\d\d[a-z]?)(?![\w\]-])")
-
-
-def link_notebook_mentions(markdown: str, target_suffix: str = ".ipynb", numbers: dict | None = None) -> str:
-    """Turn "notebook 06" in ``markdown`` into ``[notebook 06](06-....ipynb)`` (code spans and existing
-    links untouched)."""
-    numbers = numbers or _number_to_file()
-    parts = re.split(r"(```.*?```|`[^`\n]*`|\[[^\]]*\]\([^)]*\))", markdown, flags=re.S)
-    for i in range(0, len(parts), 2):
-        def repl(m):
-            f = numbers.get(m.group("num"))
-            if not f:
-                return m.group(0)
-            return f"[{m.group('word')} {m.group('num')}]({Path(f).stem}{target_suffix})"
-        parts[i] = _MENTION.sub(repl, parts[i])
-    return "".join(parts)
 
 
 # ------------------------------------------------------------------------------------------- figures
@@ -151,7 +126,7 @@ def _captions(nb: dict):
 def figure_index() -> list:
     """Every captioned figure of every notebook: figure number, file, notebook, cell, thesis figure, alt."""
     out = []
-    for p in _notebooks():
+    for p in notebook_files():
         for c in _captions(_read(p)):
             out.append(c | {"notebook": p.name})
     return out
@@ -209,20 +184,6 @@ def _insert_nav(page: str, nav: str) -> str:
     return re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + "\n" + nav, page, count=1)
 
 
-_PAGES = {"../README.md": "readme.html", "../book/references.md": "references.html",
-          "../book/nomenclature.md": "nomenclature.html"}
-
-
-def _site_links(text: str) -> str:
-    """Links written for the repository (notebooks, ``../figures/``, README, book pages) rewritten for the site."""
-    text = re.sub(r"(\(|href=\")((?:\.\./notebooks/|\./)?)(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb(#[^)\"]*)?",
-                  lambda m: f"{m.group(1)}{m.group(3)}.html{m.group(4) or ''}", text)
-    text = text.replace("](../figures/", "](figures/").replace('"../figures/', '"figures/')
-    for old, new in _PAGES.items():
-        text = text.replace(f"]({old})", f"]({new})").replace(f'href="{old}"', f'href="{new}"')
-    return text
-
-
 def _book_notebook(nb: dict, numbers: dict) -> dict:
     """A copy of ``nb`` prepared for the site: links to .html, figures as SVG files with alt text."""
     nb = copy.deepcopy(nb)
@@ -231,11 +192,11 @@ def _book_notebook(nb: dict, numbers: dict) -> dict:
         caps.setdefault(c["figure_cell"], []).append(c)
     for i, cell in enumerate(nb["cells"]):
         if cell["cell_type"] == "markdown":
-            cell["source"] = _site_links(link_notebook_mentions("".join(cell["source"]), ".html", numbers))
+            cell["source"] = site_links(link_notebook_mentions("".join(cell["source"]), ".html", numbers))
         for out in cell.get("outputs", []):
             for mime in ("text/html", "text/markdown"):
                 if mime in out.get("data", {}):
-                    out["data"][mime] = _site_links("".join(out["data"][mime]))
+                    out["data"][mime] = site_links("".join(out["data"][mime]))
         if cell["cell_type"] == "code" and i in caps:
             outs = [o for o in cell.get("outputs", []) if "image/png" not in o.get("data", {})]
             for c in caps[i]:
@@ -300,7 +261,7 @@ def build(out_dir=None, notebooks=None) -> Path:
     exporter = HTMLExporter(template_name="lab")
     exporter.exclude_input_prompt = True
     exporter.exclude_output_prompt = True
-    numbers = _number_to_file()
+    numbers = number_to_file()
     order = [o for o in reading_order() if not notebooks or o["file"] in notebooks]
     (out / "figures").mkdir(exist_ok=True)
     for f in sorted(paths.FIGURES.glob("*")):
