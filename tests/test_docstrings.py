@@ -33,33 +33,10 @@ PENDING = {
     "bitlab.thesis.converged.converged_spread", "bitlab.thesis.converged.motion_verdicts",
     "bitlab.thesis.converged.passing_table",
 }
-#: OVER_LENGTH: the section would push the module past the 400-line limit of tests/test_architecture.py
-#: (rating.py 379, rig/records.py 384, runs/book.py 399 lines); they get it when the module is split.
-OVER_LENGTH = {
-    # bitlab/bearings/rating.py: the standard-level ISO 281 / ISO 76 functions
-    "bitlab.bearings.rating.axial_roller_load_n", "bitlab.bearings.rating.dynamic_rating_n",
-    "bitlab.bearings.rating.equivalent_dynamic_load_n", "bitlab.bearings.rating.equivalent_static_load_n",
-    "bitlab.bearings.rating.life_mrev", "bitlab.bearings.rating.life_ratio",
-    "bitlab.bearings.rating.static_rating_n", "bitlab.bearings.rating.stribeck_radial_roller_load_n",
-    # bitlab/rig/records.py
-    "bitlab.rig.records.order_spectrum", "bitlab.rig.records.virtual_record", "bitlab.rig.records.welch_psd",
-    "bitlab.rig.records.write_record",
-    # bitlab/runs/book.py
-    "bitlab.runs.book.build", "bitlab.runs.book.link_notebook_mentions",
-    # methods: bitlab/bearings/rating.py (379 lines), bitlab/vibration/energy.py (389), bitlab/vibration/pulse.py (398)
-    "bitlab.bearings.rating.TaperedRollerBearing.contact_stress",
-    "bitlab.bearings.rating.TaperedRollerBearing.equivalent_dynamic_load_n",
-    "bitlab.bearings.rating.TaperedRollerBearing.equivalent_static_load_n",
-    "bitlab.bearings.rating.TaperedRollerBearing.life_hours", "bitlab.bearings.rating.TaperedRollerBearing.life_mrev",
-    "bitlab.bearings.rating.TaperedRollerBearing.static_safety_factor",
-    "bitlab.vibration.energy.PeriodicEnergy.build_up", "bitlab.vibration.energy.PeriodicEnergy.mean",
-    "bitlab.vibration.energy.PeriodicEnergy.mean_batch", "bitlab.vibration.energy.PeriodicEnergy.rms",
-    "bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient", "bitlab.vibration.energy.PeriodicEnergy.rms_batch",
-    "bitlab.vibration.energy.PeriodicEnergy.steady_curve",
-    "bitlab.vibration.pulse.PulseEnergy.mean", "bitlab.vibration.pulse.PulseEnergy.mean_batch",
-    "bitlab.vibration.pulse.PulseEnergy.rms", "bitlab.vibration.pulse.PulseEnergy.rms_and_gradient",
-    "bitlab.vibration.pulse.PulseEnergy.rms_batch",
-}
+#: OVER_LENGTH: the section would have pushed the module past the 400-line limit of tests/test_architecture.py;
+#: empty since the five modules were split (bearings/formulas, rig/spectra, runs/links, vibration/periodic,
+#: vibration/pulse_integrals). Keep it empty: split a module rather than add a name here.
+OVER_LENGTH: set = set()
 
 
 def public_objects(module_name):

@@ -80,6 +80,25 @@ def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rolle
     C_r = b_m f_c (i L_we cos alpha)^(7/9) Z^(3/4) D_we^(29/27), lengths in mm. With
     ``cos_alpha_in_length=False`` the cos(alpha) inside the length term is left out: Table 8-2
     prints it, but only its omission reproduces the lives of Table 8-5 (notebook 08).
+
+    Parameters
+    ----------
+    rows : int
+        Rows i, >= 1.
+    length_m : float
+        Roller effective length L_we (m), > 0; used in mm.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90).
+    rollers : int
+        Rollers per row Z, >= 1.
+    diameter_m : float
+        Roller diameter D_we (m), > 0; used in mm.
+    pitch_diameter_m : float
+        Pitch diameter D_pw (m), > 0; gamma = D_we cos(alpha) / D_pw (eq. 8-7).
+    b_m : float, default 1.1
+        ISO 281 rating factor, > 0.
+    cos_alpha_in_length : bool, default True
+        Keep cos(alpha) in the length term (Table 8-2); False reproduces Table 8-5.
     """
     i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     bm = check_positive("b_m", b_m)
@@ -89,7 +108,17 @@ def dynamic_rating_n(rows: int, length_m: float, contact_angle_deg: float, rolle
 
 def static_rating_n(rows: int, length_m: float, contact_angle_deg: float, rollers: int, diameter_m: float,
                     pitch_diameter_m: float) -> float:
-    """Basic static radial load rating, eq. (8-8) / ISO 76 (N): 44 (1 - gamma) i Z L_we D_we cos alpha."""
+    """Basic static radial load rating, eq. (8-8) / ISO 76 (N): 44 (1 - gamma) i Z L_we D_we cos alpha.
+
+    Parameters
+    ----------
+    rows, rollers : int
+        Rows i and rollers per row Z, >= 1.
+    length_m, diameter_m, pitch_diameter_m : float
+        Roller length L_we, roller diameter D_we and pitch diameter D_pw (m), > 0; used in mm.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90); gamma = D_we cos(alpha) / D_pw must lie in (0, 1).
+    """
     i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     if not 0.0 < gamma < 1.0:
         raise ValueError(f"gamma = D cos(alpha) / d_m = {gamma:.4g} is outside (0, 1)")
@@ -104,6 +133,13 @@ def equivalent_dynamic_load_n(radial_n: float, axial_n: float, contact_angle_deg
     """Dynamic equivalent load of a single-row tapered bearing, eq. (8-9) with Table 7-1 (N).
 
     e = 1.5 tan(alpha); F_a/F_r <= e: P = F_r; otherwise P = 0.4 F_r + 0.4 cot(alpha) F_a.
+
+    Parameters
+    ----------
+    radial_n, axial_n : float
+        Radial load F_r and axial load F_a (N), >= 0.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90).
     """
     fr, fa = _loads(radial_n, axial_n)
     a = np.deg2rad(check_contact_angle_deg("contact_angle_deg", contact_angle_deg))
@@ -116,14 +152,32 @@ def equivalent_dynamic_load_n(radial_n: float, axial_n: float, contact_angle_deg
 
 
 def equivalent_static_load_n(radial_n: float, axial_n: float, contact_angle_deg: float) -> float:
-    """Static equivalent load, Table 7-2 (N): max(F_r, 0.5 F_r + 0.22 cot(alpha) F_a)."""
+    """Static equivalent load, Table 7-2 (N): max(F_r, 0.5 F_r + 0.22 cot(alpha) F_a).
+
+    Parameters
+    ----------
+    radial_n, axial_n : float
+        Radial load F_r and axial load F_a (N), >= 0.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90).
+    """
     fr, fa = _loads(radial_n, axial_n)
     a = np.deg2rad(check_contact_angle_deg("contact_angle_deg", contact_angle_deg))
     return float(max(fr, 0.5 * fr + 0.22 / np.tan(a) * fa))
 
 
 def life_mrev(capacity_n: float, load_n: float, exponent: float = LIFE_EXPONENT_ROLLER) -> float:
-    """Basic rating life L10 = (C / P)^(10/3) in millions of revolutions (Table 8-2; eq. 8-5)."""
+    """Basic rating life L10 = (C / P)^(10/3) in millions of revolutions (Table 8-2; eq. 8-5).
+
+    Parameters
+    ----------
+    capacity_n : float
+        Basic dynamic load rating C (N), > 0.
+    load_n : float
+        Equivalent dynamic load P (N), >= 0 (0 gives an infinite life).
+    exponent : float, default 10/3
+        Life exponent (roller bearings, Table 8-2), > 0.
+    """
     c = check_positive("capacity_n", capacity_n)
     p = check_nonnegative("load_n", load_n)
     if p == 0:
@@ -132,12 +186,30 @@ def life_mrev(capacity_n: float, load_n: float, exponent: float = LIFE_EXPONENT_
 
 
 def life_ratio(load_1_n: float, load_2_n: float, exponent: float = LIFE_EXPONENT_ROLLER) -> float:
-    """Eq. (8-5): L1 / L2 = (Q2 / Q1)^n for two loads on the same bearing."""
+    """Eq. (8-5): L1 / L2 = (Q2 / Q1)^n for two loads on the same bearing.
+
+    Parameters
+    ----------
+    load_1_n, load_2_n : float
+        The two loads Q1, Q2 (N), > 0.
+    exponent : float, default 10/3
+        Life exponent n (not checked).
+    """
     return float((check_positive("load_2_n", load_2_n) / check_positive("load_1_n", load_1_n)) ** exponent)
 
 
 def stribeck_radial_roller_load_n(radial_n: float, rollers: int, contact_angle_deg: float) -> float:
-    """Largest roller load under a radial load (Stribeck), eq. (8-3): Q_max = 5 F_r / (Z cos alpha) (N)."""
+    """Largest roller load under a radial load (Stribeck), eq. (8-3): Q_max = 5 F_r / (Z cos alpha) (N).
+
+    Parameters
+    ----------
+    radial_n : float
+        Radial load F_r (N), >= 0.
+    rollers : int
+        Roller count Z, >= 1.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90).
+    """
     fr = check_nonnegative("radial_n", radial_n)
     z = check_int("rollers", rollers, lo=1)
     a = np.deg2rad(check_contact_angle_deg("contact_angle_deg", contact_angle_deg))
@@ -145,7 +217,17 @@ def stribeck_radial_roller_load_n(radial_n: float, rollers: int, contact_angle_d
 
 
 def axial_roller_load_n(axial_n: float, rollers: int, contact_angle_deg: float) -> float:
-    """Roller load under a pure axial load shared evenly, eq. (8-4): Q = F_a / (Z sin alpha) (N)."""
+    """Roller load under a pure axial load shared evenly, eq. (8-4): Q = F_a / (Z sin alpha) (N).
+
+    Parameters
+    ----------
+    axial_n : float
+        Axial load F_a (N), >= 0.
+    rollers : int
+        Roller count Z, >= 1.
+    contact_angle_deg : float
+        Contact angle alpha (degrees), in (0, 90).
+    """
     fa = check_nonnegative("axial_n", axial_n)
     z = check_int("rollers", rollers, lo=1)
     a = np.deg2rad(check_contact_angle_deg("contact_angle_deg", contact_angle_deg))

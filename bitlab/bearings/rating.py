@@ -219,15 +219,32 @@ class TaperedRollerBearing(Record):
                                self.rating_diameter_m, self.mean_diameter_m)
 
     def equivalent_dynamic_load_n(self, radial_n: float, axial_n: float) -> float:
-        """Dynamic equivalent load P, N, of radial and axial loads in N (eq. 8-9, Table 7-1)."""
+        """Dynamic equivalent load P, N, of radial and axial loads in N (eq. 8-9, Table 7-1).
+
+        Parameters
+        ----------
+        radial_n, axial_n : float
+            Radial and axial loads on the bearing (N), >= 0.
+        """
         return equivalent_dynamic_load_n(radial_n, axial_n, self.contact_angle_deg)
 
     def equivalent_static_load_n(self, radial_n: float, axial_n: float) -> float:
-        """Static equivalent load P_0, N, of radial and axial loads in N (Table 7-2)."""
+        """Static equivalent load P_0, N, of radial and axial loads in N (Table 7-2).
+
+        Parameters
+        ----------
+        radial_n, axial_n : float
+            Radial and axial loads on the bearing (N), >= 0.
+        """
         return equivalent_static_load_n(radial_n, axial_n, self.contact_angle_deg)
 
     def life_mrev(self, radial_n: float, axial_n: float) -> float:
         """L10 life (million revolutions of the cone) under the given loads (N), eq. 8-5 with eq. 8-9.
+
+        Parameters
+        ----------
+        radial_n, axial_n : float
+            Radial and axial loads on the bearing (N), >= 0.
 
         Examples
         --------
@@ -240,12 +257,28 @@ class TaperedRollerBearing(Record):
 
     def life_hours(self, radial_n: float, axial_n: float, bit_rpm: float,
                    cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """L10 life in hours at a bit speed; the cone turns ``cone_to_bit_ratio`` times per bit revolution."""
+        """L10 life in hours at a bit speed; the cone turns ``cone_to_bit_ratio`` times per bit revolution.
+
+        Parameters
+        ----------
+        radial_n, axial_n : float
+            Radial and axial loads on the bearing (N), >= 0.
+        bit_rpm : float
+            Bit speed (rpm = rev/min), > 0.
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution, > 0.
+        """
         rpm = check_positive("bit_rpm", bit_rpm) * check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         return self.life_mrev(radial_n, axial_n) * 1e6 / (60.0 * rpm)
 
     def static_safety_factor(self, radial_n: float, axial_n: float) -> float:
-        """S_0 = C_0 / P_0."""
+        """S_0 = C_0 / P_0.
+
+        Parameters
+        ----------
+        radial_n, axial_n : float
+            Radial and axial loads on the bearing (N), >= 0.
+        """
         p0 = self.equivalent_static_load_n(radial_n, axial_n)
         return float("inf") if p0 == 0 else self.static_capacity_n() / p0
 
@@ -257,6 +290,13 @@ class TaperedRollerBearing(Record):
         """Hertz contact of the most loaded roller on the inner or outer raceway.
 
         Equivalent radius: R = D (1 - gamma) / 2 on the inner and D (1 + gamma) / 2 on the outer raceway.
+
+        Parameters
+        ----------
+        roller_load_n : float
+            Load on the most loaded roller Q (N), >= 0 (e.g. :meth:`max_roller_load_n`).
+        raceway : {"inner", "outer"}, default "inner"
+            Raceway the roller presses on.
         """
         check_choice("raceway", raceway, ("inner", "outer"))
         D = self.rating_diameter_m

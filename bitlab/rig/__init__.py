@@ -1,1 +1,2 @@
-"""Floor 3: the test rig of chapter 10: test plan (:mod:`.plan`) and record checking and spectra (:mod:`.records`)."""
+"""Floor 3: the test rig of chapter 10: test plan (:mod:`.plan`), record checking (:mod:`.records`) and spectra
+(:mod:`.spectra`)."""

@@ -1,4 +1,5 @@
-"""Vibration records of the rig: reading and checking them, and the spectra that compare rows.
+"""Vibration records of the rig: reading and checking them (the spectra that compare rows, :func:`welch_psd` and
+:func:`order_spectrum`, are in :mod:`bitlab.rig.spectra`, re-exported here).
 
 A record is a CSV with a header of ``# key: value`` metadata lines (``units`` for each column,
 ``cone_rpm``, ``source``) followed by a ``time,<signal>`` header row and the samples. The file
@@ -218,6 +219,17 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
 
     Time stamps are written with 17 significant digits, so they read back bit for bit and the
     sampling check holds at any rate; the signal with 10. Non-finite samples are refused.
+
+    Parameters
+    ----------
+    path : str or path
+        Output file.
+    t, x : array_like
+        Time stamps (s) and samples, finite, 1-D of equal length.
+    name, unit : str
+        Signal column name and its unit (non-empty, no ',', '=' or newline).
+    meta : dict
+        Further ``# key: value`` metadata (e.g. ``cone_rpm``, ``source``).
     """
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
@@ -314,6 +326,29 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     ``noise_rms`` from ``numpy.random.default_rng(seed)``. Returns (t, acceleration).
     ``drillstring`` is the structure struck (default :func:`bitlab.rig.plan.rig_structure`); the old
     keyword ``string=`` still works for one release with a ``DeprecationWarning``.
+
+    Parameters
+    ----------
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    cone_rpm : float
+        The cone's own speed (rpm = rev/min), > 0.
+    duration_s : float, default 8
+        Record length (s), > 0.
+    fs : float, default 5000
+        Sampling rate (Hz), > 0.
+    noise_rms : float, default 0
+        RMS of the Gaussian sensor noise (m/s^2), >= 0.
+    seed : int, default 0
+        Seed of the noise.
+    drillstring : Drillstring, optional
+        Structure struck; default :func:`bitlab.rig.plan.rig_structure` (old keyword ``string``).
+    damping : float or DampingModel, default 0.02
+        Modal damping ratio or model.
+    impulse_ns : float, default 1
+        Impulse of each insert strike (N s).
+    settle_s : float, default 2
+        Running time before the record starts (s).
     """
     from .plan import rig_structure
 

@@ -15,7 +15,15 @@ __all__ = ["order_spectrum", "welch_psd"]
 
 
 def welch_psd(record, segment_s: float = 1.0):
-    """Welch power spectral density (unit^2/Hz) with Hann segments of ``segment_s`` seconds, 50 % overlap."""
+    """Welch power spectral density (unit^2/Hz) with Hann segments of ``segment_s`` seconds, 50 % overlap.
+
+    Parameters
+    ----------
+    record : Record
+        The record.
+    segment_s : float, default 1
+        Hann segment length (s), > 0 (at most the record).
+    """
     n = min(len(record.x), int(round(check_positive("segment_s", segment_s) * record.fs)))
     f, p = scipy.signal.welch(record.x, fs=record.fs, nperseg=n, detrend="constant")
     return f, p
@@ -28,6 +36,15 @@ def order_spectrum(record, cone_rpm: float | None = None, max_order: int = 60):
     interpolation) at a whole number of samples per revolution over a whole number of
     revolutions, so every integer order falls on an FFT bin. Returns (orders, single-sided peak
     amplitude).
+
+    Parameters
+    ----------
+    record : Record
+        The record (t in s).
+    cone_rpm : float, optional
+        Cone speed (rpm = rev/min), > 0; default the record's ``cone_rpm`` metadata.
+    max_order : int, default 60
+        Highest order kept, >= 1.
     """
     rpm = float(cone_rpm if cone_rpm is not None else record.meta.get("cone_rpm", "nan"))
     check_positive("cone_rpm", rpm)

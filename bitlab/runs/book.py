@@ -252,6 +252,13 @@ def build(out_dir=None, notebooks=None) -> Path:
 
     ``notebooks``: optional subset of notebook file names (all by default). Nothing is executed: the
     pages show the stored outputs, which nbval keeps equal to a fresh run.
+
+    Parameters
+    ----------
+    out_dir : str or path, optional
+        Output folder (created); default ``build/html``.
+    notebooks : list of str, optional
+        Notebook file names to build; default all.
     """
     from nbconvert import HTMLExporter
     import nbformat

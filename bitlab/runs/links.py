@@ -27,7 +27,17 @@ _MENTION = re.compile(r"(?<![\[\w/`-])(?P<word>[Nn]otebooks?) (?P<num>\d\d[a-z]?
 
 def link_notebook_mentions(markdown: str, target_suffix: str = ".ipynb", numbers: dict | None = None) -> str:
     """Turn "notebook 06" in ``markdown`` into ``[notebook 06](06-....ipynb)`` (code spans and existing
-    links untouched)."""
+    links untouched).
+
+    Parameters
+    ----------
+    markdown : str
+        Markdown text.
+    target_suffix : str, default ".ipynb"
+        Suffix of the link target (".html" for the built site).
+    numbers : dict, optional
+        Notebook number -> file name; default the notebooks in ``notebooks/``.
+    """
     numbers = numbers or number_to_file()
     parts = re.split(r"(```.*?```|`[^`\n]*`|\[[^\]]*\]\([^)]*\))", markdown, flags=re.S)
     for i in range(0, len(parts), 2):

@@ -153,6 +153,15 @@ class PeriodicEnergy:
         Rows must be sorted ascending. The gradient is the adjoint of the phasor
         recursion (backward pass through z_k = z_{k-1} w_{k-1} + dz and the periodic
         start z_0 = dz S / D), so it costs about two evaluations whatever N is.
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
         """
         p = np.atleast_2d(np.asarray(patterns_deg, dtype=float))
         period = cone_period_s(rpm, cone_to_bit_ratio)
@@ -198,7 +207,19 @@ class PeriodicEnergy:
 
     def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                   *, validate: bool = True) -> np.ndarray:
-        """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N))."""
+        """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N)).
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        validate : bool, default True
+            Check the rows (False: only sort them).
+        """
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
         z, w, _ = self._states(p, period)
         _, i2 = self._integrals(z, w, need_mean=False)
@@ -206,24 +227,68 @@ class PeriodicEnergy:
 
     def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                    *, validate: bool = True) -> np.ndarray:
-        """Steady-state mean total energy over a revolution (J), per row."""
+        """Steady-state mean total energy over a revolution (J), per row.
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        validate : bool, default True
+            Check the rows (False: only sort them).
+        """
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
         z, w, _ = self._states(p, period)
         i1, _ = self._integrals(z, w)
         return i1.sum(axis=1) / period
 
     def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady-state RMS of total energy for one row (J)."""
+        """Steady-state RMS of total energy for one row (J).
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         return float(self.rms_batch(np.asarray(angles_deg, dtype=float)[None, :], rpm, cone_to_bit_ratio)[0])
 
     def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady-state mean total energy for one row (J)."""
+        """Steady-state mean total energy for one row (J).
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         return float(self.mean_batch(np.asarray(angles_deg, dtype=float)[None, :], rpm, cone_to_bit_ratio)[0])
 
     # ------------------------------------------------------------- curves
     def steady_curve(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      samples: int = 2000) -> EnergyCurve:
-        """E(t) over one steady-state revolution, starting at the first impulse, sampled exactly."""
+        """E(t) over one steady-state revolution, starting at the first impulse, sampled exactly.
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        samples : int, default 2000
+            Samples over the revolution, >= 2.
+        """
         check_int("samples", samples, lo=2)
         a = validate_row(angles_deg, 0.0)[None, :]
         period = cone_period_s(rpm, cone_to_bit_ratio)
@@ -244,6 +309,17 @@ class PeriodicEnergy:
         superposition the response from rest is the steady state minus the free decay
         of the steady state's phasor just before the first impulse, so every
         revolution is closed-form too.
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        revolutions : int, default 200
+            Cone revolutions from rest.
         """
         r_count = check_int("revolutions", revolutions, lo=1, hi=100000)
         a = validate_row(angles_deg, 0.0)[None, :]

@@ -178,7 +178,19 @@ class PulseEnergy(PulseSegmentIntegrals):
 
     def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                   *, validate: bool = True) -> np.ndarray:
-        """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N))."""
+        """Steady-state RMS of total energy (J) for each row of ``patterns_deg`` (shape (B, N)).
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        validate : bool, default True
+            Check the rows (False: only sort them).
+        """
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
         out = np.empty(p.shape[0])
         step = self._chunk(p.shape[1])
@@ -191,7 +203,19 @@ class PulseEnergy(PulseSegmentIntegrals):
 
     def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                    *, validate: bool = True) -> np.ndarray:
-        """Steady-state mean total energy over a revolution (J), per row."""
+        """Steady-state mean total energy over a revolution (J), per row.
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        validate : bool, default True
+            Check the rows (False: only sort them).
+        """
         p, period = self._prepare(patterns_deg, rpm, cone_to_bit_ratio, validate)
         times, tau, perm, active, delta, start = pulse_events(p, period, self.pulse_s)
         S = np.where(active, np.exp(1j * self.big_omega * delta), 0.0).sum(axis=2)
@@ -203,17 +227,46 @@ class PulseEnergy(PulseSegmentIntegrals):
         return i1.reshape(tau.shape).sum(axis=1) / period
 
     def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady-state RMS of total energy for one row (J)."""
+        """Steady-state RMS of total energy for one row (J).
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         return float(self.rms_batch(validate_row(angles_deg, 0.0)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-        """Steady-state mean total energy for one row (J)."""
+        """Steady-state mean total energy for one row (J).
+
+        Parameters
+        ----------
+        angles_deg : array_like, shape (N,)
+            Insert angles of one row (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
+        """
         return float(self.mean_batch(validate_row(angles_deg, 0.0)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def rms_and_gradient(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
         """Steady RMS (B,) and its exact gradient with respect to every angle (B, N), J per degree.
 
         Rows must be sorted ascending (the optimisers' rows are).
+
+        Parameters
+        ----------
+        patterns_deg : array_like, shape (B, N)
+            Rows of insert angles (degrees).
+        rpm : float
+            Bit speed (rpm = rev/min).
+        cone_to_bit_ratio : float, default 2
+            Cone revolutions per bit revolution.
         """
         p = np.atleast_2d(np.asarray(patterns_deg, dtype=float))
         period = cone_period_s(rpm, cone_to_bit_ratio)
