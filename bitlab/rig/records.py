@@ -1,4 +1,5 @@
-"""Vibration records of the rig: reading and checking them, and the spectra that compare rows.
+"""Vibration records of the rig: reading and checking them (the spectra that compare rows, :func:`welch_psd` and
+:func:`order_spectrum`, are in :mod:`bitlab.rig.spectra`, re-exported here).
 
 A record is a CSV with a header of ``# key: value`` metadata lines (``units`` for each column,
 ``cone_rpm``, ``source``) followed by a ``time,<signal>`` header row and the samples. The file
@@ -20,16 +21,16 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import scipy.signal
 
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
-from ..checks import check_int, check_positive, check_real, check_seed, renamed_keywords
+from ..checks import check_positive, check_real, check_seed, renamed_keywords
+from .spectra import order_spectrum, welch_psd
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record", "UNIFORM_REL_TOL",
            "UNIFORM_TOL", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
-           "welch_psd", "write_record"]
+           "welch_psd", "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
 
 #: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
 #: this fraction (plus the stamps' own printing resolution, see :func:`read_record`). A data-acquisition
@@ -218,6 +219,17 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
 
     Time stamps are written with 17 significant digits, so they read back bit for bit and the
     sampling check holds at any rate; the signal with 10. Non-finite samples are refused.
+
+    Parameters
+    ----------
+    path : str or path
+        Output file.
+    t, x : array_like
+        Time stamps (s) and samples, finite, 1-D of equal length.
+    name, unit : str
+        Signal column name and its unit (non-empty, no ',', '=' or newline).
+    meta : dict
+        Further ``# key: value`` metadata (e.g. ``cone_rpm``, ``source``).
     """
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
@@ -303,39 +315,6 @@ def rms(record: Record) -> float:
     return float(np.sqrt(np.mean((record.x - record.x.mean()) ** 2)))
 
 
-def welch_psd(record: Record, segment_s: float = 1.0):
-    """Welch power spectral density (unit^2/Hz) with Hann segments of ``segment_s`` seconds, 50 % overlap."""
-    n = min(len(record.x), int(round(check_positive("segment_s", segment_s) * record.fs)))
-    f, p = scipy.signal.welch(record.x, fs=record.fs, nperseg=n, detrend="constant")
-    return f, p
-
-
-def order_spectrum(record: Record, cone_rpm: float | None = None, max_order: int = 60):
-    """Amplitude spectrum against orders of cone rotation (order 1 = once per cone revolution).
-
-    Order tracking at the record's constant cone speed: the signal is resampled (linear
-    interpolation) at a whole number of samples per revolution over a whole number of
-    revolutions, so every integer order falls on an FFT bin. Returns (orders, single-sided peak
-    amplitude).
-    """
-    rpm = float(cone_rpm if cone_rpm is not None else record.meta.get("cone_rpm", "nan"))
-    check_positive("cone_rpm", rpm)
-    mo = check_int("max_order", max_order, lo=1)
-    f_rev = rpm / 60.0
-    n_rev = int(np.floor((record.t[-1] - record.t[0]) * f_rev))
-    if n_rev < 1:
-        raise ValueError("the record is shorter than one cone revolution")
-    per_rev = int(2 ** np.ceil(np.log2(4 * mo)))
-    n = n_rev * per_rev
-    t_angle = record.t[0] + np.arange(n) / (per_rev * f_rev)
-    x = np.interp(t_angle, record.t, record.x)
-    x = x - x.mean()
-    spec = np.abs(np.fft.rfft(x)) * 2 / n
-    orders = np.arange(spec.size) / n_rev
-    keep = orders <= mo
-    return orders[keep], spec[keep]
-
-
 @renamed_keywords(string="drillstring")
 def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: float = 5000.0,
                    noise_rms: float = 0.0, seed: int = 0, drillstring=None, damping=0.02, impulse_ns: float = 1.0,
@@ -347,6 +326,29 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     ``noise_rms`` from ``numpy.random.default_rng(seed)``. Returns (t, acceleration).
     ``drillstring`` is the structure struck (default :func:`bitlab.rig.plan.rig_structure`); the old
     keyword ``string=`` still works for one release with a ``DeprecationWarning``.
+
+    Parameters
+    ----------
+    angles_deg : array_like
+        Insert angles of the row (degrees).
+    cone_rpm : float
+        The cone's own speed (rpm = rev/min), > 0.
+    duration_s : float, default 8
+        Record length (s), > 0.
+    fs : float, default 5000
+        Sampling rate (Hz), > 0.
+    noise_rms : float, default 0
+        RMS of the Gaussian sensor noise (m/s^2), >= 0.
+    seed : int, default 0
+        Seed of the noise.
+    drillstring : Drillstring, optional
+        Structure struck; default :func:`bitlab.rig.plan.rig_structure` (old keyword ``string``).
+    damping : float or DampingModel, default 0.02
+        Modal damping ratio or model.
+    impulse_ns : float, default 1
+        Impulse of each insert strike (N s).
+    settle_s : float, default 2
+        Running time before the record starts (s).
     """
     from .plan import rig_structure
 
