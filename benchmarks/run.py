@@ -77,19 +77,36 @@ def bench_chapter6():
 
 
 def bench_converged(cases, wall_thesis: float):
-    """Issue 15: the same 24 optimisations on the converged model (reduced evaluation chosen automatically)."""
+    """Issue 15: the same 24 optimisations under the contact pulse, on 16 elements and on the converged model
+    (the reduced evaluation chosen automatically), at the default tolerance and at a looser search tolerance."""
     from bitlab.thesis import chapter6 as c6
     from bitlab.thesis.converged import CONVERGED_ELEMENTS
 
-    t0 = time.perf_counter()
-    optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, elements=CONVERGED_ELEMENTS,
-                               pulse_s=bitlab.DEFAULT_PULSE_S)
-    wall = time.perf_counter() - t0
-    evals = sum(r.evaluations for r in optima.values())
-    print(f"== converged model (issue 15): the same 24 optimisations on {CONVERGED_ELEMENTS} elements under the "
-          f"{bitlab.DEFAULT_PULSE_S * 1e3:.1f} ms pulse (reduced evaluation, tolerance 1e-6), seed 0, 2 workers")
-    print(f"wall time {wall:.1f} s, {evals:,} evaluations; ratio to the thesis model above: {wall / wall_thesis:.2f} x "
-          f"(target <= 3 x)")
+    d = bitlab.DEFAULT_PULSE_S
+    runs = {}
+    for label, ne, tol in (("16 elements, pulse", 16, 1e-6), (f"{CONVERGED_ELEMENTS} elements, tolerance 1e-6",
+                           CONVERGED_ELEMENTS, 1e-6), (f"{CONVERGED_ELEMENTS} elements, tolerance 1e-4",
+                           CONVERGED_ELEMENTS, 1e-4)):
+        t0 = time.perf_counter()
+        optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, elements=ne, pulse_s=d, tolerance=tol)
+        runs[label] = (time.perf_counter() - t0, optima)
+    print(f"== converged model (issue 15): the same 24 optimisations under the {d * 1e3:.1f} ms pulse, seed 0, "
+          f"2 workers (thesis model, point impulse: {wall_thesis:.1f} s)")
+    base = runs["16 elements, pulse"][0]
+    for label, (wall, optima) in runs.items():
+        evals = sum(r.evaluations for r in optima.values())
+        print(f"{label:32s} wall {wall:6.1f} s, {evals:,} evaluations; x {wall / wall_thesis:.2f} the thesis model, "
+              f"x {wall / base:.2f} the 16-element pulse model")
+    strict, loose = (runs[k][1] for k in list(runs)[1:])
+    from bitlab.patterns.objective import RowObjective
+    s = bitlab.thesis_drillstring(CONVERGED_ELEMENTS)
+    gap = 0.0
+    for c in cases:
+        obj = RowObjective(s, c.motion, c.n_inserts, list(c.rpms), pulse_s=d, tolerance=1e-6)
+        exact = 100.0 * (1.0 - obj(loose[c].angles_deg[None, :], count=False)[0] / obj.even_value)
+        gap = max(gap, abs(exact - loose[c].reduction_pct))
+    print(f"rows found at tolerance 1e-4, re-evaluated at 1e-6: reductions move by at most {gap:.1e} pp; "
+          f"target: converged <= 3 x its 16-element time")
 
 
 def bench_sweep():

@@ -218,14 +218,14 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
 
 
 def _run(args):
-    case, method, seed, budget, elements, pulse_s = args
+    case, method, seed, budget, elements, pulse_s, tolerance = args
     res = optimise_row(thesis_drillstring(elements), case.motion, case.n_inserts, list(case.rpms), method=method,
-                       seed=seed, budget=budget, pulse_s=pulse_s)
+                       seed=seed, budget=budget, pulse_s=pulse_s, tolerance=tolerance)
     return case, res
 
 
 def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers: int = 2, budget: str = "normal",
-                   elements: int = 16, pulse_s: float = 0.0):
+                   elements: int = 16, pulse_s: float = 0.0, tolerance: float = 1e-6):
     """Optimise every case (in parallel processes when ``workers`` > 1); returns {Case: RowOptimum}.
 
     Parameters
@@ -242,6 +242,8 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
         Elements of the thesis drillstring (16 = the thesis model; a multiple of 16).
     pulse_s : float
         Contact pulse duration, s (0 = the thesis's point impulse).
+    tolerance : float
+        Relative RMS error allowed to the reduced evaluation under a pulse (:func:`bitlab.optimise_row`).
 
     Returns
     -------
@@ -250,7 +252,7 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
     """
     case_list = list(case_list or cases())
     thesis_drillstring(elements)                       # a bad element count refused before any work
-    jobs = [(c, method, seed, budget, elements, pulse_s) for c in case_list]
+    jobs = [(c, method, seed, budget, elements, pulse_s, tolerance) for c in case_list]
     from ..progress import progress
     if workers <= 1:
         results = [_run(j) for j in progress(jobs, desc="chapter-6 optimisations", unit="case")]
