@@ -19,20 +19,7 @@ MODULES = ["bitlab"] + sorted(m.name for m in pkgutil.walk_packages(bitlab.__pat
 #: (test_allowlists_only_shrink): document a function, then delete its name here.
 #: PENDING: modules helper A owns while notebook 06 is rewritten (bitlab/thesis/chapter6.py and the modules
 #: A's branch adds); the names of modules not merged yet are skipped by the shrink test until they exist.
-PENDING = {
-    # bitlab/thesis/chapter6.py
-    "bitlab.thesis.chapter6.cross_speed_changes", "bitlab.thesis.chapter6.evaluate_pattern",
-    "bitlab.thesis.chapter6.optimiser_histories",
-    "bitlab.thesis.chapter6.rounding_spread", "bitlab.thesis.chapter6.thesis_pattern",
-    "bitlab.thesis.chapter6.time_stepped_reduction",
-    # helper A's new modules (branch nb06, not merged yet)
-    "bitlab.thesis.chapter6_figures.method_comparison_figure",
-    "bitlab.thesis.search_evidence.append_row", "bitlab.thesis.search_evidence.one_run",
-    "bitlab.thesis.chapter6_tables.agreement_counts", "bitlab.thesis.chapter6_tables.agreement_table",
-    "bitlab.thesis.chapter6_tables.optima_records", "bitlab.thesis.chapter6_tables.time_step_table",
-    "bitlab.thesis.converged.converged_spread", "bitlab.thesis.converged.motion_verdicts",
-    "bitlab.thesis.converged.passing_table",
-}
+PENDING = set()
 #: OVER_LENGTH: the section would have pushed the module past the 400-line limit of tests/test_architecture.py;
 #: empty since the five modules were split (bearings/formulas, rig/spectra, runs/links, vibration/periodic,
 #: vibration/pulse_integrals). Keep it empty: split a module rather than add a name here.

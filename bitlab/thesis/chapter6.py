@@ -24,13 +24,13 @@ from ..fe.models import thesis_drillstring
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
-from ..checks import check_int
+from ..checks import check_int, renamed_keywords
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
 
-__all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles", "optimiser_histories", "reduction_of",
-           "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS", "thesis_cross_speed",
-           "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
+__all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles",
+           "optimiser_histories", "reduction_of", "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS",
+           "thesis_cross_speed", "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
 
 SINGLE_SPEEDS = (60.0, 90.0, 150.0)
 RANGE_SPEEDS = (60.0, 75.0, 90.0)
@@ -86,7 +86,15 @@ def _read(part):
 
 
 def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
-    """Published angles (degrees) of ``case`` (or of its table's ``column``, e.g. "original")."""
+    """Published angles (degrees) of ``case`` (or of its table's ``column``, e.g. "original").
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case.
+    column : str or None
+        A column of its table (e.g. "original"); None: the case's own pattern.
+    """
     df = _read("patterns")
     col = column or case.pattern
     # the "original" column of Tables 6-10 and 6-11 is shared by the three modes (mode "all")
@@ -155,20 +163,53 @@ def reduction_of(motion: str, n_inserts: int, rpms, angles, drillstring=None,
     return float(reduction_pct(e, e0))
 
 
-def evaluate_pattern(case: Case, angles, string=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
+@renamed_keywords(string="drillstring")
+def evaluate_pattern(case: Case, angles, drillstring=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      damping_ratio: float = DEFAULT_DAMPING_RATIO, baseline=None) -> float:
     """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective.
 
     :func:`reduction_of` with the case's mode, insert count and speeds (same parameters otherwise).
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case (motion, inserts, speeds).
+    angles : array_like
+        The row, degrees.
+    drillstring : Drillstring, optional
+        The model (default :func:`bitlab.thesis_drillstring`; old keyword ``string=`` warns).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, eq. 4-1).
+    damping_ratio : float
+        Modal damping ratio (default 0.01).
+    baseline : array_like or None
+        Angles of the baseline row, degrees (default the even row).
     """
-    return reduction_of(case.motion, case.n_inserts, case.rpms, angles, string, cone_to_bit_ratio, damping_ratio,
+    return reduction_of(case.motion, case.n_inserts, case.rpms, angles, drillstring, cone_to_bit_ratio, damping_ratio,
                         baseline)
 
 
-def cross_speed_changes(case: Case, angles, speeds, string=None, damping_ratio: float = DEFAULT_DAMPING_RATIO,
+@renamed_keywords(string="drillstring")
+def cross_speed_changes(case: Case, angles, speeds, drillstring=None, damping_ratio: float = DEFAULT_DAMPING_RATIO,
                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
-    """% change in RMS energy of ``angles`` against the even row at each speed."""
-    string = string or thesis_drillstring()
+    """% change in RMS energy of ``angles`` against the even row at each speed.
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case (its motion).
+    angles : array_like
+        The row, degrees.
+    speeds : sequence of float
+        Bit speeds, rpm.
+    drillstring : Drillstring, optional
+        The model (default :func:`bitlab.thesis_drillstring`; old keyword ``string=`` warns).
+    damping_ratio : float
+        Modal damping ratio (default 0.01).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, eq. 4-1).
+    """
+    string = drillstring or thesis_drillstring()
     return cross_speed_changes_pct(energy_model(string, case.motion, damping_ratio), angles, speeds, cone_to_bit_ratio)
 
 
@@ -265,41 +306,29 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
 
 def rounding_spread(case: Case, angles, half_width_deg: float = 0.5, samples: int = 200, seed: int = 0):
     """Reductions (%) of ``angles`` with every angle but the first moved by U(-w, w) degrees:
-    how much the thesis's rounding to whole degrees can move a published reduction."""
+    how much the thesis's rounding to whole degrees can move a published reduction.
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case.
+    angles : array_like
+        The row, degrees.
+    half_width_deg : float
+        Half-width w of the uniform angle error, degrees (0.5 = rounding to whole degrees).
+    samples : int
+        Perturbed rows.
+    seed : int
+        Seed of the perturbations.
+    """
     rng = np.random.default_rng(seed)
     a = np.asarray(angles, dtype=float)
     out = []
     for _ in range(samples):
         b = a.copy()
         b[1:] += rng.uniform(-half_width_deg, half_width_deg, a.size - 1)
-        out.append(evaluate_pattern(case, np.sort(b)))
+        out.append(_evaluate(case, np.sort(b)))
     return np.array(out)
-
-
-def time_stepped_reduction(case: Case, angles, dt: float, revolutions: int = 40, damping_ratio: float = DEFAULT_DAMPING_RATIO,
-                           cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
-    """Reduction (%) against the even row as a time-stepped simulation with step ``dt`` would report it
-    (``scipy.signal.lsim`` from rest, impulses on the nearest sample, RMS of the last revolution)."""
-    from ..vibration.time_domain import rms_lsim
-
-    modal = thesis_drillstring().modal(case.motion)
-    e = np.mean([rms_lsim(modal, angles, r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0] for r in case.rpms])
-    e0 = np.mean([rms_lsim(modal, even_row(case.n_inserts), r, damping_ratio, cone_to_bit_ratio, dt, revolutions)[0]
-                  for r in case.rpms])
-    return float(reduction_pct(e, e0))
-
-
-def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1, 2), budget: str = "quick"):
-    """Best reduction (%) versus objective evaluations for each method and seed: {(method, seed): (evals, reduction)}."""
-    out = {}
-    for method in methods:
-        for seed in seeds:
-            r = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
-                             seed=seed, budget=budget)
-            ev = np.array([h[0] for h in r.history], dtype=float)
-            best = np.array([h[1] for h in r.history])
-            out[(method, seed)] = (ev, reduction_pct(best, r.even_energy_j))
-    return out
 
 
 def optimum_angles(optimum) -> np.ndarray:
@@ -326,3 +355,7 @@ def results_table(optima: dict) -> pd.DataFrame:
                      "optimum - thesis pattern": round(opt - th, 1),
                      "optimum - claim": round(opt - claim, 1)})
     return pd.DataFrame(rows)
+
+
+# the time-stepping and optimiser diagnostics of notebook 06 (re-exported from chapter6_checks)
+from .chapter6_checks import optimiser_histories, time_stepped_reduction  # noqa: E402

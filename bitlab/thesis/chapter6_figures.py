@@ -66,7 +66,15 @@ def optimum_rows_figure(optima: dict):
 def method_comparison_figure(table: pd.DataFrame, reference: dict | None = None):
     """Best reduction against objective evaluations, one panel per case of ``table``
     (:func:`bitlab.thesis.method_comparison.comparison_runs` columns): median over seeds (line) and the
-    min-max band; ``reference`` {case label: best-known reduction (%)} draws a dashed line."""
+    min-max band; ``reference`` {case label: best-known reduction (%)} draws a dashed line.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Runs of :func:`bitlab.thesis.method_comparison.comparison_runs` (evaluations, best reduction in %).
+    reference : dict or None
+        {case label: best-known reduction (%)} drawn as a dashed line.
+    """
     labels = list(dict.fromkeys(table["case"]))
     fig, axes = plt.subplots(1, len(labels), figsize=(5.2 * len(labels), 3.8), squeeze=False)
     for ax, label in zip(axes[0], labels):

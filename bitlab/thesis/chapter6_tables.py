@@ -128,6 +128,13 @@ def time_step_table(case_keys=KNIFE_EDGE_CASES, steps_s=TIME_STEPS_S) -> pd.Data
     """The published rows of ``case_keys`` as time-stepped simulations with steps ``steps_s`` would report them.
 
     Columns: claim (%), exact (%), and one "dt = <ms> ms (%)" column per step. Index: case label.
+
+    Parameters
+    ----------
+    case_keys : sequence of (str, int, str)
+        Cases as (motion, inserts, speed pattern).
+    steps_s : sequence of float
+        Time steps, s.
     """
     rows = []
     for key in case_keys:
@@ -197,7 +204,15 @@ def best_known_check(rows: dict | None = None, stored: pd.DataFrame | None = Non
 
 def agreement_counts(summary: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> pd.DataFrame:
     """Per method of :func:`bitlab.thesis.search_evidence.agreement_summary`: cases, how many meet each verdict
-    and both, the worst spread and shortfall (pp), the median time per run (s)."""
+    and both, the worst spread and shortfall (pp), the median time per run (s).
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        Of :func:`bitlab.thesis.search_evidence.agreement_summary`.
+    tolerance_pp : float
+        Agreement tolerance, percentage points (default 0.5, issue 10).
+    """
     a, b = f"seeds agree within {tolerance_pp:g} pp", f"within {tolerance_pp:g} pp of best known"
     g = summary.groupby(level="method", sort=False)
     return pd.DataFrame({"cases": g.size(), "seeds (min)": g["seeds"].min(), a: g[a].sum(), b: g[b].sum(),
@@ -209,7 +224,15 @@ def agreement_counts(summary: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) 
 def agreement_table(summary: pd.DataFrame, methods=("best", "vnd")) -> pd.DataFrame:
     """:func:`bitlab.thesis.search_evidence.agreement_summary` with the methods side by side: per case the
     best-known reduction (%), then per method the seeds, the spread and the worst shortfall (pp, to 0.01) and
-    whether both verdicts hold."""
+    whether both verdicts hold.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        Of :func:`bitlab.thesis.search_evidence.agreement_summary`.
+    methods : sequence of str
+        The methods shown side by side.
+    """
     cols = [c for c in summary.columns if c.startswith("seeds agree") or c.startswith("within")]
     blocks = {}
     for m in methods:
@@ -223,7 +246,17 @@ def agreement_table(summary: pd.DataFrame, methods=("best", "vnd")) -> pd.DataFr
 
 def optima_records(rows: dict, method: str = "best known", seed: int = 0) -> list:
     """JSON-ready records of bitlab's optima (the ``results/chapter6_optima.json`` schema of
-    :meth:`bitlab.RowOptimum.to_dict` plus ``table``), each row re-evaluated on the thesis model."""
+    :meth:`bitlab.RowOptimum.to_dict` plus ``table``), each row re-evaluated on the thesis model.
+
+    Parameters
+    ----------
+    rows : dict
+        {Case: angles (degrees)}.
+    method : str
+        Method label written into each record.
+    seed : int
+        Seed written into each record.
+    """
     out = []
     for c, a in rows.items():
         obj = RowObjective(thesis_drillstring(), c.motion, c.n_inserts, list(c.rpms))

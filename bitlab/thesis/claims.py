@@ -132,7 +132,7 @@ def _reductions_published():
 
 def _reductions_bitlab(ev):
     t = ev.chapter6_table
-    rows = [c6.evaluate_pattern(c, c6.thesis_pattern(c), string=ev.drillstring) for c in c6.cases()]
+    rows = [c6.evaluate_pattern(c, c6.thesis_pattern(c), drillstring=ev.drillstring) for c in c6.cases()]
     return {"n_thesis_rows": int(np.sum(np.array(rows) > 0)), "n_optima": int((t["bitlab optimum (%)"] > 0).sum()),
             "opt_min": t["bitlab optimum (%)"].min(), "opt_max": t["bitlab optimum (%)"].max(),
             "n_close": int(((t["thesis pattern in bitlab (%)"] - t["thesis claim (%)"]).abs() <= 5 + 1e-12).sum()),
@@ -183,8 +183,8 @@ def _original_bitlab(ev):
     err_even, err_orig = [], []
     for c in (c for c in c6.cases() if c.n_inserts == 20):
         pat, claim = c6.thesis_pattern(c), c6.thesis_reduction(c)
-        err_even.append(abs(c6.evaluate_pattern(c, pat, string=ev.drillstring) - claim))
-        err_orig.append(abs(c6.evaluate_pattern(c, pat, string=ev.drillstring, baseline=c6.thesis_pattern(c, "original")) - claim))
+        err_even.append(abs(c6.evaluate_pattern(c, pat, drillstring=ev.drillstring) - claim))
+        err_orig.append(abs(c6.evaluate_pattern(c, pat, drillstring=ev.drillstring, baseline=c6.thesis_pattern(c, "original")) - claim))
     return {"err_even": float(np.mean(err_even)), "err_orig": float(np.mean(err_orig))}
 
 

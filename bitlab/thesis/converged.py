@@ -79,7 +79,15 @@ def converged_optima(runs: pd.DataFrame) -> dict:
 
 def converged_spread(runs: pd.DataFrame, model: str = "converged") -> pd.DataFrame:
     """Seed agreement of the ``model`` runs ("converged" or "thesis") of :func:`converged_runs`: per case (index
-    KEY) the seeds, min, max and spread (pp, to 0.01) of the reduction, the median evaluations and seconds per run."""
+    KEY) the seeds, min, max and spread (pp, to 0.01) of the reduction, the median evaluations and seconds per run.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        Of :func:`converged_runs` (reduction in %, seconds, evaluations).
+    model : {"converged", "thesis"}
+        Which model's runs.
+    """
     g = runs[runs["model"] == model].groupby(KEY, sort=False)
     out = pd.DataFrame({"seeds": g["seed"].nunique(), "min (%)": g["reduction_pct"].min(),
                         "max (%)": g["reduction_pct"].max()})
@@ -154,6 +162,17 @@ def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse
     weighted by the pulse spectrum |F(f)| (:func:`bitlab.vibration.pulse.half_sine_spectrum`, 1 at f = 0, its
     first zero at 1.5 / pulse_s), so the even row's energy depends on |F(f_p)| and on how close f_p sits to a mode.
 
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Of :func:`five_way_table`.
+    elements : int
+        Elements of the converged model.
+    pulse_s : float
+        Contact pulse duration, s.
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, eq. 4-1).
+
     Returns
     -------
     pandas.DataFrame
@@ -186,6 +205,13 @@ def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFr
     the largest converged reduction (%), the threshold ``pays_off_pct`` (%), the cases whose converged optimum
     cuts the energy by at least that much, the verdict "pays off" (at least half of the motion's cases do) and,
     if ``table`` has it, how many of the thesis's rows are worse than the even row on the converged model.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Of :func:`five_way_table` (reductions in %).
+    pays_off_pct : float
+        Reduction (%) an optimum must reach to count as paying off (default 5).
     """
     g = table.groupby(level="motion", sort=False)
     th, cv = "bitlab optimum, thesis model (%)", "bitlab optimum, converged model (%)"

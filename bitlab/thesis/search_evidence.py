@@ -109,7 +109,21 @@ def parse_row(text: str) -> np.ndarray:
 
 def one_run(case: Case, method: str = "best", seed: int = 0, budget: str = "normal", elements: int = 16,
             pulse_s: float = 0.0) -> dict:
-    """One timed :func:`bitlab.optimise_row` run of ``case`` (a row of :func:`seed_runs`; same parameters)."""
+    """One timed :func:`bitlab.optimise_row` run of ``case`` (a row of :func:`seed_runs`; same parameters).
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case.
+    method, budget : str
+        Of :func:`bitlab.optimise_row`.
+    seed : int
+        Its seed.
+    elements : int
+        Elements of the thesis drillstring (a multiple of 16).
+    pulse_s : float
+        Contact pulse duration, s (0 = point impulse).
+    """
     string = thesis_drillstring() if elements == 16 else thesis_drillstring(int(elements))
     t0 = time.perf_counter()
     r = optimise_row(string, case.motion, case.n_inserts, list(case.rpms), method=method, seed=seed, budget=budget,
@@ -125,7 +139,15 @@ def _run_job(job):
 
 
 def append_row(path, row: dict) -> None:
-    """Append one run (a dict) to the CSV ``path`` (header written when the file is new): a checkpoint."""
+    """Append one run (a dict) to the CSV ``path`` (header written when the file is new): a checkpoint.
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkpoint CSV.
+    row : dict
+        One run's fields.
+    """
     path = Path(path)
     pd.DataFrame([row]).to_csv(path, mode="a", header=not path.exists(), index=False)
 
