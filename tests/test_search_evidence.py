@@ -224,3 +224,14 @@ def test_stored_verdict_flips_when_a_stored_value_is_perturbed():
     bad = se.agreement_summary(moved, best).loc[key]
     assert not bad["seeds agree within 0.5 pp"] and not bad["within 0.5 pp of best known"]
     assert bad["spread (pp)"] == pytest.approx(ok["spread (pp)"] + 0.6, abs=1e-6)
+
+
+def test_rounding_spread_centres_on_the_row_and_moves_with_the_width():
+    case = next(c for c in c6.cases() if (c.motion, c.n_inserts, c.pattern) == ("axial", 6, "150"))
+    pat = c6.thesis_pattern(case)
+    exact = c6.evaluate_pattern(case, pat)
+    assert np.allclose(c6.rounding_spread(case, pat, 0.0, samples=3), exact, rtol=0, atol=1e-9)
+    spread = c6.rounding_spread(case, pat, 0.5, samples=20, seed=1)
+    assert spread.shape == (20,) and spread.std() > 0
+    again = c6.rounding_spread(case, pat, 0.5, samples=20, seed=1)
+    np.testing.assert_array_equal(spread, again)          # seeded

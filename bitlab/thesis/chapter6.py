@@ -327,7 +327,7 @@ def rounding_spread(case: Case, angles, half_width_deg: float = 0.5, samples: in
     for _ in range(samples):
         b = a.copy()
         b[1:] += rng.uniform(-half_width_deg, half_width_deg, a.size - 1)
-        out.append(_evaluate(case, np.sort(b)))
+        out.append(evaluate_pattern(case, np.sort(b)))
     return np.array(out)
 
 
