@@ -135,3 +135,18 @@ def test_studies_old_keywords_warn_and_agree(thesis):
     assert old.equals(new) and new.iloc[0, 0] == bitlab.energy_rms(thesis, "axial", even_row(6), 90.0)
     assert {x.category for x in w} == {DeprecationWarning}
     assert any("drillstring=" in str(x.message) for x in w) and any("motion=" in str(x.message) for x in w)
+
+
+def test_mesh_study_table_shows_the_stable_precision():
+    """Neighbouring local optima (76.45-76.50 %, 22.16-22.34 deg, measured across BLAS settings) show alike."""
+    import pandas as pd
+    from bitlab.thesis.chapter11 import mesh_study_table
+    for red, ang in ((76.5005, 22.341), (76.4545, 22.343), (76.4827, 22.161)):
+        raw = pd.DataFrame({"modes": [128], "even energy (J)": [0.0346], "16-element optimum, reduction (%)": [74.45],
+                            "re-optimised, reduction (%)": [red], "max angle change vs 16 elements (deg)": [ang]},
+                           index=pd.Index([128], name="elements"))
+        t = mesh_study_table(raw)
+        assert t.loc[128, "re-optimised, at least (%)"] == 76
+        assert t.loc[128, "max angle change vs 16 elements, about (deg)"] == 22
+        assert t.loc[128, "16-element optimum, reduction (%)"] == 74.45       # evaluated columns kept exactly
+        assert "re-optimised, reduction (%)" not in t

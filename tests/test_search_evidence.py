@@ -235,3 +235,18 @@ def test_rounding_spread_centres_on_the_row_and_moves_with_the_width():
     assert spread.shape == (20,) and spread.std() > 0
     again = c6.rounding_spread(case, pat, 0.5, samples=20, seed=1)
     np.testing.assert_array_equal(spread, again)          # seeded
+
+
+def test_summary_converged_verdicts_follow_the_stored_runs():
+    """The front door's per-motion verdicts agree with the stored converged runs read directly."""
+    from bitlab.thesis import summary
+    v = summary.converged_verdicts()
+    runs = se.read_result("chapter6_converged_optima.csv")
+    conv = runs[runs["model"] == "converged"]
+    best = conv.groupby(["motion", "inserts", "speeds"])["reduction_pct"].max()   # best of the seeds, per case
+    for motion in ("lateral", "torsional", "axial"):
+        stored = best.xs(motion, level="motion")
+        assert v.loc[motion, "cases"] == 8
+        assert v.loc[motion, "median, converged model (%)"] == pytest.approx(stored.median(), abs=0.05)
+        assert v.loc[motion, "pays off"] == bool((stored >= 5.0).sum() >= 4)
+    assert list(v["pays off"]) == [False, True, True]

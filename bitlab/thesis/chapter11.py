@@ -24,6 +24,7 @@ from . import studies as st
 from .convergence import damping_convergence, mesh_convergence
 
 __all__ = ["FINE_MESHES", "SpeedBandStudy", "TOLERANCE_TEST_DRAWS", "WHOLE_BIT_ROWS", "check_parameters",
+           "mesh_study_table",
            "speed_band_study", "band_summary", "tolerance_study", "mesh_models_table", "whole_bit_table",
            "multi_mode_study", "multi_mode_table", "damping_models", "damping_models_table"]
 
@@ -199,6 +200,32 @@ def tolerance_study(drillstring, motion: str, n_inserts: int, rpm: float, tolera
                        f"+-{tolerance_deg:g} deg errors: 5th pct (%)": np.percentile(u, 5),
                        "median (%)": np.median(u), "95th pct (%)": np.percentile(u, 95)}
     return pd.DataFrame(table).T.round(1), under
+
+
+def mesh_study_table(mesh: pd.DataFrame) -> pd.DataFrame:
+    """:func:`bitlab.thesis.studies.mesh_study` as shown: the re-optimised rows' numbers to their stable precision.
+
+    A re-optimised row is a local optimum of SLSQP from three starts on a flat landscape; another BLAS thread
+    count or kernel changes its round-off path and ends it on a neighbouring optimum, a few hundredths of a point
+    and a few tenths of a degree away (measured: 76.45-76.50 % and 22.16-22.34 degrees on 128 elements). So its
+    reduction is shown as the whole percent it reaches on any of them ("at least") and its angle change to the
+    whole degree; the evaluated columns (energy, the 16-element optimum's reduction) are exact and kept.
+
+    Parameters
+    ----------
+    mesh : pandas.DataFrame
+        Of :func:`bitlab.thesis.studies.mesh_study`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The same rows; "re-optimised, at least (%)" (whole percent, rounded down) and "max angle change vs 16
+        elements, about (deg)" (whole degrees) replace the two raw columns.
+    """
+    out = mesh.drop(columns=["re-optimised, reduction (%)", "max angle change vs 16 elements (deg)"])
+    out["re-optimised, at least (%)"] = np.floor(mesh["re-optimised, reduction (%)"] + 1e-9).astype(int)
+    out["max angle change vs 16 elements, about (deg)"] = mesh["max angle change vs 16 elements (deg)"].round().astype(int)
+    return out
 
 
 def mesh_models_table(motion: str, n_inserts: int, rpm: float, meshes, tolerance: float = 1e-4, other_inserts: int = 6):

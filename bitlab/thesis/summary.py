@@ -9,7 +9,8 @@ import pandas as pd
 
 from .. import paths
 
-__all__ = ["HEADLINE_CLAIMS", "chapter6_table", "headline_claims", "verdict_counts", "reduction_overview"]
+__all__ = ["HEADLINE_CLAIMS", "chapter6_table", "converged_verdicts", "headline_claims", "verdict_counts",
+           "reduction_overview"]
 
 #: The claims the summary opens with (prefixes of :func:`bitlab.thesis.claims.claims_table`'s ``claim``).
 HEADLINE_CLAIMS = ("Ch. 6: uneven rows reduce", "Ch. 11: the irregular row cuts", "Tables 6-2 ... 6-11",
@@ -59,3 +60,28 @@ def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
     df = pd.DataFrame(out).T
     df.index.name = "mode"
     return df
+
+
+def converged_verdicts(pays_off_pct: float = 5.0) -> pd.DataFrame:
+    """Per motion: does uneven spacing still pay off on the converged model (notebook 06's verdict table)?
+
+    bitlab's best-known rows on the thesis model (``results/best_known_rows.csv``) and its stored optima on the
+    converged model (``results/chapter6_converged_optima.csv``: a half-sine contact pulse on a mesh-converged
+    string), re-evaluated and summarised by :func:`bitlab.thesis.converged.motion_verdicts`.
+
+    Parameters
+    ----------
+    pays_off_pct : float
+        Reduction (%) an optimum must reach to count as paying off (default 5).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per motion (lateral, torsional, axial).
+    """
+    from . import converged as cv
+    from . import search_evidence as se
+
+    runs = se.read_result("chapter6_converged_optima.csv")
+    five = cv.five_way_table(se.best_known_rows(), cv.converged_optima(runs))
+    return cv.motion_verdicts(five, pays_off_pct)
