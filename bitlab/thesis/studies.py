@@ -325,7 +325,8 @@ def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128)
 
 @renamed_keywords(string="drillstring", mode="motion")
 def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
-                  reoptimise: bool = True, seed: int = 0) -> pd.DataFrame:
+                  reoptimise: bool = True, seed: int = 0,
+                  random_starts: int = 16) -> pd.DataFrame:
     """Reduction of ``angles`` (optimised at 1 %) and of a row re-optimised at each damping ratio.
 
     Parameters
@@ -346,6 +347,10 @@ def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, 
         Also re-optimise a row at each ratio.
     seed : int, default 0
         Optimiser seed.
+    random_starts : int, default 16
+        Seeded random starts of each re-optimisation besides the given row and the even row. Fewer leave the
+        result on whichever local optimum round-off favours: with 3, two BLAS settings gave 46.1 and 46.4 % at
+        5 % damping; with 16, all three tested settings give the same row to 0.01 pp.
     """
     from ..progress import progress
     rows = []
@@ -356,6 +361,6 @@ def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, 
                "1 % optimum, reduction (%)": reduction_pct(m.rms(np.asarray(angles, float), rpm), e0)}
         if reoptimise:
             obj = CompositeObjective(drillstring, n_inserts, [Term(motion, float(rpm), 1.0, float(z))])
-            row["re-optimised, reduction (%)"] = optimise_composite(obj, [angles], 3, seed).reduction_pct
+            row["re-optimised, reduction (%)"] = optimise_composite(obj, [angles], random_starts, seed).reduction_pct
         rows.append(row)
     return pd.DataFrame(rows).set_index("damping ratio")
