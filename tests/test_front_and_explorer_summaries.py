@@ -30,7 +30,7 @@ def test_figure_list_has_one_bullet_per_captioned_figure():
 
 def test_row_summary_is_energy_rms_of_the_thesis_row(thesis):
     ex = RowExplorer(thesis, motion="axial", n_inserts=20, rpm=150.0, row="thesis", case="150 rpm")
-    case = next(c for c in chapter6.cases() if (c.mode, c.n_inserts, c.pattern) == ("axial", 20, "150"))
+    case = next(c for c in chapter6.cases() if (c.motion, c.n_inserts, c.pattern) == ("axial", 20, "150"))
     e = bitlab.energy_rms(thesis, "axial", chapter6.thesis_pattern(case), 150.0, 0.01)
     e0 = bitlab.energy_rms(thesis, "axial", bitlab.even_row(20), 150.0, 0.01)
     lines = summaries.row_summary(ex).splitlines()
