@@ -27,6 +27,7 @@ from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 from ..checks import check_int, renamed_keywords
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
+from .chapter6_checks import optimiser_histories, time_stepped_reduction  # re-exported (notebook 06's diagnostics)
 
 __all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles",
            "optimiser_histories", "reduction_of", "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS",
@@ -355,7 +356,3 @@ def results_table(optima: dict) -> pd.DataFrame:
                      "optimum - thesis pattern": round(opt - th, 1),
                      "optimum - claim": round(opt - claim, 1)})
     return pd.DataFrame(rows)
-
-
-# the time-stepping and optimiser diagnostics of notebook 06 (re-exported from chapter6_checks)
-from .chapter6_checks import optimiser_histories, time_stepped_reduction  # noqa: E402
