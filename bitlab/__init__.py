@@ -11,7 +11,8 @@ re-exported here:
   :func:`chevallier_bha` (chapters 3-4);
 * the steady-state vibratory energy under a cone row: :func:`energy_rms`,
   :func:`energy_rms_batch` (chapters 3.6, 4.5, 5);
-* finite half-sine contact pulses (``pulse_s``, :mod:`bitlab.vibration.pulse`), the reduced evaluation of
+* the one energy engine :class:`SteadyEnergy` and what the inserts deliver, :class:`Excitation` (impulse,
+  contact pulse and its shape, per insert, total or vibration energy), the reduced evaluation of
   converged meshes (:mod:`bitlab.vibration.reduced`) and the contact duration and bit body (:mod:`bitlab.vibration.contact`);
 * the insert-pattern optimisation: :func:`optimise_row` (chapters 5-6);
 * the cone bearings: :class:`TaperedRollerBearing` (chapters 7-9).
@@ -22,13 +23,13 @@ from .fe.models import chevallier_bha, thesis_drillstring
 from .fe.modal import ModalModel
 from .patterns.search import RowOptimum, optimise_row
 from .version import __version__
-from .vibration.energy import PeriodicEnergy, energy_rms, energy_rms_batch
+from .vibration.energy import energy_model, energy_rms, energy_rms_batch
 from .vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
-from .vibration.pulse import PulseEnergy
-from .vibration.reduced import ReducedPulseEnergy
+from .vibration.steady import SteadyEnergy
+from .vibration.strikes import Excitation
 from .vibration.contact import DEFAULT_PULSE_S, bit_body, contact_duration_s, with_bit_body
 
-__all__ = ["Drillstring", "Material", "RigidBody", "Segment", "STEEL", "ModalModel", "PeriodicEnergy",
+__all__ = ["Drillstring", "Material", "RigidBody", "Segment", "STEEL", "ModalModel", "SteadyEnergy", "Excitation", "energy_model",
            "DEFAULT_CONE_TO_BIT_RATIO", "chevallier_bha", "energy_rms", "energy_rms_batch", "even_row",
            "optimise_row", "RowOptimum", "TaperedRollerBearing", "RatingAssumptions", "thesis_drillstring", "__version__",
-           "PulseEnergy", "ReducedPulseEnergy", "DEFAULT_PULSE_S", "bit_body", "contact_duration_s", "with_bit_body"]
+           "DEFAULT_PULSE_S", "bit_body", "contact_duration_s", "with_bit_body"]

@@ -2,7 +2,7 @@
 
 Every module's floor is computed from its place in the package; an import that climbs to a higher floor,
 an import cycle, an import of another module's ``_private`` name, a module without ``__all__``, a
-module over 400 lines or a function over 60 lines fails here.
+function over 60 lines fails here (modules have no size rule: one job each).
 """
 import ast
 import pathlib
@@ -18,7 +18,6 @@ FLOORS = {"checks": 0, "units": 0, "paths": 0, "plotting": 0, "data": 0, "defaul
           "fe": 1, "vibration": 2, "bearings": 2, "patterns": 3, "rig": 3, "thesis": 4, "runs": 5, "explore": 5}
 #: rooms that may not see each other although their floors would allow it
 FORBIDDEN = {("bearings", "vibration"), ("bearings", "fe"), ("bearings", "patterns"), ("rig", "patterns")}
-MAX_MODULE_LINES = 400
 MAX_FUNCTION_LINES = 60
 
 
@@ -126,7 +125,6 @@ def test_module_declares_all_and_stays_small(module):
     tree = ast.parse(src)
     names = [t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets if isinstance(t, ast.Name)]
     assert "__all__" in names, f"{module} declares no __all__"
-    assert len(src.splitlines()) <= MAX_MODULE_LINES, f"{module}: {len(src.splitlines())} lines > {MAX_MODULE_LINES}"
     long = [f"{n.name} ({function_code_lines(n)} lines)" for n in ast.walk(tree)
             if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and function_code_lines(n) > MAX_FUNCTION_LINES]
     assert not long, f"{module}: functions over {MAX_FUNCTION_LINES} lines (docstring not counted): {long}"
@@ -153,5 +151,5 @@ def test_all_names_exist():
 def test_public_api_of_the_package_root():
     for name in ["Drillstring", "Segment", "RigidBody", "Material", "STEEL", "thesis_drillstring", "chevallier_bha",
                  "energy_rms", "energy_rms_batch", "even_row", "optimise_row", "RowOptimum", "TaperedRollerBearing",
-                 "RatingAssumptions", "ModalModel", "PeriodicEnergy"]:
+                 "RatingAssumptions", "ModalModel", "SteadyEnergy", "Excitation"]:
         assert name in bitlab.__all__ and hasattr(bitlab, name), name

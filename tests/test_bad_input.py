@@ -18,7 +18,7 @@ from bitlab.data import read_csv
 from bitlab.fe.drillstring import Drillstring, Material, Segment
 from bitlab.rig import records as rs
 from bitlab.units import inch_to_m
-from bitlab.vibration.energy import PeriodicEnergy
+from bitlab.vibration.steady import SteadyEnergy
 from bitlab.vibration.excitation import MAX_RPM, even_row, validate_row
 
 S = bitlab.thesis_drillstring()
@@ -110,8 +110,8 @@ def no_energy_evaluation(monkeypatch):
     """Any evaluation of the energy objective fails: refusals must come before the work."""
     def boom(*args, **kwargs):
         raise AssertionError("the energy was evaluated before the input was refused")
-    monkeypatch.setattr(PeriodicEnergy, "rms_batch", boom)
-    monkeypatch.setattr(PeriodicEnergy, "rms_and_gradient", boom)
+    monkeypatch.setattr(SteadyEnergy, "rms_batch", boom)
+    monkeypatch.setattr(SteadyEnergy, "rms_and_gradient", boom)
 
 
 @pytest.mark.parametrize("call, exc, patterns", [c[1:] for c in CASES], ids=[c[0] for c in CASES])

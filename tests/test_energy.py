@@ -5,7 +5,9 @@ import pytest
 import bitlab
 from bitlab.fe import analytic as an
 from bitlab.vibration.damping import RayleighDamping
-from bitlab.vibration.energy import PeriodicEnergy, energy_model, energy_rms, energy_rms_batch
+from bitlab.vibration.energy import energy_model, energy_rms, energy_rms_batch
+from bitlab.vibration.steady import SteadyEnergy
+from bitlab.vibration.strikes import Excitation
 from bitlab.vibration.excitation import even_row
 from bitlab.vibration.time_domain import rms_lsim, steady_rms_state_space
 from bitlab.vibration.response import impulse_response_modal
@@ -25,7 +27,7 @@ def test_closed_form_matches_state_space_quadrature_to_1e9(thesis, mode, rpm):
 def test_closed_form_with_rayleigh_damping_matches_state_space(thesis):
     mod = thesis.modal("axial")
     d = RayleighDamping.fit(mod.frequencies_hz[0], mod.frequencies_hz[3], 0.01, 0.03)
-    e = PeriodicEnergy(mod, d)
+    e = SteadyEnergy(mod, d)
     rms_ref, _ = steady_rms_state_space(mod, even_row(20), 90.0, d)
     assert e.rms(even_row(20), 90.0) == pytest.approx(rms_ref, rel=1e-9)
 
@@ -45,7 +47,7 @@ def test_rms_sampling_refinement_converges_to_closed_form(thesis):
 def test_steady_curve_continues_single_impulse_response(thesis):
     """With one insert, E(t) is the periodic sum of the single-impulse energy of eq. 3-22."""
     mod = thesis.modal("torsional")
-    e = PeriodicEnergy(mod, 0.01)
+    e = SteadyEnergy(mod, 0.01)
     c = e.steady_curve([0.0], 60.0, samples=50)
     # a long sum over past revolutions of the superposed single responses
     T = c.period_s
@@ -109,8 +111,8 @@ def test_public_call(thesis):
 
 
 def test_energy_scales_with_impulse_squared(thesis):
-    a = PeriodicEnergy(thesis.modal("axial"), 0.01, impulse=1.0).rms(UNEVEN6, 60.0)
-    b = PeriodicEnergy(thesis.modal("axial"), 0.01, impulse=3.0).rms(UNEVEN6, 60.0)
+    a = SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(impulse=1.0)).rms(UNEVEN6, 60.0)
+    b = SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(impulse=3.0)).rms(UNEVEN6, 60.0)
     assert b == pytest.approx(9 * a, rel=1e-12)
 
 
@@ -136,11 +138,11 @@ def test_modal_steady_state_equals_state_space_fixed_point(thesis):
     state-space one-revolution map."""
     from bitlab.vibration.time_domain import steady_state_initial
     mod = thesis.modal("lateral")
-    e = PeriodicEnergy(mod, 0.01)
+    e = SteadyEnergy(mod, 0.01)
     a = np.sort(UNEVEN6)
-    z, _, _ = e._states(a[None, :], 60.0 / (90.0 * 2.0))
-    zb = z[0, 0] - e.dz                       # just before the first impulse
-    q, qd = 2 * zb.real, 2 * (e.lam * zb).real
+    st = e.steady_state(a, 90.0)
+    zb = st["phasors"][0] - st["jumps"][0]    # just before the first impulse
+    q, qd = 2 * zb.real, 2 * (st["lam"] * zb).real
     x_modal = np.concatenate([mod.shapes @ q, mod.shapes @ qd])
     x_ss = steady_state_initial(mod, a, 90.0, 0.01)
     assert np.allclose(x_modal, x_ss, rtol=1e-9, atol=1e-9 * np.abs(x_ss).max())

@@ -8,14 +8,15 @@ import pytest
 import bitlab
 from bitlab.vibration.contact import (ASSUMED_PENETRATION_M, DEFAULT_PULSE_S, bit_body, bit_body_estimates, bit_diameter_m,
                             contact_duration_s, with_bit_body)
-from bitlab.vibration.energy import PeriodicEnergy, energy_model, energy_rms, energy_rms_batch
+from bitlab.vibration.energy import energy_model, energy_rms, energy_rms_batch
+from bitlab.vibration.steady import SteadyEnergy
+from bitlab.vibration.strikes import Excitation
 from bitlab.vibration.excitation import cone_period_s, even_row
 from bitlab.patterns.objective import RowObjective
 from bitlab.patterns.search import optimise_row
 from bitlab.runs.parameters import optimisation_parameters
-from bitlab.vibration.pulse import PulseEnergy, half_sine_spectrum, pulse_force
+from bitlab.vibration.pulse_shape import half_sine_spectrum, pulse_force
 from bitlab.vibration.pulse_reference import steady_rms_pulse_state_space
-from bitlab.vibration.reduced import ReducedPulseEnergy
 
 UNEVEN6 = np.array([0.0, 57.0, 121.0, 185.0, 248.0, 306.0])   # Table 6-2, 60 rpm column
 MODES = ["lateral", "axial", "torsional"]
@@ -29,7 +30,7 @@ MODES = ["lateral", "axial", "torsional"]
 def test_pulse_closed_form_matches_state_space_reference(thesis, mode, pulse_s, rpm):
     """Closed form against the physical state space with the pulse as an exact forcing oscillator."""
     mod = thesis.modal(mode)
-    e = PulseEnergy(mod, 0.01, pulse_s)
+    e = SteadyEnergy(mod, 0.01, Excitation(pulse_s=pulse_s))
     rms_ref, mean_ref = steady_rms_pulse_state_space(mod, UNEVEN6, rpm, pulse_s, panels_per_oscillation=1.0)
     assert e.rms(UNEVEN6, rpm) == pytest.approx(rms_ref, rel=1e-6)
     assert e.mean(UNEVEN6, rpm) == pytest.approx(mean_ref, rel=1e-6)
@@ -39,15 +40,15 @@ def test_pulse_of_one_revolution_matches_reference(thesis):
     """pulse_s equal to the cone period (the longest allowed): each pulse ends as its next one starts."""
     mod = thesis.modal("torsional")
     T = cone_period_s(90.0)
-    e = PulseEnergy(mod, 0.01, T)
+    e = SteadyEnergy(mod, 0.01, Excitation(pulse_s=T))
     rms_ref, _ = steady_rms_pulse_state_space(mod, UNEVEN6, 90.0, T, panels_per_oscillation=1.0)
     assert e.rms(UNEVEN6, 90.0) == pytest.approx(rms_ref, rel=1e-6)
 
 
 @pytest.mark.parametrize("mode", MODES)
 def test_short_pulse_tends_to_the_point_impulse(thesis, mode):
-    point = PeriodicEnergy(thesis.modal(mode), 0.01).rms(UNEVEN6, 60.0)
-    errs = [abs(PulseEnergy(thesis.modal(mode), 0.01, d).rms(UNEVEN6, 60.0) / point - 1) for d in (1e-5, 1e-6, 1e-7)]
+    point = SteadyEnergy(thesis.modal(mode), 0.01).rms(UNEVEN6, 60.0)
+    errs = [abs(SteadyEnergy(thesis.modal(mode), 0.01, Excitation(pulse_s=d)).rms(UNEVEN6, 60.0) / point - 1) for d in (1e-5, 1e-6, 1e-7)]
     assert errs[-1] < 1e-5
     assert errs[-1] < errs[0]
 
@@ -74,18 +75,18 @@ def test_static_correction_is_the_quasi_static_energy_of_a_high_mode():
     force = sum(pulse_force((t - a / 360 * T) % T, d) for a in row)
     phi, w = top.shapes[top.bit_dof, 0], top.omega[0]
     static = 0.5 * phi**2 / w**2 * np.sqrt(np.mean(force**4))
-    exact = PulseEnergy(top, 0.01, d).rms(row, rpm)
+    exact = SteadyEnergy(top, 0.01, Excitation(pulse_s=d)).rms(row, rpm)
     assert exact == pytest.approx(static, rel=10 * (np.pi / d / w) ** 2 + 1e-5)
 
 
 def test_energy_scales_with_impulse_squared(thesis):
-    a = PulseEnergy(thesis.modal("axial"), 0.01, 2e-3, impulse=1.0).rms(UNEVEN6, 60.0)
-    b = PulseEnergy(thesis.modal("axial"), 0.01, 2e-3, impulse=3.0).rms(UNEVEN6, 60.0)
+    a = SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(pulse_s=2e-3, impulse=1.0)).rms(UNEVEN6, 60.0)
+    b = SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(pulse_s=2e-3, impulse=3.0)).rms(UNEVEN6, 60.0)
     assert b == pytest.approx(9 * a, rel=1e-12)
 
 
 def test_rotation_invariance_and_batch(thesis):
-    e = PulseEnergy(thesis.modal("lateral"), 0.01, 0.03)
+    e = SteadyEnergy(thesis.modal("lateral"), 0.01, Excitation(pulse_s=0.03))
     r0 = e.rms(UNEVEN6, 90.0)
     assert e.rms(np.sort((UNEVEN6 + 77.0) % 360.0), 90.0) == pytest.approx(r0, rel=1e-10)
     rng = np.random.default_rng(3)
@@ -96,7 +97,7 @@ def test_rotation_invariance_and_batch(thesis):
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("pulse_s", [1e-3, 0.06])
 def test_pulse_gradient_matches_central_differences(thesis, mode, pulse_s):
-    e = PulseEnergy(thesis.modal(mode), 0.01, pulse_s)
+    e = SteadyEnergy(thesis.modal(mode), 0.01, Excitation(pulse_s=pulse_s))
     rng = np.random.default_rng(11)
     rows = np.sort(rng.uniform(0, 360, (2, 6)), axis=1)
     rms, grad = e.rms_and_gradient(rows, 90.0)
@@ -114,15 +115,15 @@ def test_pulse_gradient_matches_central_differences(thesis, mode, pulse_s):
 
 
 def test_pulse_s_zero_keeps_every_point_impulse_number(thesis):
-    """The default pulse_s = 0 goes through the unchanged PeriodicEnergy: the same numbers bit for bit."""
-    ref = PeriodicEnergy(thesis.modal("axial"), 0.01).rms(even_row(20), 150.0)
+    """The default pulse_s = 0 is the thesis's point impulse on the same engine: the same numbers bit for bit."""
+    ref = SteadyEnergy(thesis.modal("axial"), 0.01).rms(even_row(20), 150.0)
     assert energy_rms(thesis, "axial", even_row(20), 150.0) == ref
     assert energy_rms(thesis, "axial", even_row(20), 150.0, pulse_s=0.0) == ref
-    assert isinstance(energy_model(thesis, "axial", 0.01), PeriodicEnergy)
+    assert energy_model(thesis, "axial", 0.01).excitation.point_impulse
 
 
 def test_public_calls_with_a_pulse(thesis):
-    e = PulseEnergy(thesis.modal("lateral"), 0.01, 4e-3)
+    e = SteadyEnergy(thesis.modal("lateral"), 0.01, Excitation(pulse_s=4e-3))
     assert energy_rms(thesis, "lateral", UNEVEN6, 90.0, pulse_s=4e-3) == pytest.approx(e.rms(UNEVEN6, 90.0), rel=1e-12)
     rows = np.stack([UNEVEN6, even_row(6)])
     assert np.allclose(energy_rms_batch(thesis, "lateral", rows, 90.0, pulse_s=4e-3), e.rms_batch(rows, 90.0),
@@ -143,7 +144,7 @@ def test_bad_pulse_s_refused_everywhere(thesis, pulse_s, match):
              lambda: optimise_row(thesis, "axial", 6, [60.0, 150.0], pulse_s=pulse_s, budget="quick"),
              lambda: optimisation_parameters(rpm=150.0, pulse_s=pulse_s)]
     if match == "pulse_s":
-        calls.append(lambda: PulseEnergy(thesis.modal("axial"), 0.01, pulse_s))
+        calls.append(lambda: SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(pulse_s=pulse_s)))
     for call in calls:
         with pytest.raises(ValueError, match=match):
             call()
@@ -158,7 +159,7 @@ def test_bad_tolerance_refused(thesis, tolerance):
     with pytest.raises(ValueError, match="tolerance"):
         RowObjective(thesis, "axial", 6, 150.0, pulse_s=1e-3, tolerance=tolerance)
     with pytest.raises(ValueError, match="tolerance"):
-        ReducedPulseEnergy(thesis.modal("axial"), 0.01, 1e-3, tolerance)
+        SteadyEnergy(thesis.modal("axial"), 0.01, Excitation(pulse_s=1e-3), tolerance)
 
 
 def test_cli_pulse_option(capsys):
@@ -199,8 +200,8 @@ def test_cli_converged_model_option(capsys):
 def test_reduced_matches_full_exact_on_random_rows(mode, pulse_s):
     s = bitlab.thesis_drillstring(64)
     mod = s.modal(mode)
-    red = ReducedPulseEnergy(mod, 0.01, pulse_s, 1e-6)
-    full = PulseEnergy(mod, 0.01, pulse_s)
+    red = SteadyEnergy(mod, 0.01, Excitation(pulse_s=pulse_s), 1e-6)
+    full = SteadyEnergy(mod, 0.01, Excitation(pulse_s=pulse_s))
     rng = np.random.default_rng(2024)
     for n, rpm in ((20, 150.0), (6, 90.0)):
         rows = np.concatenate([even_row(n)[None], np.sort(rng.uniform(0, 360, (6, n)), axis=1)])
@@ -209,7 +210,7 @@ def test_reduced_matches_full_exact_on_random_rows(mode, pulse_s):
         assert m <= mod.n_modes
         # the gradient of the reduced model is the exact gradient of the model it evaluates
         v, g = red.rms_and_gradient(rows[:2], rpm)
-        v2, g2 = red.model(m).rms_and_gradient(rows[:2], rpm)
+        v2, g2 = red.with_modes(m).rms_and_gradient(rows[:2], rpm)
         assert np.array_equal(v, v2) and np.array_equal(g, g2)
     if mode == "lateral":
         assert red.modes_kept(150.0, 20) < mod.n_modes    # the 126-mode lateral model is reduced
@@ -218,19 +219,20 @@ def test_reduced_matches_full_exact_on_random_rows(mode, pulse_s):
 def test_static_correction_beats_plain_truncation():
     s = bitlab.thesis_drillstring(64)
     mod = s.modal("lateral")
-    full = PulseEnergy(mod, 0.01, 5e-3).rms(UNEVEN6, 60.0)
-    red = ReducedPulseEnergy(mod, 0.01, 5e-3)
-    with_corr = red.model(60).rms(UNEVEN6, 60.0)
-    plain = PulseEnergy(mod.truncated(60), 0.01, 5e-3).rms(UNEVEN6, 60.0)
+    full = SteadyEnergy(mod, 0.01, Excitation(pulse_s=5e-3)).rms(UNEVEN6, 60.0)
+    red = SteadyEnergy(mod, 0.01, Excitation(pulse_s=5e-3), 1e-6)
+    with_corr = red.with_modes(60).rms(UNEVEN6, 60.0)
+    plain = SteadyEnergy(mod.truncated(60), 0.01, Excitation(pulse_s=5e-3)).rms(UNEVEN6, 60.0)
     assert abs(with_corr / full - 1) < abs(plain / full - 1) / 10
 
 
 def test_optimiser_uses_the_reduced_model_for_a_pulse_on_a_fine_mesh():
     s = bitlab.thesis_drillstring(64)
     obj = RowObjective(s, "lateral", 6, 90.0, pulse_s=DEFAULT_PULSE_S)
-    assert isinstance(obj.model, ReducedPulseEnergy)
-    assert isinstance(RowObjective(s, "lateral", 6, 90.0).model, PeriodicEnergy)
-    assert isinstance(RowObjective(s, "lateral", 6, 90.0, pulse_s=DEFAULT_PULSE_S, tolerance=None).model, PulseEnergy)
+    assert obj.model.modes_kept(90.0, 6) < s.modal("lateral").n_modes
+    assert RowObjective(s, "lateral", 6, 90.0).model.excitation.point_impulse
+    exact = RowObjective(s, "lateral", 6, 90.0, pulse_s=DEFAULT_PULSE_S, tolerance=None).model
+    assert exact.tolerance is None and exact.modes_kept(90.0, 6) == s.modal("lateral").n_modes
 
 
 # ---------------------------------------------------------------------- contact duration and bit body

@@ -1,7 +1,5 @@
-"""The modules split off near the 400-line limit: the old import paths still give the same objects, the new
-public helpers compute what they say, and pickles of the moved class load under both paths."""
-import pickle
-
+"""The modules split off near the 400-line limit: the old import paths still give the same objects and the new
+public helpers compute what they say."""
 import numpy as np
 import pytest
 
@@ -10,14 +8,12 @@ from bitlab import paths
 from bitlab.bearings import formulas, rating
 from bitlab.rig import records, spectra
 from bitlab.runs import book, links
-from bitlab.vibration import energy, periodic, pulse, pulse_integrals
 
 MOVED = [(rating, formulas, ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
                              "equivalent_static_load_n", "fc_factor", "fc_table", "ISO76_STRESS_PA", "life_mrev",
                              "life_ratio", "M_TO_MM", "static_rating_n", "stribeck_radial_roller_load_n"]),
          (records, spectra, ["order_spectrum", "welch_psd"]),
-         (book, links, ["link_notebook_mentions"]),
-         (energy, periodic, ["PeriodicEnergy"])]
+         (book, links, ["link_notebook_mentions"])]
 
 
 @pytest.mark.parametrize("old, new, names", MOVED, ids=lambda x: getattr(x, "__name__", ""))
@@ -55,23 +51,3 @@ def test_site_links_rewrite_repository_links():
     assert links.site_links(text) == ("[a](06-opt.html#s), [b](05a-run.html), <a href=\"07-x.html\">c</a>, "
                                       "![f](figures/fig_1.svg), [r](readme.html), [n](nomenclature.html)")
     assert set(links.SITE_PAGES.values()) == {"readme.html", "references.html", "nomenclature.html"}
-
-
-def test_pulse_energy_keeps_its_segment_integrals_in_a_base_class():
-    assert issubclass(pulse.PulseEnergy, pulse_integrals.PulseSegmentIntegrals)
-    assert pulse.PulseEnergy._segment_integrals is pulse_integrals.PulseSegmentIntegrals._segment_integrals
-
-
-def test_pickled_periodic_energy_loads_under_the_new_and_the_old_module_path():
-    model = energy.energy_model(bitlab.thesis_drillstring(), "axial")
-    row = bitlab.even_row(20)
-    ref = model.rms(row, 150.0)
-    assert type(model).__module__ == "bitlab.vibration.periodic"
-    new = pickle.loads(pickle.dumps(model))
-    assert new.rms(row, 150.0) == ref
-    # a pickle written before the split names bitlab.vibration.energy; protocol 0 spells the path as text
-    old_bytes = pickle.dumps(model, protocol=0).replace(b"bitlab.vibration.periodic", b"bitlab.vibration.energy")
-    assert b"bitlab.vibration.energy\nPeriodicEnergy" in old_bytes
-    old = pickle.loads(old_bytes)
-    assert type(old) is periodic.PeriodicEnergy
-    assert np.array_equal(old.H4, model.H4) and old.rms(row, 150.0) == ref

@@ -10,7 +10,7 @@ chapter-6 optimum of notebook 06), or angles typed in.
 Shown: the steady RMS of total energy (J, eqs. 3-20..3-22, :func:`bitlab.energy_rms`) and its reduction
 against the even row, the row on a polar plot with the minimum-gap wedges, the energy over a speed
 range with the insert-passing resonances of the natural frequencies (:func:`bitlab.vibration.excitation.resonance_rpm`)
-marked, and the build-up from rest (:meth:`bitlab.PeriodicEnergy.build_up`). *Optimise* runs
+marked, and the build-up from rest (:meth:`bitlab.SteadyEnergy.build_up`). *Optimise* runs
 :func:`bitlab.optimise_row` in a background thread with a progress bar and a cooperative *Cancel*; the
 result is saved as the JSON record notebook 05 (and so every sweep) writes.
 """
@@ -28,7 +28,6 @@ from ..checks import check_choice, check_int, check_positive, check_real, rename
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..fe.models import thesis_drillstring
 from ..thesis import chapter6
-from ..vibration.pulse import PulseEnergy
 from ..vibration.energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
 from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
                                    validate_row)
@@ -330,9 +329,8 @@ class RowExplorer:
 
     @staticmethod
     def _model_kw(pulse_s):
-        # the build-up from rest needs the model's build_up, which the pulse model does not have yet
-        ok = pulse_s is not None and accepts(energy_model, "pulse_s") and hasattr(PulseEnergy, "build_up")
-        return {"pulse_s": pulse_s} if ok else {}
+        # the build-up from rest under the same excitation as the summary
+        return {"pulse_s": pulse_s} if pulse_s is not None else {}
 
     def update(self, *_):
         """Recompute and redraw from the widgets' values; refused values are shown beside their widget."""

@@ -72,14 +72,14 @@ class PrecomputedBuildUps:
         self._by_row = {tuple(np.asarray(rows[k], dtype=float)): b for k, b in builds.items()}
 
     def build_up(self, angles, rpm, cone_to_bit_ratio, revolutions):
-        """The stored build-up from rest of ``angles`` at ``rpm`` (same call as :meth:`bitlab.PeriodicEnergy.build_up`).
+        """The stored build-up from rest of ``angles`` at ``rpm`` (same call as :meth:`bitlab.SteadyEnergy.build_up`).
 
         Parameters
         ----------
         angles : array_like
             A stored row (degrees).
         rpm : float
-            Bit speed (rpm = rev/min), as in :meth:`bitlab.PeriodicEnergy.build_up`.
+            Bit speed (rpm = rev/min), as in :meth:`bitlab.SteadyEnergy.build_up`.
         cone_to_bit_ratio : float
             Cone revolutions per bit revolution.
         revolutions : int

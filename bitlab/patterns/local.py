@@ -1,7 +1,7 @@
 """Local search of the insert-pattern optimisation: SLSQP with the exact adjoint gradient (section 5.6).
 
 The gap constraints are linear inequalities (:func:`gap_constraint_matrix`); the gradient is that of
-the closed form (:meth:`bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the phasor
+the closed form (:meth:`bitlab.vibration.steady.SteadyEnergy.rms_and_gradient`, an adjoint of the phasor
 recursion), checked against central differences (:func:`fd_gradient`) in the tests.
 """
 from __future__ import annotations

@@ -18,11 +18,11 @@ import numpy as np
 
 from ..checks import check_choice, check_int, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
-from ..vibration.energy import damping_key, energy_model
+from ..vibration.energy import damping_key, energy_model, excitation_of
+from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, check_min_gap, cone_period_s,
                                    cyclic_gaps_deg, even_row)
 from ..vibration.excitation import check_rpms as check_speeds
-from ..vibration.pulse import check_pulse_s
 from ..vibration.reduced import DEFAULT_TOLERANCE, check_tolerance
 
 __all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repair_row"]
@@ -118,31 +118,49 @@ class RowObjective(GapConstrainedRows):
         Cone revolutions per bit revolution (default 2, eq. 4-1).
     min_gap_deg : float
         Minimum cyclic gap (degrees, default 9).
-    pulse_s : float
-        Contact duration of each insert's half-sine pulse (s); 0 (default) = the thesis's point impulse.
+    pulse_s : float, sequence of float or "arc"
+        Contact duration of each insert's pulse (s); 0 (default) = the thesis's point impulse; "arc" = the
+        contact arc's duration at each speed (a cross-speed objective gets one duration per speed).
     tolerance : float or None
         Relative RMS error allowed to the reduced evaluation under a pulse (default 1e-6; None: exact).
+    excitation : Excitation, optional
+        The whole excitation at once (:class:`bitlab.Excitation`), in place of pulse_s, impulse, pulse_shape, part.
+    impulse, pulse_shape, part
+        As for :class:`bitlab.Excitation` (impulse per strike, N s; "half-sine" or "loading"; "total" or "vibration").
+    robust : Scatter, optional
+        Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`).
     """
 
     @renamed_keywords(string="drillstring", mode="motion")
     def __init__(self, drillstring, motion: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
-                 pulse_s: float = 0.0, tolerance=DEFAULT_TOLERANCE):
+                 pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, *, excitation=None, impulse=1.0,
+                 pulse_shape="half-sine", part="total", robust=None):
         string = check_drillstring(drillstring, "drillstring")
         mode = self.motion = check_choice("motion", motion, MOTIONS)
         super().__init__(n_inserts, min_gap_deg)
         self.rpms = check_rpms(rpms)
         self.ratio = check_cone_to_bit_ratio(cone_to_bit_ratio)
         self.damping = damping_key(damping)
-        self.pulse_s = check_pulse_s(pulse_s)
-        self.tolerance = None if tolerance is None else check_tolerance(tolerance)
+        self.excitation = excitation_of(excitation, impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape,
+                                        part=part)
+        self.tolerance = None if tolerance is None or self.excitation.point_impulse else check_tolerance(tolerance)
+        if robust is not None and not isinstance(robust, Scatter):
+            raise TypeError(f"robust = {robust!r} is not a bitlab.vibration.robust.Scatter; allowed: None or a Scatter")
+        self.robust = None if robust is None or robust.none else robust
         for r in self.rpms:                       # no pulse longer than a cone revolution, before any work
-            check_pulse_s(self.pulse_s, cone_period_s(r, self.ratio))
-        if self.pulse_s == 0.0:
-            self.model = energy_model(string, mode, self.damping)
-        else:   # half-sine pulses; the reduced evaluation of bitlab.vibration.reduced when it pays
-            self.model = energy_model(string, mode, self.damping, 1.0, self.pulse_s, self.tolerance)
+            self.excitation.at_speed(r, self.n, self.ratio)
+
+        def engine(exc):
+            return energy_model(string, mode, self.damping, excitation=exc, tolerance=self.tolerance)
+        self.model = engine(self.excitation) if self.robust is None else \
+            RobustEnergy(engine, self.excitation, self.robust, self.n)
         self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])
+
+    @property
+    def pulse_s(self):
+        """The excitation's contact duration (s, one per insert, or "arc")."""
+        return self.excitation.pulse_s
 
     @property
     def mode(self) -> str:

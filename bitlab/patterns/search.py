@@ -20,7 +20,7 @@ Methods (all seeded and deterministic):
 ``"polish"``
     SLSQP from several starts on the angles with the gap constraints as linear
     inequalities and the exact gradient of the closed form
-    (:meth:`bitlab.vibration.energy.PeriodicEnergy.rms_and_gradient`, an adjoint of the
+    (:meth:`bitlab.vibration.steady.SteadyEnergy.rms_and_gradient`, an adjoint of the
     phasor recursion; checked against central differences in the tests).
 ``"best"`` (default)
     the GA port (the thesis's own search), differential evolution, then SLSQP polish from the best
@@ -43,6 +43,8 @@ from ..checks import check_choice, check_int, check_seed, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
+from ..vibration.robust import Scatter
+from ..vibration.strikes import Excitation
 from ..vibration.excitation import even_row, validate_row
 from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
@@ -50,7 +52,7 @@ from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, Tracker, check_rpms
 from .relocation import SearchTracker, global_search
 
-__all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de"]
+__all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
 
@@ -85,6 +87,10 @@ class RowOptimum(Record):
         Objective evaluations spent.
     history : list
         (evaluations, best objective so far) pairs; not written by :meth:`to_dict`.
+    pulse_s, tolerance, part, pulse_shape, impulse : object
+        The excitation (:class:`bitlab.Excitation`) and the reduced evaluation's tolerance.
+    robust : dict or None
+        The scatter whose expected energy was minimised (fields of :class:`bitlab.vibration.robust.Scatter`).
     """
 
     mode: str
@@ -101,8 +107,12 @@ class RowOptimum(Record):
     reduction_pct: float
     evaluations: int
     history: list = field(default_factory=list, repr=False, compare=False, metadata={"record": False})
-    pulse_s: float = 0.0
+    pulse_s: object = 0.0
     tolerance: object = DEFAULT_TOLERANCE
+    part: str = "total"
+    pulse_shape: str = "half-sine"
+    impulse: object = 1.0
+    robust: object = None
 
     @property
     def motion(self) -> str:
@@ -126,11 +136,16 @@ class RowOptimum(Record):
         dict
             {rpm: change in %}, positive for more energy than the even row.
         """
-        if self.pulse_s == 0.0:
-            model = energy_model(drillstring, self.mode, self.damping_ratio)
-        else:
-            model = energy_model(drillstring, self.mode, self.damping_ratio, 1.0, self.pulse_s, self.tolerance)
+        model = energy_model(drillstring, self.mode, self.damping_ratio, excitation=self.excitation,
+                             tolerance=None if self.excitation.point_impulse else self.tolerance)
         return cross_speed_changes_pct(model, self.angles_deg, check_rpms(rpms), self.cone_to_bit_ratio)
+
+    @property
+    def excitation(self) -> Excitation:
+        """The nominal excitation the row was optimised under."""
+        imp = tuple(self.impulse) if isinstance(self.impulse, (list, tuple)) else self.impulse
+        pul = tuple(self.pulse_s) if isinstance(self.pulse_s, (list, tuple)) else self.pulse_s
+        return Excitation(impulse=imp, pulse_s=pul, pulse_shape=self.pulse_shape, part=self.part)
 
     def to_dict(self) -> dict:
         """JSON-ready dict (:meth:`bitlab.records.Record.to_dict`); a damping model is written as its repr, and
@@ -141,7 +156,18 @@ class RowOptimum(Record):
         if self.pulse_s == 0.0:
             out.pop("pulse_s", None)
             out.pop("tolerance", None)
+        for key, default in (("part", "total"), ("pulse_shape", "half-sine"), ("impulse", 1.0), ("robust", None)):
+            if out.get(key) == default:
+                out.pop(key, None)
+        for key in ("pulse_s", "impulse"):
+            if isinstance(out.get(key), tuple):
+                out[key] = list(out[key])
         return out
+
+
+def vars_of(scatter: Scatter) -> dict:
+    """The fields of a :class:`Scatter` as a dict (the record's ``robust``)."""
+    return {k: getattr(scatter, k) for k in ("duration", "impulse", "angle_deg", "samples", "seed")}
 
 
 # ---------------------------------------------------------------------- differential evolution
@@ -229,8 +255,9 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
-                 callback=None, progress: bool = False, *, pulse_s: float = 0.0,
-                 tolerance=DEFAULT_TOLERANCE) -> RowOptimum:
+                 callback=None, progress: bool = False, *, pulse_s=0.0,
+                 tolerance=DEFAULT_TOLERANCE, excitation=None, impulse=1.0, pulse_shape="half-sine",
+                 part="total", robust=None) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -262,10 +289,21 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
     progress : bool, default False
         A progress bar over the polish starts of ``method="best"`` (``bitlab optimise`` shows one)
-    pulse_s : float, default 0
-        Half-sine contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis)
+    pulse_s : float, sequence of float or "arc", default 0
+        Contact pulse of each insert (s, <= one cone revolution); 0 = point impulse (thesis); one per insert;
+        "arc" = the contact arc's duration at each speed
     tolerance : float or None, default 1e-6
         Relative RMS error of the reduced evaluation under a pulse, in (0, 0.1); None: exact
+    excitation : Excitation, optional
+        The whole excitation (:class:`bitlab.Excitation`) in place of pulse_s, impulse, pulse_shape and part
+    impulse : float or sequence of float, default 1
+        Impulse of each strike (N s, or N m s in torsion)
+    pulse_shape : str, default "half-sine"
+        ``"half-sine"`` or ``"loading"`` (:mod:`bitlab.vibration.pulse_shape`)
+    part : str, default "total"
+        ``"total"`` (the thesis's objective) or ``"vibration"`` (about the static deflection under the mean force)
+    robust : Scatter, optional
+        Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`)
 
     Examples
     --------
@@ -278,7 +316,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     check_choice("budget", budget, ("normal", "quick", "long") if method == "vnd" else ("normal", "quick"))
     seed = check_seed("seed", seed)
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
-                       pulse_s=pulse_s, tolerance=tolerance)
+                       pulse_s=pulse_s, tolerance=tolerance, excitation=excitation, impulse=impulse,
+                       pulse_shape=pulse_shape, part=part, robust=robust)
     track = Tracker(obj, callback)
     n = obj.n
     _run_method(obj, track, method, seed, budget, progress)
@@ -291,4 +330,6 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
                       reduction_pct=reduction_pct(value, obj.even_value), mode=obj.motion, n_inserts=n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
-                      history=track.history, pulse_s=obj.pulse_s, tolerance=obj.tolerance)
+                      history=track.history, pulse_s=obj.excitation.pulse_s, tolerance=obj.tolerance,
+                      part=obj.excitation.part, pulse_shape=obj.excitation.pulse_shape.name,
+                      impulse=obj.excitation.impulse, robust=None if obj.robust is None else vars_of(obj.robust))

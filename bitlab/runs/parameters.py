@@ -18,7 +18,7 @@ from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
 from ..vibration.excitation import cone_period_s
-from ..vibration.pulse import check_pulse_s
+from ..vibration.pulse_shape import check_pulse_s
 
 __all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "slug", "optimisation_result_name",
            "declared_and_injected", "refuse_undeclared_parameters"]

@@ -159,7 +159,7 @@ def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse
 
     The even row excites only the harmonics of its insert-passing frequency f_p = N x cone speed; an uneven
     row spreads the energy over all harmonics of the cone speed. Under the half-sine pulse a harmonic f is
-    weighted by the pulse spectrum |F(f)| (:func:`bitlab.vibration.pulse.half_sine_spectrum`, 1 at f = 0, its
+    weighted by the pulse spectrum |F(f)| (:func:`bitlab.vibration.pulse_shape.half_sine_spectrum`, 1 at f = 0, its
     first zero at 1.5 / pulse_s), so the even row's energy depends on |F(f_p)| and on how close f_p sits to a mode.
 
     Parameters
@@ -179,7 +179,7 @@ def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse
         Index KEY (single-speed cases); columns passing frequency (Hz), pulse weight |F| at it (-), nearest
         mode of the converged model (Hz), its distance (%), and the two optima's reductions (%).
     """
-    from ..vibration.pulse import half_sine_spectrum
+    from ..vibration.pulse_shape import half_sine_spectrum
 
     string = converged_drillstring(elements)
     freqs = {m: string.modal(m).omega / (2 * np.pi) for m in ("lateral", "torsional", "axial")}

@@ -2,7 +2,7 @@
 
 Under the thesis's point impulse the energy put into the string grows with the sum of the
 squared bit mode shapes, so the even row's energy and the optimum's reduction drift with
-every mesh refinement. Under a finite contact pulse (:mod:`bitlab.vibration.pulse`) the modes far
+every mesh refinement. Under a finite contact pulse (:mod:`bitlab.vibration.pulse_shape`) the modes far
 above the pulse's corner frequency carry almost nothing and both converge.
 :func:`mesh_convergence` tabulates both for one motion; :func:`plot_mesh_convergence`
 draws the three motions side by side. The refined meshes are evaluated with the reduced

@@ -17,7 +17,8 @@ import pandas as pd
 from ..checks import check_int, check_positive
 from ..defaults import DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from .damping import ConstantDamping, PowerLawDamping, RayleighDamping
-from .energy import PeriodicEnergy, energy_rms_batch
+from .energy import energy_rms_batch
+from .steady import SteadyEnergy
 from .excitation import even_row
 from .reduction import reduction_pct
 from .response import sdof_impulse_response
@@ -83,7 +84,7 @@ def damping_energy_table(drillstring, models: dict, n_inserts: int = 20, rpms=(6
     for name, d in models.items():
         row = {"damping": name}
         for motion in motions:
-            e = PeriodicEnergy(drillstring.modal(motion), d)
+            e = SteadyEnergy(drillstring.modal(motion), d)
             for rpm in rpms:
                 row[f"{motion} {rpm} rpm (J)"] = e.rms(even_row(n_inserts), rpm)
         rows.append(row)

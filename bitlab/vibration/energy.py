@@ -1,13 +1,10 @@
-"""Exact periodic vibratory energy of a drillstring under a cone row's impulse train.
+"""The public calls of the steady-state energy of a drillstring under a cone row.
 
-This is the thesis's objective (sections 5.3 and 5.5): the RMS, over one cone
-revolution, of the total energy E(t) = KE + PE (eqs. 3-20..3-22) in the
-steady-state response to a row of unit impulses at the bit (section 4.5).
-
-The public calls: :func:`energy_model` (the cached model of a drillstring and a motion), :func:`energy_rms`
-and :func:`energy_rms_batch`. The closed form of the point impulses (the method, without time stepping) is
-:class:`bitlab.vibration.periodic.PeriodicEnergy`, re-exported here; half-sine pulses are
-:mod:`bitlab.vibration.pulse` and :mod:`bitlab.vibration.reduced`.
+This is the thesis's objective (sections 5.3 and 5.5): the RMS, over one cone revolution, of the energy
+E(t) = KE + PE (eqs. 3-20..3-22) in the steady-state response to the load a row of inserts delivers at the
+bit (section 4.5). :func:`energy_model` is the cached engine (:class:`bitlab.vibration.steady.SteadyEnergy`)
+of a drillstring, a motion and an :class:`bitlab.vibration.strikes.Excitation`; :func:`energy_rms` and
+:func:`energy_rms_batch` evaluate rows, with every input checked before any work.
 """
 from __future__ import annotations
 
@@ -21,26 +18,43 @@ from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_o
                          validate_rows)
 from ..checks import check_choice, check_real, renamed_keywords
 from .curves import BuildUp, EnergyCurve
-from .periodic import PeriodicEnergy
-from .pulse import PulseEnergy, check_pulse_s
 from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
-from .reduced import DEFAULT_TOLERANCE, ReducedPulseEnergy, check_pulse_and_tolerance, check_tolerance
+from .reduced import DEFAULT_TOLERANCE, check_tolerance
+from .steady import SteadyEnergy
+from .strikes import Excitation
 
-__all__ = ["BuildUp", "EnergyCurve", "MODES", "PeriodicEnergy", "change_pct", "cross_speed_changes_pct",
-           "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "reduction_pct"]   # PeriodicEnergy: .periodic
+__all__ = ["BuildUp", "EnergyCurve", "Excitation", "MODES", "SteadyEnergy", "change_pct", "cross_speed_changes_pct",
+           "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "excitation_of", "reduction_pct", "BATCH_ROWS"]
 
 MODES = MOTIONS  #: the motions an energy model is built for (alias of :data:`bitlab.defaults.MOTIONS`)
 
 
-@renamed_keywords(string="drillstring", mode="motion")
-def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impulse: float = 1.0, pulse_s: float = 0.0,
-                 tolerance=None):
-    """Cached energy model for a drillstring and a motion (lateral, axial or torsional).
+def excitation_of(excitation=None, *, impulse=1.0, pulse_s=0.0, pulse_shape="half-sine", part="total") -> Excitation:
+    """The :class:`Excitation` of the public calls: ``excitation`` itself, or one made of the four keywords.
 
-    ``pulse_s = 0`` (default): the thesis's point impulses, :class:`PeriodicEnergy` (exact).
-    ``pulse_s > 0``: half-sine contact pulses of that duration (s), :class:`bitlab.vibration.pulse.PulseEnergy`
-    (exact) when ``tolerance`` is None, else :class:`bitlab.vibration.reduced.ReducedPulseEnergy` with that
-    relative RMS tolerance (exact itself for models of up to 48 modes).
+    Parameters
+    ----------
+    excitation : Excitation, optional
+        A complete excitation (then the four keywords must keep their defaults).
+    impulse, pulse_s, pulse_shape, part
+        As for :class:`bitlab.vibration.strikes.Excitation`.
+    """
+    if excitation is None:
+        return Excitation(impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)
+    if not isinstance(excitation, Excitation):
+        raise TypeError(f"excitation = {excitation!r} is not a bitlab.Excitation; allowed: None or an Excitation")
+    given = {k: v for k, v in dict(impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part).items()
+             if not (v == {"impulse": 1.0, "pulse_s": 0.0, "pulse_shape": "half-sine", "part": "total"}[k]
+                     if isinstance(v, (int, float, str)) else False)}
+    if given:
+        raise ValueError(f"excitation is given together with {sorted(given)}; allowed: one or the other")
+    return excitation
+
+
+@renamed_keywords(string="drillstring", mode="motion")
+def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impulse=1.0, pulse_s=0.0,
+                 tolerance=None, *, pulse_shape="half-sine", part="total", excitation=None) -> SteadyEnergy:
+    """Cached steady-state energy engine for a drillstring, a motion (lateral, axial or torsional) and an excitation.
 
     Parameters
     ----------
@@ -50,34 +64,35 @@ def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impuls
         The motion modelled (old keyword ``mode=`` warns).
     damping : float or damping model
         Modal damping ratio in (0, 1) (default 0.01) or a model of :mod:`bitlab.vibration.damping`.
-    impulse : float
-        Impulse per insert (N s or N m s; default 1, the thesis's unit impulse, eq. 4-2).
-    pulse_s : float
-        Contact duration of the half-sine pulse (s); 0 = point impulse.
+    impulse : float or sequence of float
+        Impulse per insert (N s or N m s; default 1, the thesis's unit impulse, eq. 4-2), or one per insert.
+    pulse_s : float, sequence of float or "arc"
+        Contact duration (s); 0 = point impulse; one per insert; "arc" = the contact arc at each speed.
     tolerance : float or None
-        Relative RMS error allowed to the reduced pulse evaluation; None = exact.
+        Relative RMS error allowed to the reduced evaluation of large models under a pulse; None = exact.
+    pulse_shape : {"half-sine", "loading"}
+        The pulse shape (:mod:`bitlab.vibration.pulse_shape`).
+    part : {"total", "vibration"}
+        The energy counted (:mod:`bitlab.vibration.strikes`).
+    excitation : Excitation, optional
+        All of impulse, pulse_s, pulse_shape and part at once.
 
     Returns
     -------
-    PeriodicEnergy, PulseEnergy or ReducedPulseEnergy
-        One model per distinct argument tuple (cached, however the arguments were passed).
+    SteadyEnergy
+        One engine per distinct argument tuple (cached, however the arguments were passed).
     """
-    return _cached_energy_model(drillstring, motion, damping, impulse, pulse_s, tolerance)
+    exc = excitation_of(excitation, impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)
+    return _cached_energy_model(drillstring, motion, damping, exc, tolerance)
 
 
 @lru_cache(maxsize=128)
-def _cached_energy_model(drillstring, motion, damping, impulse, pulse_s, tolerance):
+def _cached_energy_model(drillstring, motion, damping, excitation, tolerance):
     """:func:`energy_model` on positional arguments (one cache key per model)."""
     check_choice("motion", motion, MODES)
-    d = check_pulse_s(pulse_s)
     if tolerance is not None:
         check_tolerance(tolerance)
-    modal = drillstring.modal(motion)
-    if d == 0.0:
-        return PeriodicEnergy(modal, damping, impulse)
-    if tolerance is None:
-        return PulseEnergy(modal, damping, d, impulse)
-    return ReducedPulseEnergy(modal, damping, d, tolerance, impulse)
+    return SteadyEnergy(drillstring.modal(motion), damping, excitation, tolerance)
 
 
 def damping_key(damping_ratio):
@@ -87,36 +102,42 @@ def damping_key(damping_ratio):
     return as_damping(damping_ratio)
 
 
-def _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio):
-    """The cached energy model of the public calls: point impulses, or pulses of a checked duration."""
-    d = check_pulse_and_tolerance(pulse_s, tolerance, rpm, cone_to_bit_ratio)
-    if d == 0.0:
-        return energy_model(drillstring, motion, damping_key(damping_ratio))
-    return energy_model(drillstring, motion, damping_key(damping_ratio), 1.0, d, tolerance)
+def _checked_model(drillstring, motion, damping_ratio, excitation, tolerance, rpm, cone_to_bit_ratio, n_inserts):
+    """The cached engine of the public calls, its excitation checked at ``rpm`` for ``n_inserts`` first."""
+    if tolerance is not None:
+        check_tolerance(tolerance)
+    excitation.at_speed(rpm, n_inserts, cone_to_bit_ratio)
+    if excitation.point_impulse:
+        tolerance = None
+    return energy_model(drillstring, motion, damping_key(damping_ratio), excitation=excitation, tolerance=tolerance)
 
 
 @renamed_keywords(string="drillstring", mode="motion")
 def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-               min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
-               tolerance=DEFAULT_TOLERANCE) -> float:
-    """Steady-state RMS of total vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
+               min_gap_deg: float = 0.0, *, pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, impulse=1.0,
+               pulse_shape="half-sine", part="total", excitation=None) -> float:
+    """Steady-state RMS of the vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
 
     Parameters
     ----------
     drillstring : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
     motion : ``"lateral"``, ``"axial"`` or ``"torsional"``
-    angles_deg : insert angles of one cone row (degrees, in [0, 360))
+    angles_deg : insert angles of one cone row (degrees, in [0, 360)); per-insert values follow this order
     rpm : bit speed (rev/min), > 0
     damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
-    pulse_s : contact duration of each insert's half-sine pulse (s), in [0, one cone revolution];
-        0 (default) is the thesis's point impulse (:mod:`bitlab.vibration.pulse`)
+    pulse_s : contact duration of each insert's pulse (s), in [0, one cone revolution]; 0 (default) is the
+        thesis's point impulse; one value per insert; or ``"arc"``, the contact arc's duration at ``rpm``
     tolerance : relative error of the RMS energy allowed to the reduced evaluation of large models
         under a pulse (:mod:`bitlab.vibration.reduced`), in (0, 0.1), default 1e-6; None: exact. Point
         impulses are always evaluated exactly.
+    impulse : impulse of each strike (N s, or N m s in torsion), > 0, default 1; or one per insert
+    pulse_shape : ``"half-sine"`` (default) or ``"loading"`` (:mod:`bitlab.vibration.pulse_shape`)
+    part : ``"total"`` (default, the thesis's objective) or ``"vibration"`` (about the static deflection)
+    excitation : a :class:`bitlab.Excitation` in place of impulse, pulse_s, pulse_shape and part
 
     Examples
     --------
@@ -125,17 +146,22 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     >>> round(bitlab.energy_rms(s, "axial", bitlab.even_row(20), 150.0), 5)
     0.02126
     """
+    exc = excitation_of(excitation, impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
-    model = _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio)
-    return model.rms(a, rpm, cone_to_bit_ratio)
+    model = _checked_model(drillstring, motion, damping_ratio, exc, tolerance, rpm, cone_to_bit_ratio, a.size)
+    return model.rms(np.asarray(angles_deg, dtype=float), rpm, cone_to_bit_ratio)
+
+
+#: rows evaluated at once by :func:`energy_rms_batch` (bounds the memory of large batches)
+BATCH_ROWS = 4096
 
 
 @renamed_keywords(string="drillstring", mode="motion")
 def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
-                     min_gap_deg: float = 0.0, *, pulse_s: float = 0.0,
-                     tolerance=DEFAULT_TOLERANCE) -> np.ndarray:
+                     min_gap_deg: float = 0.0, *, pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, impulse=1.0,
+                     pulse_shape="half-sine", part="total", excitation=None) -> np.ndarray:
     """:func:`energy_rms` for many rows at once (``patterns_deg`` of shape (B, N)); returns (B,) J.
 
     Parameters
@@ -144,8 +170,15 @@ def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping
         As for :func:`energy_rms`.
     patterns_deg : array_like
         Rows of insert angles, degrees, shape (B, N).
+    impulse, pulse_shape, part, excitation
+        As for :func:`energy_rms`.
     """
+    exc = excitation_of(excitation, impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     p = validate_rows(patterns_deg, min_gap_deg)
-    model = _checked_model(drillstring, motion, damping_ratio, pulse_s, tolerance, rpm, cone_to_bit_ratio)
-    return model.rms_batch(p, rpm, cone_to_bit_ratio, validate=False)
+    model = _checked_model(drillstring, motion, damping_ratio, exc, tolerance, rpm, cone_to_bit_ratio, p.shape[1])
+    raw = np.atleast_2d(np.asarray(patterns_deg, dtype=float))
+    out = np.empty(raw.shape[0])
+    for i in range(0, raw.shape[0], BATCH_ROWS):
+        out[i:i + BATCH_ROWS] = model.rms_batch(raw[i:i + BATCH_ROWS], rpm, cone_to_bit_ratio, validate=False)
+    return out

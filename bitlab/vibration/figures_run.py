@@ -20,7 +20,7 @@ def row_comparison_figure(energy_model, rows: dict, rpm: float, seconds: float =
 
     Parameters
     ----------
-    energy_model : bitlab.vibration.energy.PeriodicEnergy
+    energy_model : bitlab.vibration.steady.SteadyEnergy
         The closed-form model of one motion (:func:`bitlab.vibration.energy.energy_model`).
     rows : dict
         Label -> insert angles (deg); the first row is drawn grey inside the others on the polar axis.

@@ -26,7 +26,7 @@ def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.
     ----------
     ax : matplotlib.axes.Axes
         Axes drawn on.
-    energy_model : PeriodicEnergy or PulseEnergy
+    energy_model : SteadyEnergy
         Model with a ``build_up(angles, rpm, cone_to_bit_ratio, revolutions=)`` method.
     rows : dict
         Name -> insert angles (degrees).

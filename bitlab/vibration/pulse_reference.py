@@ -1,4 +1,4 @@
-"""An independent time-domain reference for :mod:`bitlab.vibration.pulse` (half-sine contact pulses).
+"""An independent time-domain reference for :class:`bitlab.vibration.steady.SteadyEnergy` under half-sine contact pulses.
 
 Nothing here uses modal phasors or closed-form integrals. The state space of eq. (3-27)
 is built in physical coordinates with the physical damping matrix; the force of the
@@ -16,7 +16,7 @@ import numpy as np
 import scipy.linalg
 
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
-from .pulse import check_pulse_s
+from .pulse_shape import check_pulse_s
 from .response import state_space
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_positive

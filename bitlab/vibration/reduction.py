@@ -42,7 +42,7 @@ def cross_speed_changes_pct(model, angles_deg, rpms,
 
     Parameters
     ----------
-    model : PeriodicEnergy
+    model : SteadyEnergy
         The closed-form steady-state energy of one motion (:func:`energy_model`).
     angles_deg, rpms, cone_to_bit_ratio
         The row (degrees), the bit speeds (rpm), cone revolutions per bit revolution (default 2).

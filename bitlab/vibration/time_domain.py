@@ -198,10 +198,10 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT
     lsim_revolutions : int, default 30
         Cone revolutions simulated from rest.
     """
-    from .energy import PeriodicEnergy
+    from .steady import SteadyEnergy
 
     modal = string.modal(mode)
-    e = PeriodicEnergy(modal, damping)
+    e = SteadyEnergy(modal, damping)
     closed = e.rms(angles_deg, rpm, cone_to_bit_ratio)
     ss, _ = steady_rms_state_space(modal, angles_deg, rpm, damping, cone_to_bit_ratio)
     b = e.build_up(angles_deg, rpm, cone_to_bit_ratio, revolutions=lsim_revolutions)
@@ -240,10 +240,10 @@ def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DE
     """
     import time
 
-    from .energy import PeriodicEnergy
+    from .steady import SteadyEnergy
 
     modal = string.modal(mode)
-    e = PeriodicEnergy(modal, damping)
+    e = SteadyEnergy(modal, damping)
     exact = e.rms(angles_deg, rpm, cone_to_bit_ratio)
     build = e.build_up(angles_deg, rpm, cone_to_bit_ratio, revolutions=5000)
     revs = max(build.revolutions_to_within(rel_tol / 2), 2)

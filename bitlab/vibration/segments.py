@@ -1,0 +1,314 @@
+"""The energy between two events in closed form, for any set of forcing frequencies: :class:`SegmentForms`.
+
+On a segment between events, modal coordinate i (mass-normalised, eq. 3-18) is
+
+    q_i(s) = 2 Re( x_i e^{lambda_i s} + sum_c pi_ic S_c e^{j Omega_c s} ),
+
+a homogeneous phasor x_i and one particular term per *slot* c: the force of the active pulse pieces of
+angular frequency Omega_c is Re(S_c e^{j Omega_c s}) (Omega_c = 0: a constant force, which is how the mean
+force is removed for ``part="vibration"``), and pi_ic = phi_i / (2 (omega_i^2 - Omega_c^2 + 2 j sigma_i Omega_c)).
+With u_r = alpha_r e^{kappa_r s} the terms of one mode, q = 2 Re sum u_r, q' = 2 Re sum kappa_r u_r, and
+2 Re a 2 Re b = 2 Re(ab) + 2 Re(a conj b), the energy E = sum_i (q_i'^2 + omega_i^2 q_i^2) / 2 is
+
+    E(s) = Re sum_m g_m e^{nu_m s} + sum_l r_l e^{rho_l s}
+
+with the complex exponents and coefficients (summed over the modes where they do not depend on i)
+
+    2 lambda_i               a_i x_i^2,                     a = lambda^2 + omega^2
+    lambda_i + j Omega_c     2 A_ic x_i S_c,                A = pi (omega^2 + j Omega lambda)
+    lambda_i - j Omega_c     2 B_ic x_i conj(S_c),          B = conj(pi) (omega^2 - j Omega lambda)
+    j (Omega_c + Omega_c')   m_cc' C_cc' S_c S_c',  c <= c', C = sum_i pi_c pi_c' (omega^2 - Omega_c Omega_c'), m = 1 or 2
+    j (Omega_c - Omega_c')   2 D_cc' S_c conj(S_c'), c < c', D = sum_i pi_c conj(pi_c') (omega^2 + Omega_c Omega_c')
+
+and the real ones -2 sigma_i with b_i |x_i|^2 (b = 2 omega^2) and 0 with sum_c D_cc |S_c|^2.
+Modes left out of a truncated basis respond quasi-statically to the force f = Re sum_c S_c e^{j Omega_c s};
+their energy G_r f^2 / 2 (G_r the residual flexibility at the bit) adds G_r / 4 to every C and D.
+
+Over a segment of length tau, with u = e^{nu tau} and v = e^{rho tau},
+
+    int_0^tau E^2 = Psi(g u, r v) - Psi(g, r) + tau Psi_0(g, r),
+    Psi(g, r) = Re(g^T H1 g) / 2 + g^T H2 conj(g) / 2 + 2 Re(g^T H3 r) + r^T H4 r,
+
+H1 = 1 / (nu + nu'), H2 = 1 / (nu + conj nu'), H3 = 1 / (nu + rho'), H4 = 1 / (rho + rho'), each pair of exponents
+whose sum is zero taken out and integrated directly (Psi_0). Segments of a known length L (a piece that no
+other piece overlaps) use the form with expm1((nu + nu') L) / (nu + nu'), which has no cancellation.
+Psi is the real quadratic form x^T Q x, x = [Re g, Im g, r] (:func:`real_quadratic_form`); its gradient gives
+the Wirtinger derivatives of the integral with respect to x_i and S_c for the adjoint.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["SegmentForms", "real_quadratic_form"]
+
+
+def real_quadratic_form(Hc: np.ndarray, H4: np.ndarray) -> np.ndarray:
+    """The real symmetric matrix Q with Psi(g, r) = x^T Q x, x = [Re g, Im g, r], from Hc = [H1/2, H2/2, H3].
+
+    With H1 = P + jQ1, H2 = S + jA, H3 = U + jV and g = a + jb:
+    Psi = a^T (P + S) a / 2 + b^T (S - P) b / 2 + a^T (A - Q1) b + 2 a^T U r - 2 b^T V r + r^T H4 r.
+
+    Parameters
+    ----------
+    Hc : numpy.ndarray, shape (Mc, 2 Mc + Mr)
+        Complex blocks [H1 / 2, H2 / 2, H3] (already halved).
+    H4 : numpy.ndarray, shape (Mr, Mr)
+        Real block of the r-r coupling.
+    """
+    Mr = H4.shape[0]
+    Mc = (Hc.shape[1] - Mr) // 2
+    H1, H2, H3 = Hc[:, :Mc], Hc[:, Mc:2 * Mc], Hc[:, 2 * Mc:]
+    Q = np.empty((2 * Mc + Mr, 2 * Mc + Mr))
+    Q[:Mc, :Mc] = H1.real + H2.real
+    Q[Mc:2 * Mc, Mc:2 * Mc] = H2.real - H1.real
+    Q[:Mc, Mc:2 * Mc] = H2.imag - H1.imag
+    Q[Mc:2 * Mc, :Mc] = Q[:Mc, Mc:2 * Mc].T
+    Q[:Mc, 2 * Mc:] = H3.real
+    Q[2 * Mc:, :Mc] = H3.real.T
+    Q[Mc:2 * Mc, 2 * Mc:] = -H3.imag
+    Q[2 * Mc:, Mc:2 * Mc] = -H3.imag.T
+    Q[2 * Mc:, 2 * Mc:] = H4
+    return Q
+
+
+def _forms(nu, rho, kernel):
+    """Q of Psi with H = kernel(exponent sums) (the zero-sum pairs given kernel(0))."""
+    Hc = np.concatenate([0.5 * kernel(nu[:, None] + nu[None, :]), 0.5 * kernel(nu[:, None] + np.conj(nu)[None, :]),
+                         kernel(nu[:, None] + rho[None, :].astype(complex))], axis=1)
+    return real_quadratic_form(Hc, kernel((rho[:, None] + rho[None, :]).astype(complex)).real)
+
+
+class SegmentForms:
+    """The closed-form segment integrals of E and E^2 for one modal basis and one set of slot frequencies.
+
+    Parameters
+    ----------
+    omega, sigma, omega_d : numpy.ndarray, shape (n,)
+        Natural frequencies, decay rates zeta omega and damped frequencies of the modes (rad/s, 1/s).
+    phi : numpy.ndarray, shape (n,)
+        Mode shapes at the loaded DOF (mass-normalised).
+    slot_omegas : sequence of float
+        The forcing frequencies Omega_c (rad/s, >= 0), one per slot; empty for point impulses alone.
+    residual_flexibility : float, default 0
+        G_r (m/N or rad/(N m)) of the modes left out of the basis (static correction).
+    lengths : sequence of float, default ()
+        Segment lengths (s) integrated without cancellation (the pieces' lengths).
+    """
+
+    def __init__(self, omega, sigma, omega_d, phi, slot_omegas=(), residual_flexibility: float = 0.0, lengths=()):
+        w = np.asarray(omega, dtype=float)
+        n = self.n = w.size
+        lam = self.lam = -np.asarray(sigma, dtype=float) + 1j * np.asarray(omega_d, dtype=float)
+        self.sigma = np.asarray(sigma, dtype=float)
+        big = self.slot_omegas = np.asarray(slot_omegas, dtype=float)
+        C = self.C = big.size
+        self.a = lam**2 + w**2
+        self.b = 2.0 * w**2
+        pi_ = self.pi = np.asarray(phi, dtype=float)[None, :] / (2.0 * (w**2 - big[:, None]**2
+                                                                       + 2j * self.sigma * big[:, None]))   # (C, n)
+        self.A = pi_ * (w**2 + 1j * big[:, None] * lam)
+        self.B = np.conj(pi_) * (w**2 - 1j * big[:, None] * lam)
+        gr = float(residual_flexibility) / 4.0
+        self.Cm = (pi_ * (w**2)) @ pi_.T - np.outer(big, big) * (pi_ @ pi_.T) + gr
+        self.Dm = (pi_ * (w**2)) @ np.conj(pi_).T + np.outer(big, big) * (pi_ @ np.conj(pi_).T) + gr
+        self.p4 = [(c, d) for c in range(C) for d in range(c, C)]
+        self.p5 = [(c, d) for c in range(C) for d in range(c + 1, C)]
+        jb = 1j * big
+        self.nu = np.concatenate([2 * lam, (lam[None, :] + jb[:, None]).ravel(), (lam[None, :] - jb[:, None]).ravel(),
+                                  np.array([jb[c] + jb[d] for c, d in self.p4], dtype=complex),
+                                  np.array([jb[c] - jb[d] for c, d in self.p5], dtype=complex)])
+        self.rho = np.concatenate([-2.0 * self.sigma, [0.0] if C else []])
+        self.Mc, self.Mr = self.nu.size, self.rho.size
+        scale = max(float(np.max(np.abs(self.nu))), 1.0)
+        zero = lambda s: np.abs(s) <= 1e-13 * scale                                     # noqa: E731
+
+        def inverse(s):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.where(zero(s), 0.0, 1.0 / np.where(zero(s), 1.0, s))
+        self.Q = _forms(self.nu, self.rho, inverse)
+        self.Q0 = _forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex))
+        self.has_zero = bool(np.any(self.Q0))
+        # the homogeneous block alone (segments with no active slot): exponents 2 lambda and -2 sigma
+        keep = np.concatenate([np.arange(n), self.Mc + np.arange(n), 2 * self.Mc + np.arange(n)])
+        self.Q_free = self.Q[np.ix_(keep, keep)]
+        self.lengths = tuple(sorted(set(float(L) for L in lengths)))
+
+        def exact(L):
+            def k(s):
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    out = np.expm1(s * L) / s
+                return np.where(zero(s), L, out)
+            return _forms(self.nu, self.rho, k)
+        self.Q_length = {L: exact(L) for L in self.lengths}
+        self.inv_nu = np.where(self.nu != 0, 1.0 / np.where(self.nu != 0, self.nu, 1.0), 0.0)
+
+    # ------------------------------------------------------------------ coefficients
+    def coefficients(self, x, S):
+        """g (K, Mc) complex and r (K, Mr) real coefficients of E(s) for phasors x (K, n) and slots S (K, C).
+
+        Parameters
+        ----------
+        x : numpy.ndarray, complex, shape (K, n)
+            Homogeneous phasors at the segment starts.
+        S : numpy.ndarray, complex, shape (K, C)
+            Slot amplitudes (N) at the segment starts.
+        """
+        K = x.shape[0]
+        parts = [self.a * x * x]
+        rs = [self.b * (x.real**2 + x.imag**2)]
+        if self.C:
+            parts.append((2.0 * self.A[None] * x[:, None, :] * S[:, :, None]).reshape(K, -1))
+            parts.append((2.0 * self.B[None] * x[:, None, :] * np.conj(S)[:, :, None]).reshape(K, -1))
+            parts.append(np.stack([(1.0 if c == d else 2.0) * self.Cm[c, d] * S[:, c] * S[:, d] for c, d in self.p4], axis=1))
+            if self.p5:
+                parts.append(np.stack([2.0 * self.Dm[c, d] * S[:, c] * np.conj(S[:, d]) for c, d in self.p5], axis=1))
+            rs.append(((S.real**2 + S.imag**2) @ np.diag(self.Dm).real)[:, None])
+        return np.concatenate(parts, axis=1), np.concatenate(rs, axis=1)
+
+    def chain(self, x, S, gam, R):
+        """dF/dx (K, n) and dF/dS (K, C) (Wirtinger, dF = 2 Re(.. dx + .. dS)) from dF/dg and dF/dr.
+
+        Parameters
+        ----------
+        x, S : numpy.ndarray
+            As for :meth:`coefficients`.
+        gam : numpy.ndarray, complex, shape (K, Mc)
+            dF/dg (dF = 2 Re(gam dg)).
+        R : numpy.ndarray, shape (K, Mr)
+            dF/dr.
+        """
+        n, C, K = self.n, self.C, x.shape[0]
+        gx = 2.0 * self.a * x * gam[:, :n] + R[:, :n] * self.b * np.conj(x)
+        gS = np.zeros((K, C), dtype=complex)
+        if C:
+            G2 = gam[:, n:n + C * n].reshape(K, C, n)
+            G3 = gam[:, n + C * n:n + 2 * C * n].reshape(K, C, n)
+            gx += (2.0 * self.A[None] * S[:, :, None] * G2).sum(axis=1)
+            gx += (2.0 * self.B[None] * np.conj(S)[:, :, None] * G3).sum(axis=1)
+            gS += (2.0 * self.A[None] * x[:, None, :] * G2).sum(axis=2)
+            gS += np.conj((2.0 * self.B[None] * x[:, None, :] * G3).sum(axis=2))
+            off = n + 2 * C * n
+            for k, (c, d) in enumerate(self.p4):
+                G = gam[:, off + k]
+                if c == d:
+                    gS[:, c] += 2.0 * self.Cm[c, c] * S[:, c] * G
+                else:
+                    gS[:, c] += 2.0 * self.Cm[c, d] * S[:, d] * G
+                    gS[:, d] += 2.0 * self.Cm[c, d] * S[:, c] * G
+            off += len(self.p4)
+            for k, (c, d) in enumerate(self.p5):
+                G = gam[:, off + k]
+                gS[:, c] += 2.0 * self.Dm[c, d] * np.conj(S[:, d]) * G
+                gS[:, d] += np.conj(2.0 * self.Dm[c, d] * S[:, c] * G)
+            gS += R[:, n:n + 1] * np.diag(self.Dm).real[None, :] * np.conj(S)
+        return gx, gS
+
+    # ------------------------------------------------------------------ integrals
+    @staticmethod
+    def _psi(g, r, Q, grad: bool):
+        """Psi(g, r) = x^T Q x, x = [Re g, Im g, r]; with ``grad`` the Wirtinger dPsi/dg and dPsi/dr."""
+        Mc = g.shape[1]
+        X = np.concatenate([g.real, g.imag, r], axis=1)
+        Y = X @ Q
+        val = np.einsum("ij,ij->i", X, Y)
+        if not grad:
+            return val, None, None
+        return val, Y[:, :Mc] - 1j * Y[:, Mc:2 * Mc], 2.0 * Y[:, 2 * Mc:]
+
+    def exponentials(self, tau):
+        """u = exp(nu tau) (K, Mc) and v = exp(rho tau) (K, Mr) for segment lengths ``tau`` (K,)."""
+        t = np.asarray(tau, dtype=float)[:, None]
+        return np.exp(t * self.nu), np.exp(t * self.rho)
+
+    def square_integrals(self, x, S, tau, grad: bool = False):
+        """int_0^tau E^2 per segment (K,); with ``grad`` also dF/dx (K, n), dF/dS (K, C) and E(tau)^2 (K,).
+
+        Parameters
+        ----------
+        x : numpy.ndarray, complex, shape (K, n)
+            Homogeneous phasors at the segment starts.
+        S : numpy.ndarray, complex, shape (K, C)
+            Slot amplitudes at the segment starts.
+        tau : numpy.ndarray, shape (K,)
+            Segment lengths (s).
+        grad : bool, default False
+            Also return the derivatives.
+        """
+        n, K = self.n, x.shape[0]
+        g, r = self.coefficients(x, S)
+        u, v = self.exponentials(tau)
+        val = np.zeros(K)
+        gam = np.zeros((K, self.Mc), dtype=complex) if grad else None
+        R = np.zeros((K, self.Mr)) if grad else None
+        free = ~np.any(S != 0.0, axis=1) if self.C else np.ones(K, dtype=bool)
+        done = np.zeros(K, dtype=bool)
+        for L, QL in self.Q_length.items():
+            m = ~free & ~done & (np.abs(tau - L) <= 1e-12 * L)
+            if m.any():
+                vals, gm, Rm = self._psi(g[m], r[m], QL, grad)
+                val[m] = vals
+                if grad:
+                    gam[m], R[m] = gm, Rm
+                done |= m
+        for mask, Q, cc, cr in ((free, self.Q_free, np.arange(n), np.arange(n)),
+                                (~free & ~done, self.Q, np.arange(self.Mc), np.arange(self.Mr))):
+            if not mask.any():
+                continue
+            allrows = bool(mask.all())
+            sel = slice(None) if allrows else mask
+            gs, rs = g[sel][:, cc], r[sel][:, cr]
+            us, vs = u[sel][:, cc], v[sel][:, cr]
+            k = gs.shape[0]
+            vals, gm, Rm = self._psi(np.concatenate([gs * us, gs]), np.concatenate([rs * vs, rs]), Q, grad)
+            val[sel] = vals[:k] - vals[k:]
+            if grad:
+                gsub = gm[:k] * us - gm[k:]
+                Rsub = Rm[:k] * vs - Rm[k:]
+                if allrows and cc.size == self.Mc:
+                    gam[:], R[:] = gsub, Rsub
+                else:
+                    idx = np.flatnonzero(mask)
+                    gam[np.ix_(idx, cc)] = gsub
+                    R[np.ix_(idx, cr)] = Rsub
+        rest = ~free & ~done
+        if self.has_zero and rest.any():
+            vals, gm, Rm = self._psi(g[rest], r[rest], self.Q0, grad)
+            t = tau[rest]
+            val[rest] += t * vals
+            if grad:
+                gam[rest] += t[:, None] * gm
+                R[rest] += t[:, None] * Rm
+        if not grad:
+            return val, None, None, None
+        e_end = (g * u).real.sum(axis=1) + (r * v).sum(axis=1)
+        gx, gS = self.chain(x, S, gam, R)
+        return val, gx, gS, e_end**2
+
+    def integrals(self, x, S, tau):
+        """int_0^tau E per segment (K,) (J s).
+
+        Parameters
+        ----------
+        x, S, tau : numpy.ndarray
+            As for :meth:`square_integrals`.
+        """
+        g, r = self.coefficients(x, S)
+        t = np.asarray(tau, dtype=float)[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            gc = np.where(self.nu != 0, np.expm1(t * self.nu) * self.inv_nu, t)
+            gr = np.where(self.rho != 0, np.expm1(t * self.rho) / np.where(self.rho != 0, self.rho, 1.0), t)
+        return (g * gc).real.sum(axis=1) + (r * gr).sum(axis=1)
+
+    def energy_at(self, x, S, s):
+        """E (J) at times ``s`` (K,) after the segment starts, for segment states x (K, n), S (K, C).
+
+        Parameters
+        ----------
+        x, S : numpy.ndarray
+            As for :meth:`coefficients`.
+        s : numpy.ndarray, shape (K,)
+            Times after each segment start (s).
+        """
+        g, r = self.coefficients(x, S)
+        u, v = self.exponentials(s)
+        return (g * u).real.sum(axis=1) + (r * v).sum(axis=1)
