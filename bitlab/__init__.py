@@ -14,6 +14,8 @@ re-exported here:
 * the one energy engine :class:`SteadyEnergy` and what the inserts deliver, :class:`Excitation` (impulse,
   contact pulse and its shape, per insert, total or vibration energy), the reduced evaluation of
   converged meshes (:mod:`bitlab.vibration.reduced`) and the contact duration and bit body (:mod:`bitlab.vibration.contact`);
+* bitlab's physical model (:func:`physical_model`: converged mesh, bit body, contact arc, the row's share of
+  the weight on bit, vibration about the static deflection) and insert scatter (:class:`Scatter`);
 * the insert-pattern optimisation: :func:`optimise_row` (chapters 5-6);
 * the cone bearings: :class:`TaperedRollerBearing` (chapters 7-9).
 """
@@ -27,9 +29,11 @@ from .vibration.energy import energy_model, energy_rms, energy_rms_batch
 from .vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 from .vibration.steady import SteadyEnergy
 from .vibration.strikes import Excitation
+from .vibration.physical import PhysicalModel, physical_model
+from .vibration.robust import Scatter
 from .vibration.contact import DEFAULT_PULSE_S, bit_body, contact_duration_s, with_bit_body
 
-__all__ = ["Drillstring", "Material", "RigidBody", "Segment", "STEEL", "ModalModel", "SteadyEnergy", "Excitation", "energy_model",
+__all__ = ["Drillstring", "Material", "RigidBody", "Segment", "STEEL", "ModalModel", "SteadyEnergy", "Excitation", "energy_model", "PhysicalModel", "physical_model", "Scatter",
            "DEFAULT_CONE_TO_BIT_RATIO", "chevallier_bha", "energy_rms", "energy_rms_batch", "even_row",
            "optimise_row", "RowOptimum", "TaperedRollerBearing", "RatingAssumptions", "thesis_drillstring", "__version__",
            "DEFAULT_PULSE_S", "bit_body", "contact_duration_s", "with_bit_body"]

@@ -20,7 +20,8 @@ from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..provenance import pin_blas_threads
 
-__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring"]
+__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring",
+           "excitation_lines"]
 
 
 def numbered_notebooks():
@@ -105,7 +106,7 @@ def cmd_sweep(args, parser) -> int:
 #: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
 OPTIMISE_FLAGS = {"mode": "--mode", "n_inserts": "--inserts", "rpm": "--rpm", "method": "--method", "seed": "--seed",
                   "min_gap_deg": "--min-gap", "damping_ratio": "--damping", "cone_to_bit_ratio": "--cone-ratio",
-                  "budget": "--budget", "pulse_s": "--pulse-s"}
+                  "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part", "pulse_shape": "--pulse-shape"}
 
 
 def in_flags(message: str) -> str:
@@ -136,26 +137,78 @@ def refined_thesis_drillstring(elements=None):
         raise ValueError(str(err).replace("n_elements", "--elements")) from None
 
 
-def cmd_optimise(args, parser) -> int:
+def _pulse_s_arg(text: str):
+    """``--pulse-s``: a number (s), else the text itself (``arc``; anything else is refused by name later)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def excitation_lines(params: dict) -> list:
+    """What ``bitlab optimise`` says about the energy counted and the pulses of a run.
+
+    Parameters
+    ----------
+    params : dict
+        The run's checked parameters (:func:`bitlab.runs.parameters.optimisation_parameters`): ``part``,
+        ``pulse_s`` (s or ``"arc"``), ``pulse_shape``, ``rpm`` (rev/min) and ``cone_to_bit_ratio``.
+
+    Returns
+    -------
+    list of str
+        One line for the energy, one for the pulses (durations in ms).
+    """
+    from .parameters import run_pulse_s
+
+    part = ("vibration energy about the static deflection under the mean force (J)" if params["part"] == "vibration"
+            else "total energy, KE + PE including the static deflection (J, the thesis's objective)")
+    shape = params["pulse_shape"]
+    if params["pulse_s"] == "arc":
+        each = ", ".join(f"{run_pulse_s(params, r) * 1e3:.1f} ms at {r:g} rpm" for r in params["rpm"])
+        pulse = f"{shape} contact pulses over the contact arc: {each}"
+    elif params["pulse_s"] > 0:
+        pulse = f"{shape} contact pulses of {params['pulse_s'] * 1e3:g} ms"
+    else:
+        pulse = "point impulses (the thesis's)" + (f"; --pulse-shape {shape} has no effect" if shape != "half-sine"
+                                                   else "")
+    return [f"energy: {part}", f"pulses: {pulse}"]
+
+
+def _check_optimise_args(args, rpm, kwargs) -> tuple:
+    """Every ``bitlab optimise`` argument checked before the (long) optimisation: (params, speeds, string)."""
     from ..checks import check_real
+    from ..vibration.excitation import cone_period_s
+    from ..vibration.pulse_shape import check_pulse_s
+    from .parameters import optimisation_parameters, run_pulse_s
+
+    params = optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
+    for v in args.cross or []:
+        check_real("--cross", v, lo=0.0, lo_open=True)
+    speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(params["rpm"]))
+    for v in speeds:                       # the cross-speed table evaluates the pulses at these speeds too
+        try:
+            check_pulse_s(run_pulse_s(params, v), cone_period_s(v, params["cone_to_bit_ratio"]))
+        except ValueError as err:
+            raise ValueError(f"at the cross speed {v:g} rpm (--cross): {err}") from None
+    return params, speeds, refined_thesis_drillstring(args.elements)
+
+
+def cmd_optimise(args, parser) -> int:
     from ..patterns.search import optimise_row
-    from .parameters import optimisation_parameters
 
     rpm = args.rpm[0] if len(args.rpm) == 1 else list(args.rpm)
     kwargs = dict(method=args.method, seed=args.seed, min_gap_deg=args.min_gap, damping_ratio=args.damping,
-                  cone_to_bit_ratio=args.cone_ratio, budget=args.budget, pulse_s=args.pulse_s)
+                  cone_to_bit_ratio=args.cone_ratio, budget=args.budget, pulse_s=args.pulse_s, part=args.part,
+                  pulse_shape=args.pulse_shape)
     try:                                   # every argument checked before the (long) optimisation
-        optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
-        for v in args.cross or []:
-            check_real("--cross", v, lo=0.0, lo_open=True)
-        string = refined_thesis_drillstring(args.elements)
+        params, speeds, string = _check_optimise_args(args, rpm, kwargs)
     except ValueError as err:
         parser.error(in_flags(str(err)))
     try:
         res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, **kwargs)
     except ValueError as err:
         parser.error(in_flags(str(err)))
-    speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(res.rpms))
     cross = res.cross_speed(string, speeds)
     if args.json:
         print(json.dumps(res.to_dict() | {"elements": string.n_elements,
@@ -163,8 +216,8 @@ def cmd_optimise(args, parser) -> int:
         return 0
     print(f"{res.mode}, {res.n_inserts} inserts, {', '.join(f'{r:g}' for r in res.rpms)} rpm "
           f"(method {res.method}, seed {res.seed}, {res.evaluations} evaluations, {string.n_elements} elements)")
-    if res.pulse_s > 0:
-        print(f"half-sine contact pulses of {res.pulse_s * 1e3:g} ms")
+    for line in excitation_lines(params):
+        print(line)
     print(f"reduction against the even row: {res.reduction_pct:.2f} %  ({res.even_energy_j:.5g} J -> {res.energy_j:.5g} J)")
     print("angles (deg): " + " ".join(f"{a:.2f}" for a in res.angles_deg))
     print("change in RMS energy against the even row at other speeds:")
@@ -217,8 +270,16 @@ def build_parser() -> argparse.ArgumentParser:
                     help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
     op.add_argument("--budget", default="normal", choices=["normal", "quick"])
-    op.add_argument("--pulse-s", type=float, default=0.0, dest="pulse_s",
-                    help="contact duration of each insert's half-sine pulse (s); 0 = point impulse (default)")
+    op.add_argument("--pulse-s", type=_pulse_s_arg, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
+                    help="contact duration of each insert's pulse (s, >= 0, at most one cone revolution at every "
+                         "speed); 0 = the thesis's point impulse (default); arc = the contact arc's duration at "
+                         "each speed (about 11 ms at 150 rpm)")
+    op.add_argument("--pulse-shape", default="half-sine", choices=["half-sine", "loading"], dest="pulse_shape",
+                    help="shape of each contact pulse of --pulse-s: half-sine (default, symmetric) or loading "
+                         "(slow loading to bottom dead centre, quick unloading); no effect on point impulses")
+    op.add_argument("--part", default="total", choices=["total", "vibration"],
+                    help="energy minimised (J): total = KE + PE including the static deflection (default, the "
+                         "thesis's); vibration = the motion about the static deflection under the mean force")
     op.add_argument("--cross", type=float, nargs="+", help="speeds for the cross-speed table (default 60 90 150)")
     op.add_argument("--json", action="store_true", help="machine-readable output")
     op.set_defaults(func=cmd_optimise, parser=op)

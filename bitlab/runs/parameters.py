@@ -13,14 +13,18 @@ import difflib
 import hashlib
 import re
 
+import numpy as np
+
 from ..checks import check_choice, check_int, check_real, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
-from ..vibration.excitation import cone_period_s
-from ..vibration.pulse_shape import check_pulse_s
+from ..vibration.contact import contact_duration_s
+from ..vibration.excitation import check_cone_to_bit_ratio, cone_period_s
+from ..vibration.pulse_shape import PULSE_SHAPES, check_pulse_s
+from ..vibration.strikes import ENERGY_PARTS
 
-__all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "slug", "optimisation_result_name",
+__all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "run_pulse_s", "slug", "optimisation_result_name",
            "declared_and_injected", "refuse_undeclared_parameters"]
 
 #: Longest file name :func:`slug` returns; longer labels end in a hash of the whole label (characters).
@@ -29,7 +33,8 @@ MAX_NAME = 150
 
 def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
-                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal", pulse_s=0.0) -> dict:
+                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal", pulse_s=0.0, part="total",
+                            pulse_shape="half-sine") -> dict:
     """Check the parameters of an optimisation run and return them normalised (rpm as a list).
 
     Parameters
@@ -45,13 +50,19 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
     min_gap_deg : float
         Minimum gap between inserts (deg, in [0, 180]; section 5.4).
     cone_to_bit_ratio : float
-        Cone revolutions per bit revolution (> 0).
+        Cone revolutions per bit revolution (in (0, 10]).
     damping_ratio : float
         Modal damping ratio (in (0, 1); section 5.5).
     budget : {"normal", "quick"}
-    pulse_s : float
-        Contact duration of each insert's half-sine pulse (s, >= 0; 0 = the thesis's point impulse),
-        at most one cone revolution at every speed.
+    pulse_s : float or "arc"
+        Contact duration of each insert's pulse (s, >= 0; 0 = the thesis's point impulse), at most one
+        cone revolution at every speed; or ``"arc"``: the contact arc's duration at each speed
+        (:func:`bitlab.vibration.contact.contact_duration_s`, about 11 ms at 150 rpm).
+    part : {"total", "vibration"}
+        The energy the objective counts (J): ``"total"`` (KE + PE, the thesis's) or ``"vibration"`` (the
+        motion about the static deflection under the mean force; :class:`bitlab.Excitation`).
+    pulse_shape : {"half-sine", "loading"}
+        Shape of each contact pulse (:mod:`bitlab.vibration.pulse_shape`); no effect with ``pulse_s = 0``.
 
     Raises
     ------
@@ -64,16 +75,44 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
          "method": check_choice("method", method, METHODS),
          "seed": check_seed("seed", seed),
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),
-         "cone_to_bit_ratio": check_real("cone_to_bit_ratio", cone_to_bit_ratio, lo=0.0, lo_open=True),
+         "cone_to_bit_ratio": check_cone_to_bit_ratio(cone_to_bit_ratio),
          "damping_ratio": check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True),
          "budget": check_choice("budget", budget, ("normal", "quick")),
-         "pulse_s": check_pulse_s(pulse_s)}
+         "pulse_s": _check_run_pulse_s(pulse_s),
+         "part": check_choice("part", part, ENERGY_PARTS),
+         "pulse_shape": check_choice("pulse_shape", pulse_shape, tuple(PULSE_SHAPES))}
     if p["n_inserts"] * p["min_gap_deg"] > 360.0 + 1e-9:
         raise ValueError(f"n_inserts * min_gap_deg = {p['n_inserts']} * {p['min_gap_deg']:g} exceeds 360; "
                          "allowed: n_inserts * min_gap_deg <= 360")
     for r in p["rpm"]:
-        check_pulse_s(p["pulse_s"], cone_period_s(r, p["cone_to_bit_ratio"]))
+        check_pulse_s(run_pulse_s(p, r), cone_period_s(r, p["cone_to_bit_ratio"]))
     return p
+
+
+def _check_run_pulse_s(pulse_s):
+    """A run's ``pulse_s``: ``"arc"`` or one duration (s) >= 0 for every insert (no per-insert sequence)."""
+    if isinstance(pulse_s, str) and pulse_s == "arc":
+        return pulse_s
+    if isinstance(pulse_s, str) or np.ndim(pulse_s) != 0:
+        raise ValueError(f"pulse_s = {pulse_s!r} is neither a duration nor \"arc\"; allowed: a duration in seconds "
+                         ">= 0 (0 = the thesis's point impulse) or \"arc\" (the contact arc's duration at each speed)")
+    return check_pulse_s(pulse_s)                                # the library's check of one duration
+
+
+def run_pulse_s(params: dict, rpm: float) -> float:
+    """The contact duration (s) of a run's pulses at one speed: ``pulse_s``, or the contact arc's duration.
+
+    Parameters
+    ----------
+    params : dict
+        A run's parameters (:func:`optimisation_parameters`; ``pulse_s`` and ``cone_to_bit_ratio`` are read).
+    rpm : float
+        Bit speed (rpm = rev/min), > 0.
+    """
+    pulse_s = params.get("pulse_s", 0.0)
+    if pulse_s != "arc":
+        return pulse_s
+    return contact_duration_s(rpm, cone_to_bit_ratio=params.get("cone_to_bit_ratio", DEFAULT_CONE_TO_BIT_RATIO))
 
 
 #: The normalised defaults of :func:`optimisation_parameters`.

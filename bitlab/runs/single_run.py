@@ -111,7 +111,7 @@ def optimise(drillstring, params: dict, **kwargs):
     drillstring : bitlab.Drillstring
     params : dict
         :func:`bitlab.runs.parameters.optimisation_parameters` (mode, n_inserts, rpm, method, seed,
-        min_gap_deg, damping_ratio, cone_to_bit_ratio, budget, pulse_s).
+        min_gap_deg, damping_ratio, cone_to_bit_ratio, budget, pulse_s, part, pulse_shape).
     **kwargs
         Passed on (e.g. ``progress=True``).
 
@@ -122,7 +122,8 @@ def optimise(drillstring, params: dict, **kwargs):
     return optimise_row(drillstring, params["mode"], params["n_inserts"], params["rpm"], method=params["method"],
                         seed=params["seed"], min_gap_deg=params["min_gap_deg"], damping_ratio=params["damping_ratio"],
                         cone_to_bit_ratio=params["cone_to_bit_ratio"], budget=params["budget"],
-                        pulse_s=params.get("pulse_s", 0.0), **kwargs)
+                        pulse_s=params.get("pulse_s", 0.0), part=params.get("part", "total"),
+                        pulse_shape=params.get("pulse_shape", "half-sine"), **kwargs)
 
 
 def optimum_text(params: dict, optimum) -> str:

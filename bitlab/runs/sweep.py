@@ -124,10 +124,10 @@ def notebook_parameters(notebook: Path) -> dict:
 
 
 def _validator(notebook: Path):
-    if notebook.name.startswith("05-"):
+    if notebook.name.startswith(("05-", "05a-")):          # the optimisation notebooks
         def check(params, defaults):
             keys = ("mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio",
-                    "damping_ratio", "budget", "pulse_s")
+                    "damping_ratio", "budget", "pulse_s", "part", "pulse_shape")
             optimisation_parameters(**{k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys
                                        if k in params or k in defaults})
         return check
@@ -265,7 +265,8 @@ def _task_optimise(params: dict) -> dict:
     p = optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
     r = optimise_row(thesis_drillstring(), p["mode"], p["n_inserts"], p["rpm"], method=p["method"], seed=p["seed"],
                      min_gap_deg=p["min_gap_deg"], damping_ratio=p["damping_ratio"],
-                     cone_to_bit_ratio=p["cone_to_bit_ratio"], budget=p["budget"], pulse_s=p["pulse_s"])
+                     cone_to_bit_ratio=p["cone_to_bit_ratio"], budget=p["budget"], pulse_s=p["pulse_s"],
+                     part=p["part"], pulse_shape=p["pulse_shape"])
     return {"reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
             "angles_deg": json.dumps([round(float(a), 6) for a in r.angles_deg]), "evaluations": r.evaluations}
 

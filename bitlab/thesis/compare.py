@@ -20,7 +20,7 @@ from ..vibration.excitation import even_row
 from ..vibration.response import impulse_response_modal, impulse_response_state_space
 from ..vibration.time_domain import method_comparison
 
-__all__ = ["TIME_DOMAIN_CASES", "chevallier_rms_differences", "chevallier_table", "convergence_orders",
+__all__ = ["ORDER_FIT_FLOOR", "TIME_DOMAIN_CASES", "chevallier_rms_differences", "chevallier_table", "convergence_orders",
            "frequency_table", "impulse_method_table", "literal_chevallier_error", "mesh_convergence",
            "rod_checks", "rod_frequency_tables", "side_by_side", "small", "time_domain_table",
            "within_printed_precision"]
@@ -206,8 +206,16 @@ def chevallier_rms_differences(table: pd.DataFrame) -> dict:
     return {"bitlab_reading_hz": rms("bitlab (Hz)"), "new_model_hz": rms("new model, bitlab (Hz)")}
 
 
-def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)) -> dict:
+#: Relative frequency errors below this are at the eigen-solve's round-off floor and left out of an order fit:
+#: the lateral model's stiffness spans about ten orders of magnitude, and its 128-element error of f1 (about
+#: 5e-8) changes sign from one BLAS kernel to another.
+ORDER_FIT_FLOOR = 1e-6
+
+
+def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3), floor: float = ORDER_FIT_FLOOR) -> dict:
     """Observed order of convergence of each mode's frequency with the element length h = L / n_e.
+
+    Only meshes whose error is above ``floor`` enter the fit (at least two are needed; else NaN).
 
     Parameters
     ----------
@@ -217,6 +225,8 @@ def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)
         Length of the string (m), default 38.4 m (section 4.4).
     modes_k : tuple of int
         Mode numbers.
+    floor : float, default ``ORDER_FIT_FLOOR``
+        Relative errors at or below this are left out (round-off).
 
     Returns
     -------
@@ -226,7 +236,12 @@ def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)
     out = {}
     for motion, df in conv.items():
         h = length_m / df.index.to_numpy()
-        out[motion] = [analytic.observed_order(h, df[f"rel. error f{k}"].abs()) for k in modes_k]
+        orders = []
+        for k in modes_k:
+            e = df[f"rel. error f{k}"].abs().to_numpy()
+            keep = e > floor
+            orders.append(analytic.observed_order(h[keep], e[keep]) if keep.sum() >= 2 else float("nan"))
+        out[motion] = orders
     return out
 
 

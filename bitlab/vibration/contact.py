@@ -95,7 +95,7 @@ DEFAULT_PULSE_S = contact_duration_s()
 def bit_body(string: Drillstring) -> RigidBody:
     """The estimated bit body (mass, polar and transverse inertia) as a RigidBody at ``string``'s bit node."""
     est = bit_body_estimates()
-    return RigidBody(float(string.node_depths_m[-1]), est["mass"][0], est["polar_inertia"][0],
+    return RigidBody(float(string.length_m), est["mass"][0], est["polar_inertia"][0],
                      est["transverse_inertia"][0], name="drill bit (estimate)")
 
 

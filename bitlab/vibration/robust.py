@@ -126,7 +126,7 @@ class RobustEnergy:
         key = (k, rpm if arc else None, ratio if arc else None)
         if key not in self._engines:
             d = np.asarray(exc.durations_at(rpm, self.n, ratio)) * (1.0 + self.delta[k])
-            changes = {"impulse": tuple(float(exc.impulse) * (1.0 + self.eps[k]))}
+            changes = {"impulse": tuple((float(exc.impulse) * (1.0 + self.eps[k])).tolist())}
             if not exc.point_impulse:
                 changes["pulse_s"] = tuple(d.tolist())
             self._engines[key] = self._make(exc.replace(**changes))

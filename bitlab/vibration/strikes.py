@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_choice, check_int
+from ..checks import check_choice, check_int, check_real
 from .contact import ASSUMED_PENETRATION_M, contact_duration_s
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s
 from .pulse_shape import PulseShape, as_pulse_shape, check_pulse_s
@@ -104,6 +104,10 @@ class Excitation:
         The energy counted (module docstring).
     penetration_m : float, optional
         Crater depth behind the ``"arc"`` duration (m); default ``ASSUMED_PENETRATION_M`` (1 mm).
+    mean_force_n : float, optional
+        The row's mean force (N, or N m in torsion), > 0: each strike then delivers F T / N times ``impulse``
+        (``impulse`` becomes a relative weight), whatever the speed and insert count. None (default): the
+        impulse itself (the thesis: 1 N s a strike, so the mean force grows with inserts and speed).
     """
 
     impulse: object = 1.0
@@ -111,6 +115,7 @@ class Excitation:
     pulse_shape: object = "half-sine"
     part: str = "total"
     penetration_m: float = ASSUMED_PENETRATION_M
+    mean_force_n: object = None
 
     def __post_init__(self):
         object.__setattr__(self, "impulse", _per_insert("impulse", self.impulse, lo_open=True))
@@ -128,6 +133,8 @@ class Excitation:
         object.__setattr__(self, "pulse_shape", as_pulse_shape(self.pulse_shape))
         check_choice("part", self.part, ENERGY_PARTS)
         contact_duration_s(penetration_m=self.penetration_m)          # checks the depth against the row radius
+        if self.mean_force_n is not None:
+            object.__setattr__(self, "mean_force_n", check_real("mean_force_n", self.mean_force_n, lo=0.0, lo_open=True))
 
     @property
     def point_impulse(self) -> bool:
@@ -187,8 +194,11 @@ class Excitation:
         """
         n = self._check_count(n_inserts)
         imp = self.impulse if isinstance(self.impulse, tuple) else (self.impulse,) * n
-        return Strikes(tuple(imp), self.durations_at(rpm, n, cone_to_bit_ratio), self.pulse_shape, self.part,
-                       cone_period_s(rpm, cone_to_bit_ratio))
+        period = cone_period_s(rpm, cone_to_bit_ratio)
+        if self.mean_force_n is not None:
+            imp = tuple(self.mean_force_n * period / n * w for w in imp)
+        return Strikes(tuple(float(v) for v in imp), self.durations_at(rpm, n, cone_to_bit_ratio), self.pulse_shape,
+                       self.part, period)
 
     def replace(self, **changes) -> "Excitation":
         """A copy with some fields changed (checked again).
@@ -199,7 +209,7 @@ class Excitation:
             Fields of :class:`Excitation` and their new values.
         """
         fields = dict(impulse=self.impulse, pulse_s=self.pulse_s, pulse_shape=self.pulse_shape, part=self.part,
-                      penetration_m=self.penetration_m)
+                      penetration_m=self.penetration_m, mean_force_n=self.mean_force_n)
         unknown = set(changes) - set(fields)
         if unknown:
             raise ValueError(f"unknown Excitation field(s) {sorted(unknown)}; allowed: {sorted(fields)}")

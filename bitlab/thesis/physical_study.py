@@ -1,0 +1,251 @@
+"""Chapter 6 on the physical model, and whether its verdicts survive the model's own uncertainties.
+
+* :func:`physical_runs`: the 24 chapter-6 optimisations on :func:`bitlab.physical_model` (one row per run,
+  the columns of :func:`bitlab.thesis.search_evidence.one_run`), stored by ``benchmarks/physical_study.py`` in
+  ``results/physical_optima.csv``; :func:`physical_table` re-evaluates every stored row live.
+* :func:`duration_map`: the optimum's reduction against the contact duration across the plausible band
+  (crater depth 0.25-4 mm, :data:`DEPTHS_MM`) at the reference speed, nominal and under insert-to-insert scatter
+  (:mod:`bitlab.vibration.robust`), per motion and insert count; stored in ``results/physical_duration_map.csv``.
+* :func:`payoff_verdicts`: per motion, "pays off across the band", "only between X and Y ms" or "no", computed
+  from the map with the rule of :data:`PAYOFF_PCT`.
+* :func:`physical_choices_table`: each choice of the physical model turned back one at a time, and what it
+  changes (notebook 05).
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from ..defaults import MOTIONS
+from ..patterns.search import optimise_row
+from ..vibration.contact import REFERENCE_RPM, contact_duration_s
+from ..vibration.energy import reduction_pct
+from ..vibration.excitation import even_row
+from ..vibration.physical import PHYSICAL_TOLERANCE, physical_model
+from ..vibration.robust import RobustEnergy, Scatter
+from ..vibration.steady import SteadyEnergy
+from .chapter6 import Case, cases
+from .search_evidence import KEY, append_row, case_key, format_row, parse_row, read_result
+
+__all__ = ["DEPTHS_MM", "PAYOFF_PCT", "SCATTER_LEVELS", "arc_duration_table", "duration_map", "payoff_verdicts",
+           "physical_choices_table", "physical_run", "physical_runs", "physical_table"]
+
+#: Crater depths of the plausible band (mm): about 7.5-30 ms of contact at the reference speed.
+DEPTHS_MM = (0.25, 0.5, 1.0, 2.0, 4.0)
+#: Relative scatter of durations and impulses between inserts (0, 5 and 10 %).
+SCATTER_LEVELS = (0.0, 0.05, 0.10)
+#: A spacing "pays off" where it cuts the energy by at least this much (%) against the even row.
+PAYOFF_PCT = 5.0
+
+
+def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) -> dict:
+    """One timed optimisation of ``case`` on the physical model (a row of :func:`physical_runs`).
+
+    Parameters
+    ----------
+    case : Case
+        The chapter-6 case.
+    seed : int, default 0
+        Seed of :func:`bitlab.optimise_row`.
+    budget : str, default "normal"
+        Its budget.
+    model : PhysicalModel, optional
+        Default :func:`bitlab.physical_model`.
+    """
+    pm = model or physical_model()
+    t0 = time.perf_counter()
+    r = optimise_row(motion=case.motion, n_inserts=case.n_inserts, rpm=list(case.rpms), seed=seed, budget=budget,
+                     **pm.optimise_kwargs(case.motion))
+    return dict(zip(KEY, case_key(case))) | {
+        "method": r.method, "budget": budget, "seed": int(seed), "elements": pm.mesh(case.motion),
+        "reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
+        "evaluations": r.evaluations, "seconds": time.perf_counter() - t0, "angles_deg": format_row(r.angles_deg)}
+
+
+def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None) -> pd.DataFrame:
+    """Optimise every case on the physical model for every seed; one row per run.
+
+    Parameters
+    ----------
+    case_list : list of Case, optional
+        Default: all 24.
+    seeds : sequence of int, default (0,)
+        Seeds.
+    budget : str, default "normal"
+        Budget of :func:`bitlab.optimise_row`.
+    checkpoint : str or Path, optional
+        A CSV each finished run is appended to.
+    """
+    rows = []
+    for s in seeds:
+        for c in list(case_list or cases()):
+            rows.append(physical_run(c, int(s), budget))
+            if checkpoint is not None:
+                append_row(checkpoint, rows[-1])
+    return pd.DataFrame(rows)
+
+
+def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Per case, the physical model's best stored row re-evaluated live: even-row energy (J), reduction (%).
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame, optional
+        Default ``results/physical_optima.csv``.
+    """
+    runs = read_result("physical_optima.csv") if runs is None else runs
+    pm = physical_model()
+    by_key = {case_key(c): c for c in cases()}
+    out = []
+    for key, grp in runs.groupby(KEY, sort=False):
+        c = by_key[tuple(key)]
+        best = grp.loc[grp["reduction_pct"].idxmax()]
+        row = parse_row(best["angles_deg"])
+        m = pm.energy_model(c.motion)
+        even = np.mean([m.rms(even_row(c.n_inserts), r) for r in c.rpms])
+        value = np.mean([m.rms(row, r) for r in c.rpms])
+        out.append({"table": c.table, "motion": c.motion, "inserts": c.n_inserts, "speeds (rpm)": c.pattern,
+                    "even row (J)": even, "optimum (J)": value, "reduction (%)": reduction_pct(value, even),
+                    "stored (%)": float(best["reduction_pct"]), "seeds": len(grp)})
+    return pd.DataFrame(out)
+
+
+def arc_duration_table(case_list=None) -> pd.DataFrame:
+    """The contact arc's duration (ms) at every speed of the chapter-6 cases (and at the reference speed).
+
+    Parameters
+    ----------
+    case_list : list of Case, optional
+        Default: all 24.
+    """
+    speeds = sorted({r for c in (case_list or cases()) for r in c.rpms} | {REFERENCE_RPM})
+    return pd.DataFrame({"bit speed (rpm)": speeds,
+                         "contact duration (ms)": [1e3 * contact_duration_s(r) for r in speeds]})
+
+
+def _map_point(pm, motion, n, rpm, budget, seed, levels, samples):
+    r = optimise_row(motion=motion, n_inserts=n, rpm=rpm, seed=seed, budget=budget, **pm.optimise_kwargs(motion))
+    rows = np.stack([r.angles_deg, even_row(n)])
+    string, exc = pm.drillstring(motion), pm.excitation(motion)
+    modes = pm.energy_model(motion).modes_kept(rpm, n)
+
+    def engine(e):      # a scattered row keeps the nominal row's checked mode count
+        return SteadyEnergy(string.modal(motion), 0.01, e, PHYSICAL_TOLERANCE).with_modes(modes)
+    out = []
+    for lvl in levels:
+        if lvl == 0.0:
+            val, even = r.energy_j, r.even_energy_j
+            se = 0.0
+        else:
+            s = RobustEnergy(engine, exc, Scatter.uniform_level(lvl, samples=samples, seed=seed), n).summary(rows, rpm)
+            val, even = s["mean"]
+            se = float(np.hypot(*s["standard_error"]) / even * 100.0)
+        out.append({"scatter (%)": 100.0 * lvl, "reduction (%)": reduction_pct(val, even), "standard error (pp)": se})
+    return r, out
+
+
+def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=SCATTER_LEVELS,
+                 rpm: float = REFERENCE_RPM, budget: str = "quick", seed: int = 0, samples: int = 32,
+                 checkpoint=None) -> pd.DataFrame:
+    """The optimum's reduction against the contact duration, nominal and under scatter (module docstring).
+
+    At each crater depth the row is optimised on the physical model with the arc duration of that depth
+    (nominal), then it and the even row are evaluated under each scatter level with the same draws (each
+    scattered row on the nominal row's checked mode count).
+
+    Parameters
+    ----------
+    motions : sequence of str
+        Motions.
+    inserts : sequence of int
+        Insert counts.
+    depths_mm : sequence of float
+        Crater depths (mm).
+    levels : sequence of float
+        Relative scatter of durations and impulses.
+    rpm : float, default the reference speed (110 rpm)
+        Bit speed (rpm = rev/min).
+    budget : str, default "quick"
+        Budget of each optimisation.
+    seed : int, default 0
+        Seed of the searches and the draws.
+    samples : int, default 32
+        Draws per scatter level.
+    checkpoint : str or Path, optional
+        A CSV each finished point is appended to.
+    """
+    rows = []
+    for motion in motions:
+        for n in inserts:
+            for depth in depths_mm:
+                pm = physical_model(penetration_m=depth * 1e-3)
+                t0 = time.perf_counter()
+                r, pts = _map_point(pm, motion, int(n), rpm, budget, seed, levels, samples)
+                d_ms = 1e3 * contact_duration_s(rpm, depth * 1e-3)
+                for p in pts:
+                    rows.append({"motion": motion, "inserts": int(n), "depth (mm)": depth, "duration (ms)": d_ms}
+                                | p | {"angles_deg": format_row(r.angles_deg), "seconds": time.perf_counter() - t0})
+                    if checkpoint is not None:
+                        append_row(checkpoint, rows[-1])
+    return pd.DataFrame(rows)
+
+
+def payoff_verdicts(table: pd.DataFrame, threshold_pct: float = PAYOFF_PCT) -> pd.DataFrame:
+    """Per motion and insert count, where across the duration band uneven spacing pays off (computed).
+
+    A point pays off when its reduction is at least ``threshold_pct`` at every scatter level. The verdict is
+    "pays off across the band" (every duration), "only between X and Y ms" (a sub-range) or "no".
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`duration_map`'s table.
+    threshold_pct : float, default 5
+        The reduction that counts (%).
+    """
+    out = []
+    for (motion, n), grp in table.groupby(["motion", "inserts"], sort=False):
+        worst = grp.groupby("duration (ms)")["reduction (%)"].min().sort_index()
+        ok = worst >= threshold_pct
+        if ok.all():
+            verdict = "pays off across the band"
+        elif not ok.any():
+            verdict = "no"
+        else:
+            d = worst.index[ok.to_numpy()]
+            verdict = f"only between {d.min():.1f} and {d.max():.1f} ms"
+        out.append({"motion": motion, "inserts": int(n), "worst reduction (%)": float(worst.min()),
+                    "best reduction (%)": float(worst.max()), "verdict": verdict})
+    return pd.DataFrame(out)
+
+
+def physical_choices_table(case: Case | None = None, seed: int = 0, budget: str = "quick") -> pd.DataFrame:
+    """Each choice of the physical model turned back one at a time: the even row's energy and the optimum's
+    reduction of one case (default lateral 6 inserts at 60 rpm), each re-optimised.
+
+    Parameters
+    ----------
+    case : Case, optional
+        The case (default Table 6-2's 60 rpm column).
+    seed : int, default 0
+        Seed of the searches.
+    budget : str, default "quick"
+        Budget of the searches.
+    """
+    c = case or cases()[0]
+    variants = [("physical model", {}),
+                ("16-element mesh", {"elements": 16}),
+                ("no bit body", {"bit_body": False}),
+                ("15 ms at every speed", {"pulse_s": contact_duration_s()}),
+                ("loading pulse", {"pulse_shape": "loading"}),
+                ("1 N s a strike", {"mean_force": False}),
+                ("total energy (static included)", {"part": "total"})]
+    out = []
+    for name, kw in variants:
+        pm = physical_model(**kw)
+        r = optimise_row(motion=c.motion, n_inserts=c.n_inserts, rpm=list(c.rpms), seed=seed, budget=budget,
+                         **pm.optimise_kwargs(c.motion))
+        out.append({"model": name, "even row (J)": r.even_energy_j, "optimum's reduction (%)": r.reduction_pct})
+    return pd.DataFrame(out)

@@ -1,0 +1,95 @@
+"""bitlab's physical model (bitlab.vibration.physical) and its chapter-6 study (bitlab.thesis.physical_study)."""
+import numpy as np
+import pandas as pd
+import pytest
+
+import bitlab
+from bitlab import units
+from bitlab.data import bit_specification
+from bitlab.thesis import physical_study as ps
+from bitlab.vibration.contact import contact_duration_s
+from bitlab.vibration.excitation import cone_period_s, even_row
+from bitlab.vibration.physical import PHYSICAL_ELEMENTS, physical_model, row_mean_force
+from bitlab.vibration.strikes import Excitation
+
+
+def test_row_mean_force_is_the_rows_share_of_table_8_1():
+    axial = units.lbf_to_n(bit_specification("total_wob_per_cone")) / 3
+    assert row_mean_force("axial") == pytest.approx(axial, rel=1e-15)
+    assert row_mean_force("axial") == pytest.approx(17700 * 4.4482216152605 / 3, rel=1e-12)
+    assert row_mean_force("lateral") == pytest.approx(axial / np.tan(np.radians(56.0)), rel=1e-14)
+    assert row_mean_force("torsional") == pytest.approx(15300 * 1.3558179483314004 / 9, rel=1e-12)
+    with pytest.raises(ValueError, match="motion"):
+        row_mean_force("sideways")
+
+
+@pytest.mark.parametrize("rpm, n", [(60.0, 6), (150.0, 20)])
+def test_mean_force_gives_each_strike_F_T_over_N(rpm, n):
+    s = Excitation(mean_force_n=1234.0, pulse_s="arc").at_speed(rpm, n)
+    T = cone_period_s(rpm)
+    assert np.allclose(s.impulses, 1234.0 * T / n, rtol=1e-15)
+    assert s.mean_force_n == pytest.approx(1234.0, rel=1e-14)
+    assert s.durations_s == (pytest.approx(contact_duration_s(rpm), rel=1e-15),) * n
+
+
+def test_energy_scales_with_the_mean_force_squared(thesis):
+    a = bitlab.energy_rms(thesis, "axial", even_row(6), 90.0, excitation=Excitation(pulse_s=0.01, mean_force_n=1.0))
+    b = bitlab.energy_rms(thesis, "axial", even_row(6), 90.0, excitation=Excitation(pulse_s=0.01, mean_force_n=3.0))
+    assert b == pytest.approx(9.0 * a, rel=1e-12)
+    # 1 N s a strike is the mean force N / T
+    c = bitlab.energy_rms(thesis, "axial", even_row(6), 90.0, pulse_s=0.01)
+    d = bitlab.energy_rms(thesis, "axial", even_row(6), 90.0,
+                          excitation=Excitation(pulse_s=0.01, mean_force_n=6 / cone_period_s(90.0)))
+    assert d == pytest.approx(c, rel=1e-12)
+
+
+def test_physical_model_settings_and_refusals():
+    m = physical_model()
+    assert dict(m.elements) == PHYSICAL_ELEMENTS
+    assert m.drillstring("lateral").n_elements == PHYSICAL_ELEMENTS["lateral"]
+    assert m.drillstring("axial").rigid_bodies[-1].mass_kg == pytest.approx(77.0)
+    e = m.excitation("torsional")
+    assert e.part == "vibration" and e.pulse_s == "arc" and e.mean_force_n == pytest.approx(row_mean_force("torsional"))
+    assert physical_model(bit_body=False).drillstring("axial").rigid_bodies == ()
+    for kw, word in (({"elements": 100}, "elements"), ({"elements": 8}, "elements"), ({"pulse_s": -1.0}, "pulse_s"),
+                     ({"part": "static"}, "part"), ({"pulse_shape": "square"}, "pulse_shape"),
+                     ({"penetration_m": 1.0}, "penetration_m")):
+        with pytest.raises(ValueError, match=word):
+            physical_model(**kw)
+    table = m.assumptions()
+    assert list(table["choice"]) == ["mesh", "bit body", "contact duration", "pulse shape", "mean force of the row",
+                                     "energy counted", "damping"]
+
+
+@pytest.mark.parametrize("motion, rpm, chosen, coarser", [("lateral", 150.0, 128, 64), ("axial", 150.0, 256, 128)])
+def test_the_mesh_is_the_coarsest_within_a_tenth_of_a_percent_of_512(motion, rpm, chosen, coarser):
+    """The mesh choice re-derived where it binds: the chosen mesh is within 0.1 % of 512 elements, the next
+    coarser is not (even row and four seeded random rows, 6 inserts)."""
+    assert PHYSICAL_ELEMENTS[motion] == chosen
+    rng = np.random.default_rng(5)
+    rows = np.concatenate([even_row(6)[None], np.sort(rng.uniform(0, 360, (4, 6)), axis=1)])
+    ref = physical_model(512).energy_model(motion).rms_batch(rows, rpm)
+    err = {n: np.max(np.abs(physical_model(n).energy_model(motion).rms_batch(rows, rpm) / ref - 1))
+           for n in (chosen, coarser)}
+    assert err[chosen] < 1e-3 < err[coarser]
+
+
+def test_payoff_verdicts_are_computed_from_the_map():
+    rows = []
+    for motion, reds in (("lateral", [40, 30, 20]), ("axial", [2, 8, 9]), ("torsional", [1, 2, 3])):
+        for d, r in zip([7.5, 15.0, 30.0], reds):
+            for lvl, drop in ((0.0, 0.0), (5.0, 0.5)):
+                rows.append({"motion": motion, "inserts": 6, "duration (ms)": d, "scatter (%)": lvl,
+                             "reduction (%)": r - drop})
+    v = ps.payoff_verdicts(pd.DataFrame(rows)).set_index("motion")["verdict"]
+    assert v["lateral"] == "pays off across the band"
+    assert v["axial"] == "only between 15.0 and 30.0 ms"
+    assert v["torsional"] == "no"
+
+
+def test_arc_duration_table_matches_the_chord_formula():
+    t = ps.arc_duration_table()
+    assert list(t["bit speed (rpm)"]) == [60.0, 75.0, 90.0, 110.0, 150.0]
+    assert np.allclose(t["contact duration (ms)"], [1e3 * contact_duration_s(r) for r in t["bit speed (rpm)"]])
+    assert t["contact duration (ms)"].iloc[0] == pytest.approx(27.4, abs=0.05)
+    assert t["contact duration (ms)"].iloc[-1] == pytest.approx(11.0, abs=0.05)
