@@ -42,8 +42,8 @@ def bench_energy():
     t_lsim, dt, revs, err = lsim_steady_state_cost(string, "lateral", row, rpm)
     print("== energy (issue 3): lateral thesis model, 30 modes, 20-insert even row, 150 rpm")
     print(f"energy_rms (public call, validated)     median {t_single * 1e3:8.3f} ms   (target <= 0.5 ms)")
-    print(f"PeriodicEnergy.rms_batch, one row       median {t_core * 1e3:8.3f} ms")
-    print(f"PeriodicEnergy.rms_batch, 1000-row batch       {t_batch * 1e3:8.4f} ms per row")
+    print(f"SteadyEnergy.rms_batch, one row         median {t_core * 1e3:8.3f} ms")
+    print(f"SteadyEnergy.rms_batch, 1000-row batch         {t_batch * 1e3:8.4f} ms per row")
     print(f"lsim baseline: dt = {dt:.3g} s, {revs} revolutions ({revs * 0.2:.0f} s simulated) to reach 0.1 %: "
           f"{t_lsim:.2f} s, RMS error {err:.2e}")
     print(f"speed-up closed form vs lsim: {t_lsim / t_single:,.0f} x (public call), "
@@ -216,7 +216,8 @@ def _time(fn, budget_s: float = 1.0, max_repeats: int = 50) -> float:
 def bench_pulse():
     """Issue 10: the exact half-sine pulse train against the point impulse, 20 inserts, 30-mode lateral model."""
     from bitlab.vibration.contact import DEFAULT_PULSE_S
-    from bitlab.vibration.pulse import PulseEnergy
+    from bitlab.vibration.steady import SteadyEnergy
+    from bitlab.vibration.strikes import Excitation
 
     string = bitlab.thesis_drillstring()
     mod = string.modal("lateral")
@@ -230,7 +231,7 @@ def bench_pulse():
     print(f"point impulse: value {t_point * 1e3:.3f} ms, value+gradient {t_point_g * 1e3:.3f} ms (baseline)")
     for d, label in ((1e-3, "1 ms (pulses apart)"), (DEFAULT_PULSE_S, f"{DEFAULT_PULSE_S * 1e3:.1f} ms default "
                                                                        "(1-2 pulses in contact)")):
-        e = PulseEnergy(mod, 0.01, d)
+        e = SteadyEnergy(mod, 0.01, Excitation(pulse_s=d))
         t = _time(lambda: e.rms_batch(row, 150.0, validate=False))
         tg = _time(lambda: e.rms_and_gradient(row, 150.0))
         tb = _time(lambda: e.rms_batch(batch, 150.0, validate=False)) / len(batch)
@@ -243,8 +244,8 @@ def bench_reduced():
     import tracemalloc
 
     from bitlab.vibration.contact import DEFAULT_PULSE_S
-    from bitlab.vibration.pulse import PulseEnergy
-    from bitlab.vibration.reduced import ReducedPulseEnergy
+    from bitlab.vibration.steady import SteadyEnergy
+    from bitlab.vibration.strikes import Excitation
 
     d = DEFAULT_PULSE_S
     rpm, n_ins = 150.0, 20
@@ -261,13 +262,13 @@ def bench_reduced():
         for mode in ("lateral", "axial", "torsional"):
             mod = string.modal(mode)
             t0 = time.perf_counter()
-            red = ReducedPulseEnergy(mod, 0.01, d, 1e-6)
+            red = SteadyEnergy(mod, 0.01, Excitation(pulse_s=d), 1e-6)
             m = red.modes_kept(rpm, n_ins)
             t_check = time.perf_counter() - t0
-            e_red = red.model(m)
+            e_red = red.with_modes(m)
             big = mod.n_modes > 300
             tracemalloc.start()
-            full = PulseEnergy(mod, 0.01, d)
+            full = SteadyEnergy(mod, 0.01, Excitation(pulse_s=d))
             fb = batch[:4] if big else batch
             v_full = full.rms_batch(fb, rpm, validate=False)
             peak[(ne, mode)] = tracemalloc.get_traced_memory()[1]

@@ -93,3 +93,35 @@ def test_arc_duration_table_matches_the_chord_formula():
     assert np.allclose(t["contact duration (ms)"], [1e3 * contact_duration_s(r) for r in t["bit speed (rpm)"]])
     assert t["contact duration (ms)"].iloc[0] == pytest.approx(27.4, abs=0.05)
     assert t["contact duration (ms)"].iloc[-1] == pytest.approx(11.0, abs=0.05)
+
+
+def test_robust_optimisation_minimises_the_expected_energy(thesis):
+    from bitlab.vibration.energy import energy_model
+    from bitlab.vibration.robust import RobustEnergy, Scatter
+    sc = Scatter(duration=0.05, impulse=0.05, samples=4, seed=3)
+    r = bitlab.optimise_row(thesis, "axial", 4, 150.0, pulse_s=0.01, robust=sc, method="polish", budget="quick")
+    exc = Excitation(pulse_s=0.01)
+    robust = RobustEnergy(lambda e: energy_model(thesis, "axial", 0.01, excitation=e, tolerance=None), exc, sc, 4)
+    assert r.energy_j == pytest.approx(float(robust.rms_batch(r.angles_deg[None], 150.0)[0]), rel=1e-12)
+    assert r.even_energy_j == pytest.approx(float(robust.rms_batch(even_row(4)[None], 150.0)[0]), rel=1e-12)
+    assert r.to_dict()["robust"] == {"duration": 0.05, "impulse": 0.05, "angle_deg": 0.0, "samples": 4, "seed": 3}
+    with pytest.raises(TypeError, match="robust"):
+        bitlab.optimise_row(thesis, "axial", 4, 150.0, robust={"duration": 0.05})
+
+
+@pytest.mark.parametrize("kw, word", [({"part": "static"}, "part"), ({"pulse_s": "arcs"}, "pulse_s"),
+                                      ({"pulse_s": (0.0, 0.01)}, "pulse_s"), ({"impulse": (1.0, -1.0)}, "impulse"),
+                                      ({"impulse": ()}, "impulse"), ({"pulse_shape": "square"}, "pulse_shape"),
+                                      ({"mean_force_n": 0.0}, "mean_force_n"), ({"penetration_m": 0.2}, "penetration_m")])
+def test_bad_excitations_are_refused_by_name(kw, word):
+    with pytest.raises(ValueError, match=word):
+        Excitation(**kw)
+
+
+def test_per_insert_values_must_match_the_row(thesis):
+    with pytest.raises(ValueError, match="per-insert values but the row has 6"):
+        bitlab.energy_rms(thesis, "axial", even_row(6), 90.0, pulse_s=(0.01,) * 5)
+    with pytest.raises(ValueError, match="one per insert must agree"):
+        Excitation(pulse_s=(0.01,) * 5, impulse=(1.0,) * 6).at_speed(90.0, 6)
+    with pytest.raises(ValueError, match="longer than one cone revolution"):
+        bitlab.energy_rms(thesis, "axial", even_row(6), 150.0, pulse_s=(0.01,) * 5 + (0.3,))

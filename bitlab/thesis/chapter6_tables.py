@@ -16,7 +16,7 @@ from ..vibration.excitation import even_row
 from . import chapter6 as c6
 from .search_evidence import TOLERANCE_PP, best_known_rows, case_key
 
-__all__ = ["KNIFE_EDGE_CASES", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table",
+__all__ = ["KNIFE_EDGE_CASES", "RECORD_DECIMALS_PP", "RECORD_SIGNIFICANT_DIGITS", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table",
            "best_known_check", "cone_ratio_summary", "cross_speed_summary", "decimal_columns", "discrepancy_table",
            "optima_records", "original_column_facts", "printed_column_table", "time_step_table"]
 
@@ -263,6 +263,18 @@ def optima_records(rows: dict, method: str = "best known", seed: int = 0) -> lis
         e = float(obj(np.asarray(a, dtype=float)[None, :], count=False)[0])
         out.append({"mode": c.motion, "n_inserts": c.n_inserts, "rpm": list(c.rpms), "method": method, "seed": seed,
                     "min_gap_deg": obj.gap, "cone_to_bit_ratio": obj.ratio, "damping_ratio": obj.damping,
-                    "angles_deg": [float(x) for x in a], "energy_j": e, "even_energy_j": obj.even_value,
-                    "reduction_pct": 100.0 * (1.0 - e / obj.even_value), "evaluations": 0, "table": c.table})
+                    "angles_deg": [float(x) for x in a], "energy_j": _sig(e), "even_energy_j": _sig(obj.even_value),
+                    "reduction_pct": round(100.0 * (1.0 - e / obj.even_value), RECORD_DECIMALS_PP),
+                    "evaluations": 0, "table": c.table})
     return out
+
+
+#: Significant digits of the stored energies: the closed form's rounding (about 1e-13 relative, and up to 1e-9 near
+#: a resonance of a pulse) changes the 15th-17th digit from one BLAS kernel or machine to another.
+RECORD_SIGNIFICANT_DIGITS = 9
+#: Decimals of the stored reductions (points).
+RECORD_DECIMALS_PP = 6
+
+
+def _sig(x: float) -> float:
+    return float(f"{x:.{RECORD_SIGNIFICANT_DIGITS}g}")

@@ -20,7 +20,8 @@ from .chapter6 import cases, evaluate_pattern, thesis_pattern, thesis_reduction
 from .search_evidence import KEY, append_row, case_key, one_run, parse_row
 
 __all__ = ["CONVERGED_ELEMENTS", "converged_drillstring", "converged_optima", "converged_runs", "converged_spread", "five_way_table",
-           "motion_verdicts", "passing_table", "time_ratio"]
+           "motion_verdicts", "passing_table", "time_ratio", "zero_cause", "SPECTRAL_ZERO_WEIGHT",
+           "STATIC_FLOOR_PCT"]
 
 #: elements of the converged model (256 -> 512 moves the even row's energy and the optimum by < 1 %)
 CONVERGED_ELEMENTS = 256
@@ -177,8 +178,13 @@ def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse
     -------
     pandas.DataFrame
         Index KEY (single-speed cases); columns passing frequency (Hz), pulse weight |F| at it (-), nearest
-        mode of the converged model (Hz), its distance (%), and the two optima's reductions (%).
+        mode of the converged model (Hz), its distance (%), the static share of the even row's energy (%: the
+        strain energy 1/2 F^2 (K^-1)_bb of the deflection under the mean force over the even row's RMS energy,
+        a floor no spacing changes), the two optima's reductions (%), and the cause (:func:`zero_cause`) where
+        the converged optimum gains less than 5 %.
     """
+    from ..vibration.energy import energy_model
+    from ..vibration.excitation import even_row
     from ..vibration.pulse_shape import half_sine_spectrum
 
     string = converged_drillstring(elements)
@@ -190,12 +196,45 @@ def passing_table(table: pd.DataFrame, elements: int = CONVERGED_ELEMENTS, pulse
         fp = key[2] * cone_to_bit_ratio * float(key[3]) / 60.0
         f = freqs[key[1]]
         near = float(f[np.argmin(np.abs(f - fp))])
+        m = energy_model(string, key[1], 0.01, 1.0, float(pulse_s), 1e-6)
+        rpm, n = float(key[3]), int(key[2])
+        static = 100.0 * m.static_energy(rpm, n, cone_to_bit_ratio) / m.rms(even_row(n), rpm, cone_to_bit_ratio)
+        weight = float(half_sine_spectrum(2 * np.pi * fp, pulse_s))
+        gain = r["bitlab optimum, converged model (%)"]
         rows.append(dict(zip(KEY, key)) | {
-            "passing frequency (Hz)": fp, "pulse weight at it (-)": float(half_sine_spectrum(2 * np.pi * fp, pulse_s)),
+            "passing frequency (Hz)": fp, "pulse weight at it (-)": weight,
             "nearest mode (Hz)": near, "distance to it (%)": 100.0 * (fp - near) / near,
+            "static share of the even row (%)": static,
             "optimum, thesis model (%)": r["bitlab optimum, thesis model (%)"],
-            "optimum, converged model (%)": r["bitlab optimum, converged model (%)"]})
+            "optimum, converged model (%)": gain, "cause": zero_cause(gain, weight, static)})
     return pd.DataFrame(rows).set_index(KEY)
+
+
+#: Below this pulse weight |F(f_p)| the even row's passing frequency sits on a zero of the pulse spectrum.
+SPECTRAL_ZERO_WEIGHT = 0.05
+#: At or above this static share (%) of the even row's energy the objective is dominated by the static floor.
+STATIC_FLOOR_PCT = 50.0
+
+
+def zero_cause(gain_pct: float, pulse_weight: float, static_share_pct: float, pays_off_pct: float = 5.0) -> str:
+    """Why an optimum gains less than ``pays_off_pct``: "spectral zero", "static floor", both, or "" (it gains).
+
+    Parameters
+    ----------
+    gain_pct : float
+        The optimum's reduction (%).
+    pulse_weight : float
+        |F(f_p)| of the pulse at the even row's passing frequency (-).
+    static_share_pct : float
+        The static energy over the even row's RMS energy (%).
+    pays_off_pct : float, default 5
+        The reduction that counts (%).
+    """
+    if not gain_pct < pays_off_pct:
+        return ""
+    causes = [name for name, hit in (("spectral zero", pulse_weight < SPECTRAL_ZERO_WEIGHT),
+                                     ("static floor", static_share_pct >= STATIC_FLOOR_PCT)) if hit]
+    return " and ".join(causes) if causes else "neither (the even row excites no low mode)"
 
 
 def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFrame:

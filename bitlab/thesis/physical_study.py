@@ -30,7 +30,8 @@ from .chapter6 import Case, cases
 from .search_evidence import KEY, append_row, case_key, format_row, parse_row, read_result
 
 __all__ = ["DEPTHS_MM", "PAYOFF_PCT", "SCATTER_LEVELS", "arc_duration_table", "duration_map", "payoff_verdicts",
-           "physical_choices_table", "physical_run", "physical_runs", "physical_table"]
+           "physical_choices_table", "physical_run", "physical_runs", "physical_summary_markdown", "physical_table",
+           "read_duration_map", "verdict_markdown"]
 
 #: Crater depths of the plausible band (mm): about 7.5-30 ms of contact at the reference speed.
 DEPTHS_MM = (0.25, 0.5, 1.0, 2.0, 4.0)
@@ -139,9 +140,11 @@ def _map_point(pm, motion, n, rpm, budget, seed, levels, samples):
             val, even = r.energy_j, r.even_energy_j
             se = 0.0
         else:
-            s = RobustEnergy(engine, exc, Scatter.uniform_level(lvl, samples=samples, seed=seed), n).summary(rows, rpm)
-            val, even = s["mean"]
-            se = float(np.hypot(*s["standard_error"]) / even * 100.0)
+            draws = RobustEnergy(engine, exc, Scatter.uniform_level(lvl, samples=samples, seed=seed), n, keep_engines=0)
+            v, e = draws.samples_batch(rows, rpm).T               # paired draws (common random numbers)
+            val, even = float(v.mean()), float(e.mean())
+            ratio = val / even                                    # delta method for the ratio of paired means
+            se = float(100.0 * np.std(v - ratio * e, ddof=1) / np.sqrt(samples) / even)
         out.append({"scatter (%)": 100.0 * lvl, "reduction (%)": reduction_pct(val, even), "standard error (pp)": se})
     return r, out
 
@@ -249,3 +252,51 @@ def physical_choices_table(case: Case | None = None, seed: int = 0, budget: str 
                          **pm.optimise_kwargs(c.motion))
         out.append({"model": name, "even row (J)": r.even_energy_j, "optimum's reduction (%)": r.reduction_pct})
     return pd.DataFrame(out)
+
+
+def _pct(x: float) -> str:
+    """A reduction to 0.1 point, without a negative zero."""
+    return f"{round(float(x), 1) + 0.0:.1f}"
+
+
+def read_duration_map() -> pd.DataFrame:
+    """The stored duration map, ``results/physical_duration_map.csv`` (:func:`duration_map`)."""
+    return read_result("physical_duration_map.csv")
+
+
+def physical_summary_markdown(table: pd.DataFrame, threshold_pct: float = PAYOFF_PCT) -> str:
+    """Notebook 06's conclusion on the physical model, generated from :func:`physical_table`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`physical_table`.
+    threshold_pct : float, default 5
+        The reduction that counts (%).
+    """
+    lines = []
+    for motion, grp in table.groupby("motion", sort=False):
+        red = grp["reduction (%)"]
+        hit = int((red >= threshold_pct).sum())
+        low = grp[red < threshold_pct]
+        tail = "" if low.empty else " Below it: " + ", ".join(
+            f"{int(r.inserts)} inserts at {r._4} rpm ({_pct(r._7)} %)" for r in low.itertuples()) + "."
+        lines.append(f"* **{motion}**: {hit} of {len(grp)} cases gain at least {threshold_pct:g} %, median "
+                     f"{_pct(red.median())} %, from {_pct(red.min())} to {_pct(red.max())} %.{tail}")
+    return ("**On the physical model, per motion** (seed 0 of the default search, so each reduction is a lower "
+            "bound):\n\n" + "\n".join(lines))
+
+
+def verdict_markdown(verdicts: pd.DataFrame) -> str:
+    """Notebook 11's answer on the physical model's uncertainties, generated from :func:`payoff_verdicts`.
+
+    Parameters
+    ----------
+    verdicts : pandas.DataFrame
+        :func:`payoff_verdicts`.
+    """
+    lines = [f"* **{r.motion}, {r.inserts} inserts**: {r.verdict} (reductions {_pct(r._3)} to {_pct(r._4)} % over the "
+             "durations, the worst scatter level at each)" for r in verdicts.itertuples()]
+    return ("**The verdict across the physical model's uncertainties** (crater depth "
+            f"{min(DEPTHS_MM):g}-{max(DEPTHS_MM):g} mm, scatter up to {100 * max(SCATTER_LEVELS):g} %):\n\n"
+            + "\n".join(lines))

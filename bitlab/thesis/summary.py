@@ -9,8 +9,14 @@ import pandas as pd
 
 from .. import paths
 
-__all__ = ["HEADLINE_CLAIMS", "chapter6_table", "converged_verdicts", "headline_claims", "verdict_counts",
-           "reduction_overview"]
+__all__ = ["HEADLINE_CLAIMS", "CLAIM_MODELS", "chapter6_table", "converged_verdicts", "headline_claims",
+           "lede_markdown", "physical_verdicts", "verdict_counts", "reduction_overview"]
+
+#: The model each headline claim is checked on, by the claim's prefix (Table 0.1's "checked on" column).
+CLAIM_MODELS = {"Ch. 6": "thesis model (16 elements, point impulses)", "Ch. 11: the irregular": "thesis model",
+                "Tables 6-2": "thesis model", "Table 6-11": "thesis model",
+                "Ch. 11: 20 inserts": "thesis model (modes)", "Table 6-1": "thesis model (modes)",
+                "Table 8-5": "ISO 281 / ISO 76 bearing formulas", "Section 8.2": "ISO 281 bearing formulas"}
 
 #: The claims the summary opens with (prefixes of :func:`bitlab.thesis.claims.claims_table`'s ``claim``).
 HEADLINE_CLAIMS = ("Ch. 6: uneven rows reduce", "Ch. 11: the irregular row cuts", "Tables 6-2 ... 6-11",
@@ -37,7 +43,9 @@ def headline_claims(claims: pd.DataFrame) -> pd.DataFrame:
         if hit.empty:
             raise ValueError(f"claims has no claim starting {prefix!r}")
         rows.append(hit.iloc[0])
-    return pd.DataFrame(rows)[["claim", "thesis", "bitlab", "verdict"]].reset_index(drop=True)
+    out = pd.DataFrame(rows)[["claim", "thesis", "bitlab", "verdict"]].reset_index(drop=True)
+    out["checked on"] = [next(m for p, m in CLAIM_MODELS.items() if c.startswith(p)) for c in out["claim"]]
+    return out
 
 
 def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
@@ -85,3 +93,71 @@ def converged_verdicts(pays_off_pct: float = 5.0) -> pd.DataFrame:
     runs = se.read_result("chapter6_converged_optima.csv")
     five = cv.five_way_table(se.best_known_rows(), cv.converged_optima(runs))
     return cv.motion_verdicts(five, pays_off_pct)
+
+
+def physical_verdicts(duration_map: pd.DataFrame | None = None, optima: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Per motion: does uneven spacing pay off on bitlab's physical model, across its uncertainties?
+
+    From the stored duration map (``results/physical_duration_map.csv``: the optimum's reduction across the
+    plausible contact durations, 0, 5 and 10 % insert scatter) and the 24 chapter-6 cases re-optimised on the
+    physical model (``results/physical_optima.csv``, re-evaluated live).
+
+    Parameters
+    ----------
+    duration_map : pandas.DataFrame, optional
+        Default the stored map.
+    optima : pandas.DataFrame, optional
+        Default :func:`bitlab.thesis.physical_study.physical_table` of the stored runs.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per motion: the chapter-6 cases' median and range on the physical model (%), and the verdict
+        across the duration band for 6 and for 20 inserts.
+    """
+    from . import physical_study as ps
+    from .search_evidence import read_result
+
+    dmap = read_result("physical_duration_map.csv") if duration_map is None else duration_map
+    table = ps.physical_table() if optima is None else optima
+    band = ps.payoff_verdicts(dmap)
+    out = []
+    for motion, grp in table.groupby("motion", sort=False):
+        row = {"motion": motion, "cases": len(grp), "median, physical model (%)": float(grp["reduction (%)"].median()),
+               "range, physical model (%)": f"{grp['reduction (%)'].min():.1f} to {grp['reduction (%)'].max():.1f}"}
+        for r in band[band["motion"] == motion].itertuples():
+            row[f"{r.inserts} inserts, across durations and scatter"] = r.verdict
+        out.append(row)
+    return pd.DataFrame(out).set_index("motion")
+
+
+def lede_markdown(claims: pd.DataFrame, verdicts: pd.DataFrame) -> str:
+    """The front door's answer in two sentences, generated from the claims and the physical-model verdicts.
+
+    Parameters
+    ----------
+    claims : pandas.DataFrame
+        :func:`bitlab.thesis.claims.claims_table`.
+    verdicts : pandas.DataFrame
+        :func:`physical_verdicts`.
+    """
+    def verdict(prefix):
+        return claims[claims["claim"].str.startswith(prefix)].iloc[0]["verdict"]
+    cols = [c for c in verdicts.columns if c.endswith("across durations and scatter")]
+    parts = []
+    for motion, r in verdicts.iterrows():
+        v = [f"{c.split(' across')[0].replace(',', '')}: {r[c]}" for c in cols]
+        parts.append(f"**{motion}** ({'; '.join(v)})")
+    from ..defaults import REQUIRED_LIFE_H
+    from .physical_study import DEPTHS_MM, SCATTER_LEVELS
+    first = verdict("Ch. 6: uneven rows reduce")
+    bearing = verdict("Section 8.2: the bearings last")
+    published = verdict("Tables 6-2")
+    return (f"**In short.** On the thesis's own model (16 elements, point impulses) the first claim is "
+            f"*{first}*, and the published reductions of its tables are *{published}*. On bitlab's physical model "
+            "(a converged mesh with the bit body, each strike a contact pulse lasting the contact arc, the row's share "
+            f"of the weight on bit, and only the vibration about the static deflection counted), across crater depths "
+            f"of {min(DEPTHS_MM):g}-{max(DEPTHS_MM):g} mm and up to {100 * max(SCATTER_LEVELS):g} % scatter between "
+            "inserts, uneven spacing pays off as follows: " + ", ".join(parts)
+            + f". The second claim, that the bearings last the required {REQUIRED_LIFE_H:g} hours, is *{bearing}* "
+            "under ISO 281 (Table 0.1).")

@@ -50,6 +50,7 @@ def bit_body_estimates() -> dict:
         return {r["quantity"]: (float(r["value"]), r["unit"], r["basis"]) for r in csv.DictReader(fh)}
 
 
+@lru_cache(maxsize=1)
 def bit_diameter_m() -> float:
     """Bit diameter of Table 8-1 (m)."""
     row = load_table("8-1").set_index("quantity").loc["bit_diameter"]

@@ -21,7 +21,7 @@ from .curves import BuildUp, EnergyCurve
 from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
 from .reduced import DEFAULT_TOLERANCE, check_tolerance
 from .steady import SteadyEnergy
-from .strikes import Excitation
+from .strikes import POINT_IMPULSE, Excitation
 
 __all__ = ["BuildUp", "EnergyCurve", "Excitation", "MODES", "SteadyEnergy", "change_pct", "cross_speed_changes_pct",
            "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "excitation_of", "reduction_pct", "BATCH_ROWS"]
@@ -40,6 +40,8 @@ def excitation_of(excitation=None, *, impulse=1.0, pulse_s=0.0, pulse_shape="hal
         As for :class:`bitlab.vibration.strikes.Excitation`.
     """
     if excitation is None:
+        if _is_default(impulse, 1.0) and _is_default(pulse_s, 0.0) and pulse_shape == "half-sine" and part == "total":
+            return POINT_IMPULSE
         return Excitation(impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)
     if not isinstance(excitation, Excitation):
         raise TypeError(f"excitation = {excitation!r} is not a bitlab.Excitation; allowed: None or an Excitation")
@@ -49,6 +51,11 @@ def excitation_of(excitation=None, *, impulse=1.0, pulse_s=0.0, pulse_shape="hal
     if given:
         raise ValueError(f"excitation is given together with {sorted(given)}; allowed: one or the other")
     return excitation
+
+
+def _is_default(value, default: float) -> bool:
+    """True for a plain number equal to ``default`` (not a bool, a sequence or a string)."""
+    return type(value) in (int, float) and value == default
 
 
 @renamed_keywords(string="drillstring", mode="motion")
@@ -150,7 +157,7 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     check_operating_point(drillstring, motion, rpm, cone_to_bit_ratio)
     a = validate_row(angles_deg, min_gap_deg)
     model = _checked_model(drillstring, motion, damping_ratio, exc, tolerance, rpm, cone_to_bit_ratio, a.size)
-    return model.rms(np.asarray(angles_deg, dtype=float), rpm, cone_to_bit_ratio)
+    return float(model.rms_batch(np.asarray(angles_deg, dtype=float)[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
 
 #: rows evaluated at once by :func:`energy_rms_batch` (bounds the memory of large batches)

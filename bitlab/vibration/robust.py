@@ -106,9 +106,12 @@ class RobustEnergy:
         The level and the draws.
     n_inserts : int
         Inserts per row.
+    keep_engines : int, default 8
+        Engines (one per draw and speed) kept between calls; more are rebuilt when needed (each holds its
+        segment forms, hundreds of MB for a large model with per-insert durations).
     """
 
-    def __init__(self, make_engine, excitation: Excitation, scatter: Scatter, n_inserts: int):
+    def __init__(self, make_engine, excitation: Excitation, scatter: Scatter, n_inserts: int, keep_engines: int = 8):
         if excitation.n_inserts() is not None:
             raise ValueError("a robust energy takes a nominal excitation (one impulse and one duration for every "
                              "insert); the scatter draws the per-insert values")
@@ -118,6 +121,7 @@ class RobustEnergy:
         self.delta, self.eps, self.eta = scatter.draws(self.n)
         self._make = make_engine
         self._engines = {}
+        self.keep = check_int("keep_engines", keep_engines, lo=0)
 
     def _engine(self, k: int, rpm: float, ratio: float):
         """The engine of draw k (its durations depend on the speed when ``pulse_s="arc"``)."""
@@ -129,7 +133,12 @@ class RobustEnergy:
             changes = {"impulse": tuple((float(exc.impulse) * (1.0 + self.eps[k])).tolist())}
             if not exc.point_impulse:
                 changes["pulse_s"] = tuple(d.tolist())
-            self._engines[key] = self._make(exc.replace(**changes))
+            engine = self._make(exc.replace(**changes))
+            if self.keep == 0:
+                return engine
+            if len(self._engines) >= self.keep:                 # drop the oldest
+                del self._engines[next(iter(self._engines))]
+            self._engines[key] = engine
         return self._engines[key]
 
     def _rows(self, rows, k):

@@ -38,6 +38,7 @@ the Wirtinger derivatives of the integral with respect to x_i and S_c for the ad
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse
 
 __all__ = ["SegmentForms", "real_quadratic_form"]
 
@@ -97,7 +98,7 @@ class SegmentForms:
 
     def __init__(self, omega, sigma, omega_d, phi, slot_omegas=(), residual_flexibility: float = 0.0, lengths=()):
         w = np.asarray(omega, dtype=float)
-        n = self.n = w.size
+        self.n = w.size
         lam = self.lam = -np.asarray(sigma, dtype=float) + 1j * np.asarray(omega_d, dtype=float)
         self.sigma = np.asarray(sigma, dtype=float)
         big = self.slot_omegas = np.asarray(slot_omegas, dtype=float)
@@ -119,19 +120,22 @@ class SegmentForms:
                                   np.array([jb[c] - jb[d] for c, d in self.p5], dtype=complex)])
         self.rho = np.concatenate([-2.0 * self.sigma, [0.0] if C else []])
         self.Mc, self.Mr = self.nu.size, self.rho.size
+        self.lengths = tuple(sorted(set(float(L) for L in lengths)))
+        self._forms = None           # the quadratic forms, built on first use (their size grows as C^2 n^2)
+        self.inv_nu = np.where(self.nu != 0, 1.0 / np.where(self.nu != 0, self.nu, 1.0), 0.0)
+
+    def _build_forms(self) -> None:
+        """The quadratic forms Q, Q0 (zero-sum pairs), Q_free (homogeneous block) and one per known length."""
+        n = self.n
         scale = max(float(np.max(np.abs(self.nu))), 1.0)
         zero = lambda s: np.abs(s) <= 1e-13 * scale                                     # noqa: E731
 
         def inverse(s):
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.where(zero(s), 0.0, 1.0 / np.where(zero(s), 1.0, s))
-        self.Q = _forms(self.nu, self.rho, inverse)
-        self.Q0 = _forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex))
-        self.has_zero = bool(np.any(self.Q0))
-        # the homogeneous block alone (segments with no active slot): exponents 2 lambda and -2 sigma
+        Q = _forms(self.nu, self.rho, inverse)
+        Q0 = scipy.sparse.csr_matrix(_forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex)))
         keep = np.concatenate([np.arange(n), self.Mc + np.arange(n), 2 * self.Mc + np.arange(n)])
-        self.Q_free = self.Q[np.ix_(keep, keep)]
-        self.lengths = tuple(sorted(set(float(L) for L in lengths)))
 
         def exact(L):
             def k(s):
@@ -139,8 +143,15 @@ class SegmentForms:
                     out = np.expm1(s * L) / s
                 return np.where(zero(s), L, out)
             return _forms(self.nu, self.rho, k)
-        self.Q_length = {L: exact(L) for L in self.lengths}
-        self.inv_nu = np.where(self.nu != 0, 1.0 / np.where(self.nu != 0, self.nu, 1.0), 0.0)
+        self._forms = {"Q": Q, "Q0": Q0, "has_zero": Q0.nnz > 0, "Q_free": Q[np.ix_(keep, keep)],
+                       "Q_length": {L: exact(L) for L in self.lengths}}
+
+    @property
+    def quadratic(self) -> dict:
+        """The quadratic forms: ``Q``, ``Q0``, ``has_zero``, ``Q_free`` and ``Q_length`` (built on first use)."""
+        if self._forms is None:
+            self._build_forms()
+        return self._forms
 
     # ------------------------------------------------------------------ coefficients
     def coefficients(self, x, S):
@@ -209,18 +220,37 @@ class SegmentForms:
         """Psi(g, r) = x^T Q x, x = [Re g, Im g, r]; with ``grad`` the Wirtinger dPsi/dg and dPsi/dr."""
         Mc = g.shape[1]
         X = np.concatenate([g.real, g.imag, r], axis=1)
-        Y = X @ Q
+        Y = np.asarray(Q.T @ X.T).T if scipy.sparse.issparse(Q) else X @ Q
         val = np.einsum("ij,ij->i", X, Y)
         if not grad:
             return val, None, None
         return val, Y[:, :Mc] - 1j * Y[:, Mc:2 * Mc], 2.0 * Y[:, 2 * Mc:]
 
-    def exponentials(self, tau):
-        """u = exp(nu tau) (K, Mc) and v = exp(rho tau) (K, Mr) for segment lengths ``tau`` (K,)."""
-        t = np.asarray(tau, dtype=float)[:, None]
-        return np.exp(t * self.nu), np.exp(t * self.rho)
+    def exponentials(self, tau, w=None):
+        """u = exp(nu tau) (K, Mc) and v = exp(rho tau) (K, Mr) for segment lengths ``tau`` (K,).
 
-    def square_integrals(self, x, S, tau, grad: bool = False):
+        Parameters
+        ----------
+        tau : numpy.ndarray, shape (K,)
+            Segment lengths (s).
+        w : numpy.ndarray, complex, shape (K, n), optional
+            exp(lambda tau) when the caller has it (then u and v are its products, no further exponentials).
+        """
+        t = np.asarray(tau, dtype=float)
+        if w is None:
+            return np.exp(t[:, None] * self.nu), np.exp(t[:, None] * self.rho)
+        K = t.size
+        parts, rs = [w * w], [w.real**2 + w.imag**2]
+        if self.C:
+            p = np.exp(1j * t[:, None] * self.slot_omegas[None, :])                       # (K, C)
+            parts += [(w[:, None, :] * p[:, :, None]).reshape(K, -1), (w[:, None, :] * np.conj(p)[:, :, None]).reshape(K, -1),
+                      np.stack([p[:, c] * p[:, d] for c, d in self.p4], axis=1)]
+            if self.p5:
+                parts.append(np.stack([p[:, c] * np.conj(p[:, d]) for c, d in self.p5], axis=1))
+            rs.append(np.ones((K, 1)))
+        return np.concatenate(parts, axis=1), np.concatenate(rs, axis=1)
+
+    def square_integrals(self, x, S, tau, grad: bool = False, w=None):
         """int_0^tau E^2 per segment (K,); with ``grad`` also dF/dx (K, n), dF/dS (K, C) and E(tau)^2 (K,).
 
         Parameters
@@ -233,16 +263,19 @@ class SegmentForms:
             Segment lengths (s).
         grad : bool, default False
             Also return the derivatives.
+        w : numpy.ndarray, complex, shape (K, n), optional
+            exp(lambda tau), when the caller has it.
         """
         n, K = self.n, x.shape[0]
         g, r = self.coefficients(x, S)
-        u, v = self.exponentials(tau)
+        u, v = self.exponentials(tau, w)
         val = np.zeros(K)
         gam = np.zeros((K, self.Mc), dtype=complex) if grad else None
         R = np.zeros((K, self.Mr)) if grad else None
         free = ~np.any(S != 0.0, axis=1) if self.C else np.ones(K, dtype=bool)
         done = np.zeros(K, dtype=bool)
-        for L, QL in self.Q_length.items():
+        qf = self.quadratic
+        for L, QL in qf["Q_length"].items():
             m = ~free & ~done & (np.abs(tau - L) <= 1e-12 * L)
             if m.any():
                 vals, gm, Rm = self._psi(g[m], r[m], QL, grad)
@@ -250,29 +283,25 @@ class SegmentForms:
                 if grad:
                     gam[m], R[m] = gm, Rm
                 done |= m
-        for mask, Q, cc, cr in ((free, self.Q_free, np.arange(n), np.arange(n)),
-                                (~free & ~done, self.Q, np.arange(self.Mc), np.arange(self.Mr))):
+        for mask, Q, cc, cr in ((free, qf["Q_free"], slice(0, n), slice(0, n)),
+                                (~free & ~done, qf["Q"], slice(None), slice(None))):
             if not mask.any():
                 continue
             allrows = bool(mask.all())
             sel = slice(None) if allrows else mask
-            gs, rs = g[sel][:, cc], r[sel][:, cr]
-            us, vs = u[sel][:, cc], v[sel][:, cr]
+            gs, rs = g[sel, cc], r[sel, cr]
+            us, vs = u[sel, cc], v[sel, cr]
             k = gs.shape[0]
             vals, gm, Rm = self._psi(np.concatenate([gs * us, gs]), np.concatenate([rs * vs, rs]), Q, grad)
             val[sel] = vals[:k] - vals[k:]
             if grad:
                 gsub = gm[:k] * us - gm[k:]
                 Rsub = Rm[:k] * vs - Rm[k:]
-                if allrows and cc.size == self.Mc:
-                    gam[:], R[:] = gsub, Rsub
-                else:
-                    idx = np.flatnonzero(mask)
-                    gam[np.ix_(idx, cc)] = gsub
-                    R[np.ix_(idx, cr)] = Rsub
+                gam[sel, cc] = gsub
+                R[sel, cr] = Rsub
         rest = ~free & ~done
-        if self.has_zero and rest.any():
-            vals, gm, Rm = self._psi(g[rest], r[rest], self.Q0, grad)
+        if qf["has_zero"] and rest.any():
+            vals, gm, Rm = self._psi(g[rest], r[rest], qf["Q0"], grad)
             t = tau[rest]
             val[rest] += t * vals
             if grad:

@@ -33,7 +33,8 @@ from ..checks import check_instance, check_int
 from ..defaults import DEFAULT_DAMPING_RATIO
 from .curves import BuildUp, EnergyCurve
 from .damping import as_damping
-from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row, validate_rows
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, check_cone_to_bit_ratio, check_rpm, validate_row,
+                         validate_rows)
 from .phasors import periodic_phasors
 from .reduced import SMALL_MODEL_MODES, check_tolerance, choose_mode_count
 from .strikes import POINT_IMPULSE, Excitation, Strikes
@@ -81,6 +82,7 @@ class SteadyEnergy:
         self.flexibility = float(np.linalg.solve(modal.K, e)[self.dof])
         self._trains = {}
         self._choice = {}
+        self._speeds = {}
         self._forced_modes = None
         self.checks = {}    # (period, N, strikes) -> the reduced evaluation's log of (m, reference m, difference)
         self.noise = {}     # (period, N, strikes) -> rounding floor measured when it was needed
@@ -120,7 +122,7 @@ class SteadyEnergy:
         """
         new = copy.copy(self)
         new._forced_modes = check_int("m", m, lo=1, hi=self.n)
-        new._trains, new._choice = {}, {}
+        new._trains, new._choice, new._speeds = {}, {}, {}
         return new
 
     def _modes(self, strikes: Strikes, n_inserts: int) -> int:
@@ -170,9 +172,18 @@ class SteadyEnergy:
             dix = np.take_along_axis(dix, order, axis=1)
         return imp, dix
 
+    def _strikes(self, rpm, n_inserts, cone_to_bit_ratio) -> Strikes:
+        """The excitation at ``rpm`` for rows of ``n_inserts`` (cached per speed, count and ratio)."""
+        key = (check_rpm(rpm), n_inserts, check_cone_to_bit_ratio(cone_to_bit_ratio))
+        if key not in self._speeds:
+            if len(self._speeds) > 256:
+                self._speeds.clear()
+            self._speeds[key] = self.excitation.at_speed(rpm, n_inserts, cone_to_bit_ratio)
+        return self._speeds[key]
+
     def _setup(self, patterns_deg, rpm, cone_to_bit_ratio, validate, with_order=False):
         p, order = self._rows(patterns_deg, validate)
-        strikes = self.excitation.at_speed(rpm, p.shape[1], cone_to_bit_ratio)
+        strikes = self._strikes(rpm, p.shape[1], cone_to_bit_ratio)
         tr = self._train(strikes, self._modes(strikes, p.shape[1]))
         imp, dix = self._per_insert(strikes, tr, p.shape, order)
         return (p, strikes, tr, imp, dix, order) if with_order else (p, strikes, tr, imp, dix)
@@ -242,7 +253,7 @@ class SteadyEnergy:
         """
         a = np.asarray(angles_deg, dtype=float)
         validate_row(a, 0.0)
-        return float(self.rms_batch(a[None, :], rpm, cone_to_bit_ratio)[0])
+        return float(self.rms_batch(a[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def mean(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
         """Steady-state mean energy for one row (J).
@@ -258,7 +269,7 @@ class SteadyEnergy:
         """
         a = np.asarray(angles_deg, dtype=float)
         validate_row(a, 0.0)
-        return float(self.mean_batch(a[None, :], rpm, cone_to_bit_ratio)[0])
+        return float(self.mean_batch(a[None, :], rpm, cone_to_bit_ratio, validate=False)[0])
 
     def rms_and_gradient(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
         """Steady RMS (B,) and its exact gradient with respect to every angle (B, N), J per degree.

@@ -168,7 +168,7 @@ class Excitation:
             d = self.pulse_s
         else:
             d = (self.pulse_s,) * n
-        for v in d:
+        for v in set(d):
             check_pulse_s(v, period)
         return tuple(float(v) for v in d)
 

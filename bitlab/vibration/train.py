@@ -80,8 +80,8 @@ class EventTrain:
     def _sub_forms(self, cols: tuple) -> SegmentForms:
         if cols not in self._sub:
             w, sig, wd, phi, gr = self._modal
-            lengths = sorted({L for c in cols for L in self.slot_lengths[c]})
-            self._sub[cols] = SegmentForms(w, sig, wd, phi, self.slot_omegas[list(cols)], gr, lengths)
+            # no exact-length forms here: with per-insert durations they would cost one matrix per length
+            self._sub[cols] = SegmentForms(w, sig, wd, phi, self.slot_omegas[list(cols)], gr, ())
         return self._sub[cols]
 
     def _by_slots(self, S):
@@ -93,7 +93,7 @@ class EventTrain:
             idx = np.flatnonzero(inv == g)
             yield idx, tuple(np.flatnonzero(active[idx[0]]).tolist())
 
-    def square_integrals(self, x, S, tau, grad=False):
+    def square_integrals(self, x, S, tau, grad=False, w=None):
         """:meth:`SegmentForms.square_integrals` over segments of any active slots.
 
         Parameters
@@ -106,14 +106,17 @@ class EventTrain:
             Segment lengths (s).
         grad : bool, default False
             Also the derivatives.
+        w : numpy.ndarray, complex, shape (K, m), optional
+            exp(lambda tau) over each segment.
         """
         if not self.grouped:
-            return self.forms.square_integrals(x, S, tau, grad)
+            return self.forms.square_integrals(x, S, tau, grad, w)
         K = x.shape[0]
         val, e2 = np.zeros(K), np.zeros(K)
         gx, gS = np.zeros((K, self.m), dtype=complex), np.zeros((K, self.C), dtype=complex)
         for idx, cols in self._by_slots(S):
-            v, a, b, c = self._sub_forms(cols).square_integrals(x[idx], S[np.ix_(idx, cols)], tau[idx], grad)
+            v, a, b, c = self._sub_forms(cols).square_integrals(x[idx], S[np.ix_(idx, cols)], tau[idx], grad,
+                                                                 None if w is None else w[idx])
             val[idx] = v
             if grad:
                 gx[idx], e2[idx] = a, c
@@ -199,7 +202,6 @@ class EventTrain:
             if self.vibration:
                 S[:, :, -1] = -mean_force[:, None]
             return dict(tau=tau, jumps=jumps, S=S)
-        Pp = self.pieces_per_pulse
         off, ln, big, amp = (x[dix] for x in (self.offset, self.length, self.big, self.amp))   # (B, N, Pp)
         slot = self.slot[dix]
         a = amp * imp[:, :, None]
@@ -252,7 +254,8 @@ class EventTrain:
         B, M = tau.shape
         w = np.exp(self.lam * tau[:, :, None])
         z, back = periodic_phasors(ev["jumps"], w)
-        out = self.square_integrals(z.reshape(-1, self.m), S.reshape(B * M, self.C), tau.ravel(), grad)
+        out = self.square_integrals(z.reshape(-1, self.m), S.reshape(B * M, self.C), tau.ravel(), grad,
+                                    w.reshape(-1, self.m))
         return ev, z, w, back, out
 
     def energy_integral(self, p, imp, dix, period):
