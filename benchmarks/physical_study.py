@@ -20,6 +20,7 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--budget", default=None)
     ap.add_argument("--samples", type=int, default=32)
+    ap.add_argument("--motions", nargs="+", default=None, help="map only these motions (default all three)")
     a = ap.parse_args(argv)
     build = pathlib.Path("build")
     build.mkdir(exist_ok=True)
@@ -28,7 +29,9 @@ def main(argv=None):
         runs = ps.physical_runs(seeds=a.seeds, budget=a.budget or "normal", checkpoint=build / "physical_optima.part.csv")
         write_result(runs, result_path("physical_optima.csv"), cmd, note="the 24 chapter-6 cases on bitlab.physical_model()")
     else:
-        table = ps.duration_map(budget=a.budget or "quick", samples=a.samples, checkpoint=build / "physical_map.part.csv")
+        kw = {"motions": tuple(a.motions)} if a.motions else {}
+        table = ps.duration_map(budget=a.budget or "quick", samples=a.samples, checkpoint=build / "physical_map.part.csv",
+                                **kw)
         write_result(table, result_path("physical_duration_map.csv"), cmd,
                      note="reduction against contact duration (crater depth 0.25-4 mm) at 110 rpm, scatter 0/5/10 %")
 

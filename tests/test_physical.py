@@ -76,7 +76,8 @@ def test_the_mesh_is_the_coarsest_within_a_tenth_of_a_percent_of_512(motion, rpm
 
 def test_payoff_verdicts_are_computed_from_the_map():
     rows = []
-    for motion, reds in (("lateral", [40, 30, 20]), ("axial", [2, 8, 9]), ("torsional", [1, 2, 3])):
+    for motion, reds in (("lateral", [40, 30, 20]), ("axial", [2, 8, 9]), ("torsional", [1, 2, 3]),
+                         ("both", [9, 2, 9])):
         for d, r in zip([7.5, 15.0, 30.0], reds):
             for lvl, drop in ((0.0, 0.0), (5.0, 0.5)):
                 rows.append({"motion": motion, "inserts": 6, "duration (ms)": d, "scatter (%)": lvl,
@@ -85,6 +86,7 @@ def test_payoff_verdicts_are_computed_from_the_map():
     assert v["lateral"] == "pays off across the band"
     assert v["axial"] == "only between 15.0 and 30.0 ms"
     assert v["torsional"] == "no"
+    assert v["both"] == "only at 7.5 ms and at 30.0 ms"
 
 
 def test_arc_duration_table_matches_the_chord_formula():

@@ -49,11 +49,12 @@ def duration_map_figure(table, rpm: float = REFERENCE_RPM):
         ax.set_title(motion, fontsize=10)
         ax.set_ylim(lo, 100.0)
     axes[0, 0].set_ylabel("reduction against the even row (%)")
-    axes[0, -1].legend(fontsize=6.5, loc="lower left")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=len(labels), frameon=False)
     panel_letters(axes[0])
     fig.suptitle(f"Uneven spacing on the physical model at {rpm:g} rpm across the plausible contact durations "
                  f"(grey: below {PAYOFF_PCT:g} %, does not pay off)", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return fig
 
 

@@ -29,7 +29,7 @@ from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases
 from .search_evidence import KEY, append_row, case_key, format_row, parse_row, read_result
 
-__all__ = ["DEPTHS_MM", "PAYOFF_PCT", "SCATTER_LEVELS", "arc_duration_table", "duration_map", "payoff_verdicts",
+__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS", "arc_duration_table", "duration_map", "payoff_verdicts",
            "physical_choices_table", "physical_run", "physical_runs", "physical_summary_markdown", "physical_table",
            "read_duration_map", "verdict_markdown"]
 
@@ -39,6 +39,12 @@ DEPTHS_MM = (0.25, 0.5, 1.0, 2.0, 4.0)
 SCATTER_LEVELS = (0.0, 0.05, 0.10)
 #: A spacing "pays off" where it cuts the energy by at least this much (%) against the even row.
 PAYOFF_PCT = 5.0
+#: Relative RMS tolerance of the reduced evaluation in the duration map: the mesh's own 0.1 %, so a reduction
+#: moves by at most about 0.2 points, far inside the threshold (at 1e-5 the even row of 20 lateral inserts under
+#: pulses of 20 ms and more needs every mode, and each scattered draw then costs minutes).
+MAP_TOLERANCE = 1e-3
+#: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
+MAP_SAMPLES = 16
 
 
 def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) -> dict:
@@ -126,14 +132,15 @@ def arc_duration_table(case_list=None) -> pd.DataFrame:
                          "contact duration (ms)": [1e3 * contact_duration_s(r) for r in speeds]})
 
 
-def _map_point(pm, motion, n, rpm, budget, seed, levels, samples):
-    r = optimise_row(motion=motion, n_inserts=n, rpm=rpm, seed=seed, budget=budget, **pm.optimise_kwargs(motion))
+def _map_point(pm, motion, n, rpm, budget, seed, levels, samples, tolerance=MAP_TOLERANCE):
+    r = optimise_row(motion=motion, n_inserts=n, rpm=rpm, seed=seed, budget=budget,
+                     **pm.optimise_kwargs(motion, tolerance))
     rows = np.stack([r.angles_deg, even_row(n)])
     string, exc = pm.drillstring(motion), pm.excitation(motion)
-    modes = pm.energy_model(motion).modes_kept(rpm, n)
+    modes = pm.energy_model(motion, tolerance=tolerance).modes_kept(rpm, n)
 
     def engine(e):      # a scattered row keeps the nominal row's checked mode count
-        return SteadyEnergy(string.modal(motion), 0.01, e, PHYSICAL_TOLERANCE).with_modes(modes)
+        return SteadyEnergy(string.modal(motion), 0.01, e, tolerance).with_modes(modes)
     out = []
     for lvl in levels:
         if lvl == 0.0:
@@ -150,13 +157,13 @@ def _map_point(pm, motion, n, rpm, budget, seed, levels, samples):
 
 
 def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=SCATTER_LEVELS,
-                 rpm: float = REFERENCE_RPM, budget: str = "quick", seed: int = 0, samples: int = 32,
+                 rpm: float = REFERENCE_RPM, budget: str = "quick", seed: int = 0, samples: int = MAP_SAMPLES,
                  checkpoint=None) -> pd.DataFrame:
     """The optimum's reduction against the contact duration, nominal and under scatter (module docstring).
 
     At each crater depth the row is optimised on the physical model with the arc duration of that depth
     (nominal), then it and the even row are evaluated under each scatter level with the same draws (each
-    scattered row on the nominal row's checked mode count).
+    scattered row on the nominal row's checked mode count), the reduced evaluation at :data:`MAP_TOLERANCE`.
 
     Parameters
     ----------
@@ -174,7 +181,7 @@ def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=S
         Budget of each optimisation.
     seed : int, default 0
         Seed of the searches and the draws.
-    samples : int, default 32
+    samples : int, default ``MAP_SAMPLES``
         Draws per scatter level.
     checkpoint : str or Path, optional
         A CSV each finished point is appended to.
@@ -195,11 +202,25 @@ def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=S
     return pd.DataFrame(rows)
 
 
+def _runs(durations, ok) -> list:
+    """The contiguous runs of durations (ms) where ``ok``, as text: "at 7.5 ms", "between 7.5 and 10.6 ms"."""
+    out, start = [], None
+    for i, good in enumerate(list(ok) + [False]):
+        if good and start is None:
+            start = i
+        elif not good and start is not None:
+            a, b = durations[start], durations[i - 1]
+            out.append(f"at {a:.1f} ms" if start == i - 1 else f"between {a:.1f} and {b:.1f} ms")
+            start = None
+    return out
+
+
 def payoff_verdicts(table: pd.DataFrame, threshold_pct: float = PAYOFF_PCT) -> pd.DataFrame:
     """Per motion and insert count, where across the duration band uneven spacing pays off (computed).
 
     A point pays off when its reduction is at least ``threshold_pct`` at every scatter level. The verdict is
-    "pays off across the band" (every duration), "only between X and Y ms" (a sub-range) or "no".
+    "pays off across the band" (every duration), "only between X and Y ms" (one or more sub-ranges, "at X ms"
+    for a single duration) or "no".
 
     Parameters
     ----------
@@ -217,8 +238,7 @@ def payoff_verdicts(table: pd.DataFrame, threshold_pct: float = PAYOFF_PCT) -> p
         elif not ok.any():
             verdict = "no"
         else:
-            d = worst.index[ok.to_numpy()]
-            verdict = f"only between {d.min():.1f} and {d.max():.1f} ms"
+            verdict = "only " + " and ".join(_runs(worst.index.to_numpy(), ok.to_numpy()))
         out.append({"motion": motion, "inserts": int(n), "worst reduction (%)": float(worst.min()),
                     "best reduction (%)": float(worst.max()), "verdict": verdict})
     return pd.DataFrame(out)

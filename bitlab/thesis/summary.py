@@ -124,7 +124,8 @@ def physical_verdicts(duration_map: pd.DataFrame | None = None, optima: pd.DataF
     out = []
     for motion, grp in table.groupby("motion", sort=False):
         row = {"motion": motion, "cases": len(grp), "median, physical model (%)": float(grp["reduction (%)"].median()),
-               "range, physical model (%)": f"{grp['reduction (%)'].min():.1f} to {grp['reduction (%)'].max():.1f}"}
+               "range, physical model (%)": f"{round(grp['reduction (%)'].min(), 1) + 0.0:.1f} to "
+                                            f"{round(grp['reduction (%)'].max(), 1) + 0.0:.1f}"}
         for r in band[band["motion"] == motion].itertuples():
             row[f"{r.inserts} inserts, across durations and scatter"] = r.verdict
         out.append(row)
@@ -142,13 +143,15 @@ def lede_markdown(claims: pd.DataFrame, verdicts: pd.DataFrame) -> str:
         :func:`physical_verdicts`.
     """
     def verdict(prefix):
-        return claims[claims["claim"].str.startswith(prefix)].iloc[0]["verdict"]
+        v = claims[claims["claim"].str.startswith(prefix)].iloc[0]["verdict"]
+        return "partly reproduced" if v == "partly" else v
     cols = [c for c in verdicts.columns if c.endswith("across durations and scatter")]
     parts = []
     for motion, r in verdicts.iterrows():
         v = [f"{c.split(' across')[0].replace(',', '')}: {r[c]}" for c in cols]
         parts.append(f"**{motion}** ({'; '.join(v)})")
     from ..defaults import REQUIRED_LIFE_H
+    from ..vibration.contact import REFERENCE_RPM
     from .physical_study import DEPTHS_MM, SCATTER_LEVELS
     first = verdict("Ch. 6: uneven rows reduce")
     bearing = verdict("Section 8.2: the bearings last")
@@ -158,6 +161,6 @@ def lede_markdown(claims: pd.DataFrame, verdicts: pd.DataFrame) -> str:
             "(a converged mesh with the bit body, each strike a contact pulse lasting the contact arc, the row's share "
             f"of the weight on bit, and only the vibration about the static deflection counted), across crater depths "
             f"of {min(DEPTHS_MM):g}-{max(DEPTHS_MM):g} mm and up to {100 * max(SCATTER_LEVELS):g} % scatter between "
-            "inserts, uneven spacing pays off as follows: " + ", ".join(parts)
+            f"inserts at {REFERENCE_RPM:g} rpm (notebook 11), uneven spacing pays off as follows: " + ", ".join(parts)
             + f". The second claim, that the bearings last the required {REQUIRED_LIFE_H:g} hours, is *{bearing}* "
             "under ISO 281 (Table 0.1).")

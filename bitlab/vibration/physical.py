@@ -131,7 +131,7 @@ class PhysicalModel:
                           mean_force_n=row_mean_force(motion) if self.mean_force else None,
                           penetration_m=self.penetration_m)
 
-    def energy_model(self, motion: str, damping=DEFAULT_DAMPING_RATIO):
+    def energy_model(self, motion: str, damping=DEFAULT_DAMPING_RATIO, tolerance: float = PHYSICAL_TOLERANCE):
         """The cached :class:`bitlab.SteadyEnergy` of ``motion`` on this model.
 
         Parameters
@@ -140,9 +140,11 @@ class PhysicalModel:
             The motion.
         damping : float or damping model, default 0.01
             Modal damping.
+        tolerance : float, default ``PHYSICAL_TOLERANCE``
+            Relative RMS tolerance of the reduced evaluation.
         """
         return energy_model(self.drillstring(motion), motion, damping, excitation=self.excitation(motion),
-                            tolerance=PHYSICAL_TOLERANCE)
+                            tolerance=tolerance)
 
     def assumptions(self):
         """The model's choices as a table: choice, value and source (notebook 05).
@@ -174,16 +176,17 @@ class PhysicalModel:
                 ("damping", "1 % in every mode", "section 5.5 (the thesis)")]
         return pd.DataFrame(rows, columns=["choice", "value", "source"])
 
-    def optimise_kwargs(self, motion: str) -> dict:
+    def optimise_kwargs(self, motion: str, tolerance: float = PHYSICAL_TOLERANCE) -> dict:
         """Keywords of :func:`bitlab.optimise_row` that put a search of ``motion`` on this model.
 
         Parameters
         ----------
         motion : {"lateral", "axial", "torsional"}
             The motion.
+        tolerance : float, default ``PHYSICAL_TOLERANCE``
+            Relative RMS tolerance of the reduced evaluation.
         """
-        return {"drillstring": self.drillstring(motion), "excitation": self.excitation(motion),
-                "tolerance": PHYSICAL_TOLERANCE}
+        return {"drillstring": self.drillstring(motion), "excitation": self.excitation(motion), "tolerance": tolerance}
 
 
 @lru_cache(maxsize=32)

@@ -28,7 +28,10 @@ homogeneous and particular parts cancel; about 1e-7 relative for the even row of
 overlapping pulses on the first axial mode): when the doubling reaches the full model,
 the floor is measured (the same model with its modes summed in reverse order) and
 differences below twice that floor count as converged, as long as the floor stays below
-tolerance / 6. It is a check, not a proof: the tests compare the
+tolerance / 6; when the doubling stalls (a change not four times smaller than the one before, as truncation
+errors fall) and the change is within twice the measured floor, the model is at its rounding floor: it is
+accepted and the floor recorded in ``engine.noise`` (it can exceed the tolerance: the even row of 20 lateral
+inserts under long pulses, whose vibration energy is 5e-5 of its static energy, has a floor of about 2e-3). It is a check, not a proof: the tests compare the
 reduced value against the full exact one on random rows of every motion.
 A point impulse (``pulse_s = 0``) has no valid reduction (every mode carries energy); the
 engine then evaluates every mode.
@@ -115,7 +118,7 @@ def choose_mode_count(engine, strikes, n_inserts: int, key) -> int:
         return float(np.max(np.abs(engine.probe_rms(strikes, k, probes, reverse=True) / rms(k) - 1.0)))
 
     # 1. a reference: double m until the m -> 2m change is below tolerance / 10
-    floor = 0.0
+    floor, previous = 0.0, None
     while True:
         if 2 * m >= engine.n:
             ref = engine.n
@@ -125,12 +128,14 @@ def choose_mode_count(engine, strikes, n_inserts: int, key) -> int:
         if err <= tol / 10.0:
             ref = 2 * m
             break
-        if err < tol / 2.0:   # is the change above the rounding floor?
+        stalled = previous is not None and err > previous / 4.0      # truncation errors fall as m^-4
+        if err < tol / 2.0 or stalled:   # is the change above the rounding floor?
             floor = noise(2 * m)
             engine.noise[key] = floor
-            if err <= 2.0 * floor and floor < tol / 6.0:
-                ref = 2 * m
+            if err <= 2.0 * floor and (floor < tol / 6.0 or stalled):
+                ref = 2 * m              # converged to the rounding floor (recorded in engine.noise)
                 break
+        previous = err
         m *= 2
     # 2. the smallest m (bisection) within tolerance / 3 of the reference
     lo, hi = max(1, m // 2), ref
