@@ -192,8 +192,10 @@ def test_optima_records_match_energy_rms(thesis):
     case = c6.cases()[0]
     a = c6.thesis_pattern(case)
     rec = t6.optima_records({case: a})[0]
-    assert rec["energy_j"] == pytest.approx(bitlab.energy_rms(thesis, "lateral", a, 60.0), rel=1e-12)
-    assert rec["reduction_pct"] == pytest.approx(c6.evaluate_pattern(case, a), rel=1e-9)
+    # stored at the precision they have (t6.RECORD_SIGNIFICANT_DIGITS digits, t6.RECORD_DECIMALS_PP decimals)
+    assert rec["energy_j"] == pytest.approx(bitlab.energy_rms(thesis, "lateral", a, 60.0),
+                                            rel=0.5 * 10.0 ** (1 - t6.RECORD_SIGNIFICANT_DIGITS))
+    assert rec["reduction_pct"] == pytest.approx(c6.evaluate_pattern(case, a), abs=0.5 * 10.0 ** -t6.RECORD_DECIMALS_PP)
     assert (rec["mode"], rec["rpm"], rec["table"]) == ("lateral", [60.0], "6-2")
 
 
