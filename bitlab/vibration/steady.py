@@ -35,7 +35,6 @@ from .curves import BuildUp, EnergyCurve
 from .damping import as_damping
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, check_cone_to_bit_ratio, check_rpm, validate_row,
                          validate_rows)
-from .phasors import periodic_phasors
 from .reduced import SMALL_MODEL_MODES, check_tolerance, choose_mode_count
 from .strikes import POINT_IMPULSE, Excitation, Strikes
 from .train import EventTrain
@@ -188,9 +187,15 @@ class SteadyEnergy:
         imp, dix = self._per_insert(strikes, tr, p.shape, order)
         return (p, strikes, tr, imp, dix, order) if with_order else (p, strikes, tr, imp, dix)
 
-    def _blocks(self, tr, p):
+    @staticmethod
+    def _by_blocks(method, tr, p, imp, dix, period):
+        """``method(rows, impulses, durations, period)`` of the train over blocks of rows, the results joined
+        along the rows (one array, or a tuple of arrays)."""
         rows = max(1, tr.block // (p.shape[1] * (1 if tr.point else 2 * tr.pieces_per_pulse)))
-        return range(0, p.shape[0], rows), rows
+        parts = [method(p[i:i + rows], imp[i:i + rows], dix[i:i + rows], period) for i in range(0, p.shape[0], rows)]
+        if isinstance(parts[0], tuple):
+            return tuple(np.concatenate(x) for x in zip(*parts))
+        return np.concatenate(parts)
 
     # ------------------------------------------------------------------ public evaluation
     def rms_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
@@ -209,11 +214,7 @@ class SteadyEnergy:
             Check the rows (False: only sort them).
         """
         p, strikes, tr, imp, dix = self._setup(patterns_deg, rpm, cone_to_bit_ratio, validate)
-        out = np.empty(p.shape[0])
-        starts, step = self._blocks(tr, p)
-        for i in starts:
-            sl = slice(i, i + step)
-            out[sl] = tr.energy_integral(p[sl], imp[sl], dix[sl], strikes.period_s)
+        out = self._by_blocks(tr.energy_integral, tr, p, imp, dix, strikes.period_s)
         return np.sqrt(np.maximum(out, 0.0) / strikes.period_s)
 
     def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
@@ -232,12 +233,7 @@ class SteadyEnergy:
             Check the rows (False: only sort them).
         """
         p, strikes, tr, imp, dix = self._setup(patterns_deg, rpm, cone_to_bit_ratio, validate)
-        out = np.empty(p.shape[0])
-        starts, step = self._blocks(tr, p)
-        for i in starts:
-            sl = slice(i, i + step)
-            out[sl] = tr.mean_energy(p[sl], imp[sl], dix[sl], strikes.period_s)
-        return out
+        return self._by_blocks(tr.mean_energy, tr, p, imp, dix, strikes.period_s)
 
     def rms(self, angles_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> float:
         """Steady-state RMS of the energy for one row (J).
@@ -287,12 +283,7 @@ class SteadyEnergy:
         """
         p, strikes, tr, imp, dix, order = self._setup(patterns_deg, rpm, cone_to_bit_ratio, False, with_order=True)
         T = strikes.period_s
-        J = np.empty(p.shape[0])
-        dJ = np.empty(p.shape)
-        starts, step = self._blocks(tr, p)
-        for i in starts:
-            sl = slice(i, i + step)
-            J[sl], dJ[sl] = tr.integral_and_gradient(p[sl], imp[sl], dix[sl], T)
+        J, dJ = self._by_blocks(tr.integral_and_gradient, tr, p, imp, dix, T)
         rms = np.sqrt(np.maximum(J, 0.0) / T)
         grad = np.empty_like(dJ)
         np.put_along_axis(grad, order, dJ * (T / 360.0) / (2.0 * T * np.where(rms > 0, rms, 1.0))[:, None], axis=1)
@@ -321,8 +312,7 @@ class SteadyEnergy:
         a = np.asarray(angles_deg, dtype=float)
         validate_row(a, 0.0)
         p, strikes, tr, imp, dix = self._setup(a[None, :], rpm, cone_to_bit_ratio, True)
-        ev = tr.events(p, imp, dix, strikes.period_s)
-        z, _ = periodic_phasors(ev["jumps"], np.exp(tr.lam * ev["tau"][:, :, None]))
+        ev, z, _, _ = tr.steady(p, imp, dix, strikes.period_s)
         t0 = p[0, 0] / 360.0 * strikes.period_s
         times = t0 + np.concatenate([[0.0], np.cumsum(ev["tau"][0])[:-1]])
         return strikes, tr, ev, z[0], times

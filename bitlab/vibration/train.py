@@ -233,8 +233,8 @@ class EventTrain:
         return dict(tau=tau, jumps=jumps, S=S, perm=perm, phase=phase, big=big, slot=slot, P=P)
 
     # ------------------------------------------------------------------ evaluation
-    def forward(self, p, imp, dix, period, grad=False):
-        """Events, phasors and segment integrals of rows ``p`` (with ``grad``, their derivatives).
+    def steady(self, p, imp, dix, period):
+        """Events of rows ``p`` and their periodic steady state: (events, phasors z, decays w, products B).
 
         Parameters
         ----------
@@ -246,14 +246,25 @@ class EventTrain:
             Index of each insert's duration in the train's distinct durations.
         period : float
             Cone period (s).
+        """
+        ev = self.events(p, imp, dix, period)
+        w = np.exp(self.lam * ev["tau"][:, :, None])
+        z, back = periodic_phasors(ev["jumps"], w)
+        return ev, z, w, back
+
+    def forward(self, p, imp, dix, period, grad=False):
+        """Events, phasors and segment integrals of rows ``p`` (with ``grad``, their derivatives).
+
+        Parameters
+        ----------
+        p, imp, dix, period
+            As for :meth:`steady`.
         grad : bool, default False
             Also the derivatives of the segment integrals.
         """
-        ev = self.events(p, imp, dix, period)
+        ev, z, w, back = self.steady(p, imp, dix, period)
         tau, S = ev["tau"], ev["S"]
         B, M = tau.shape
-        w = np.exp(self.lam * tau[:, :, None])
-        z, back = periodic_phasors(ev["jumps"], w)
         out = self.square_integrals(z.reshape(-1, self.m), S.reshape(B * M, self.C), tau.ravel(), grad,
                                     w.reshape(-1, self.m))
         return ev, z, w, back, out
@@ -289,10 +300,9 @@ class EventTrain:
         period : float
             Cone period (s).
         """
-        ev = self.events(p, imp, dix, period)
+        ev, z, _, _ = self.steady(p, imp, dix, period)
         tau, S = ev["tau"], ev["S"]
         B, M = tau.shape
-        z, _ = periodic_phasors(ev["jumps"], np.exp(self.lam * tau[:, :, None]))
         i1 = self.integrals(z.reshape(-1, self.m), S.reshape(B * M, self.C), tau.ravel())
         return i1.reshape(B, M).sum(axis=1) / period
 
