@@ -1,7 +1,13 @@
 """Store the physical model's chapter-6 optimisations and its duration map (results/, with provenance).
 
     python benchmarks/physical_study.py optima [--seeds 0 1 2] [--budget normal]
+    python benchmarks/physical_study.py extra-seeds --seeds 3 4 5 [--cases-apart 0.5]
+    python benchmarks/physical_study.py best-known
     python benchmarks/physical_study.py map [--budget quick] [--samples 32]
+
+``extra-seeds`` re-optimises, with further seeds, the cases whose stored seeds differ by more than
+``--cases-apart`` pp (results/physical_optima_extra_seeds.csv); ``best-known`` writes, per case, the best row of
+both tables (results/physical_best_known.csv).
 
 Each finished run is appended to a checkpoint in build/ first (nothing is lost if the run is stopped); the
 result table and its .provenance.json are written to results/ at the end.
@@ -11,12 +17,14 @@ import pathlib
 import sys
 
 from bitlab.thesis import physical_study as ps
-from bitlab.thesis.search_evidence import result_path, write_result
+from bitlab.thesis.chapter6 import cases
+from bitlab.thesis.search_evidence import case_key, read_result, result_path, write_result
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["optima", "map"])
+    ap.add_argument("what", choices=["optima", "extra-seeds", "best-known", "map"])
+    ap.add_argument("--cases-apart", type=float, default=0.5, help="extra-seeds: spread of the stored seeds (pp)")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--budget", default=None)
     ap.add_argument("--samples", type=int, default=32)
@@ -28,6 +36,20 @@ def main(argv=None):
     if a.what == "optima":
         runs = ps.physical_runs(seeds=a.seeds, budget=a.budget or "normal", checkpoint=build / "physical_optima.part.csv")
         write_result(runs, result_path("physical_optima.csv"), cmd, note="the 24 chapter-6 cases on bitlab.physical_model()")
+    elif a.what == "extra-seeds":
+        stored = ps.physical_seed_agreement(best=ps.physical_best_known())
+        apart = {tuple(map(str, key)) for key in stored.index[stored["spread (pp)"] > a.cases_apart]}
+        apart_cases = [c for c in cases() if tuple(map(str, case_key(c))) in apart]
+        runs = ps.physical_runs(apart_cases, seeds=a.seeds, budget=a.budget or "normal",
+                                checkpoint=build / "physical_extra.part.csv")
+        write_result(runs, result_path("physical_optima_extra_seeds.csv"), cmd,
+                     note=f"further seeds on the cases whose stored seeds differ by more than {a.cases_apart:g} pp")
+    elif a.what == "best-known":
+        tables = [read_result("physical_optima.csv")]
+        if result_path("physical_optima_extra_seeds.csv").exists():
+            tables.append(read_result("physical_optima_extra_seeds.csv"))
+        write_result(ps.physical_best_known(*tables), result_path("physical_best_known.csv"), cmd,
+                     note="per case, the best row of results/physical_optima.csv and physical_optima_extra_seeds.csv")
     else:
         kw = {"motions": tuple(a.motions)} if a.motions else {}
         table = ps.duration_map(budget=a.budget or "quick", samples=a.samples, checkpoint=build / "physical_map.part.csv",

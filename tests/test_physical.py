@@ -127,3 +127,41 @@ def test_per_insert_values_must_match_the_row(thesis):
         Excitation(pulse_s=(0.01,) * 5, impulse=(1.0,) * 6).at_speed(90.0, 6)
     with pytest.raises(ValueError, match="longer than one cone revolution"):
         bitlab.energy_rms(thesis, "axial", even_row(6), 150.0, pulse_s=(0.01,) * 5 + (0.3,))
+
+
+def _runs(values):
+    """Run rows (the physical_runs columns that the agreement needs) for the first two chapter-6 cases."""
+    keys = [("6-2", "lateral", 6, "60"), ("6-2", "lateral", 6, "90")]
+    rows = []
+    for key, reds in zip(keys, values):
+        for seed, red in enumerate(reds):
+            rows.append(dict(zip(ps.KEY, key)) | {"method": "best", "budget": "normal", "seed": seed,
+                                                  "reduction_pct": red, "seconds": 1.0 + seed,
+                                                  "angles_deg": f"0 {120 + seed} 240"})
+    return pd.DataFrame(rows)
+
+
+def test_seed_agreement_against_the_best_known_rows():
+    runs = _runs([(10.0, 10.3, 4.0), (50.0, 49.8, 49.9)])
+    extra = _runs([(11.0,), (49.0,)]).assign(seed=7)
+    best = ps.physical_best_known(runs, extra)
+    assert best["reduction_pct"].tolist() == [11.0, 50.0]
+    assert best["seed"].tolist() == [7, 0]
+    t = ps.physical_seed_agreement(runs, best)
+    first, second = t.iloc[0], t.iloc[1]
+    assert first["spread (pp)"] == pytest.approx(6.3) and first["worst shortfall (pp)"] == pytest.approx(7.0)
+    assert not first["seeds agree within 0.5 pp"] and not first["same verdict for every seed"]   # 4 % < 5 % <= 10 %
+    assert second["spread (pp)"] == pytest.approx(0.2) and second["worst shortfall (pp)"] == pytest.approx(0.2)
+    assert second["seeds agree within 0.5 pp"] and second["same verdict for every seed"]
+    text = ps.seed_agreement_markdown(t)
+    assert "With 3 seeds a case, they agree within 0.5 pp in 1 of 2" in text and "same verdict (at least 5 % or not) in 1 of 2" in text
+    assert "lateral 6 at 60 rpm (6.3 pp)" in text
+
+
+def test_a_stored_map_point_re_evaluates_to_its_stored_reduction():
+    dmap = ps.read_duration_map()
+    point = dmap[(dmap["motion"] == "axial") & (dmap["inserts"] == 6) & (dmap["depth (mm)"] == 0.25)]
+    live = ps.map_recheck(point, levels=(0.0,))
+    assert len(live) == 1
+    assert abs(live["difference (pp)"].iloc[0]) <= 2 * 100 * ps.MAP_TOLERANCE
+    assert live["live (%)"].iloc[0] > ps.PAYOFF_PCT        # the stored optimum, not the even row

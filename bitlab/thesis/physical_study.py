@@ -27,11 +27,13 @@ from ..vibration.physical import PHYSICAL_TOLERANCE, physical_model
 from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases
-from .search_evidence import KEY, append_row, case_key, format_row, parse_row, read_result
+from .search_evidence import KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row, read_result
 
-__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS", "arc_duration_table", "duration_map", "payoff_verdicts",
-           "physical_choices_table", "physical_run", "physical_runs", "physical_summary_markdown", "physical_table",
-           "read_duration_map", "verdict_markdown"]
+__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS", "STORED_DECIMALS",
+           "arc_duration_table", "at_stored_precision", "duration_map", "map_live_check", "map_point_values",
+           "map_recheck", "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
+           "physical_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
+           "read_duration_map", "seed_agreement_markdown", "stored_physical_runs", "verdict_markdown"]
 
 #: Crater depths of the plausible band (mm): about 7.5-30 ms of contact at the reference speed.
 DEPTHS_MM = (0.25, 0.5, 1.0, 2.0, 4.0)
@@ -45,6 +47,23 @@ PAYOFF_PCT = 5.0
 MAP_TOLERANCE = 1e-3
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
+#: Decimals each stored column keeps: a reduction to 1e-4 pp (the reduced evaluation at ``PHYSICAL_TOLERANCE``
+#: moves it by up to about 2e-3 pp; a rerun of the same seed by 3e-4 pp), a map's reduction to 1e-3 pp (its
+#: tolerance allows 0.2 pp), times to 0.1 s; energies keep 7 significant digits.
+STORED_DECIMALS = {"reduction_pct": 4, "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1}
+
+
+def at_stored_precision(record: dict) -> dict:
+    """A stored row (a run of :func:`physical_runs` or a point of :func:`duration_map`) at the precision it has
+    (:data:`STORED_DECIMALS`; energies in J to 7 significant digits)."""
+    out = dict(record)
+    for key, decimals in STORED_DECIMALS.items():
+        if key in out:
+            out[key] = round(float(out[key]), decimals) + 0.0           # + 0.0: no "-0.0" in the files
+    for key in ("energy_j", "even_energy_j"):
+        if key in out:
+            out[key] = float(f"{float(out[key]):.7g}")
+    return out
 
 
 def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) -> dict:
@@ -65,10 +84,10 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) 
     t0 = time.perf_counter()
     r = optimise_row(motion=case.motion, n_inserts=case.n_inserts, rpm=list(case.rpms), seed=seed, budget=budget,
                      **pm.optimise_kwargs(case.motion))
-    return dict(zip(KEY, case_key(case))) | {
+    return at_stored_precision(dict(zip(KEY, case_key(case))) | {
         "method": r.method, "budget": budget, "seed": int(seed), "elements": pm.mesh(case.motion),
         "reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
-        "evaluations": r.evaluations, "seconds": time.perf_counter() - t0, "angles_deg": format_row(r.angles_deg)}
+        "evaluations": r.evaluations, "seconds": time.perf_counter() - t0, "angles_deg": format_row(r.angles_deg)})
 
 
 def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None) -> pd.DataFrame:
@@ -94,15 +113,22 @@ def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint
     return pd.DataFrame(rows)
 
 
+def stored_physical_runs() -> pd.DataFrame:
+    """Every stored physical-model run: seeds 0-2 (``results/physical_optima.csv``) and the further seeds of the
+    cases where they differ (``results/physical_optima_extra_seeds.csv``)."""
+    return pd.concat([read_result("physical_optima.csv"), read_result("physical_optima_extra_seeds.csv")],
+                     ignore_index=True)
+
+
 def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per case, the physical model's best stored row re-evaluated live: even-row energy (J), reduction (%).
 
     Parameters
     ----------
     runs : pandas.DataFrame, optional
-        Default ``results/physical_optima.csv``.
+        Default: every stored run (``results/physical_optima.csv`` and ``physical_optima_extra_seeds.csv``).
     """
-    runs = read_result("physical_optima.csv") if runs is None else runs
+    runs = stored_physical_runs() if runs is None else runs
     pm = physical_model()
     by_key = {case_key(c): c for c in cases()}
     out = []
@@ -117,6 +143,80 @@ def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
                     "even row (J)": even, "optimum (J)": value, "reduction (%)": reduction_pct(value, even),
                     "stored (%)": float(best["reduction_pct"]), "seeds": len(grp)})
     return pd.DataFrame(out)
+
+
+def physical_best_known(*tables) -> pd.DataFrame:
+    """Per case, the best row of every stored physical-model run (``results/physical_best_known.csv``).
+
+    Parameters
+    ----------
+    *tables : pandas.DataFrame
+        Run tables (:func:`physical_runs` columns); default :func:`stored_physical_runs`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        KEY, reduction_pct, method, budget, seed, angles_deg, in the thesis's case order.
+    """
+    runs = pd.concat(tables, ignore_index=True) if tables else stored_physical_runs()
+    best = runs.loc[runs.groupby(KEY, sort=False)["reduction_pct"].idxmax()]
+    order = {case_key(c): k for k, c in enumerate(cases())}
+    best = best.iloc[np.argsort([order[tuple(r)] for r in best[KEY].itertuples(index=False)])]
+    return best[KEY + ["reduction_pct", "method", "budget", "seed", "angles_deg"]].reset_index(drop=True)
+
+
+def physical_seed_agreement(runs: pd.DataFrame | None = None, best: pd.DataFrame | None = None,
+                            tolerance_pp: float = TOLERANCE_PP, threshold_pct: float = PAYOFF_PCT) -> pd.DataFrame:
+    """Per case, how far the seeds of the physical-model search are apart, and whether they agree on the verdict.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame, optional
+        Default ``results/physical_optima.csv`` (seeds 0-2 of the default search).
+    best : pandas.DataFrame, optional
+        Best-known rows; default ``results/physical_best_known.csv``.
+    tolerance_pp : float, default 0.5
+        The agreement tolerance (percentage points).
+    threshold_pct : float, default ``PAYOFF_PCT``
+        The reduction that counts as paying off (%).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`bitlab.thesis.search_evidence.agreement_summary`, and "same verdict for every
+        seed" (every seed on the same side of ``threshold_pct``).
+    """
+    runs = read_result("physical_optima.csv") if runs is None else runs
+    best = read_result("physical_best_known.csv") if best is None else best
+    table = agreement_summary(runs, best, tolerance_pp)
+    above = runs.assign(pays=runs["reduction_pct"] >= threshold_pct).groupby(["method"] + KEY, sort=False)["pays"]
+    table["same verdict for every seed"] = (above.all() | ~above.any()).reindex(table.index).to_numpy()
+    return table.droplevel("method")
+
+
+def seed_agreement_markdown(table: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> str:
+    """One generated sentence on :func:`physical_seed_agreement`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`physical_seed_agreement`.
+    tolerance_pp : float, default 0.5
+        The tolerance its columns were computed with (percentage points).
+    """
+    n = len(table)
+    agree = table[f"seeds agree within {tolerance_pp:g} pp"]
+    near = table[f"within {tolerance_pp:g} pp of best known"]
+    worst = table.loc[table["spread (pp)"].idxmax()]
+    off = table[~agree]
+    names = ", ".join(f"{motion} {inserts} at {speeds} rpm ({spread:.1f} pp)" for (_, motion, inserts, speeds), spread
+                      in off["spread (pp)"].items()) if not off.empty else "none"
+    return (f"With {int(table['seeds'].min())} seeds a case, they agree within {tolerance_pp:g} pp in {int(agree.sum())} "
+            f"of {n} cases, every seed is within {tolerance_pp:g} pp of the best-known row in {int(near.sum())} of "
+            f"{n}, and every seed gives the same verdict (at least {PAYOFF_PCT:g} % or not) in "
+            f"{int(table['same verdict for every seed'].sum())} of {n}. The cases where the seeds differ by more: "
+            f"{names}; the largest spread is {worst['spread (pp)']:.1f} pp. The verdicts below use the best row "
+            f"found.")
 
 
 def arc_duration_table(case_list=None) -> pd.DataFrame:
@@ -135,16 +235,54 @@ def arc_duration_table(case_list=None) -> pd.DataFrame:
 def _map_point(pm, motion, n, rpm, budget, seed, levels, samples, tolerance=MAP_TOLERANCE):
     r = optimise_row(motion=motion, n_inserts=n, rpm=rpm, seed=seed, budget=budget,
                      **pm.optimise_kwargs(motion, tolerance))
-    rows = np.stack([r.angles_deg, even_row(n)])
+    return r, map_point_values(pm, motion, r.angles_deg, rpm, levels, samples, seed, tolerance)
+
+
+def map_point_values(pm, motion: str, angles_deg, rpm: float, levels=SCATTER_LEVELS, samples: int = MAP_SAMPLES,
+                     seed: int = 0, tolerance: float = MAP_TOLERANCE) -> list:
+    """One point of the duration map: the row's reduction against the even row, nominal and under each scatter level.
+
+    Under scatter, the row and the even row are evaluated with the same seeded draws (common random numbers),
+    each scattered row on the nominal row's checked mode count; the standard error of the reduction is the
+    delta method's for the ratio of paired means.
+
+    Parameters
+    ----------
+    pm : PhysicalModel
+        The physical model at the point's crater depth.
+    motion : str
+        "lateral", "torsional" or "axial".
+    angles_deg : array_like, shape (N,)
+        The row (degrees).
+    rpm : float
+        Bit speed (rpm = rev/min).
+    levels : sequence of float, default ``SCATTER_LEVELS``
+        Relative scatter of durations and impulses (0 = nominal).
+    samples : int, default ``MAP_SAMPLES``
+        Draws per scatter level.
+    seed : int, default 0
+        Seed of the draws.
+    tolerance : float, default ``MAP_TOLERANCE``
+        Relative RMS tolerance of the reduced evaluation.
+
+    Returns
+    -------
+    list of dict
+        Per level: "scatter (%)", "reduction (%)", "standard error (pp)".
+    """
+    row = np.asarray(angles_deg, dtype=float)
+    n = row.size
+    rows = np.stack([row, even_row(n)])
     string, exc = pm.drillstring(motion), pm.excitation(motion)
-    modes = pm.energy_model(motion, tolerance=tolerance).modes_kept(rpm, n)
+    nominal = pm.energy_model(motion, tolerance=tolerance)
+    modes = nominal.modes_kept(rpm, n)
 
     def engine(e):      # a scattered row keeps the nominal row's checked mode count
         return SteadyEnergy(string.modal(motion), 0.01, e, tolerance).with_modes(modes)
     out = []
     for lvl in levels:
         if lvl == 0.0:
-            val, even = r.energy_j, r.even_energy_j
+            val, even = nominal.rms_batch(rows, rpm)
             se = 0.0
         else:
             draws = RobustEnergy(engine, exc, Scatter.uniform_level(lvl, samples=samples, seed=seed), n, keep_engines=0)
@@ -153,7 +291,41 @@ def _map_point(pm, motion, n, rpm, budget, seed, levels, samples, tolerance=MAP_
             ratio = val / even                                    # delta method for the ratio of paired means
             se = float(100.0 * np.std(v - ratio * e, ddof=1) / np.sqrt(samples) / even)
         out.append({"scatter (%)": 100.0 * lvl, "reduction (%)": reduction_pct(val, even), "standard error (pp)": se})
-    return r, out
+    return out
+
+
+def map_recheck(table: pd.DataFrame | None = None, levels=None, rpm: float = REFERENCE_RPM, seed: int = 0,
+                samples: int = MAP_SAMPLES, depths_mm=None) -> pd.DataFrame:
+    """The stored duration map's rows re-evaluated live: stored and live reduction (%) and their difference (pp).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        Default ``results/physical_duration_map.csv``.
+    levels : sequence of float, optional
+        Only these scatter levels (relative, e.g. ``(0.0,)``); default every level in the table.
+    rpm : float, default the reference speed (110 rpm)
+        The map's bit speed.
+    seed, samples : int
+        The map's draws (defaults as :func:`duration_map`).
+    depths_mm : sequence of float, optional
+        Only these crater depths (mm); default every depth in the table.
+    """
+    table = read_duration_map() if table is None else table
+    if depths_mm is not None:
+        table = table[np.isin(table["depth (mm)"], np.asarray(depths_mm, dtype=float))]
+    if levels is not None:
+        table = table[np.isin(np.round(table["scatter (%)"], 9), np.round(100.0 * np.asarray(levels, float), 9))]
+    out = []
+    for (motion, n, depth, angles), grp in table.groupby(["motion", "inserts", "depth (mm)", "angles_deg"], sort=False):
+        pm = physical_model(penetration_m=depth * 1e-3)
+        lv = tuple(grp["scatter (%)"] / 100.0)
+        live = map_point_values(pm, motion, parse_row(angles), rpm, lv, samples, seed)
+        for (_, stored), now in zip(grp.iterrows(), live):
+            out.append({"motion": motion, "inserts": int(n), "depth (mm)": depth, "scatter (%)": stored["scatter (%)"],
+                        "stored (%)": stored["reduction (%)"], "live (%)": now["reduction (%)"],
+                        "difference (pp)": now["reduction (%)"] - stored["reduction (%)"]})
+    return pd.DataFrame(out)
 
 
 def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=SCATTER_LEVELS,
@@ -195,8 +367,9 @@ def duration_map(motions=MOTIONS, inserts=(6, 20), depths_mm=DEPTHS_MM, levels=S
                 r, pts = _map_point(pm, motion, int(n), rpm, budget, seed, levels, samples)
                 d_ms = 1e3 * contact_duration_s(rpm, depth * 1e-3)
                 for p in pts:
-                    rows.append({"motion": motion, "inserts": int(n), "depth (mm)": depth, "duration (ms)": d_ms}
-                                | p | {"angles_deg": format_row(r.angles_deg), "seconds": time.perf_counter() - t0})
+                    rows.append(at_stored_precision(
+                        {"motion": motion, "inserts": int(n), "depth (mm)": depth, "duration (ms)": d_ms} | p
+                        | {"angles_deg": format_row(r.angles_deg), "seconds": time.perf_counter() - t0}))
                     if checkpoint is not None:
                         append_row(checkpoint, rows[-1])
     return pd.DataFrame(rows)
@@ -279,6 +452,22 @@ def _pct(x: float) -> str:
     return f"{round(float(x), 1) + 0.0:.1f}"
 
 
+def map_live_check(table: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The stored map re-evaluated where a notebook can afford it: every nominal point, and every scatter level at
+    the physical model's default crater depth (:func:`map_recheck` columns).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        Default ``results/physical_duration_map.csv``.
+    """
+    table = read_duration_map() if table is None else table
+    depth = 1e3 * physical_model().penetration_m
+    scattered = [lvl / 100.0 for lvl in sorted(set(table["scatter (%)"])) if lvl > 0.0]
+    return pd.concat([map_recheck(table, levels=(0.0,)),
+                      map_recheck(table, levels=scattered, depths_mm=(depth,))], ignore_index=True)
+
+
 def read_duration_map() -> pd.DataFrame:
     """The stored duration map, ``results/physical_duration_map.csv`` (:func:`duration_map`)."""
     return read_result("physical_duration_map.csv")
@@ -303,8 +492,10 @@ def physical_summary_markdown(table: pd.DataFrame, threshold_pct: float = PAYOFF
             f"{int(r.inserts)} inserts at {r._4} rpm ({_pct(r._7)} %)" for r in low.itertuples()) + "."
         lines.append(f"* **{motion}**: {hit} of {len(grp)} cases gain at least {threshold_pct:g} %, median "
                      f"{_pct(red.median())} %, from {_pct(red.min())} to {_pct(red.max())} %.{tail}")
-    return ("**On the physical model, per motion** (seed 0 of the default search, so each reduction is a lower "
-            "bound):\n\n" + "\n".join(lines))
+    lo, hi = int(table["seeds"].min()), int(table["seeds"].max())
+    seeds = f"{lo}" if lo == hi else f"{lo} to {hi}"
+    return (f"**On the physical model, per motion** (the best row of {seeds} seeds of the default search in each "
+            "case, so each reduction is a lower bound):\n\n" + "\n".join(lines))
 
 
 def verdict_markdown(verdicts: pd.DataFrame) -> str:
