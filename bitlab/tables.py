@@ -7,7 +7,9 @@
   energies ``(J)`` and other physical quantities to 3 significant figures, counts as integers,
   text left-aligned and never truncated;
 * missing values shown as an em dash, never as ``nan`` or an exception's text;
-* no tiny negative zero ("-0.0" becomes "0.0").
+* no tiny negative zero ("-0.0" becomes "0.0");
+* for a row MultiIndex, each group label at the top of the rows it spans (not at their bottom, where a
+  reader takes it for the next group's) and a rule above each new group.
 
 The HTML has a fixed ``uuid`` derived from the table's content, so a re-executed notebook stores
 byte-identical output (the clean-reproduce check of issue 12 relies on it), and the plain-text
@@ -98,8 +100,19 @@ def column_format(name, values) -> str:
 
 
 _STYLES = [{"selector": "th", "props": [("text-align", "left"), ("vertical-align", "bottom")]},
+           {"selector": "th.row_heading", "props": [("vertical-align", "top")]},
            {"selector": "td", "props": [("text-align", "left"), ("white-space", "normal"), ("max-width", "60em")]},
            {"selector": "caption", "props": [("caption-side", "top"), ("text-align", "left"), ("font-weight", "bold")]}]
+
+
+def _group_rules(index) -> list:
+    """A rule above every row where the outermost label of a row MultiIndex changes (no rule for a flat index)."""
+    if not isinstance(index, pd.MultiIndex) or len(index) < 2:
+        return []
+    outer = index.get_level_values(0)
+    starts = [i for i in range(1, len(outer)) if outer[i] != outer[i - 1]]
+    return [{"selector": f"td.row{i}, th.row_heading.row{i}", "props": [("border-top", "1px solid #888")]}
+            for i in starts]
 
 
 class Table:
@@ -177,7 +190,7 @@ def show(df, *, caption: str | None = None, digits: int = 3, formats: dict | Non
     styler = text.style.set_uuid(f"bitlab-{digest}")
     if caption:
         styler = styler.set_caption(caption)
-    styler = styler.set_table_styles(_STYLES)
+    styler = styler.set_table_styles(_STYLES + _group_rules(text.index if index and not transpose else None))
     if numeric_cols:
         styler = styler.set_properties(subset=numeric_cols, **{"text-align": "right",
                                                                "font-variant-numeric": "tabular-nums"})

@@ -63,3 +63,18 @@ def test_row_explorer_old_keyword_string_warns(thesis):
     with pytest.warns(DeprecationWarning, match="drillstring="):
         ex = RowExplorer(string=thesis, n_inserts=6, row="even")
     assert ex.string is thesis and ex.shown["energy_j"] == bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 150.0)
+
+
+def test_chapter6_findings_are_counted_from_the_tables():
+    import pandas as pd
+    from bitlab.thesis import summary
+    table = pd.DataFrame({"thesis claim (%)": [50.0, 40.0, 30.0], "thesis pattern in bitlab (%)": [49.0, 30.0, 31.5],
+                          "optimum - claim": [1.0, -0.4, -3.0]})
+    best = pd.DataFrame({"motion": ["lateral", "lateral", "axial"], "reduction_pct": [10.0, 4.9, 5.0]})
+    agreement = pd.DataFrame({"seeds": [3, 3, 3], "same verdict for every seed": [True, False, True],
+                              "seeds agree within 0.5 pp": [True, False, False]})
+    text = summary.chapter6_findings_markdown(table, best, agreement)
+    assert "in 2 of 3 cases (median -0.4 points" in text          # 1.0 and -0.4 reach the claim, -3.0 does not
+    assert "within 2 points of their claims in 2 of 3" in text    # |49-50| and |31.5-30| <= 2, |30-40| is not
+    assert "in 1 of 2 lateral and 1 of 1 axial cases" in text     # 4.9 % does not pay off, 5.0 % does
+    assert "3 seeds of the search give the same verdict in 2 of 3" in text and "more than 0.5 points in 2" in text

@@ -181,3 +181,17 @@ def test_one_run_names_cases_and_records():
     info = provenance.run_info(start=0.0)
     assert {"start_time", "duration_s", "host", "python", "blas"} <= set(info)
     assert info["start_time"].startswith("1970-01-01T00:00:00")
+
+
+def test_multiindex_group_labels_sit_at_the_top_of_their_span_with_a_rule_between_groups():
+    import pandas as pd
+    from bitlab.tables import show
+    df = pd.DataFrame({"reduction (%)": [1.0, 2.0, 3.0, 4.0]},
+                      index=pd.MultiIndex.from_tuples([("6-2", 60), ("6-2", 90), ("6-3", 60), ("6-3", 90)],
+                                                      names=["table", "rpm"]))
+    html = show(df).to_html()
+    assert "th.row_heading" in html and "vertical-align: top" in html
+    assert "td.row2 {\n  border-top: 1px solid #888" in html      # one new group, at row 2: its cells and label
+    assert "th.row_heading.row2 {\n  border-top: 1px solid #888" in html
+    assert html.count("border-top") == 2
+    assert "border-top" not in show(df.reset_index()).to_html()     # a flat index has no groups

@@ -6,11 +6,14 @@
   papermill (see :mod:`bitlab.runs.sweep`);
 * ``bitlab optimise --mode lateral --inserts 20 --rpm 150`` optimises one insert row.
 
-Bad arguments exit with status 2 and a message naming the argument.
+Bad arguments exit with status 2 and a message naming the argument; an option that does not exist is named
+before anything else is checked, with the nearest real option (``unrecognised option --speed; did you mean
+--rpm?``). ``bitlab --version`` prints the version.
 """
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import re
 import sys
@@ -19,8 +22,9 @@ import time
 from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..provenance import pin_blas_threads
+from ..version import __version__
 
-__all__ = ["build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring",
+__all__ = ["BitlabParser", "FLAG_HINTS", "build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring",
            "excitation_lines"]
 
 
@@ -226,10 +230,48 @@ def cmd_optimise(args, parser) -> int:
     return 0
 
 
+#: Words a user may type for an option, and the option they mean (checked before the spelling's nearest match).
+FLAG_HINTS = {"speed": "--rpm", "speeds": "--rpm", "rpms": "--rpm", "n-inserts": "--inserts", "n": "--inserts",
+              "gap": "--min-gap", "pulse": "--pulse-s", "duration": "--pulse-s", "zeta": "--damping",
+              "ratio": "--cone-ratio", "shape": "--pulse-shape", "energy": "--part"}
+
+
+class BitlabParser(argparse.ArgumentParser):
+    """An argument parser that names an unknown option first, with the option the user probably meant.
+
+    Plain argparse reports a missing required option before an unknown one, so ``--speed 90`` reads as "the
+    following arguments are required: --rpm"; this parser checks the spelling of every ``--flag`` of a
+    subcommand before parsing it.
+    """
+
+    def parse_known_args(self, args=None, namespace=None):
+        args = list(sys.argv[1:] if args is None else args)
+        if self._subparsers is None:                  # a leaf: its own flags are all it accepts
+            self._check_flags(args)
+        return super().parse_known_args(args, namespace)
+
+    def _check_flags(self, args) -> None:
+        known = [o for o in self._option_string_actions if o.startswith("--")]
+        for token in args:
+            if token == "--":
+                break
+            if not token.startswith("--"):
+                continue
+            flag = token.split("=", 1)[0]
+            if flag in known or sum(k.startswith(flag) for k in known) == 1:     # argparse takes unique prefixes
+                continue
+            hint = FLAG_HINTS.get(flag[2:].lower())
+            hint = hint if hint in known else next(iter(difflib.get_close_matches(flag, known, n=1, cutoff=0.7)), None)
+            self.error(f"unrecognised option {flag}" + (f"; did you mean {hint}?" if hint else
+                                                        f"; the options are {', '.join(sorted(known))}"))
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``bitlab`` command line: its subcommands and flags."""
-    parser = argparse.ArgumentParser(prog="bitlab", description="bitlab: the rotary-cone drill bit thesis as software")
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = BitlabParser(prog="bitlab", description="bitlab: the rotary-cone drill bit thesis as software")
+    parser.add_argument("--version", action="version", version=f"bitlab {__version__}",
+                        help="print the version and exit")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", title="commands")
 
     rep = sub.add_parser("reproduce", help="execute every numbered notebook in order (papermill, in place)")
     rep.add_argument("--only", nargs="+", metavar="NN", help="only notebooks whose name starts with these prefixes")
@@ -241,10 +283,11 @@ def build_parser() -> argparse.ArgumentParser:
     sw = sub.add_parser("sweep", help="run a notebook over a parameter grid with papermill",
                         description="Run NOTEBOOK (a path, a file name or a number such as 05) for every combination "
                                     "of --grid; each run goes to OUT/<notebook>/<param-slug>/.")
-    sw.add_argument("notebook", metavar="NOTEBOOK")
+    sw.add_argument("notebook", metavar="NOTEBOOK",
+                    help="the notebook to run: a path, a file name or its number (05a, the one-optimisation notebook)")
     sw.add_argument("--grid", nargs="+", default=[], metavar="NAME=V1,V2", help="parameter values to combine")
     sw.add_argument("--param", "-p", nargs="+", default=[], metavar="NAME=VALUE", help="fixed parameters")
-    sw.add_argument("--workers", type=int, default=1, help="parallel runs (default 1)")
+    sw.add_argument("--workers", type=int, default=1, help="parallel runs, each in its own kernel (default 1)")
     sw.add_argument("--out", default=None,
                     help="output folder (default $BITLAB_OUTPUT_DIR/results/sweeps, else build/outputs/results/sweeps)")
     sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -256,20 +299,30 @@ def build_parser() -> argparse.ArgumentParser:
     sw.set_defaults(func=cmd_sweep, parser=sw)
 
     op = sub.add_parser("optimise", help="optimise one insert row of the thesis drillstring")
-    op.add_argument("--mode", "--motion", required=True, choices=list(MOTIONS), dest="mode",
-                    help="the motion optimised (--motion is the same flag)")
-    op.add_argument("--inserts", required=True, type=int, help="inserts in the row")
-    op.add_argument("--rpm", required=True, type=float, nargs="+", help="bit speed(s); several = mean energy")
-    op.add_argument("--method", default="best", choices=["best", "de", "ga", "polish", "vnd"])
-    op.add_argument("--seed", type=int, default=0)
-    op.add_argument("--min-gap", type=float, default=DEFAULT_MIN_GAP_DEG, help="minimum gap between inserts (deg)")
-    op.add_argument("--damping", type=float, default=DEFAULT_DAMPING_RATIO, help="modal damping ratio")
-    op.add_argument("--cone-ratio", type=float, default=DEFAULT_CONE_TO_BIT_RATIO,
-                    help="cone revolutions per bit revolution")
+    op.add_argument("--motion", "--mode", required=True, choices=list(MOTIONS), dest="mode",
+                    help="the motion optimised: lateral, axial or torsional (--mode is the old name of this flag)")
+    op.add_argument("--inserts", required=True, type=int, help="number of inserts in the row (an integer >= 2)")
+    op.add_argument("--rpm", required=True, type=float, nargs="+", metavar="RPM",
+                    help="bit speed(s), rev/min; several = minimise the mean energy over those speeds")
+    op.add_argument("--method", default="best", choices=["best", "de", "ga", "polish", "vnd"],
+                    help="the search: best (default: GA, differential evolution, then SLSQP polish), de "
+                         "(differential evolution), ga (the thesis's genetic algorithm), polish (SLSQP from several "
+                         "starts), vnd (variable-neighbourhood descent)")
+    op.add_argument("--seed", type=int, default=0,
+                    help="seed of the search's random generators (an integer >= 0, default 0); the same seed gives "
+                         "the same row")
+    op.add_argument("--min-gap", type=float, default=DEFAULT_MIN_GAP_DEG, metavar="DEG",
+                    help=f"minimum gap between neighbouring inserts, degrees (default {DEFAULT_MIN_GAP_DEG:g})")
+    op.add_argument("--damping", type=float, default=DEFAULT_DAMPING_RATIO, metavar="RATIO",
+                    help=f"modal damping ratio, a fraction of critical in (0, 1) (default {DEFAULT_DAMPING_RATIO:g}, "
+                         "i.e. 1 %%)")
+    op.add_argument("--cone-ratio", type=float, default=DEFAULT_CONE_TO_BIT_RATIO, metavar="RATIO",
+                    help=f"cone revolutions per bit revolution (default {DEFAULT_CONE_TO_BIT_RATIO:g})")
     op.add_argument("--elements", type=int, default=None,
                     help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
-    op.add_argument("--budget", default="normal", choices=["normal", "quick"])
+    op.add_argument("--budget", default="normal", choices=["normal", "quick"],
+                    help="search effort: normal (default) or quick (a few seconds, for trying things out)")
     op.add_argument("--pulse-s", type=_pulse_s_arg, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
                     help="contact duration of each insert's pulse (s, >= 0, at most one cone revolution at every "
                          "speed); 0 = the thesis's point impulse (default); arc = the contact arc's duration at "
@@ -280,8 +333,9 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--part", default="total", choices=["total", "vibration"],
                     help="energy minimised (J): total = KE + PE including the static deflection (default, the "
                          "thesis's); vibration = the motion about the static deflection under the mean force")
-    op.add_argument("--cross", type=float, nargs="+", help="speeds for the cross-speed table (default 60 90 150)")
-    op.add_argument("--json", action="store_true", help="machine-readable output")
+    op.add_argument("--cross", type=float, nargs="+", metavar="RPM",
+                    help="bit speeds of the cross-speed table, rev/min (default 60 90 150)")
+    op.add_argument("--json", action="store_true", help="print the result as JSON instead of text")
     op.set_defaults(func=cmd_optimise, parser=op)
     return parser
 

@@ -9,7 +9,7 @@ import pandas as pd
 
 from .. import paths
 
-__all__ = ["HEADLINE_CLAIMS", "CLAIM_MODELS", "chapter6_table", "converged_verdicts", "headline_claims",
+__all__ = ["HEADLINE_CLAIMS", "CLAIM_MODELS", "chapter6_findings_markdown", "chapter6_table", "converged_verdicts", "headline_claims",
            "lede_markdown", "physical_verdicts", "verdict_counts", "reduction_overview"]
 
 #: The model each headline claim is checked on, by the claim's prefix (Table 0.1's "checked on" column).
@@ -164,3 +164,50 @@ def lede_markdown(claims: pd.DataFrame, verdicts: pd.DataFrame) -> str:
             f"inserts at {REFERENCE_RPM:g} rpm (notebook 11), uneven spacing pays off as follows: " + ", ".join(parts)
             + f". The second claim, that the bearings last the required {REQUIRED_LIFE_H:g} hours, is *{bearing}* "
             "under ISO 281 (Table 0.1).")
+
+
+def chapter6_findings_markdown(table: pd.DataFrame | None = None, best: pd.DataFrame | None = None,
+                               agreement: pd.DataFrame | None = None, tolerance_pp: float = 0.5,
+                               pays_off_pct: float = 5.0, row_match_pp: float = 2.0) -> str:
+    """Notebook 06's answer, first: generated from its stored results (the evidence follows in the notebook).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        The 24 cases on the thesis model; default :func:`chapter6_table`.
+    best : pandas.DataFrame, optional
+        The physical model's best-known rows; default ``results/physical_best_known.csv``.
+    agreement : pandas.DataFrame, optional
+        :func:`bitlab.thesis.physical_study.physical_seed_agreement` (default: of the stored runs).
+    tolerance_pp : float, default 0.5
+        How close (percentage points) counts as reaching a claim.
+    pays_off_pct : float, default 5
+        The reduction that counts as paying off (%).
+    row_match_pp : float, default 2
+        How close (percentage points) a published row's exact reduction must come to its claim to count as a match.
+    """
+    from . import physical_study as ps
+    from .search_evidence import read_result
+    table = chapter6_table() if table is None else table
+    best = read_result("physical_best_known.csv") if best is None else best
+    agreement = ps.physical_seed_agreement() if agreement is None else agreement
+    n = len(table)
+    beat = table["optimum - claim"] >= -tolerance_pp
+    rows_match = (table["thesis pattern in bitlab (%)"] - table["thesis claim (%)"]).abs() <= row_match_pp
+    parts = [f"{int((g['reduction_pct'] >= pays_off_pct).sum())} of {len(g)} {motion}"
+             for motion, g in best.groupby("motion", sort=False)]
+    per_motion = ", ".join(parts[:-1]) + " and " + parts[-1]
+    same = int(agreement["same verdict for every seed"].sum())
+    return (f"**What this chapter finds.** On the thesis's own model (16 elements, point impulses), bitlab's optimum "
+            f"reaches the thesis's claimed reduction, to within {tolerance_pp:g} points or better, in "
+            f"{int(beat.sum())} of {n} cases (median {table['optimum - claim'].median():+.1f} points against the "
+            f"claim), and the thesis's own published rows, evaluated exactly, come within {row_match_pp:g} points of "
+            f"their claims "
+            f"in {int(rows_match.sum())} of {n}. On bitlab's physical model (notebook 05) uneven spacing cuts the "
+            f"vibration by at least {pays_off_pct:g} % in {per_motion} cases; {int(agreement['seeds'].min())} seeds of the "
+            f"search give the "
+            f"same verdict in {same} of {len(agreement)} cases, though their reductions differ by more than "
+            f"{tolerance_pp:g} points in {int((~agreement[f'seeds agree within {tolerance_pp:g} pp']).sum())}. "
+            "The evidence follows: the baseline of the published reductions, the 24 cases on the thesis model, "
+            "why some claims do not reproduce, the seeds and the optimisers, then the converged and the physical "
+            "models.")
