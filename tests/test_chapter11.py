@@ -22,7 +22,7 @@ def test_check_parameters_refuses_with_the_name():
         ch11.check_parameters([("vertical", 20, 150.0)], (60.0, 90.0), (30.0, 200.0), (0.01,))
     with pytest.raises(ValueError, match="rpm_min = 200.0, rpm_max = 30.0"):
         ch11.check_parameters([("axial", 20, 150.0)], (60.0, 90.0), (200.0, 30.0), (0.01,))
-    with pytest.raises(ValueError, match=r"damping_ratios = 1.0.*\(0, 1\)"):
+    with pytest.raises(ValueError, match=r"damping_ratios = 1.0.*\[1e-06, 0.999\]"):
         ch11.check_parameters([("axial", 20, 150.0)], (60.0, 90.0), (30.0, 200.0), (0.01, 1.0))
     with pytest.raises(ValueError, match="n_inserts"):
         ch11.check_parameters([("axial", 1, 150.0)], (60.0, 90.0), (30.0, 200.0), (0.01,))

@@ -63,3 +63,17 @@ def test_unique_prefixes_and_the_old_flag_name_still_parse():
     b = parser.parse_args(["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "90"])
     assert (a.mode, a.n_inserts if hasattr(a, "n_inserts") else a.inserts, a.rpm) == ("axial", 6, [90.0])
     assert b.mode == "axial"
+
+
+def test_every_papermill_parameter_has_a_type_and_a_help_line():
+    """``papermill --help-notebook`` on every parameterised notebook lists a type and a description for each."""
+    import papermill as pm
+    from bitlab import paths
+    seen = 0
+    for nb in sorted(paths.NOTEBOOKS.glob("*.ipynb")):
+        params = pm.inspect_notebook(str(nb))
+        for name, p in params.items():
+            seen += 1
+            assert p["inferred_type_name"] not in ("None", "", None), f"{nb.name}: {name} has no type"
+            assert p["help"].strip(), f"{nb.name}: {name} has no help text"
+    assert seen >= 20

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..checks import check_nonnegative, check_positive
 from ..data import estimates
-from ..plausibility import check_modulus_pa
+from ..plausibility import check_modulus_pa, check_poisson_ratio
 
 __all__ = ["LineContact", "STEEL_E_PA", "STEEL_NU", "hertz_line_contact"]
 
@@ -54,7 +54,8 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
     e1_pa, e2_pa : float, default bearing steel
         Young's moduli E1, E2 of the two bodies (Pa).
     nu1, nu2 : float, default bearing steel
-        Poisson's ratios of the two bodies (dimensionless).
+        Poisson's ratios of the two bodies (dimensionless), in (-1, 0.5]
+        (:func:`bitlab.plausibility.check_poisson_ratio`).
     """
     q = check_nonnegative("load_n", load_n)
     l = check_positive("length_m", length_m)
@@ -66,7 +67,9 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
     if inv_r <= 0:
         raise ValueError("radius_1_m and radius_2_m give a non-convex contact (1/R <= 0)")
     R = 1.0 / inv_r
-    e_star = 1.0 / ((1 - nu1**2) / check_modulus_pa("e1_pa", e1_pa) + (1 - nu2**2) / check_modulus_pa("e2_pa", e2_pa))
+    n1 = check_poisson_ratio("nu1", nu1)
+    n2 = check_poisson_ratio("nu2", nu2)
+    e_star = 1.0 / ((1 - n1**2) / check_modulus_pa("e1_pa", e1_pa) + (1 - n2**2) / check_modulus_pa("e2_pa", e2_pa))
     b = np.sqrt(4.0 * q * R / (np.pi * l * e_star))
     sigma = 2.0 * q / (np.pi * b * l) if q > 0 else 0.0
     return LineContact(float(b), float(sigma), float(R), q, l)

@@ -17,7 +17,7 @@ from ..data import read_csv
 from ..defaults import LIFE_EXPONENT_ROLLER
 from ..checks import check_int, check_nonnegative, check_positive, check_real
 
-__all__ = ["axial_roller_load_n", "B_M_TAPERED", "check_contact_angle_deg", "dynamic_rating_n",
+__all__ = ["axial_roller_load_n", "B_M_TAPERED", "check_contact_angle_deg", "check_exponent", "dynamic_rating_n",
            "equivalent_dynamic_load_n", "equivalent_static_load_n", "fc_factor", "fc_table", "ISO76_STRESS_PA",
            "LIFE_EXPONENT_ROLLER", "life_mrev", "life_ratio", "M_TO_MM", "static_rating_n",
            "stribeck_radial_roller_load_n"]
@@ -176,13 +176,44 @@ def life_mrev(capacity_n: float, load_n: float, exponent: float = LIFE_EXPONENT_
     load_n : float
         Equivalent dynamic load P (N), >= 0 (0 gives an infinite life).
     exponent : float, default 10/3
-        Life exponent (roller bearings, Table 8-2), > 0.
+        Life exponent (roller bearings, Table 8-2), finite > 0.
+
+    Returns
+    -------
+    float
+        (C / P)^n; ``inf`` where it exceeds the largest float (about 1.8e308 million revolutions, as for
+        P = 0), 0 where it underflows.
     """
     c = check_positive("capacity_n", capacity_n)
     p = check_nonnegative("load_n", load_n)
+    n = check_exponent("exponent", exponent)
     if p == 0:
         return float("inf")
-    return float((c / p) ** check_positive("exponent", exponent))
+    return _power_ratio(c, p, n)
+
+
+def check_exponent(name: str, value) -> float:
+    """A life exponent: a finite real > 0 (10/3 for roller bearings, 3 for ball bearings; Table 8-2).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The exponent given.
+    """
+    try:
+        return check_positive(name, value)
+    except ValueError as err:
+        raise type(err)(f"{err} (a life exponent: typically 10/3 for roller bearings, 3 for ball bearings)") from None
+
+
+def _power_ratio(num: float, den: float, n: float) -> float:
+    """(num / den)^n for num, den > 0, n > 0: inf beyond the largest float (no OverflowError), 0 below the smallest."""
+    try:
+        return float((num / den) ** n)
+    except OverflowError:
+        return float("inf")
 
 
 def life_ratio(load_1_n: float, load_2_n: float, exponent: float = LIFE_EXPONENT_ROLLER) -> float:
@@ -193,9 +224,16 @@ def life_ratio(load_1_n: float, load_2_n: float, exponent: float = LIFE_EXPONENT
     load_1_n, load_2_n : float
         The two loads Q1, Q2 (N), > 0.
     exponent : float, default 10/3
-        Life exponent n (not checked).
+        Life exponent n, finite > 0.
+
+    Returns
+    -------
+    float
+        (Q2 / Q1)^n (``inf`` beyond the largest float).
     """
-    return float((check_positive("load_2_n", load_2_n) / check_positive("load_1_n", load_1_n)) ** exponent)
+    q2 = check_positive("load_2_n", load_2_n)
+    q1 = check_positive("load_1_n", load_1_n)
+    return _power_ratio(q2, q1, check_exponent("exponent", exponent))
 
 
 def stribeck_radial_roller_load_n(radial_n: float, rollers: int, contact_angle_deg: float) -> float:

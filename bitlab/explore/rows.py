@@ -27,6 +27,7 @@ from matplotlib.ticker import NullLocator
 from ..checks import check_choice, check_int, check_positive, check_real, renamed_keywords
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..fe.models import thesis_drillstring
+from ..vibration.damping import check_damping_ratio
 from ..thesis import chapter6
 from ..vibration.energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
 from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
@@ -173,8 +174,7 @@ class RowExplorer:
         take("mode", lambda: check_choice("mode", fv["mode"], MODES))
         take("min_gap_deg", lambda: check_real("min_gap_deg", fv["min_gap_deg"], lo=0.0, hi=180.0))
         take("rpm", lambda: check_positive("rpm", fv["rpm"]))
-        take("damping_ratio", lambda: check_real("damping_ratio", fv["damping_ratio"], lo=0.0, hi=1.0, lo_open=True,
-                                                 hi_open=True))
+        take("damping_ratio", lambda: check_damping_ratio("damping_ratio", fv["damping_ratio"]))
         take("pulse_s", lambda: None if fv["excitation"] == IMPULSE else check_positive("pulse_ms", fv["pulse_ms"]) / 1e3)
         take("speed_range", lambda: check_speed_range(fv["speed_range"]))
         if "min_gap_deg" in v and "mode" in v:

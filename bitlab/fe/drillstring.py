@@ -25,13 +25,19 @@ from . import elements as el
 from ..data import chevallier_properties, new_model_settings
 from ..defaults import MOTIONS
 from ..checks import (BadTypeError, check_choice, check_int, check_nonnegative, check_positive, check_real,
-                      renamed_keywords)
-from ..plausibility import check_tube_diameter_m, check_tube_material
+                      renamed_keywords, scalar)
+from ..plausibility import (check_axial_force_n, check_moduli_consistent, check_mud_density_kgm3,
+                            check_segment_length_m, check_tube_diameter_m, check_tube_material)
 
 MODES = MOTIONS  #: alias of :data:`bitlab.defaults.MOTIONS`
 TOP_CONDITIONS = ("clamped", "pinned")
+#: Most finite elements a drillstring may have (all segments together). The matrices are dense: the
+#: lateral model of 4096 elements has 8194 DOFs, 2 x 537 MB for K and M and an eigen-solve of minutes;
+#: 10**6 elements would need 7.28 TiB per matrix. The converged models of notebook 11 use 512.
+MAX_ELEMENTS = 4096
 
-__all__ = ["AssembledModel", "Drillstring", "MODES", "Material", "RigidBody", "STEEL", "Segment", "TOP_CONDITIONS"]
+__all__ = ["AssembledModel", "Drillstring", "MAX_ELEMENTS", "MODES", "Material", "RigidBody", "STEEL", "Segment",
+           "TOP_CONDITIONS"]
 
 
 @dataclass(frozen=True)
@@ -45,6 +51,7 @@ class Material:
 
     def __post_init__(self):
         check_tube_material(self.youngs_modulus_pa, self.shear_modulus_pa, self.density_kgm3)
+        check_moduli_consistent(self.youngs_modulus_pa, self.shear_modulus_pa)
 
 
 STEEL = Material()
@@ -65,9 +72,13 @@ class Segment:
     material : Material, default STEEL
         :class:`Material`
     axial_force_n : float, default 0
-        Constant axial force P (N), positive in tension (eq. 3-1)
+        Constant axial force P (N), positive in tension (eq. 3-1); at most twice the yield of the strongest
+        drillstring steels, |P| / A <= 2 GPa (:func:`bitlab.plausibility.check_axial_force_n`)
     name : str, default ""
         Label, e.g. ``"drill collar"``
+
+    ``length_m`` must lie in [1e-3, 2e4] m (a length in millimetres is refused naming the slip) and
+    ``n_elements`` in [1, :data:`MAX_ELEMENTS`].
     """
 
     length_m: float
@@ -80,6 +91,7 @@ class Segment:
 
     def __post_init__(self):
         check_positive("length_m", self.length_m)
+        check_segment_length_m("length_m", self.length_m)
         check_positive("outer_diameter_m", self.outer_diameter_m)
         check_tube_diameter_m("outer_diameter_m", self.outer_diameter_m)
         check_nonnegative("inner_diameter_m", self.inner_diameter_m)
@@ -87,8 +99,15 @@ class Segment:
             raise ValueError(
                 f"inner_diameter_m = {self.inner_diameter_m!r} must be smaller than "
                 f"outer_diameter_m = {self.outer_diameter_m!r}; allowed: [0, {self.outer_diameter_m!r})")
-        check_int("n_elements", self.n_elements, lo=1)
+        try:
+            check_int("n_elements", self.n_elements, lo=1, hi=MAX_ELEMENTS)
+        except BadTypeError:
+            raise
+        except ValueError as err:
+            raise ValueError(f"{err} (MAX_ELEMENTS: the dense matrices of more elements do not fit in memory; "
+                             f"{_dense_size(self.n_elements)} per matrix for the lateral model)") from None
         check_real("axial_force_n", self.axial_force_n)
+        check_axial_force_n("axial_force_n", self.axial_force_n, self.area_m2)
         if not isinstance(self.material, Material):
             raise ValueError(f"material = {self.material!r} is not a bitlab.Material")
 
@@ -116,6 +135,15 @@ class Segment:
     def mass_kg(self) -> float:
         """Mass of the segment, kg."""
         return self.material.density_kgm3 * self.area_m2 * self.length_m
+
+
+def _dense_size(n_elements: int) -> str:
+    """Size of one dense lateral matrix of ``n_elements`` elements, e.g. ``'7.28 TiB'``."""
+    size = float((2 * (n_elements + 1)) ** 2 * 8)
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if size < 1024 or unit == "PiB":
+            return f"{size:.3g} {unit}"
+        size /= 1024
 
 
 @dataclass(frozen=True)
@@ -168,7 +196,10 @@ class Drillstring:
         Sequence of :class:`Segment`, top to bottom
     stabiliser_depths_m : sequence of float, default ()
         Depths (m, from the top) of pinned lateral supports;
-        each must coincide with a node, in (0, total length]
+        each must coincide with a node, in (0, total length]; a sequence even for one stabiliser, e.g.
+        ``(16.8,)`` (a bare number is refused). A stabiliser at the bit (total length) suits modal checks
+        (a pinned-pinned beam), but the bit's impulses cannot load the lateral model then: the lateral
+        energy refuses it.
     top : str, default "clamped"
         ``"clamped"`` (default, section 4.3) or ``"pinned"``
     rigid_bodies : sequence of RigidBody, default ()
@@ -176,7 +207,11 @@ class Drillstring:
     mud_density_kgm3, added_mass_coefficient : float, default 0
         Fluid added mass of eq. (3-3) for the
         lateral mode (M_i: mud inside the bore; C_m M_o: C_m times the mud the tube
-        displaces); both 0 by default (section 4.4: no added mass)
+        displaces); both 0 by default (section 4.4: no added mass). The density is refused above
+        3500 kg/m^3 and warned below 50 kg/m^3 (a specific gravity or ppg given as kg/m^3)
+
+    The total number of elements is at most :data:`MAX_ELEMENTS`. Compression past the string's lateral
+    buckling load is refused (for every motion) before any eigen-solve.
     name : str, default ""
         Label
     """
@@ -197,7 +232,16 @@ class Drillstring:
             raise BadTypeError(f"segments = {self.segments!r} is not a sequence of bitlab.Segment; allowed: a "
                                "sequence of Segments, e.g. (segment,)")
         object.__setattr__(self, "segments", tuple(self.segments))
-        object.__setattr__(self, "stabiliser_depths_m", tuple(float(d) for d in self.stabiliser_depths_m))
+        depths = scalar(self.stabiliser_depths_m)
+        if isinstance(depths, (str, bytes)) or not hasattr(depths, "__iter__"):
+            raise BadTypeError(f"stabiliser_depths_m = {depths!r} is not a sequence (a {type(depths).__name__}); "
+                               f"allowed: a sequence of depths in m, e.g. ({depths!r},) for one stabiliser or () "
+                               "for none")
+        object.__setattr__(self, "stabiliser_depths_m",
+                           tuple(check_real("stabiliser_depths_m", d) for d in depths))
+        if isinstance(self.rigid_bodies, RigidBody) or not hasattr(self.rigid_bodies, "__iter__"):
+            raise BadTypeError(f"rigid_bodies = {self.rigid_bodies!r} is not a sequence; allowed: a sequence of "
+                               "bitlab.RigidBody, e.g. (body,)")
         object.__setattr__(self, "rigid_bodies", tuple(self.rigid_bodies))
         if len(self.segments) == 0:
             raise ValueError("segments = () is empty; allowed: at least one bitlab.Segment")
@@ -205,8 +249,13 @@ class Drillstring:
             if not isinstance(s, Segment):
                 raise ValueError(f"segments contains {s!r}, which is not a bitlab.Segment")
         check_choice("top", self.top, TOP_CONDITIONS)
-        check_nonnegative("mud_density_kgm3", self.mud_density_kgm3)
+        check_mud_density_kgm3("mud_density_kgm3", self.mud_density_kgm3)
         check_nonnegative("added_mass_coefficient", self.added_mass_coefficient)
+        if self.n_elements > MAX_ELEMENTS:
+            counts = [s.n_elements for s in self.segments]
+            raise ValueError(f"segments have {self.n_elements} elements in all ({counts}), outside the allowed range "
+                             f"[1, {MAX_ELEMENTS}] (MAX_ELEMENTS: the dense matrices of more elements do not fit in "
+                             f"memory; {_dense_size(self.n_elements)} per matrix for the lateral model)")
         length = self.length_m
         for d in self.stabiliser_depths_m:
             check_real("stabiliser_depths_m", d, lo=0.0, hi=length, lo_open=True)
@@ -262,6 +311,25 @@ class Drillstring:
                 f"{parameter} = {depth_m!r} m is not at a node; allowed: a node depth in "
                 f"[0, {self.length_m:g}] m (nearest nodes at {lo:g} m and {hi:g} m)")
         return j
+
+    def check_bit_free(self, motion: str) -> None:
+        """Refuse a model whose bit DOF of ``motion`` is constrained (a stabiliser at the bit, lateral motion):
+        the bit's impulses would do no work on it. ``ValueError`` naming ``stabiliser_depths_m``.
+
+        Parameters
+        ----------
+        motion : str
+            "lateral", "axial" or "torsional" (only the lateral bit DOF can be constrained).
+        """
+        if motion != "lateral":
+            return
+        for d in self.stabiliser_depths_m:
+            if self.node_at(d, "stabiliser_depths_m") == self.bit_node:
+                raise ValueError(
+                    f"stabiliser_depths_m = {self.stabiliser_depths_m!r} puts a stabiliser at {d:g} m, the bit "
+                    f"(the string is {self.length_m:g} m long): the bit's lateral displacement is fixed, so the "
+                    f"inserts' impulses at the bit cannot load the lateral model; allowed for the lateral energy: "
+                    f"stabiliser depths in (0, {self.length_m:g}) m, above the bit")
 
     def element_segments(self):
         """The segment of every element, top to bottom."""
@@ -351,8 +419,57 @@ class Drillstring:
         from .modal import ModalModel
         asm = self.matrices(mode)
         if ("modal", mode) not in self._cache:
+            self.check_buckling()
             self._cache[("modal", mode)] = ModalModel.from_assembled(asm)
         return self._cache[("modal", mode)]
+
+    def check_buckling(self) -> None:
+        """Refuse compression past the string's lateral buckling load, whatever the motion studied.
+
+        The axial and torsional models do not contain the axial force, but a string compressed past
+        buckling has no straight equilibrium for them to vibrate about. The test is a Cholesky factorisation of
+        the lateral stiffness (elastic plus geometric, eq. 3-1), cheaper than the eigen-solve it precedes; on
+        failure the buckling load factor (the generalised eigenproblem of the two stiffness parts) gives the
+        largest compression allowed. ``ValueError`` naming ``axial_force_n`` and that limit.
+        """
+        forces = [s.axial_force_n for s in self.segments]
+        if min(forces) >= 0.0 or self._cache.get("buckling_ok"):
+            return
+        K = self.matrices("lateral").K
+        try:
+            np.linalg.cholesky(K)
+            self._cache["buckling_ok"] = True
+            return
+        except np.linalg.LinAlgError:
+            pass
+        import scipy.linalg
+        elastic = self._lateral_elastic_stiffness()
+        try:
+            mu = scipy.linalg.eigh(K - elastic, elastic, eigvals_only=True)
+        except (np.linalg.LinAlgError, ValueError):
+            return      # the elastic part itself is singular (not constrained): from_assembled says so
+        factor = -1.0 / mu.min() if mu.min() < 0 else np.inf
+        k = int(np.argmin(forces))
+        seg = self.segments[k]
+        label = f" ({seg.name!r})" if seg.name else ""
+        limit = forces[k] * factor
+        others = "" if len(self.segments) == 1 else (
+            f"; with the other segments' forces scaled alike: every axial_force_n times {factor:.4g}")
+        raise ValueError(
+            f"axial_force_n = {forces[k]!r} N of segment {k}{label} compresses the string past its lateral buckling "
+            f"load (the lateral stiffness with the geometric term of eq. 3-1 is not positive definite: the lateral "
+            f"eigen-solve would give a non-positive eigenvalue, and no motion has a straight equilibrium to vibrate about); the string buckles at {factor:.4g} x the given forces; "
+            f"allowed: axial_force_n > {limit:.6g} N for this string, its supports and mesh{others}")
+
+    def _lateral_elastic_stiffness(self) -> np.ndarray:
+        """The reduced lateral stiffness without the axial force's geometric term."""
+        asm = self.matrices("lateral")
+        n = asm.n_full_dofs
+        K = np.zeros((n, n))
+        for e, seg in enumerate(self.element_segments()):
+            ei = seg.material.youngs_modulus_pa * seg.second_moment_m4
+            K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += el.beam_elastic_stiffness(seg.element_length_m, ei)
+        return K[np.ix_(asm.free_dofs, asm.free_dofs)]
 
     @renamed_keywords(mode="motion")
     def natural_frequencies(self, motion: str) -> np.ndarray:
@@ -380,6 +497,10 @@ class Drillstring:
     def refined(self, factor: int) -> "Drillstring":
         """The same string with every segment's mesh refined ``factor`` (>= 1) times."""
         check_int("factor", factor, lo=1)
+        if self.n_elements * factor > MAX_ELEMENTS:
+            raise ValueError(f"factor = {factor} refines {self.n_elements} elements to {self.n_elements * factor}, "
+                             f"above MAX_ELEMENTS = {MAX_ELEMENTS}; allowed: factor in [1, "
+                             f"{max(1, MAX_ELEMENTS // self.n_elements)}]")
         segs = tuple(Segment(s.length_m, s.outer_diameter_m, s.inner_diameter_m, s.n_elements * factor,
                              s.material, s.axial_force_n, s.name) for s in self.segments)
         return Drillstring(segs, self.stabiliser_depths_m, self.top, self.rigid_bodies,

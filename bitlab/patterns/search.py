@@ -278,7 +278,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     min_gap_deg : float, default 9
         Minimum cyclic gap between inserts (degrees), default 9 (section 5.4)
     damping_ratio : float or DampingModel, default 0.01
-        Modal damping ratio in (0, 1) or a damping model
+        Modal damping ratio in [1e-6, 0.999] or a damping model
     cone_to_bit_ratio : float, default 2
         Cone revolutions per bit revolution (default 2)
     budget : str, default "normal"

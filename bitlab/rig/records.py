@@ -15,7 +15,9 @@ carry ``source: SYNTHETIC`` in their metadata and are never mistaken for measure
 from __future__ import annotations
 
 import io
+import os
 import re
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,11 +27,11 @@ import pandas as pd
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_text_atomic
-from ..checks import check_positive, check_real, check_seed, renamed_keywords
+from ..checks import BadTypeError, check_positive, check_real, check_seed, renamed_keywords
 from .spectra import order_spectrum, welch_psd
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record", "UNIFORM_REL_TOL",
-           "UNIFORM_TOL", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
+           "UNIFORM_TOL", "MIN_SAMPLES", "acceleration_factor", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
            "welch_psd", "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
 
 #: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
@@ -44,6 +46,8 @@ ACCELERATION_UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "m/s**2": 1.0, "mm/s^2": 1e-3, 
 MAX_ACCELERATION_MS2 = 1e7
 #: Largest magnitude accepted for a signal in any other unit: beyond it squares and PSD sums overflow.
 MAX_SAMPLE_MAGNITUDE = 1e100
+#: Fewest samples a record may have (the sampling check needs them; :func:`virtual_record` refuses shorter).
+MIN_SAMPLES = 16
 _STAMP = re.compile(r"^\s*[+-]?(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?\s*$")
 
 
@@ -101,8 +105,30 @@ def _parse_units(text: str, fname: str) -> dict:
         k, v = (part.strip() for part in entry.split("="))
         if not k or not v:
             raise ValueError(f"{fname}: units entry {entry!r} has an empty column or unit; allowed: 'column=unit'")
-        units[k] = v.replace(" ", "")
+        v = v.replace(" ", "")
+        if k in units and units[k] != v:
+            raise ValueError(f"{fname}: units gives column {k!r} twice, as {units[k]!r} and as {v!r}; allowed: one "
+                             f"unit per column (e.g. '# units: time=s, {k}={units[k]}')")
+        units[k] = v
     return units
+
+
+def acceleration_factor(unit: str):
+    """The factor from ``unit`` to m/s^2 (:data:`ACCELERATION_UNITS`, matched case-insensitively: ``G`` is g), or
+    None for a unit that is not an acceleration.
+
+    Parameters
+    ----------
+    unit : str
+        The unit as recorded.
+    """
+    factor = ACCELERATION_UNITS.get(unit)
+    if factor is None:
+        factor = _ACCELERATION_UNITS_LOWER.get(unit.lower())
+    return factor
+
+
+_ACCELERATION_UNITS_LOWER = {k.lower(): v for k, v in ACCELERATION_UNITS.items()}
 
 
 def _split_header(lines):
@@ -113,22 +139,50 @@ def _split_header(lines):
             body = line.lstrip()[1:]
             if ":" in body:
                 k, v = body.split(":", 1)
-                meta[k.strip()] = v.strip()
+                k = k.strip()
+                if k in meta and meta[k] != v.strip():
+                    raise ValueError(f"metadata line {i + 1} gives {k!r} a second time ({meta[k]!r}, then "
+                                     f"{v.strip()!r}); allowed: each metadata key once")
+                meta[k] = v.strip()
         elif line.strip():
             break
         body_start = i + 1
     return meta, body_start
 
 
-def _read_table(path: Path):
-    """(metadata, samples as text DataFrame with stripped column names) of a record file."""
+def _record_path(path) -> Path:
+    """``path`` as a Path to an existing file; a clear TypeError or ValueError otherwise."""
+    if isinstance(path, (bytes, bytearray)):
+        raise BadTypeError(f"path = {path[:40]!r}{'...' if len(path) > 40 else ''} is bytes; allowed: a str or "
+                           "os.PathLike naming a record file (os.fsdecode() a bytes path; write file contents to a "
+                           "file first)")
+    if not isinstance(path, (str, os.PathLike)):
+        raise BadTypeError(f"path = {path!r} is not a path (a {type(path).__name__}); allowed: a str or os.PathLike "
+                           "naming a record file")
+    path = Path(path)
     if not path.exists():
         raise ValueError(f"path = {str(path)!r} does not exist")
+    if path.is_dir():
+        raise ValueError(f"path = {str(path)!r} is a directory; allowed: a record file (a CSV written by "
+                         "write_record or the rig's logger)")
+    return path
+
+
+def _read_table(path: Path):
+    """(metadata, samples as text DataFrame with stripped column names) of a record file."""
     try:
-        lines = path.read_text(encoding="utf-8-sig").splitlines()
+        text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path.name}: not UTF-8 text ({exc}); allowed: a UTF-8 CSV record") from None
-    meta, body_start = _split_header(lines)
+    lines = text.splitlines()
+    if text and not text.endswith(("\n", "\r")):
+        warnings.warn(f"{path.name}: the last line {lines[-1][:60]!r} has no final newline: the file may be "
+                      "truncated (cut while written or copied), so its last sample may be partial; write_record "
+                      "and complete logger files end every line with a newline", UserWarning, stacklevel=3)
+    try:
+        meta, body_start = _split_header(lines)
+    except ValueError as exc:
+        raise ValueError(f"{path.name}: {exc}") from None
     try:
         df = pd.read_csv(io.StringIO("\n".join(lines[body_start:])), dtype=str, skipinitialspace=True,
                          keep_default_na=False)
@@ -157,8 +211,8 @@ def _check_magnitudes(fname, t, x, name, unit, factor):
 
 
 def _check_uniform(fname, t, stamps):
-    if t.size < 16:
-        raise ValueError(f"{fname}: {t.size} samples; allowed: at least 16")
+    if t.size < MIN_SAMPLES:
+        raise ValueError(f"{fname}: {t.size} samples; allowed: at least {MIN_SAMPLES}")
     dt = np.diff(t)
     if np.any(dt <= 0):
         row = int(np.flatnonzero(dt <= 0)[0]) + 2
@@ -186,7 +240,7 @@ def read_record(path) -> Record:
     implausible magnitudes (acceleration above :data:`MAX_ACCELERATION_MS2`), time that does
     not increase, non-uniform sampling.
     """
-    path = Path(path)
+    path = _record_path(path)
     meta, df = _read_table(path)
     name = df.columns[1]
     units = _parse_units(meta.get("units", ""), path.name)
@@ -202,7 +256,16 @@ def read_record(path) -> Record:
     t = vals["time"].to_numpy(float)
     x = vals[name].to_numpy(float)
     unit = units[name]
-    factor = ACCELERATION_UNITS.get(unit)
+    factor = acceleration_factor(unit)
+    if factor is None and name.lower().startswith("acc"):
+        raise ValueError(f"{path.name}: units {name}={unit!r} is not an acceleration unit bitlab knows; allowed: "
+                         f"{sorted(ACCELERATION_UNITS)} (any case: G is g)")
+    if "cone_rpm" in meta:
+        try:
+            check_positive("cone_rpm", float(meta["cone_rpm"]))
+        except ValueError as exc:
+            raise ValueError(f"{path.name}: metadata cone_rpm = {meta['cone_rpm']!r} is not a speed in rev/min "
+                             f"({exc}); allowed: a finite number > 0, e.g. '# cone_rpm: 220'") from None
     _check_magnitudes(path.name, t, x, name, unit, factor)
     _check_uniform(path.name, t, df["time"].to_numpy())
     meta = dict(meta)
@@ -218,7 +281,10 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
     """Write a record in the format :func:`read_record` checks (atomically).
 
     Time stamps are written with 17 significant digits, so they read back bit for bit and the
-    sampling check holds at any rate; the signal with 10. Non-finite samples are refused.
+    sampling check holds at any rate; the signal with 10. Non-finite samples are refused, and so is
+    metadata :func:`read_record` would refuse or read differently: a key that is empty, not a string,
+    ``units`` (written from ``name`` and ``unit``), or contains ':' or a line break; a value with a line break
+    or with leading or trailing spaces; a ``cone_rpm`` that is not a speed > 0.
 
     Parameters
     ----------
@@ -243,6 +309,26 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
         raise ValueError(f"name = {name!r}; allowed: a non-empty column name without ',', '=' or newlines")
     if not isinstance(unit, str) or not unit.strip() or any(c in unit for c in ",=\n"):
         raise ValueError(f"unit = {unit!r}; allowed: a non-empty unit without ',', '=' or newlines")
+    if not isinstance(meta, dict):
+        raise BadTypeError(f"meta = {meta!r} is not a dict (a {type(meta).__name__}); allowed: a dict of "
+                           "metadata, e.g. {{'cone_rpm': 220, 'source': 'rig'}}")
+    for k, v in meta.items():
+        if not isinstance(k, str) or not k.strip() or k != k.strip() or any(c in k for c in ":\n\r"):
+            raise ValueError(f"meta key {k!r}; allowed: a non-empty string without ':', line breaks or "
+                             "surrounding spaces")
+        if k == "units":
+            raise ValueError(f"meta key 'units' = {v!r}; allowed: any key but 'units', which write_record writes "
+                             f"from name and unit ('time=s, {name}={unit}')")
+        text = str(v)
+        if any(c in text for c in "\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029") or text != text.strip():
+            raise ValueError(f"meta[{k!r}] = {text!r} has a line break or surrounding spaces, which read_record "
+                             "would read differently; allowed: a one-line value without surrounding spaces")
+        if k == "cone_rpm":
+            try:
+                check_positive("meta['cone_rpm']", float(text))
+            except ValueError as exc:
+                raise ValueError(f"meta['cone_rpm'] = {v!r} is not a speed in rev/min ({exc}); allowed: a finite "
+                                 "number > 0") from None
     head = {"units": f"time=s, {name}={unit}", **meta}
     lines = [f"# {k}: {v}" for k, v in head.items()] + [f"time,{name}"]
     lines += [f"{ti:.17g},{xi:.10g}" for ti, xi in zip(t, x)]
@@ -356,6 +442,10 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     rpm = check_positive("cone_rpm", cone_rpm)
     check_positive("duration_s", duration_s)
     check_positive("fs", fs)
+    if int(round(duration_s * fs)) < MIN_SAMPLES:
+        raise ValueError(f"duration_s = {duration_s!r} s gives {int(round(duration_s * fs))} samples at fs = {fs!r} Hz; "
+                         f"allowed: duration_s >= MIN_SAMPLES / fs = {MIN_SAMPLES} / {fs:g} = {MIN_SAMPLES / fs:.4g} s "
+                         "(the fewest samples read_record accepts)")
     check_real("noise_rms", noise_rms, lo=0.0)
     check_seed("seed", seed)
     modal = (drillstring or rig_structure()).modal("axial")

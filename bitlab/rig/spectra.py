@@ -46,8 +46,18 @@ def order_spectrum(record, cone_rpm: float | None = None, max_order: int = 60):
     max_order : int, default 60
         Highest order kept, >= 1.
     """
-    rpm = float(cone_rpm if cone_rpm is not None else record.meta.get("cone_rpm", "nan"))
-    check_positive("cone_rpm", rpm)
+    if cone_rpm is None:
+        if "cone_rpm" not in record.meta:
+            raise ValueError("cone_rpm = None and the record has no cone_rpm metadata; allowed: a speed in rev/min "
+                             "> 0, given or in the record's '# cone_rpm: ...' line")
+        try:
+            rpm = float(record.meta["cone_rpm"])
+        except (TypeError, ValueError):
+            raise ValueError(f"the record's cone_rpm metadata = {record.meta['cone_rpm']!r} is not a number; "
+                             "allowed: a speed in rev/min > 0 (or pass cone_rpm=)") from None
+        check_positive("cone_rpm (the record's metadata)", rpm)
+    else:
+        rpm = check_positive("cone_rpm", cone_rpm)
     mo = check_int("max_order", max_order, lo=1)
     f_rev = rpm / 60.0
     n_rev = int(np.floor((record.t[-1] - record.t[0]) * f_rev))

@@ -4,7 +4,12 @@
 page with a navigation bar (contents, previous, next), turns "notebook 06" in the text into a link,
 shows each figure as its SVG with the alt text of its caption, and adds an index (table of contents
 with runtimes), a figure list, a references page and a nomenclature page (``book/*.md``).
-:func:`check_site` then verifies that every internal link and image of the site resolves. The link rewriting
+:func:`check_site` then verifies that every internal link and image of the site resolves.
+
+The site is self-contained: MathJax 2 is copied into ``_static/mathjax`` from the ``jupyter-server-mathjax``
+package (only what TeX input with the HTML-CSS output and its STIX-Web fonts needs, see
+:func:`copy_mathjax`), and the lab template's CDN scripts (require.js, mermaid, the widget renderer) are left
+out, since no stored output uses them: the pages load nothing from the network. The link rewriting
 (:func:`link_notebook_mentions`, re-exported here) lives in :mod:`bitlab.runs.links`.
 
 The figure list is also written to ``figures/README.md`` (``python -m bitlab.runs.book figures``), from
@@ -26,8 +31,9 @@ from pathlib import Path
 from .. import paths
 from .links import link_notebook_mentions, notebook_files, number_to_file, site_links
 
-__all__ = ["BOOK_SOURCES", "reading_order", "notebook_title", "figure_index", "figures_readme",
-           "write_figures_readme", "link_notebook_mentions", "build", "check_site", "main"]   # link_... from .links
+__all__ = ["BOOK_SOURCES", "MATHJAX_DIR", "MATHJAX_URL", "reading_order", "notebook_title", "figure_index",
+           "figures_readme", "write_figures_readme", "link_notebook_mentions", "mathjax_source", "copy_mathjax",
+           "exporter", "build", "check_site", "main"]   # link_... from .links
 
 #: Markdown sources of the book's own pages (references, nomenclature).
 BOOK_SOURCES: Path = paths.ROOT / "book"
@@ -158,6 +164,85 @@ def write_figures_readme() -> Path:
     return path
 
 
+# ------------------------------------------------------------------------------------------ mathjax
+#: Where the site keeps its copy of MathJax (relative to the site's root, where every page lives).
+MATHJAX_DIR = "_static/mathjax"
+#: The script every page loads: MathJax 2's combined TeX/MathML configuration with the Safe extension
+#: (what nbconvert's CDN default ``TeX-AMS_CHTML-full,Safe`` does, with the HTML-CSS output: the package
+#: ships no CommonHTML output).
+MATHJAX_URL = f"{MATHJAX_DIR}/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe"
+# what of the package's MathJax the pages need: the combined configuration preloads TeX and MathML input,
+# the HTML-CSS output, tex2jax, the menu and zoom; the rest is loaded on demand (TeX extensions such as
+# cancel or bbox, HTML-CSS autoloads, the STIX-Web fonts and their metrics, operator tables, English menu
+# texts). Left out: the SVG output, the accessibility explorer (a11y, 3.7 MB) and 40 translations.
+_MATHJAX_FILES = ("LICENSE", "MathJax.js", "config", "extensions", "jax/input", "jax/element", "jax/output/HTML-CSS",
+                  "fonts/HTML-CSS/STIX-Web/woff", "localization/en")
+_MATHJAX_SKIP = ("extensions/a11y",)
+# the fonts the HTML-CSS output uses: the package ships STIX-Web only (MathJax's default web font is TeX)
+_MATHJAX_CONFIG = """<script type="text/x-mathjax-config">
+MathJax.Hub.Config({"HTML-CSS": {availableFonts: [], preferredFont: null, webFont: "STIX-Web", imageFont: null}});
+</script>"""
+# the lab template without its network references: MathJax from the site, no require.js (nothing uses it),
+# no mermaid and no widget renderer (both from a CDN; no stored output has a diagram or a widget state)
+_TEMPLATE_NAME = "bitlab_book.html.j2"
+_TEMPLATE = """{%- extends 'index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{%- block jupyter_widgets -%}{%- endblock jupyter_widgets -%}
+{%- block html_head_js_mermaidjs -%}{%- endblock html_head_js_mermaidjs -%}
+{%- block html_head_js_mathjax -%}
+""" + _MATHJAX_CONFIG + """
+{{ super() }}
+{%- endblock html_head_js_mathjax -%}
+"""
+
+
+def mathjax_source() -> Path:
+    """The MathJax 2 distribution of the installed ``jupyter-server-mathjax`` package (its ``static`` folder)."""
+    try:
+        import jupyter_server_mathjax
+    except ImportError as exc:   # pragma: no cover - pinned in requirements.lock
+        raise ImportError("the book needs jupyter-server-mathjax (pinned in requirements.lock; `make install`)") from exc
+    src = Path(jupyter_server_mathjax.__file__).parent / "static"
+    if not (src / "MathJax.js").exists():   # pragma: no cover
+        raise FileNotFoundError(f"no MathJax.js in {src}")
+    return src
+
+
+def copy_mathjax(out_dir) -> int:
+    """Copy the MathJax files the pages need into ``out_dir / MATHJAX_DIR``; return their size in bytes.
+
+    Files already there with the same size and modification time are not copied again.
+    """
+    src, dst = mathjax_source(), Path(out_dir) / MATHJAX_DIR
+    total = 0
+    for rel in _MATHJAX_FILES:
+        top = src / rel
+        for f in sorted([top] if top.is_file() else top.rglob("*")):
+            r = f.relative_to(src).as_posix()
+            if not f.is_file() or any(r.startswith(s + "/") for s in _MATHJAX_SKIP):
+                continue
+            target = dst / r
+            st = f.stat()
+            if not (target.exists() and target.stat().st_size == st.st_size
+                    and int(target.stat().st_mtime) == int(st.st_mtime)):
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(f, target)
+            total += st.st_size
+    return total
+
+
+def exporter():
+    """nbconvert's HTMLExporter with the lab template, no prompts, MathJax from the site, no CDN scripts."""
+    from jinja2 import DictLoader
+    from nbconvert import HTMLExporter
+
+    exp = HTMLExporter(template_name="lab", template_file=_TEMPLATE_NAME,
+                       extra_loaders=[DictLoader({_TEMPLATE_NAME: _TEMPLATE})], mathjax_url=MATHJAX_URL)
+    exp.exclude_input_prompt = True
+    exp.exclude_output_prompt = True
+    return exp
+
+
 # -------------------------------------------------------------------------------------------- build
 _CSS = """
 nav.bitlab-nav { position: sticky; top: 0; z-index: 10; background: #f7f7f7; border-bottom: 1px solid #ddd;
@@ -211,13 +296,13 @@ def _book_notebook(nb: dict, numbers: dict) -> dict:
     return nb
 
 
-def _markdown_page(markdown: str, title: str, nav: str, exporter) -> str:
+def _markdown_page(markdown: str, title: str, nav: str, exp) -> str:
     import nbformat
 
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_markdown_cell(markdown)]
     nb.metadata["title"] = title
-    body, _ = exporter.from_notebook_node(nb)
+    body, _ = exp.from_notebook_node(nb)
     return _insert_nav(body, nav)
 
 
@@ -260,14 +345,12 @@ def build(out_dir=None, notebooks=None) -> Path:
     notebooks : list of str, optional
         Notebook file names to build; default all.
     """
-    from nbconvert import HTMLExporter
     import nbformat
 
     out = Path(out_dir or paths.ROOT / "build" / "html")
     out.mkdir(parents=True, exist_ok=True)
-    exporter = HTMLExporter(template_name="lab")
-    exporter.exclude_input_prompt = True
-    exporter.exclude_output_prompt = True
+    exp = exporter()
+    copy_mathjax(out)
     numbers = number_to_file()
     order = [o for o in reading_order() if not notebooks or o["file"] in notebooks]
     (out / "figures").mkdir(exist_ok=True)
@@ -277,7 +360,7 @@ def build(out_dir=None, notebooks=None) -> Path:
     for k, o in enumerate(order):
         nb = nbformat.from_dict(_book_notebook(_read(paths.NOTEBOOKS / o["file"]), numbers))
         nb.metadata["title"] = o["title"]
-        body, _ = exporter.from_notebook_node(nb)
+        body, _ = exp.from_notebook_node(nb)
         prev_ = (f"{order[k - 1]['stem']}.html", order[k - 1]["number"]) if k else None
         next_ = (f"{order[k + 1]['stem']}.html", order[k + 1]["number"]) if k + 1 < len(order) else None
         (out / f"{o['stem']}.html").write_text(_insert_nav(body, _nav(prev_, next_)))
@@ -292,7 +375,7 @@ def build(out_dir=None, notebooks=None) -> Path:
     readme = re.sub(r"`notebooks/(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb`", r"[`\1`](\1.html)", readme)
     pages["readme.html"] = ("README", readme)
     for name, (title, md) in pages.items():
-        (out / name).write_text(_markdown_page(md, title, nav, exporter))
+        (out / name).write_text(_markdown_page(md, title, nav, exp))
     return out
 
 
@@ -312,10 +395,11 @@ class _Links(HTMLParser):
 
 
 def check_site(out_dir) -> list:
-    """Problems of a built site: internal links or images that do not resolve, figures not shown.
+    """Problems of a built site: internal links or images that do not resolve, figures not shown, anything
+    a page would load from the network (a script, stylesheet or image with an ``http(s)`` address).
 
-    Returns a list of strings (empty when the site is sound). External links (``http(s)``, ``mailto``)
-    and ``data:`` URIs are not followed.
+    Returns a list of strings (empty when the site is sound). External links (``<a href="http...">``,
+    ``mailto``) and ``data:`` URIs are not followed.
     """
     out = Path(out_dir)
     problems = []
@@ -324,6 +408,9 @@ def check_site(out_dir) -> list:
         parser = _Links()
         parser.feed(page.read_text())
         for tag, link in parser.links:
+            if tag != "a" and re.match(r"^(https?:)?//", link):
+                problems.append(f"{page.name}: {tag} -> {link} is loaded from the network")
+                continue
             if re.match(r"^(https?:|mailto:|data:|javascript:)", link) or link.startswith("#"):
                 continue
             target = link.split("#", 1)[0].split("?", 1)[0]

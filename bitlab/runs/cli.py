@@ -245,6 +245,15 @@ class BitlabParser(argparse.ArgumentParser):
     """
 
     def parse_known_args(self, args=None, namespace=None):
+        """:meth:`argparse.ArgumentParser.parse_known_args`, after the spelling of every ``--flag`` is checked.
+
+        Parameters
+        ----------
+        args : list of str, optional
+            The arguments (default ``sys.argv[1:]``).
+        namespace : argparse.Namespace, optional
+            Where to put the values.
+        """
         args = list(sys.argv[1:] if args is None else args)
         if self._subparsers is None:                  # a leaf: its own flags are all it accepts
             self._check_flags(args)
@@ -298,6 +307,12 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep, parser=sw)
 
+    _add_optimise(sub)
+    return parser
+
+
+def _add_optimise(sub) -> None:
+    """The ``optimise`` subcommand and its flags."""
     op = sub.add_parser("optimise", help="optimise one insert row of the thesis drillstring")
     op.add_argument("--motion", "--mode", required=True, choices=list(MOTIONS), dest="mode",
                     help="the motion optimised: lateral, axial or torsional (--mode is the old name of this flag)")
@@ -337,7 +352,6 @@ def build_parser() -> argparse.ArgumentParser:
                     help="bit speeds of the cross-speed table, rev/min (default 60 90 150)")
     op.add_argument("--json", action="store_true", help="print the result as JSON instead of text")
     op.set_defaults(func=cmd_optimise, parser=op)
-    return parser
 
 
 def main(argv=None) -> int:

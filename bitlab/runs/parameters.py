@@ -20,6 +20,7 @@ from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT
 from ..patterns.objective import check_rpms
 from ..patterns.search import METHODS
 from ..vibration.contact import contact_duration_s
+from ..vibration.damping import check_damping_ratio
 from ..vibration.excitation import check_cone_to_bit_ratio, cone_period_s
 from ..vibration.pulse_shape import PULSE_SHAPES, check_pulse_s
 from ..vibration.strikes import ENERGY_PARTS
@@ -76,7 +77,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
          "seed": check_seed("seed", seed),
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),
          "cone_to_bit_ratio": check_cone_to_bit_ratio(cone_to_bit_ratio),
-         "damping_ratio": check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True),
+         "damping_ratio": check_damping_ratio("damping_ratio", damping_ratio),
          "budget": check_choice("budget", budget, ("normal", "quick")),
          "pulse_s": _check_run_pulse_s(pulse_s),
          "part": check_choice("part", part, ENERGY_PARTS),

@@ -18,6 +18,7 @@ from ..fe.models import thesis_drillstring
 from ..patterns.composite import optimise_composite
 from ..patterns.search import optimise_row
 from ..vibration.energy import energy_rms
+from ..vibration.damping import check_damping_ratio
 from ..vibration.excitation import check_rpm, check_rpms, even_row
 from ..vibration.reduction import reduction_pct
 from . import studies as st
@@ -59,7 +60,7 @@ def check_parameters(cases, band, rpm_range, damping_ratios) -> None:
     if not 0 < lo < hi:
         raise ValueError(f"rpm_min = {lo!r}, rpm_max = {hi!r}; allowed: 0 < rpm_min < rpm_max")
     for z in damping_ratios:
-        check_real("damping_ratios", z, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        check_damping_ratio("damping_ratios", z)
 
 
 @dataclass(frozen=True)

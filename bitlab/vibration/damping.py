@@ -15,16 +15,52 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..defaults import DEFAULT_DAMPING_RATIO
-from ..checks import check_positive, check_real
+from ..checks import BadTypeError, check_positive, check_real
 
-__all__ = ["as_damping", "ConstantDamping", "DampingModel", "PowerLawDamping", "RayleighDamping"]
+__all__ = ["as_damping", "check_damping_ratio", "ConstantDamping", "DAMPING_RATIO_RANGE", "DampingModel",
+           "PowerLawDamping", "RayleighDamping"]
+
+#: Modal damping ratios accepted, [1e-6, 0.999]. The impulse responses of chapter 3 are for underdamped modes
+#: (zeta < 1); within this range the closed-form steady-state energy agrees with the independent state-space
+#: reference (:func:`bitlab.vibration.time_domain.steady_rms_state_space`) to better than 1e-9 relative
+#: (tests/test_bad_input_round2.py). Outside it the closed form loses accuracy to cancellation: near 0 the
+#: energy integrals over a segment subtract terms of order 1 / (zeta omega) (lateral even row of 20 at 150 rpm,
+#: 16 elements: 1e-6 relative error at zeta = 1e-10, 8 % at 1e-12, 100 % at 1e-20), near 1 the damped
+#: frequency omega sqrt(1 - zeta^2) vanishes and the phasor jumps 1 / omega_d blow up (4e-6 at 0.99999,
+#: 7.6e-5 at 1 - 1e-6, 100 % at 1 - 1e-9). Measured drillstring damping is 1e-3 to 0.3.
+DAMPING_RATIO_RANGE = (1e-6, 0.999)
+_DAMPING_WHY = ("the closed-form steady-state energy is accurate to 1e-9 against the state-space reference only "
+                "there: below it the energy integrals cancel to within 1 / (zeta omega), above it the damped "
+                "frequency omega sqrt(1 - zeta^2) vanishes")
+
+
+def check_damping_ratio(name: str, value) -> float:
+    """A modal damping ratio in :data:`DAMPING_RATIO_RANGE`; ``ValueError`` with the range and its reason.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name as the caller wrote it.
+    value : object
+        The ratio (dimensionless).
+    """
+    lo, hi = DAMPING_RATIO_RANGE
+    try:
+        return check_real(name, value, lo=lo, hi=hi)
+    except BadTypeError:
+        raise
+    except ValueError as err:
+        raise ValueError(f"{err} ({_DAMPING_WHY})") from None
 
 
 def _check_ratios(zeta: np.ndarray, where: str) -> np.ndarray:
-    if not np.all(np.isfinite(zeta)) or np.any(zeta <= 0.0) or np.any(zeta >= 1.0):
-        bad = zeta[~((zeta > 0) & (zeta < 1))][0] if np.any(~((zeta > 0) & (zeta < 1))) else np.nan
-        raise ValueError(f"{where} gives a modal damping ratio of {bad!r}; allowed: (0, 1) "
-                         "(the impulse responses of chapter 3 are for underdamped modes)")
+    lo, hi = DAMPING_RATIO_RANGE
+    ok = np.isfinite(zeta) & (zeta >= lo) & (zeta <= hi)
+    if not np.all(ok):
+        bad = zeta[~ok][0]
+        raise ValueError(f"{where} gives a modal damping ratio of {bad!r}; allowed: [{lo:g}, {hi:g}] "
+                         f"(the impulse responses of chapter 3 are for underdamped modes, zeta in (0, 1), and "
+                         f"{_DAMPING_WHY})")
     return zeta
 
 
@@ -44,12 +80,12 @@ class DampingModel:
 
 @dataclass(frozen=True)
 class ConstantDamping(DampingModel):
-    """The same ratio ``zeta`` (0 < zeta < 1) for every mode."""
+    """The same ratio ``zeta`` (in :data:`DAMPING_RATIO_RANGE`, [1e-6, 0.999]) for every mode."""
 
     zeta: float = DEFAULT_DAMPING_RATIO
 
     def __post_init__(self):
-        check_real("damping_ratio", self.zeta, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        check_damping_ratio("damping_ratio", self.zeta)
 
     def ratios(self, omega):
         """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
@@ -76,8 +112,8 @@ class RayleighDamping(DampingModel):
         f2 = check_positive("f2_hz", f2_hz)
         if f1 == f2:
             raise ValueError(f"f1_hz = f2_hz = {f1!r}; allowed: two different frequencies")
-        z1 = check_real("zeta1", zeta1, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
-        z2 = z1 if zeta2 is None else check_real("zeta2", zeta2, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+        z1 = check_damping_ratio("zeta1", zeta1)
+        z2 = z1 if zeta2 is None else check_damping_ratio("zeta2", zeta2)
         w1, w2 = 2 * np.pi * f1, 2 * np.pi * f2
         a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
         alpha, beta = np.linalg.solve(a, [z1, z2])
@@ -117,4 +153,4 @@ def as_damping(damping) -> DampingModel:
     """Accept a :class:`DampingModel` or a number (a constant ratio)."""
     if isinstance(damping, DampingModel):
         return damping
-    return ConstantDamping(check_real("damping_ratio", damping, lo=0.0, hi=1.0, lo_open=True, hi_open=True))
+    return ConstantDamping(check_damping_ratio("damping_ratio", damping))

@@ -13,10 +13,10 @@ from functools import lru_cache
 import numpy as np
 
 from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
-from .damping import as_damping
+from .damping import as_damping, check_damping_ratio
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, validate_row,
                          validate_rows)
-from ..checks import check_choice, check_real, renamed_keywords
+from ..checks import check_choice, renamed_keywords
 from .curves import BuildUp, EnergyCurve
 from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
 from .reduced import DEFAULT_TOLERANCE, check_tolerance
@@ -70,7 +70,8 @@ def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impuls
     motion : {"lateral", "axial", "torsional"}
         The motion modelled (old keyword ``mode=`` warns).
     damping : float or damping model
-        Modal damping ratio in (0, 1) (default 0.01) or a model of :mod:`bitlab.vibration.damping`.
+        Modal damping ratio in [1e-6, 0.999] (default 0.01; :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`)
+        or a model of :mod:`bitlab.vibration.damping`.
     impulse : float or sequence of float
         Impulse per insert (N s or N m s; default 1, the thesis's unit impulse, eq. 4-2), or one per insert.
     pulse_s : float, sequence of float or "arc"
@@ -103,9 +104,9 @@ def _cached_energy_model(drillstring, motion, damping, excitation, tolerance):
 
 
 def damping_key(damping_ratio):
-    """A hashable damping argument: a ratio in (0, 1) as a float, or a damping model (for the model cache)."""
+    """A hashable damping argument: a ratio in [1e-6, 0.999] as a float, or a damping model (for the model cache)."""
     if isinstance(damping_ratio, (int, float)) and not isinstance(damping_ratio, bool):
-        return float(check_real("damping_ratio", damping_ratio, lo=0.0, hi=1.0, lo_open=True, hi_open=True))
+        return float(check_damping_ratio("damping_ratio", damping_ratio))
     return as_damping(damping_ratio)
 
 
@@ -132,7 +133,8 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
     motion : ``"lateral"``, ``"axial"`` or ``"torsional"``
     angles_deg : insert angles of one cone row (degrees, in [0, 360)); per-insert values follow this order
     rpm : bit speed (rev/min), > 0
-    damping_ratio : modal damping ratio in (0, 1) (default 1 %, section 5.5) or a damping model
+    damping_ratio : modal damping ratio in [1e-6, 0.999] (default 1 %, section 5.5; outside it the closed form
+        loses accuracy, :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`) or a damping model
     cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
     min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)

@@ -16,7 +16,7 @@ import numpy as np
 from ..checks import BadTypeError, check_int, check_real, scalar
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..fe.drillstring import Drillstring, Segment
-from ..plausibility import MAX_CONE_TO_BIT_RATIO, MAX_RPM
+from ..plausibility import MAX_CONE_TO_BIT_RATIO, MAX_RPM, warn_if_radians
 
 __all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "MAX_RPM", "MAX_CONE_TO_BIT_RATIO", "check_rpm",
            "check_rpms", "check_cone_to_bit_ratio", "check_operating_point", "check_min_gap", "check_drillstring", "cone_period_s",
@@ -147,6 +147,7 @@ def check_operating_point(drillstring, motion: str, rpm, cone_to_bit_ratio=DEFAU
     check_drillstring(drillstring, "drillstring")
     if motion not in MOTIONS:
         raise ValueError(f"motion = {motion!r} is not one of {sorted(MOTIONS)}")
+    drillstring.check_bit_free(motion)
     check_rpm(rpm)
     check_cone_to_bit_ratio(cone_to_bit_ratio)
 
@@ -263,14 +264,17 @@ def _check_sorted_rows(s: np.ndarray, g: float, name: str, batch: bool) -> None:
                          f"degrees, below min_gap_deg = {g:g}; allowed: every cyclic gap >= {g:g} degrees")
 
 
-def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: str = "angles_deg") -> np.ndarray:
+def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: str = "angles_deg",
+                 warn_radians: bool = True) -> np.ndarray:
     """Check one insert row and return its angles sorted ascending (degrees).
 
     Rules (section 5.4): at least one insert; every angle a finite real in [0, 360);
     the angles distinct; every cyclic gap between neighbours >= ``min_gap_deg``, itself
     in [0, 360 / N] (a tolerance of 1e-9 degree absorbs rounding). A violation raises
     ``ValueError`` (a :class:`bitlab.checks.BadTypeError` for a string or non-numeric
-    entries) naming ``name`` and the offending angle or gap.
+    entries) naming ``name`` and the offending angle or gap. A row of two or more angles all below
+    2 pi = 6.283 degrees is accepted with a ``UserWarning`` that they look like radians
+    (:func:`bitlab.plausibility.warn_if_radians`; ``warn_radians=False`` for rows already checked).
 
     Parameters
     ----------
@@ -280,6 +284,8 @@ def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: 
         Smallest allowed cyclic gap, degrees (default 9, section 5.4).
     name : str
         The argument's name in error messages.
+    warn_radians : bool, default True
+        Whether to warn about a row that looks like radians.
     """
     a = _angle_array(angles_deg, name)
     if a.ndim != 1 or a.size < 1:
@@ -292,6 +298,8 @@ def validate_row(angles_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, name: 
         raise ValueError(f"{name} contains {a[bad][0]!r} degrees; allowed: [0, 360)")
     order = np.sort(a)
     _check_sorted_rows(order[None, :], g, name, batch=False)
+    if warn_radians:
+        warn_if_radians(name, order)
     return order
 
 
@@ -319,6 +327,8 @@ def validate_rows(patterns_deg, min_gap_deg: float = DEFAULT_MIN_GAP_DEG, *, nam
         raise ValueError(f"{name} contains {p[(p < 0) | (p >= 360)][0]!r} degrees; allowed: [0, 360)")
     s = np.sort(p, axis=1)
     _check_sorted_rows(s, g, name, batch=True)
+    if p.shape[1] >= 2 and s[:, -1].max() < 2.0 * np.pi:
+        warn_if_radians(name, s.ravel())
     return s
 
 

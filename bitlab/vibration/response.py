@@ -98,7 +98,9 @@ class ImpulseResponse:
 
 def _load_vector(model, dof, impulse):
     if dof is None and model.bit_dof is None:
-        raise ValueError("dof = None: the bit DOF is constrained in this model; allowed: a free DOF index")
+        raise ValueError(f"dof = None (the bit) is constrained in this {model.mode} model (a stabiliser or support at "
+                             "the bit fixes it, so the bit's impulses cannot load it); allowed: dof = a free DOF index, "
+                             "or a drillstring without a support at the bit")
     d = model.bit_dof if dof is None else int(dof)
     if not 0 <= d < model.K.shape[0]:
         raise ValueError(f"dof = {dof!r} is outside the allowed range [0, {model.K.shape[0] - 1}]")

@@ -49,7 +49,7 @@ class SteadyEnergy:
     modal : :class:`bitlab.fe.modal.ModalModel`
         The modes of the motion (every mode is used unless the reduced evaluation applies).
     damping : float or damping model, default 0.01
-        Modal damping ratio in (0, 1) or a model of :mod:`bitlab.vibration.damping`.
+        Modal damping ratio in [1e-6, 0.999] or a model of :mod:`bitlab.vibration.damping`.
     excitation : Excitation, default the thesis's unit point impulses
         What the inserts deliver (:class:`bitlab.vibration.strikes.Excitation`).
     tolerance : float or None, default None
@@ -66,7 +66,9 @@ class SteadyEnergy:
         self.excitation = check_instance("excitation", excitation, Excitation, "a bitlab.Excitation")
         self.tolerance = None if tolerance is None else check_tolerance(tolerance)
         if dof is None and modal.bit_dof is None:
-            raise ValueError("dof = None: the bit DOF is constrained in this model; allowed: a free DOF index")
+            raise ValueError(f"dof = None (the bit) is constrained in this {modal.mode} model (a stabiliser or support at "
+                             "the bit fixes it, so the bit's impulses cannot load it); allowed: dof = a free DOF index, "
+                             "or a drillstring without a support at the bit")
         self.dof = modal.bit_dof if dof is None else check_int("dof", dof, lo=0, hi=modal.K.shape[0] - 1)
         w = self.omega = modal.omega
         zeta = self.zeta = self.damping.ratios(w)

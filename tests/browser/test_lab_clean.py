@@ -1,0 +1,257 @@
+"""JupyterLab leaves the tree alone (issue "Green and clean on any machine"): opening a notebook, letting
+its kernel start and closing it again must not rewrite the file.
+
+A ``jupyter lab`` server runs as in tests/browser/test_lab.py (127.0.0.1, random token, isolated config,
+runtime, settings and workspace folders) over COPIES of every notebook, with the autosave interval cut to
+one second, so that anything Lab changes on opening (a kernelspec or ``language_info`` that differs from
+what the kernel reports, a format it normalises) would be written within the test. Each notebook is opened
+in headless Chromium without running a cell; once its kernel is idle the test waits past the autosave
+interval, checks the tab is not marked dirty, closes it (which shuts its kernel down) and finally compares
+the bytes and modification times of every copy with the originals (an unchanged mtime: Lab did not even
+write the same bytes back) and checks that no other file appeared. Lab does write one thing on opening: a
+first checkpoint, ``.ipynb_checkpoints/NAME-checkpoint.ipynb``, a copy of the file, which git ignores; the
+test checks that it is a byte copy and that ``.gitignore`` covers it.
+
+A notebook whose stored ``kernelspec`` or ``language_info`` differs from what the kernel reports IS rewritten
+by Lab (seen: a ``language_info.version`` of 3.11.6 under a 3.11.7 kernel, a display name "Python 3
+(ipykernel)" under the "Python 3" spec of ``make install``) at the first autosave, after which the tab no
+longer shows as dirty: the file comparison, not the dirty mark, is what catches it. tests/test_notebook_metadata.py
+checks the same agreement without a browser.
+
+Skipped when Playwright or a Chromium binary is missing (set ``BITLAB_CHROMIUM`` to the binary, or install
+``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+import uuid
+from pathlib import Path
+
+import pytest
+
+from bitlab import paths
+
+CANDIDATES = ("chromium-headless-shell", "chromium", "chromium-browser", "/usr/lib/chromium/chromium-headless-shell",
+              "/usr/lib/chromium/chromium")
+LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+               "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+SUMMARY = "00-summary.ipynb"
+AUTOSAVE_S = 1
+NOTEBOOKS = sorted(p.name for p in paths.NOTEBOOKS.glob("*.ipynb"))
+
+
+def find_browser() -> str | None:
+    """The Chromium binary to drive: ``BITLAB_CHROMIUM``, else the first candidate found."""
+    env = os.environ.get("BITLAB_CHROMIUM")
+    if env:
+        return env if Path(env).exists() else None
+    for c in CANDIDATES:
+        p = shutil.which(c) or (c if Path(c).is_file() and os.access(c, os.X_OK) else None)
+        if p:
+            return p
+    return None
+
+
+def _playwright_missing() -> bool:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return True
+    return False
+
+
+BROWSER = find_browser()
+_MISSING = "no Chromium binary (install chromium-headless-shell or set BITLAB_CHROMIUM)" if BROWSER is None else \
+    ("playwright is not installed" if _playwright_missing() else None)
+if _MISSING and os.environ.get("BITLAB_REQUIRE_BROWSER") == "1":
+    raise RuntimeError(f"BITLAB_REQUIRE_BROWSER=1 but {_MISSING}")
+pytestmark = [pytest.mark.browser, pytest.mark.skipif(_MISSING is not None, reason=_MISSING or "")]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+CHECKPOINTS = ".ipynb_checkpoints"
+
+
+def _tree(root: Path) -> dict:
+    """Every file under ``root`` (hidden ones too, checkpoints aside) with the SHA-256 of its bytes and its mtime."""
+    return {p.relative_to(root).as_posix(): (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns)
+            for p in sorted(root.rglob("*")) if p.is_file() and CHECKPOINTS not in p.relative_to(root).parts}
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """A running JupyterLab over copies of every notebook: yields (base URL, token, root folder, output folder)."""
+    tmp = tmp_path_factory.mktemp("lab_clean")
+    root, out, conf = tmp / "root", tmp / "screenshots", tmp / "config"
+    for d in (root, out, conf / "labconfig"):
+        d.mkdir(parents=True)
+    for name in NOTEBOOKS:
+        shutil.copy2(paths.NOTEBOOKS / name, root / name)
+    # no news or update checks: nothing but the page talks to the network
+    (conf / "labconfig" / "page_config.json").write_text(json.dumps(
+        {"disabledExtensions": {"@jupyterlab/apputils-extension:announcements": True}}))
+    settings = tmp / "settings" / "@jupyterlab"
+    (settings / "docmanager-extension").mkdir(parents=True)
+    (settings / "docmanager-extension" / "plugin.jupyterlab-settings").write_text(json.dumps(
+        {"autosave": True, "autosaveInterval": AUTOSAVE_S}))
+    # closing a notebook shuts its kernel down: one kernel at a time
+    (settings / "notebook-extension").mkdir(parents=True)
+    (settings / "notebook-extension" / "tracker.jupyterlab-settings").write_text(json.dumps({"kernelShutdown": True}))
+    port, token = _free_port(), uuid.uuid4().hex
+    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(conf), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
+               JUPYTER_DATA_DIR=str(tmp / "data"),
+               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"),
+               IPYTHONDIR=str(tmp / "ipython"), MPLCONFIGDIR=str(tmp / "mpl"), OPENBLAS_NUM_THREADS="1",
+               OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    cmd = [sys.executable, "-m", "jupyter", "lab", "--no-browser", f"--port={port}", "--ip=127.0.0.1",
+           f"--ServerApp.token={token}", "--ServerApp.open_browser=False", f"--ServerApp.root_dir={root}",
+           "--ServerApp.port_retries=0", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+    if hasattr(os, "getuid") and os.getuid() == 0:
+        cmd.append("--allow-root")
+    log = open(tmp / "jupyter.log", "w")
+    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2) as r:
+                    if r.status == 200:
+                        break
+            except OSError:
+                pass
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"jupyter lab did not start:\n{(tmp / 'jupyter.log').read_text()[-3000:]}")
+            time.sleep(0.3)
+        yield base, token, root, out
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=BROWSER, args=LAUNCH_ARGS, headless=True)
+        try:
+            yield b
+        finally:
+            b.close()
+
+
+def _kernels(lab) -> list:
+    base, token = lab[0], lab[1]
+    with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
+        return json.loads(r.read())
+
+
+def _wait_idle_kernel(lab, timeout=90):
+    """Wait until the server has exactly one kernel and it is idle (the REST view of the status bar's "Idle")."""
+    deadline = time.monotonic() + timeout
+    while True:
+        ks = _kernels(lab)
+        if len(ks) == 1 and ks[0].get("execution_state") == "idle":
+            return
+        assert time.monotonic() < deadline, f"no idle kernel: {ks}"
+        time.sleep(0.3)
+
+
+def _check_and_close(page, lab, name) -> dict:
+    """With ``name`` open in ``page``: wait for its idle kernel and past the autosave interval, close its tab.
+
+    Returns what Lab showed: the kernel's name in the status bar and whether the tab was marked dirty."""
+    out = lab[3]
+    page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook .jp-Cell").first.wait_for()
+    status = page.locator(".jp-StatusBar-TextItem", has_text=re.compile(r"\|\s*Idle")).first
+    status.wait_for(timeout=90_000)
+    _wait_idle_kernel(lab)
+    kernel = status.inner_text().split("|")[0].strip()
+    time.sleep(2 * AUTOSAVE_S)             # an autosave, if Lab changed anything, has happened by now
+    tab = page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab", has_text=name).first
+    dirty = "jp-mod-dirty" in (tab.get_attribute("class") or "")
+    if dirty:
+        page.screenshot(path=str(out / f"dirty-{Path(name).stem}.png"))
+    tab.locator(".lm-TabBar-tabCloseIcon").click()
+    tab.wait_for(state="detached", timeout=30_000)
+    deadline = time.monotonic() + 30
+    while _kernels(lab) and time.monotonic() < deadline:     # closing shuts the kernel down
+        time.sleep(0.2)
+    return {"kernel": kernel, "dirty": dirty}
+
+
+def _new_page(browser):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.set_default_timeout(60_000)
+    return page
+
+
+def _assert_untouched(lab, before: dict, seen: dict):
+    root = lab[2]
+    time.sleep(AUTOSAVE_S + 0.5)
+    after = _tree(root)
+    changed = sorted(k for k in set(before) | set(after) if before.get(k) != after.get(k))
+    assert changed == [], f"Lab wrote {changed} (tab dirty: {[n for n, s in seen.items() if s['dirty']]})"
+    assert [n for n, s in seen.items() if s["dirty"]] == []
+    assert {s["kernel"] for s in seen.values()} == {"Python 3"}
+    for name in seen:                  # and the copies are the committed files
+        assert (root / name).read_bytes() == (paths.NOTEBOOKS / name).read_bytes()
+    # the one file Lab writes on opening: a first checkpoint, a byte copy, ignored by git
+    for cp in (root / CHECKPOINTS).glob("*"):
+        assert cp.name.endswith("-checkpoint.ipynb"), cp.name
+        assert cp.read_bytes() == (root / cp.name.replace("-checkpoint.ipynb", ".ipynb")).read_bytes(), cp.name
+    assert f"{CHECKPOINTS}/" in (paths.ROOT / ".gitignore").read_text().splitlines()
+    assert _kernels(lab) == []
+
+
+def test_opening_and_closing_the_summary_leaves_it_unchanged(browser, lab):
+    """The summary as ``make lab`` opens it: by its URL."""
+    base, token = lab[0], lab[1]
+    before = _tree(lab[2])
+    page = _new_page(browser)
+    try:
+        page.goto(f"{base}/lab/tree/{SUMMARY}?token={token}&reset")
+        seen = {SUMMARY: _check_and_close(page, lab, SUMMARY)}
+    finally:
+        page.close()
+    _assert_untouched(lab, before, seen)
+
+
+def test_opening_and_closing_every_notebook_leaves_them_unchanged(browser, lab):
+    """Every other notebook, one after the other, opened from Lab's file browser in one page."""
+    base, token = lab[0], lab[1]
+    before = _tree(lab[2])
+    page = _new_page(browser)
+    seen = {}
+    try:
+        page.goto(f"{base}/lab?token={token}&reset")
+        for name in NOTEBOOKS:
+            if name == SUMMARY:
+                continue
+            page.locator(".jp-DirListing-item .jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(name)}$")
+                         ).first.dblclick()
+            page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab.lm-mod-current", has_text=name).wait_for()
+            seen[name] = _check_and_close(page, lab, name)
+    finally:
+        page.close()
+    assert len(seen) == len(NOTEBOOKS) - 1
+    _assert_untouched(lab, before, seen)
