@@ -1,13 +1,17 @@
 """Figures: one helper to save them, a house style, and the drawings the notebooks share.
 
 :func:`save_figure` writes every figure twice, as SVG (for print and the rendered book) and as a 300-dpi
-PNG, deterministically: no dates or software versions in the files, a fixed ``svg.hashsalt``, so a
-re-executed notebook leaves ``git status`` clean unless a figure really changed. Each file carries its
-alt text (PNG ``Description`` chunk, SVG ``<desc>``). :func:`use_style` sets mathtext-friendly fonts;
-:func:`panel_letters` labels the panels (a), (b), ...
+PNG, deterministically: no dates or software versions in the files, a fixed ``svg.hashsalt``; and it leaves an
+existing file untouched when the new rendering equals it within the tolerances of :func:`same_figure` (a
+figure of numbers that moved by round-off is not a new figure), so a re-executed notebook leaves ``git
+status`` clean unless a figure really changed. Each file carries its alt text (PNG ``Description`` chunk,
+SVG ``<desc>``). :func:`use_style` sets mathtext-friendly fonts; :func:`panel_letters` labels the panels
+(a), (b), ...
 """
 from __future__ import annotations
 
+import io
+import re
 import string as _string
 
 import matplotlib
@@ -15,14 +19,102 @@ import matplotlib
 import numpy as np
 
 from . import paths
+from .provenance import write_if_changed
 
 __all__ = ["draw_drillstring", "FIGURE_DPI", "FIGURE_FORMATS", "panel_letters", "plot_mode_shapes", "polar_row",
-           "save_figure", "synthetic_mark", "use_style"]
+           "PNG_TOLERANCE_LEVELS", "PNG_TOLERANCE_RMS", "same_figure", "save_figure", "SVG_TOLERANCE", "synthetic_mark",
+           "use_style"]
 
 #: Resolution of the PNG copy (dpi).
 FIGURE_DPI = 300
 #: The files :func:`save_figure` writes, in this order (the first is returned).
 FIGURE_FORMATS = ("png", "svg")
+#: PNG: the largest difference of any pixel channel (levels of 255) of a rendering that counts as unchanged: 1/8
+#: of full scale, what an anti-aliased edge that moves by 1/8 pixel (10 micrometres at 300 dpi) does to its
+#: pixels. Numbers that move by round-off (1e-13 relative) flip a few edge pixels by one or two levels; the
+#: same figure under another BLAS kernel or thread count (errors of 1e-8 relative) by up to about 15.
+PNG_TOLERANCE_LEVELS = 32
+#: PNG: the largest RMS difference over all pixels and channels (levels of 255, the measure of
+#: :func:`matplotlib.testing.compare.compare_images`) that counts as unchanged; catches a faint change of a
+#: large area (a background tint) that stays under :data:`PNG_TOLERANCE_LEVELS` everywhere.
+PNG_TOLERANCE_RMS = 0.5
+#: SVG: the largest difference of a number inside an attribute (path coordinates and transforms, in points of
+#: 1/72 inch) that counts as unchanged: 0.03 pt, 1/8 pixel at 300 dpi (10 micrometres). Text between the tags
+#: (alt text, styles) and the structure must be equal.
+SVG_TOLERANCE = 0.03
+
+
+def _same_png(old: bytes, new: bytes) -> bool:
+    from matplotlib.testing.compare import calculate_rms
+    from PIL import Image
+
+    a, b = Image.open(io.BytesIO(old)), Image.open(io.BytesIO(new))
+    if a.size != b.size or a.mode != b.mode or a.info != b.info:     # info: dpi and the text chunks (alt text)
+        return False
+    x = np.asarray(a.convert("RGBA"), dtype=np.int16)
+    y = np.asarray(b.convert("RGBA"), dtype=np.int16)
+    return bool(np.abs(x - y).max() <= PNG_TOLERANCE_LEVELS and calculate_rms(x, y) <= PNG_TOLERANCE_RMS)
+
+
+_SVG_ID = re.compile(r'\bid="([^"]+)"')
+_SVG_REF = re.compile(r'(id="|#)([^"\s)#;,]+)')
+_SVG_ATTRIBUTE = re.compile(r'(="[^"]*")')
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+
+
+def _svg_canonical(text: str) -> list:
+    """The SVG as [outside, attribute, outside, ...] with its ids renamed in order of definition (matplotlib
+    names clip paths and markers by a hash of their content, which moves with the last digit)."""
+    ids = {}
+    for m in _SVG_ID.finditer(text):
+        ids.setdefault(m.group(1), f"id{len(ids)}")
+    text = _SVG_REF.sub(lambda m: m.group(1) + ids.get(m.group(2), m.group(2)), text)
+    return _SVG_ATTRIBUTE.split(text)
+
+
+def _same_numbers(a: str, b: str, tol: float) -> bool:
+    """``a`` and ``b`` equal except for numbers, which may differ by ``tol``."""
+    pa, pb = _NUMBER.split(a), _NUMBER.split(b)
+    if pa != pb:
+        return False
+    na, nb = np.array(_NUMBER.findall(a), dtype=float), np.array(_NUMBER.findall(b), dtype=float)
+    return na.shape == nb.shape and bool(np.all(np.abs(na - nb) <= tol))
+
+
+def _same_svg(old: bytes, new: bytes) -> bool:
+    pa, pb = _svg_canonical(old.decode()), _svg_canonical(new.decode())
+    if len(pa) != len(pb):
+        return False
+    return all((x == y) if k % 2 == 0 else _same_numbers(x, y, SVG_TOLERANCE) for k, (x, y) in enumerate(zip(pa, pb)))
+
+
+def same_figure(old: bytes, new: bytes, fmt: str = "png") -> bool:
+    """Whether two renderings of a figure in format ``fmt`` are the same figure within the stated tolerances.
+
+    * PNG: the same pixel size, mode and metadata (resolution, alt text), no pixel channel differing by more
+      than :data:`PNG_TOLERANCE_LEVELS` of 255 and an RMS difference (``compare_images``' measure) of at most
+      :data:`PNG_TOLERANCE_RMS`;
+    * SVG: after renaming the ids in order of definition, the same text outside the attributes and, inside
+      them, numbers that differ by at most :data:`SVG_TOLERANCE` (points);
+    * PDF and anything else: byte equality.
+
+    Parameters
+    ----------
+    old, new : bytes
+        The two files' contents.
+    fmt : str
+        "png", "svg" or "pdf".
+    """
+    if old == new:
+        return True
+    try:
+        if fmt == "png":
+            return _same_png(old, new)
+        if fmt == "svg":
+            return _same_svg(old, new)
+    except (OSError, ValueError, UnicodeDecodeError):   # an unreadable old file is not the same figure
+        return False
+    return False
 
 
 def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, formats=FIGURE_FORMATS):
@@ -43,7 +135,13 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
     Notes
     -----
     The files carry no date, no software version and a fixed SVG hash salt, so they are byte-identical
-    from run to run.
+    from run to run when the numbers drawn are. Each file is written atomically and only when it changed:
+    an existing file is left untouched (bytes and modification time) when the new rendering equals it
+    within the tolerances of :func:`same_figure` (PNG: no pixel channel off by more than
+    :data:`PNG_TOLERANCE_LEVELS` of 255 and RMS at most :data:`PNG_TOLERANCE_RMS`; SVG: the same text and
+    every number within :data:`SVG_TOLERANCE` pt; PDF: the same bytes). So data that moved by round-off
+    (1e-13 relative, a sub-micrometre shift on paper) keep the stored file, while any visible change
+    rewrites both files. The PNG path is returned either way.
     """
     if not name or "/" in name or "\\" in name:
         raise ValueError(f"name = {name!r} must be a plain file name without folders")
@@ -63,7 +161,9 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
     with matplotlib.rc_context({"svg.hashsalt": "bitlab", "svg.fonttype": "path", "pdf.fonttype": 42}):
         for fmt in formats:
             path = paths.figure_file(f"{stem}.{fmt}")
-            fig.savefig(path, dpi=dpi, bbox_inches="tight", metadata=meta[fmt], format=fmt)
+            buf = io.BytesIO()
+            fig.savefig(buf, dpi=dpi, bbox_inches="tight", metadata=meta[fmt], format=fmt)
+            write_if_changed(path, buf.getvalue(), same=lambda old, new, f=fmt: same_figure(old, new, f))
             out.append(path)
     return out[0]
 

@@ -12,7 +12,8 @@ from . import paths
 from .version import __version__
 
 __all__ = ["BLAS_THREAD_VARIABLES", "PACKAGES", "REVISION_VARIABLE", "git_revision", "package_versions",
-           "pin_blas_threads", "run_info", "stamp", "write_json_atomic", "write_text_atomic"]
+           "pin_blas_threads", "run_info", "stamp", "write_bytes_atomic", "write_if_changed", "write_json_atomic",
+           "write_text_atomic"]
 
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "papermill", "nbval")
 #: Environment variables that set the BLAS thread count of a process and the kernels it starts.
@@ -90,6 +91,33 @@ def run_info(start: float | None = None) -> dict:
             "platform": platform.platform(), "blas": blas}
 
 
+def write_bytes_atomic(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file written.
+    data : bytes
+        Its content.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
 def write_text_atomic(path, text: str) -> Path:
     """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
 
@@ -100,21 +128,42 @@ def write_text_atomic(path, text: str) -> Path:
     text : str
         Its content.
     """
+    return write_bytes_atomic(path, text.encode())
+
+
+def write_if_changed(path, content, same=None) -> bool:
+    """Write ``content`` (str or bytes) to ``path`` atomically unless the file already holds it; return whether
+    it was written.
+
+    The rule every stored figure and table follows, so a re-run leaves ``git status`` clean unless a result
+    changed: an existing file is left untouched (bytes and modification time) when its content equals
+    ``content`` byte for byte, or when ``same(old, new)`` says the two are equal at the stated precision of
+    what they hold (``old`` and ``new`` of the type of ``content``). Otherwise it is replaced.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    content : str or bytes
+        Its new content.
+    same : callable or None
+        ``same(old, new) -> bool``, the writer's own tolerance rule; None means byte equality only.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    data = content.encode() if isinstance(content, str) else bytes(content)
+    if path.is_file():
+        old = path.read_bytes()
+        if old == data:
+            return False
+        if same is not None:
+            try:
+                old_c = old.decode() if isinstance(content, str) else old
+                if same(old_c, content):
+                    return False
+            except (UnicodeDecodeError, ValueError):
+                pass        # an unreadable old file is replaced
+    write_bytes_atomic(path, data)
+    return True
 
 
 def write_json_atomic(path, data) -> Path:

@@ -186,7 +186,8 @@ def test_records_round_trip_at_any_rate(tmp_path, fs):
     r = rs.read_record(rs.write_record(tmp_path / "r.csv", t, x, "acceleration", "m/s^2", {"source": "test"}))
     assert np.array_equal(r.t, t)
     assert r.fs == pytest.approx(fs, rel=1e-12)
-    assert np.abs(r.x - x).max() < 1e-9
+    # the signal is written at its stated precision: 7 significant digits of the peak (rs.RECORD_SIGNAL_DIGITS)
+    assert np.abs(r.x - x).max() <= 0.5 * rs.signal_resolution(x) * (1 + 1e-9)
 
 
 def test_logger_six_decimal_stamps_bom_spaces_and_g(tmp_path):

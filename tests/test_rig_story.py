@@ -86,7 +86,8 @@ def test_records_written_read_and_compared(tmp_path):
     files = virtual.write_rig_records(rows, 220.0, tmp_path, noise_rms=0.5, seed=3, duration_s=0.5, fs=2000.0)
     recs = {k: rs.read_record(p) for k, p in files.items()}
     t, x = rs.virtual_record(rows["optimised"], 220.0, duration_s=0.5, fs=2000.0, noise_rms=0.5, seed=4)
-    assert np.allclose(recs["optimised"].x, x, rtol=1e-9)          # the second row's noise uses seed + 1
+    # the second row's noise uses seed + 1; the file holds 7 significant digits of the peak (RECORD_SIGNAL_DIGITS)
+    assert np.abs(recs["optimised"].x - x).max() <= 0.5 * rs.signal_resolution(x) * (1 + 1e-9)
     assert virtual.records_summary(files, recs).splitlines()[0] == \
         "rig_even_6_inserts.csv: 1000 samples at 2000 Hz, synthetic = True"
     r_ev, r_op = rs.rms(recs["even"]), rs.rms(recs["optimised"])

@@ -16,8 +16,19 @@ import scipy.optimize
 
 from ..checks import check_int, check_positive, check_real
 
-__all__ = ["cantilever_beta_l", "cantilever_frequencies_hz", "observed_order", "one_element_rod_estimate_hz",
-           "pinned_beam_frequencies_hz", "rod_fixed_free_frequencies_hz"]
+__all__ = ["cantilever_beta_l", "cantilever_frequencies_hz", "FREQUENCY_ERROR_FLOOR", "FREQUENCY_ROUNDOFF_SCATTER",
+           "observed_order", "one_element_rod_estimate_hz", "pinned_beam_frequencies_hz",
+           "rod_fixed_free_frequencies_hz"]
+
+#: How far the thesis string's relative frequency errors move from one OpenBLAS kernel or thread count to
+#: another (measured: the 32- to 128-element lateral errors against the 512-element mesh under the default,
+#: SandyBridge, Prescott and Nehalem kernels and two threads): the eigen-solve's round-off, because the
+#: lateral stiffness spans about ten orders of magnitude. Mode 2 at 128 elements ranges from 5e-9 to 6e-8, mode 2
+#: at 64 elements from 3.3e-7 to 3.8e-7.
+FREQUENCY_ROUNDOFF_SCATTER = 5e-8
+#: Relative frequency errors at or below this (20 times :data:`FREQUENCY_ROUNDOFF_SCATTER`) are left out of
+#: order fits: they are round-off, not discretisation error.
+FREQUENCY_ERROR_FLOOR = 1e-6
 
 
 def rod_fixed_free_frequencies_hz(length_m: float, modulus_pa: float, density_kgm3: float, n: int = 5) -> np.ndarray:

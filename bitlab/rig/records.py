@@ -26,13 +26,14 @@ import pandas as pd
 
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
-from ..provenance import write_text_atomic
+from ..provenance import write_if_changed
 from ..checks import BadTypeError, check_positive, check_real, check_seed, renamed_keywords
 from .spectra import order_spectrum, welch_psd
 
-__all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "Record", "UNIFORM_REL_TOL",
-           "UNIFORM_TOL", "MIN_SAMPLES", "acceleration_factor", "broken_copies", "order_spectrum", "read_record", "refusals", "rms", "virtual_record",
-           "welch_psd", "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
+__all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "MIN_SAMPLES", "Record",
+           "RECORD_SIGNAL_DIGITS", "UNIFORM_REL_TOL", "UNIFORM_TOL", "acceleration_factor", "broken_copies",
+           "order_spectrum", "read_record", "refusals", "rms", "signal_resolution", "virtual_record", "welch_psd",
+           "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
 
 #: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
 #: this fraction (plus the stamps' own printing resolution, see :func:`read_record`). A data-acquisition
@@ -277,14 +278,66 @@ def read_record(path) -> Record:
     return Record(t, x, name, unit, meta)
 
 
+#: Significant digits of a written record's signal, counted on its largest |sample|: every sample is written at
+#: the one absolute resolution :func:`signal_resolution` (1e-4 m/s^2 for the virtual rig's records, whose peak
+#: is about 170 m/s^2). That is as fine as a 24-bit data logger resolves its range (2^-23 = 1.2e-7) and 20000
+#: times finer than the virtual rig's 2 m/s^2 sensor noise, while the model's round-off (about 2e-11 m/s^2 from
+#: one BLAS kernel to another, and from run to run in numpy's vectorised sin/exp) sits six orders below it.
+RECORD_SIGNAL_DIGITS = 7
+
+
+def signal_resolution(x, digits: int = RECORD_SIGNAL_DIGITS) -> float:
+    """The absolute resolution at which :func:`write_record` writes the samples ``x``: ``digits`` significant
+    digits of the largest |sample|, 10^(floor(log10 max|x|) - digits + 1) (1 for an all-zero signal's
+    exponent 0).
+
+    Parameters
+    ----------
+    x : array_like
+        The samples.
+    digits : int
+        Significant digits of the largest |sample|.
+    """
+    peak = float(np.max(np.abs(np.asarray(x, dtype=float)), initial=0.0))
+    exponent = int(np.floor(np.log10(peak))) if peak > 0 else 0
+    return 10.0 ** (exponent - int(digits) + 1)
+
+
+def _decimals(values) -> set:
+    return {len(v.rsplit(".", 1)[1]) if "." in v else 0 for v in values}
+
+
+def _same_record(old: str, new: str, resolution: float) -> bool:
+    """The same metadata, header and time stamps, samples written with the same decimals, and every sample
+    within one unit of the last written digit."""
+    a, b = old.splitlines(), new.splitlines()
+    if len(a) != len(b):
+        return False
+    k = next((i for i, line in enumerate(b) if line.startswith("time,")), len(b)) + 1
+    if a[:k] != b[:k]:
+        return False
+    ta, xa = zip(*(line.split(",", 1) for line in a[k:])) if len(a) > k else ((), ())
+    tb, xb = zip(*(line.split(",", 1) for line in b[k:])) if len(b) > k else ((), ())
+    if ta != tb or _decimals(xa) != _decimals(xb):
+        return False
+    d = np.abs(np.array(xa, dtype=float) - np.array(xb, dtype=float))
+    return bool(d.size == 0 or d.max() <= 1.000001 * resolution)
+
+
 def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
-    """Write a record in the format :func:`read_record` checks (atomically).
+    """Write a record in the format :func:`read_record` checks (atomically, and only when it changed).
 
     Time stamps are written with 17 significant digits, so they read back bit for bit and the
-    sampling check holds at any rate; the signal with 10. Non-finite samples are refused, and so is
-    metadata :func:`read_record` would refuse or read differently: a key that is empty, not a string,
-    ``units`` (written from ``name`` and ``unit``), or contains ':' or a line break; a value with a line break
-    or with leading or trailing spaces; a ``cone_rpm`` that is not a speed > 0.
+    sampling check holds at any rate. The signal is written at the precision it has:
+    :data:`RECORD_SIGNAL_DIGITS` (7) significant digits of its largest |sample|, every sample at that one
+    absolute resolution (:func:`signal_resolution`; 1e-4 m/s^2 for the virtual rig), signed zeros as 0.
+    An existing file is left untouched when it has the same metadata and time stamps, its samples are
+    written with the same decimals and every one is within one unit of that last digit (a sample at a
+    rounding boundary that round-off tipped), so a re-run leaves ``git status`` clean unless the record
+    changed. Non-finite samples are refused, and so is metadata :func:`read_record` would refuse or read
+    differently: a key that is empty, not a string, ``units`` (written from ``name`` and ``unit``), or contains
+    ':' or a line break; a value with a line break or with leading or trailing spaces; a ``cone_rpm`` that is
+    not a speed > 0.
 
     Parameters
     ----------
@@ -331,8 +384,13 @@ def write_record(path, t, x, name: str, unit: str, meta: dict) -> Path:
                                  "number > 0") from None
     head = {"units": f"time=s, {name}={unit}", **meta}
     lines = [f"# {k}: {v}" for k, v in head.items()] + [f"time,{name}"]
-    lines += [f"{ti:.17g},{xi:.10g}" for ti, xi in zip(t, x)]
-    return write_text_atomic(path, "\n".join(lines) + "\n")
+    q = signal_resolution(x)
+    decimals = max(0, -int(round(np.log10(q))))
+    xr = np.round(x / q) * q + 0.0          # + 0.0: no "-0.0000" that round-off could flip with "0.0000"
+    lines += [f"{ti:.17g},{xi:.{decimals}f}" for ti, xi in zip(t, xr)]
+    path = Path(path)
+    write_if_changed(path, "\n".join(lines) + "\n", same=lambda old, new: _same_record(old, new, q))
+    return path
 
 
 def broken_copies(path) -> dict:

@@ -4,24 +4,30 @@
   start and end times, durations and status per cell and per notebook, ``execution`` timestamps, the
   absolute input and output paths (kept relative to the repository), and absolute repository paths
   inside outputs;
+* :func:`keep_unchanged_images` puts back a stored embedded image (``image/png`` output) where the new
+  rendering equals it within the tolerances of :func:`bitlab.plotting.same_figure`: an inline figure of
+  numbers that moved by round-off is not a new output, so its base64 text stays as it was;
 * :func:`execute_notebook` runs one notebook with papermill in a kernel whose ZeroMQ transport is
   CurveZMQ-encrypted when the installation supports it (no "running over TCP without encryption"
-  warning), with one BLAS thread, and strips the result;
+  warning), with one BLAS thread, strips the result and keeps the unchanged images;
 * :func:`pinned_environment` is the environment every notebook kernel gets (one BLAS thread, progress
   bars off).
 """
 from __future__ import annotations
 
+import base64
+import binascii
 import json
 import os
 from pathlib import Path
 
 from .. import paths
+from ..plotting import same_figure
 from ..provenance import BLAS_THREAD_VARIABLES, write_text_atomic
 
 __all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "WIDGET_VIEW_MIME", "BLAS_THREAD_VARIABLES", "strip_volatile",
-           "strip_file", "pinned_environment", "kernel_manager", "execute_notebook", "RUNTIMES_FILE",
-           "read_runtimes", "update_runtimes"]
+           "strip_file", "keep_unchanged_images", "pinned_environment", "kernel_manager", "execute_notebook",
+           "RUNTIMES_FILE", "read_runtimes", "update_runtimes"]
 
 #: papermill keys of the notebook metadata that change on every run.
 VOLATILE_NOTEBOOK_KEYS = ("start_time", "end_time", "duration", "exception", "environment_variables")
@@ -105,7 +111,52 @@ def strip_volatile(nb: dict, root=None) -> dict:
     return nb
 
 
-def strip_file(path, root=None) -> bool:
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else (value or "")
+
+
+def _png(value) -> bytes | None:
+    try:
+        return base64.b64decode(_text(value), validate=False)
+    except (binascii.Error, TypeError, ValueError):
+        return None
+
+
+def keep_unchanged_images(new: dict, old: dict) -> int:
+    """Put ``old``'s embedded PNG images back into ``new`` (changed in place) where they are the same figure.
+
+    Cells are matched by their id (else by position) and must have the same source; outputs by position and
+    type. An ``image/png`` output is replaced by the stored one when the two decode to the same figure
+    within the tolerances of :func:`bitlab.plotting.same_figure` (the rule :func:`bitlab.plotting.save_figure`
+    applies to the figure files), so an inline figure whose numbers moved by round-off keeps its stored
+    bytes. Returns how many images were kept.
+
+    Parameters
+    ----------
+    new : dict
+        The freshly executed notebook (nbformat 4 JSON form).
+    old : dict
+        The notebook as stored before the execution.
+    """
+    old_cells = old.get("cells", [])
+    by_id = {c.get("id"): c for c in old_cells if c.get("id")}
+    kept = 0
+    for i, cell in enumerate(new.get("cells", [])):
+        prev = by_id.get(cell.get("id")) or (old_cells[i] if i < len(old_cells) else None)
+        if prev is None or _text(prev.get("source")) != _text(cell.get("source")):
+            continue
+        for out, was in zip(cell.get("outputs", []), prev.get("outputs", [])):
+            a, b = (was.get("data") or {}).get("image/png"), (out.get("data") or {}).get("image/png")
+            if out.get("output_type") != was.get("output_type") or a is None or b is None or a == b:
+                continue
+            pa, pb = _png(a), _png(b)
+            if pa is not None and pb is not None and same_figure(pa, pb, "png"):
+                out["data"]["image/png"] = a
+                kept += 1
+    return kept
+
+
+def strip_file(path, root=None, previous: str | None = None) -> bool:
     """Strip the notebook file ``path`` in place; return whether it changed.
 
     Parameters
@@ -114,12 +165,20 @@ def strip_file(path, root=None) -> bool:
         The ``.ipynb`` file, rewritten atomically when it changes.
     root : path, optional
         Repository root whose absolute path is removed (see :func:`strip_volatile`).
+    previous : str, optional
+        The notebook's text before it was executed: its embedded images are kept where the new ones are the
+        same figure (:func:`keep_unchanged_images`).
     """
     import nbformat
 
     path = Path(path)
     before = path.read_text()
     nb = strip_volatile(json.loads(before), root)
+    if previous:
+        try:
+            keep_unchanged_images(nb, json.loads(previous))
+        except ValueError:      # the stored notebook was not JSON: nothing to keep
+            pass
     after = nbformat.writes(nbformat.from_dict(nb))
     after = after if after.endswith("\n") else after + "\n"
     if after != before:
@@ -165,7 +224,9 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
                      cwd=None, strip: bool = True, **kwargs):
     """Execute ``src`` into ``dst`` (default: in place) with papermill; strip volatile metadata.
 
-    The kernel gets :func:`pinned_environment`; ``kwargs`` go to :func:`papermill.execute_notebook`.
+    The kernel gets :func:`pinned_environment`; ``kwargs`` go to :func:`papermill.execute_notebook`. With
+    ``strip``, embedded images that equal the ones ``dst`` held before within the figure tolerances keep
+    their stored bytes (:func:`keep_unchanged_images`).
     Returns the executed notebook (``nbformat.NotebookNode``).
 
     Parameters
@@ -189,6 +250,7 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
 
     src = Path(src)
     dst = Path(dst) if dst else src
+    previous = dst.read_text() if dst.is_file() else None
     for k, v in pinned_environment().items():
         os.environ.setdefault(k, v)
     kwargs.setdefault("progress_bar", False)
@@ -201,7 +263,7 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
         if km.has_kernel:           # papermill does not own a kernel manager it was given
             km.shutdown_kernel(now=False)
     if strip:
-        strip_file(dst)
+        strip_file(dst, previous=previous)
     return nb
 
 

@@ -208,8 +208,9 @@ def chevallier_rms_differences(table: pd.DataFrame) -> dict:
 
 #: Relative frequency errors below this are at the eigen-solve's round-off floor and left out of an order fit:
 #: the lateral model's stiffness spans about ten orders of magnitude, and its 128-element error of f1 (about
-#: 5e-8) changes sign from one BLAS kernel to another.
-ORDER_FIT_FLOOR = 1e-6
+#: 5e-8) changes sign from one BLAS kernel to another (:data:`bitlab.fe.analytic.FREQUENCY_ERROR_FLOOR`, the
+#: floor Figure 3.1 draws).
+ORDER_FIT_FLOOR = analytic.FREQUENCY_ERROR_FLOOR
 
 
 def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3), floor: float = ORDER_FIT_FLOOR) -> dict:

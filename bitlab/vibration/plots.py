@@ -15,7 +15,8 @@ from ..fe.models import LENGTH_M
 from ..plotting import panel_letters
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, insert_passing_frequency_hz
 
-__all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergence", "MODE_TEX", "plot_build_up",
+__all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
+           "plot_build_up",
            "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "ROW_STYLES", "thesis_resonance_map"]
 
 
@@ -207,15 +208,23 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
     return fig
 
 
-def _guide(ax, h, e, order, style, label):
-    """A slope-``order`` guide through the coarsest point of (h, e), drawn a factor 2 below it."""
+def _guide(ax, h, e, order, style, label, floor: float = 0.0):
+    """A slope-``order`` guide through the coarsest point of (h, e), drawn a factor 2 below it, down to ``floor``."""
     h = np.asarray(h, dtype=float)
     anchor_h, anchor_e = h.max(), np.asarray(e, dtype=float)[np.argmax(h)] / 2
-    hh = np.array([h.min(), h.max()])
+    low = h.min() if floor <= 0 else max(h.min(), anchor_h * (floor / anchor_e) ** (1.0 / order))
+    hh = np.array([low, h.max()])
     ax.loglog(hh, anchor_e * (hh / anchor_h) ** order, style, color="0.3", lw=1, label=label)
 
 
-def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
+#: Relative frequency errors at or below this are drawn on it by :func:`mesh_convergence` (Figure 3.1): 40 times
+#: the eigen-solve's kernel-to-kernel scatter :data:`bitlab.fe.analytic.FREQUENCY_ROUNDOFF_SCATTER` (5e-8), so
+#: every error drawn above it is known to 2.5 %; below it the 64- and 128-element lateral errors are round-off
+#: (they change sign from one BLAS kernel to another) and would move the figure from machine to machine.
+MESH_ERROR_FLOOR = 2e-6
+
+
+def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3), floor: float = MESH_ERROR_FLOOR):
     """Relative frequency error against element length: (a) the rods, (b) the lateral beam.
 
     Parameters
@@ -227,13 +236,23 @@ def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
         Length of the string (m), for :math:`h = L / n_e`; default the new model's 38.4 m (section 4.4).
     modes_k : tuple of int
         Modes drawn.
+    floor : float, default :data:`MESH_ERROR_FLOOR` (2e-6)
+        The round-off floor of the errors drawn: errors at or below it are drawn on it (a dashed grey line,
+        labelled in the legend), because below it the error is round-off that changes from one BLAS kernel
+        to another, not discretisation error.
 
     Notes
     -----
-    The slope guides pass a factor 2 below the coarsest mesh's error of mode 1, so their position is
-    tied to the data. The axial and torsional errors coincide (a uniform rod's relative error does not
-    depend on its wave speed): axial is drawn with filled markers, torsional with open ones on top.
+    The slope guides pass a factor 2 below the coarsest mesh's error (mode 1 of the rods, the last mode
+    drawn of the beam), so their position is tied to the data, and stop at the floor. The axial and
+    torsional errors coincide (a uniform rod's relative error does not depend on its wave speed): axial is
+    drawn with filled markers, torsional with open ones on top. A panel with an error at or below the floor
+    shows the floor as a dashed line named in its legend ("round-off floor 2e-6: smaller errors drawn on
+    it"), so the figure says itself which points are clipped.
     """
+    floor = float(floor)
+    if not floor > 0:
+        raise ValueError(f"floor = {floor!r}; allowed: > 0 (a relative error on a log axis)")
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
     markers = {1: "o", 2: "^", 3: "s"}
     colours = {1: "tab:blue", 2: "tab:green", 3: "tab:red"}
@@ -241,24 +260,30 @@ def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3)):
         df = conv[mode]
         h = length_m / df.index.to_numpy()
         for k in modes_k:
-            e = np.abs(df[f"rel. error f{k}"].to_numpy())
+            e = np.maximum(np.abs(df[f"rel. error f{k}"].to_numpy()), floor)
             axes[0].loglog(h, e, marker=markers.get(k, "o"), ms=size, color=colours.get(k, "k"),
                            mfc=face if face else colours.get(k, "k"), ls="-" if mode == "axial" else "none",
                            lw=1, label=f"{mode}, mode {k}")
     h = length_m / conv["axial"].index.to_numpy()
-    _guide(axes[0], h, np.abs(conv["axial"][f"rel. error f{modes_k[0]}"]), 2, ":", r"slope 2 ($\propto h^2$)")
+    _guide(axes[0], h, np.abs(conv["axial"][f"rel. error f{modes_k[0]}"]), 2, ":", r"slope 2 ($\propto h^2$)", floor)
     df = conv["lateral"]
     h = length_m / df.index.to_numpy()
     for k in modes_k:
-        e = np.abs(df[f"rel. error f{k}"].to_numpy())
+        e = np.maximum(np.abs(df[f"rel. error f{k}"].to_numpy()), floor)
         axes[1].loglog(h, e, marker=markers.get(k, "o"), ms=4, color=colours.get(k, "k"), lw=1,
                        label=f"lateral, mode {k}")
-    _guide(axes[1], h, np.abs(df[f"rel. error f{modes_k[-1]}"]), 4, "-.", r"slope 4 ($\propto h^4$)")
+    _guide(axes[1], h, np.abs(df[f"rel. error f{modes_k[-1]}"]), 4, "-.", r"slope 4 ($\propto h^4$)", floor)
     axes[0].set_title("rods: exact $f_k = (2k-1)c/4L$")
     axes[1].set_title("beam: against a 512-element mesh")
-    for ax in axes:
+    clipped = [any((np.abs(conv[m][f"rel. error f{k}"]) <= floor).any() for m in motions for k in modes_k)
+               for motions in (("axial", "torsional"), ("lateral",))]
+    for ax, at_floor in zip(axes, clipped):
+        if at_floor:                  # the floor is drawn (and named in the legend) where an error sits on it
+            ax.axhline(floor, color="0.5", ls="--", lw=0.8,
+                       label=f"round-off floor {floor:.0e}: smaller errors drawn on it".replace("e-0", "e-"))
+            ax.set_ylim(bottom=floor / 2)
         ax.set_xlabel(r"element length $h$ (m)")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper left" if at_floor else "lower right")
     axes[0].set_ylabel(r"relative error $|f_{\mathrm{FE}}/f - 1|$ (–)")
     panel_letters(axes)
     fig.tight_layout()
