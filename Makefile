@@ -1,6 +1,6 @@
 # bitlab: two commands for a new user (see README.md)
 #   make reproduce   install the pinned environment, execute every notebook, regenerate figures/ and results/
-#   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/
+#   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/, on two cores
 #                    (the JupyterLab browser test runs too when a Chromium is installed; else it is skipped)
 #   make test-browser  only the browser test (tests/browser), verbose
 #   make test-portability  nbval of notebooks 06 and 11 under 2 OpenBLAS threads and under the Haswell kernel
@@ -37,11 +37,20 @@ install: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/bitlab reproduce
 
+# pytest-xdist: one worker per core of the project's 2-core machines (TEST_WORKERS=0: serial, in one process).
+# --dist loadfile runs each file whole in one worker: a notebook's cells in order in one kernel (nbval), a module's
+# fixtures once; --no-loadscope-reorder hands the files out in collection order, where tests/conftest.py puts the
+# longest first. Each worker starts its own kernels, from the same pinned python3 kernel spec. --durations=20: the
+# 20 slowest tests.
+TEST_WORKERS ?= 2
+PYTEST_RUN := $(BIN)/python -m pytest -p no:cacheprovider -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder \
+	--durations=20
+
 test: $(STAMP)
-	$(BIN)/python -m pytest tests notebooks bitlab --nbval --doctest-modules -p no:cacheprovider
+	$(PYTEST_RUN) tests notebooks bitlab --nbval --doctest-modules
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest tests bitlab --doctest-modules -p no:cacheprovider
+	$(PYTEST_RUN) tests bitlab --doctest-modules
 
 # the stored outputs must not depend on the BLAS thread count or kernel (issue 10): each variant gets its own
 # kernel spec (the pinned python3 kernel's spec would override the environment)

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import bitlab
+from bitlab import paths
 
 
 @pytest.fixture(scope="session")
@@ -12,6 +13,48 @@ def thesis():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def own_output_dir(tmp_path, monkeypatch):
+    """``$BITLAB_OUTPUT_DIR`` in the test's temporary folder, for the kernels it starts too: a notebook run by a
+    test (papermill) writes its figures there, not into ``build/outputs``, where nbval's run of the same notebook
+    writes the same files, under pytest-xdist maybe at the same moment in the other worker."""
+    out = tmp_path / "outputs"
+    monkeypatch.setenv(paths.OUTPUT_ENV, str(out))
+    return out
+
+
+# ------------------------------------------------------------------- pytest-xdist: the longest files first
+# `make test` runs two pytest-xdist workers with --dist loadfile: a file runs whole in one worker (a notebook's
+# cells in order in one kernel, as nbval needs; a module's fixtures made once), and --no-loadscope-reorder: files
+# are handed out in collection order. Here the longest files come first, so that they start at once on separate
+# workers and the short ones fill in at the end (longest processing time first); in the collection order the long
+# notebooks 08 and 11 come last and can meet in one worker. Seconds: one serial `make test` on the project's
+# 2-core machine (sum over the file's tests). A file not listed counts as short; a stale figure costs balance,
+# never a result. A serial run keeps the collection order.
+LONGEST_FILES = {
+    "notebooks/11-conclusions-and-future-work.ipynb": 315,
+    "notebooks/08-bit-dynamics-and-bearing-design.ipynb": 263,
+    "notebooks/10-experimental-set-up.ipynb": 72,
+    "notebooks/05-excitation-objective-and-optimisation.ipynb": 71,
+    "notebooks/06-optimisation-results.ipynb": 69,
+    "tests/test_papermill.py": 48,
+    "tests/test_steady_engine.py": 47,
+    "tests/test_sweep.py": 35,
+    "tests/test_sweep_faults.py": 30,
+    "tests/browser/test_lab.py": 23,
+    "tests/test_relocation.py": 19,
+    "notebooks/00-summary.ipynb": 18,
+    "tests/test_search_evidence.py": 12,
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    if not hasattr(config, "workerinput"):          # not a pytest-xdist worker
+        return
+    # a stable sort: each file's tests stay together and in their order; every worker sorts the same way
+    items.sort(key=lambda item: -LONGEST_FILES.get(item.nodeid.split("::", 1)[0], 0))
 
 
 # ---------------------------------------------------------------------- runs write only where they are told
@@ -27,11 +70,16 @@ def _tracked_changes():
 
 
 def pytest_sessionstart(session):
+    if hasattr(session.config, "workerinput"):      # pytest-xdist: the controller checks the whole run
+        return
     session.config._bitlab_tree_before = _tracked_changes()
 
 
 def pytest_sessionfinish(session, exitstatus):
-    """Fail the run when tests or nbval changed a tracked file or left an unignored file in the repository."""
+    """Fail the run when tests or nbval changed a tracked file or left an unignored file in the repository.
+
+    Under pytest-xdist only the controller checks, before the workers start and after they have all finished: a
+    worker's own check would see the other worker's files mid-run, and the controller ignores a worker's status."""
     before = getattr(session.config, "_bitlab_tree_before", None)
     after = _tracked_changes()
     if before is None or after is None or before == after:

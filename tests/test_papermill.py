@@ -10,6 +10,8 @@ import bitlab
 from bitlab import paths
 
 NB = paths.NOTEBOOKS / "05-excitation-objective-and-optimisation.ipynb"
+# the runs' figures go to the test's temporary folder, not to build/outputs where nbval writes notebook 05's
+pytestmark = pytest.mark.usefixtures("own_output_dir")
 
 
 def test_papermill_run_with_other_parameters_writes_a_checked_result(tmp_path):
