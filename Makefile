@@ -3,7 +3,7 @@
 #   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/, on two cores
 #                    (the JupyterLab browser test runs too when a Chromium is installed; else it is skipped)
 #   make test-browser  only the browser test (tests/browser), verbose
-#   make test-portability  nbval of notebooks 06 and 11 under 2 OpenBLAS threads and under the Haswell kernel
+#   make test-portability  nbval of every notebook under 2 OpenBLAS threads, and under the SandyBridge and Nehalem kernels
 #   make html        build the compendium as a static web site in build/html (offline, nbconvert)
 #   make lab         JupyterLab at the repository root, opened on notebooks/00-summary.ipynb
 PYTHON ?= python3
@@ -54,10 +54,13 @@ test-fast: $(STAMP)
 
 # the stored outputs must not depend on the BLAS thread count or kernel (issue 10): each variant gets its own
 # kernel spec (the pinned python3 kernel's spec would override the environment)
-PORTABLE_NOTEBOOKS := notebooks/06-optimisation-results.ipynb notebooks/11-conclusions-and-future-work.ipynb
+# Every notebook, against its committed outputs, under one other BLAS setting at a time. The kernels are
+# ones every x86-64 machine can run (AVX, SSE4.2); Haswell is not among them because it is the kernel
+# OpenBLAS picks on the machines bitlab is developed on (AVX2), so it would repeat the default run.
+PORTABLE_NOTEBOOKS := notebooks
+PORTABLE_VARIANTS  := OPENBLAS_NUM_THREADS=2 OPENBLAS_CORETYPE=SandyBridge OPENBLAS_CORETYPE=Nehalem
 test-portability: $(STAMP)
-	BIN=$(BIN) .ci/nbval-variant OPENBLAS_NUM_THREADS=2 -- $(PORTABLE_NOTEBOOKS)
-	BIN=$(BIN) .ci/nbval-variant OPENBLAS_CORETYPE=Haswell -- $(PORTABLE_NOTEBOOKS)
+	@for v in $(PORTABLE_VARIANTS); do BIN=$(BIN) .ci/nbval-variant $$v -- $(PORTABLE_NOTEBOOKS) || exit 1; done
 
 test-browser: $(STAMP)
 	$(BIN)/python -m pytest tests/browser -p no:cacheprovider -v -rs

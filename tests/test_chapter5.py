@@ -105,7 +105,11 @@ def test_run_steps_of_notebook_05a(thesis, quick_run, tmp_path):
     msg = single_run.write_result(tmp_path, p, record)
     written = json.loads((tmp_path / single_run.result_name(p)).read_text())
     assert single_run.result_name(p) in msg and written["result"]["energy_j"] == pytest.approx(opt.energy_j)
-    assert single_run.run_table(p, record).loc["result file name", "value"] == single_run.result_name(p)
+    shown = single_run.run_table(p, record)
+    assert shown.loc["result file name", "value"] == single_run.result_name(p)
+    # nothing that changes from one machine to another is shown (it is in the record)
+    assert record["run"]["python"] not in shown.to_string() and "evaluations" not in table.columns
+    assert written["result"]["evaluations"] == opt.evaluations
 
 
 def test_run_figure_plots_the_build_up_of_both_rows(thesis, quick_run):

@@ -275,6 +275,7 @@ def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = 
     k = check_real("load_factor", load_factor, lo=0.5, hi=3.0)
     rpm = check_positive("bit_rpm", bit_rpm) * check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
     p = check_real("seal_pressure_psi", seal_pressure_psi, lo=0.0, hi=20000.0)
+    n_cones = check_int("n_cones", n_cones, lo=1)      # named as the caller wrote it, not as n_units
     demo = success_run_hours(target_l10_h, n_cones, confidence, weibull_slope)
     eq = press_equivalence(wob, wob, torque_ftlbf)
     gov = eq.governing_bearing

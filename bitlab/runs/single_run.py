@@ -159,13 +159,14 @@ def optimum_table(params: dict, optimum) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Rows: bitlab optimum, even row[, thesis claim (Table x), thesis row (bitlab model)]; columns
-        reduction (%), RMS energy (J), smallest gap (deg), evaluations.
+        reduction (%), RMS energy (J), smallest gap (deg). The search's evaluation count is in the result
+        record, not here: it follows the search's path, which round-off changes from one BLAS kernel to
+        another (7613 against 7615 for the default case), while the optimum does not.
     """
     rows = {"bitlab optimum": {"reduction (%)": optimum.reduction_pct, "RMS energy (J)": optimum.energy_j,
-                               "smallest gap (deg)": float(cyclic_gaps_deg(optimum.angles_deg).min()),
-                               "evaluations": optimum.evaluations},
+                               "smallest gap (deg)": float(cyclic_gaps_deg(optimum.angles_deg).min())},
             "even row": {"reduction (%)": 0.0, "RMS energy (J)": optimum.even_energy_j,
-                         "smallest gap (deg)": 360.0 / params["n_inserts"], "evaluations": None}}
+                         "smallest gap (deg)": 360.0 / params["n_inserts"]}}
     case = thesis_case(params)
     if case:
         rows[f"thesis claim (Table {case.table})"] = {"reduction (%)": c6.thesis_reduction(case)}
@@ -249,8 +250,11 @@ def write_result(result_dir, params: dict, record: dict) -> str:
 
 
 def run_table(params: dict, record: dict) -> pd.DataFrame:
-    """Python version, BLAS threads and result file name of a run (start time, duration and host change
-    every run and are left out).
+    """Where the run's record goes and what it carries beyond the tables above.
+
+    The Python version, the BLAS settings, the start time, the duration and the host are written to the
+    record (:func:`result_record`) but not shown: they change from one machine to another, and a notebook's
+    committed output must not.
 
     Parameters
     ----------
@@ -259,6 +263,7 @@ def run_table(params: dict, record: dict) -> pd.DataFrame:
     record : dict
         :func:`result_record`.
     """
-    return pd.Series({"Python": record["run"]["python"],
-                      "BLAS threads (OPENBLAS_NUM_THREADS)": record["run"]["blas"]["OPENBLAS_NUM_THREADS"],
-                      "result file name": result_name(params)}, name="value").to_frame()
+    return pd.Series({"result file name": result_name(params),
+                      "also in the record": "the search's evaluations; the run's Python version, BLAS settings, "
+                                            "host, start time and duration"},
+                     name="value").to_frame()
