@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import bitlab
+from bitlab.vibration.contact import contact_duration_s
 from bitlab.runs import records as run_records
 from bitlab import paths
 from bitlab.bearings.design import REQUIRED_HOURS, thesis_bearings, thesis_loads
@@ -15,6 +16,7 @@ from bitlab.vibration.energy import energy_model
 from bitlab.vibration.excitation import validate_row
 from bitlab.explore import BearingCalculator, RowExplorer, TYPED, pulse_available, stored_optimum
 from bitlab.explore import rows as rows_mod
+from bitlab.explore import search as search_mod
 from bitlab.explore.common import accepts, nice_ceil, parse_angles
 from bitlab.units import inch_to_m, lbf_to_n
 
@@ -219,3 +221,70 @@ def test_explorer_old_mode_keyword_warns(thesis):
     with pytest.warns(DeprecationWarning, match="mode="):
         ex = RowExplorer(thesis, mode="torsional", n_inserts=6, row="even")
     assert ex.fields["mode"].widget.value == "torsional"
+
+
+def test_number_boxes_refuse_what_a_browser_box_would_mangle(thesis):
+    """A browser's number box turns a pasted "2.5" into 25 or 2 and drops typed text; the explorers take
+    numbers as text, so the kernel sees what was typed and refuses it beside the box."""
+    ex = RowExplorer(thesis, motion="axial", n_inserts=20, rpm=150.0, row="even")
+    ex.fields["n_inserts"].widget.value = "2.5"                    # what the user pasted, unchanged
+    assert ex.fields["n_inserts"].message == "n_inserts = '2.5' is not a whole number; allowed: a count such as 6 or 20"
+    assert "no result" in ex.summary.value.lower() or ex.shown == {} or "2.5" not in ex.summary.value
+    ex.fields["n_inserts"].widget.value = "6"
+    assert ex.fields["n_inserts"].message == "" and ex.shown["energy_j"] == bitlab.energy_rms(
+        thesis, "axial", bitlab.even_row(6), 150.0)
+    ex.fields["damping_ratio"].widget.value = "one percent"
+    assert ex.fields["damping_ratio"].message.startswith("damping_ratio = 'one percent' is not a number")
+    ex.fields["damping_ratio"].widget.value = "0.02"
+    assert ex.shown["energy_j"] == bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 150.0, 0.02)
+    calc = BearingCalculator("back")
+    calc.fields["rollers"].widget.value = "14.5"
+    assert calc.fields["rollers"].message.startswith("rollers = '14.5' is not a whole number") and calc.shown == {}
+
+
+def test_slider_arrow_steps_stay_on_the_slider_grid(thesis):
+    ex = RowExplorer(thesis, motion="axial", n_inserts=6, rpm=150.0, row="even")
+    ex.fields["rpm"].widget.value = 150.00000000000003     # what arrow keys leave (steps of 0.5 added in binary)
+    assert ex.fields["rpm"].widget.value != 150.0 and ex.inputs()["rpm"] == 150.0
+    assert ex.shown["energy_j"] == bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 150.0)
+
+
+def test_save_with_an_empty_folder_is_refused_not_written_at_the_root(thesis, monkeypatch):
+    ex = RowExplorer(thesis, motion="torsional", n_inserts=6, rpm=60.0, row="even")
+    ex.search.method.value, ex.search.budget.value = "polish", "quick"
+    ex.optimise(wait=True)
+    before = set(paths.ROOT.iterdir())
+    ex.search.folder.value = "  "
+    with pytest.raises(ValueError, match=r"^folder = '' is empty"):
+        ex.save()
+    ex.search._save_clicked()
+    assert "folder = &#x27;&#x27; is empty" in ex.search.saved.value and set(paths.ROOT.iterdir()) == before
+
+
+def test_contact_pulse_box_defaults_to_the_contact_arc(thesis):
+    ex = RowExplorer(thesis, motion="axial", n_inserts=6, rpm=90.0, row="even")
+    ex.fields["excitation"].value = "contact pulse"
+    assert ex.fields["pulse_ms"].value == "arc"
+    e = bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 90.0, pulse_s="arc")
+    d_ms = contact_duration_s(90.0) * 1e3
+    assert shown(ex.summary.value, "energy")[0] == pytest.approx(e, rel=1e-9) and f"{d_ms:.1f} ms (contact arc)" in ex.summary.value
+    assert e == pytest.approx(bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 90.0, pulse_s=d_ms / 1e3), rel=1e-9)
+    ex.fields["pulse_ms"].value = "four"
+    assert ex.fields["pulse_ms"].message.startswith("pulse_ms = 'four' is not a number")
+
+
+def test_a_gap_the_thesis_row_breaks_is_shown_beside_the_row_not_the_typed_angles(thesis):
+    ex = RowExplorer(thesis, motion="axial", n_inserts=20, rpm=150.0, row="thesis")
+    ex.fields["min_gap_deg"].value = 15.0
+    assert ex.fields["angles_deg"].message == ""
+    assert ex.fields["row"].message.startswith("row = 'thesis' (Table 6-9): the gap from")
+    assert "below min_gap_deg = 15" in ex.fields["row"].message and ex.shown == {}
+
+
+@pytest.mark.parametrize("method, budget", [("de", "quick"), ("polish", "normal"), ("best", "quick")])
+def test_progress_expectation_covers_a_real_search(thesis, method, budget):
+    """The progress bar's expected count is not below what the search takes (it used to sit at 99 % while
+    differential evolution ran 2.6x longer than expected)."""
+    opt = bitlab.optimise_row(thesis, "torsional", 6, 60.0, method=method, budget=budget, seed=1)
+    expected = search_mod.expected_evaluations(method, budget, 6)
+    assert 0.5 * expected <= opt.evaluations <= 1.15 * expected

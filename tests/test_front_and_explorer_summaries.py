@@ -41,7 +41,7 @@ def test_row_summary_is_energy_rms_of_the_thesis_row(thesis):
     assert lines[4].endswith("True")
     images = summaries.panel_images(ex)
     assert len(images) == len(ex.panels) and images[0].data[:8] == b"\x89PNG\r\n\x1a\n"
-    ex.fields["damping_ratio"].widget.value = 1.5      # refused: nothing shown, the summary says why
+    ex.fields["damping_ratio"].widget.value = "1.5"     # refused: nothing shown, the summary says why
     with pytest.raises(ValueError, match="explorer.shown is empty"):
         summaries.row_summary(ex)
 

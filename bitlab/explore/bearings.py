@@ -23,7 +23,7 @@ from ..checks import check_choice, check_int, check_nonnegative, check_positive,
 from ..data import load_table
 from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H, operating_loads
 from ..units import inch_to_m, lbf_to_n, m_to_inch, n_to_lbf, nm_to_ftlbf
-from .common import Field, error_argument, number_span
+from .common import Field, error_argument, number_box, number_span
 
 __all__ = ["BearingCalculator", "FROM_WOB", "TYPED", "bearing_numbers"]
 
@@ -73,25 +73,25 @@ class BearingCalculator:
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.table_8_5 = load_table("8-5").set_index("bearing")
         lay = w.Layout(width="160px")
-        ft = lambda v: w.FloatText(value=v, layout=lay)  # noqa: E731
+        ft = lambda v: number_box(v, lay)  # noqa: E731
         f = [Field("bearing", "thesis bearing", w.Dropdown(options=("back", "front"), value=bearing, layout=lay)),
              Field("loads", "loads", w.Dropdown(options=(FROM_WOB, TYPED), value=FROM_WOB, layout=lay)),
-             Field("wob_lbf", "weight on bit", ft(wob_lbf), unit="lbf", aliases=("total_wob_n",)),
-             Field("torque_ftlbf", "rotary torque", ft(torque_ftlbf), unit="ft lbf", aliases=("bit_torque_nm",)),
-             Field("radial_lbf", "radial load", ft(0.0), unit="lbf", aliases=("radial_n",)),
-             Field("axial_lbf", "axial load", ft(0.0), unit="lbf", aliases=("axial_n",)),
-             Field("bit_rpm", "bit speed", ft(bit_rpm), unit="rpm"),
-             Field("required_hours", "required life", ft(REQUIRED_LIFE_H), unit="h"),
-             Field("min_safety", "required S0", ft(1.0)),
-             Field("mean_diameter_in", "mean diameter d_m", ft(1.0), unit="in", aliases=("mean_diameter_m",)),
-             Field("cone_angle_deg", "cone angle", ft(20.0), unit="deg"),
-             Field("cup_angle_deg", "cup angle", ft(25.0), unit="deg"),
-             Field("roller_length_in", "roller length l_t", ft(1.0), unit="in", aliases=("roller_length_m",)),
+             Field("wob_lbf", "weight on bit", ft(wob_lbf), unit="lbf", aliases=("total_wob_n",), number=float),
+             Field("torque_ftlbf", "rotary torque", ft(torque_ftlbf), unit="ft lbf", aliases=("bit_torque_nm",), number=float),
+             Field("radial_lbf", "radial load", ft(0.0), unit="lbf", aliases=("radial_n",), number=float),
+             Field("axial_lbf", "axial load", ft(0.0), unit="lbf", aliases=("axial_n",), number=float),
+             Field("bit_rpm", "bit speed", ft(bit_rpm), unit="rpm", number=float),
+             Field("required_hours", "required life", ft(REQUIRED_LIFE_H), unit="h", number=float),
+             Field("min_safety", "required S0", ft(1.0), number=float),
+             Field("mean_diameter_in", "mean diameter d_m", ft(1.0), unit="in", aliases=("mean_diameter_m",), number=float),
+             Field("cone_angle_deg", "cone angle", ft(20.0), unit="deg", number=float),
+             Field("cup_angle_deg", "cup angle", ft(25.0), unit="deg", number=float),
+             Field("roller_length_in", "roller length l_t", ft(1.0), unit="in", aliases=("roller_length_m",), number=float),
              Field("roller_min_diameter_in", "roller D_min", ft(0.5), unit="in",
-                   aliases=("roller_min_diameter_m", "gamma")),
-             Field("rollers", "rollers Z", w.IntText(value=10, layout=lay)),
-             Field("rows", "rows i", w.IntText(value=1, layout=lay)),
-             Field("b_m", "rating factor b_m", ft(1.1)),
+                   aliases=("roller_min_diameter_m", "gamma"), number=float),
+             Field("rollers", "rollers Z", number_box(10, lay), number=int),
+             Field("rows", "rows i", number_box(1, lay), number=int),
+             Field("b_m", "rating factor b_m", ft(1.1), number=float),
              Field("cos_alpha_in_length", "cos(alpha) in length term", w.Checkbox(value=True, indent=False)),
              Field("roller_diameter", "rating roller diameter", w.Dropdown(options=("mean", "max", "min"), layout=lay)),
              Field("contact_angle", "contact angle", w.Dropdown(options=("cup", "cone", "mean"), layout=lay))]

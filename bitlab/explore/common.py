@@ -14,24 +14,97 @@ import math
 import re
 
 import ipywidgets as w
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-__all__ = ["Field", "Panel", "accepts", "error_argument", "nice_ceil", "number_span", "parse_angles", "png_bytes"]
+__all__ = ["Field", "Panel", "accepts", "error_argument", "nice_ceil", "number_box", "number_span", "parse_angles",
+           "parse_number", "png_bytes"]
 
 LABEL_WIDTH = "150px"
 _ERROR_STYLE = "color:#b00020;font-size:90%"
+
+
+def parse_number(text, name: str, kind: type = float):
+    """A number typed into a box -> ``kind`` (float or int); ValueError naming ``name`` otherwise.
+
+    A browser's number box silently drops what is not a number and turns a pasted "2.5" into 25 or 2;
+    the explorers take numbers as text and refuse what they cannot read, saying so beside the box.
+
+    Parameters
+    ----------
+    text : str or number
+        What the box holds.
+    name : str
+        Argument name used in the error message.
+    kind : type, default float
+        ``float``, or ``int`` for a count (a whole number is required, "6.0" is accepted).
+    """
+    if isinstance(text, bool):
+        raise TypeError(f"{name} = {text!r} is not a number")
+    if isinstance(text, (int, float, np.integer, np.floating)):
+        value = float(text)
+        shown = _number_text(text)             # messages show 2.5, never np.float64(2.5)
+    else:
+        raw = str(text).strip()
+        if not raw:
+            raise ValueError(f"{name} = '' is empty; allowed: a number")
+        try:
+            value = float(raw)
+        except ValueError:
+            raise ValueError(f"{name} = {raw!r} is not a number; allowed: digits with an optional decimal point, "
+                             "e.g. '150' or '0.01'") from None
+        shown = repr(raw)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} = {shown} is not finite; allowed: a finite number")
+    if kind is int:
+        if not value.is_integer():
+            raise ValueError(f"{name} = {shown} is not a whole number; allowed: a count such as 6 or 20")
+        return int(value)
+    return value
+
+
+def _number_text(value) -> str:
+    """The text a number box shows for ``value`` (every digit of a float kept, integers without '.0')."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (int, np.integer)) or float(value).is_integer():
+        return str(int(value))
+    return repr(float(value))
+
+
+def number_box(value, layout=None) -> w.Text:
+    """A text box for a number (read with :func:`parse_number` by a :class:`Field` given ``number=``).
+
+    Parameters
+    ----------
+    value : float or int
+        The initial number.
+    layout : ipywidgets.Layout, optional
+        Its layout.
+    """
+    return w.Text(value=_number_text(value), continuous_update=False, layout=layout or w.Layout())
+
+
+def _snap(value: float, step: float) -> float:
+    """A slider value on its own grid: arrow keys add ``step`` in binary floating point, so 150 rpm can
+    come back as 150.00000000000003, which would reach the record, its file name and the speed keys."""
+    decimals = max(0, -math.floor(math.log10(step))) + 3 if step > 0 else 12
+    return round(round(value / step) * step, decimals) if step > 0 else value
 
 
 class Field:
     """An input control with a label and an error line (``.box`` is what is displayed).
 
     ``name`` is the argument name a ValueError would mention (e.g. ``"damping_ratio"``); ``aliases``
-    are further names that route to this field (e.g. the SI name of an inch input).
+    are further names that route to this field (e.g. the SI name of an inch input). ``number`` (float or
+    int) makes the field a number typed as text (:func:`number_box`): :attr:`value` parses it and refuses,
+    naming the field, what is not a number of that kind.
     """
 
-    def __init__(self, name: str, label: str, widget: w.Widget, aliases=(), unit: str = ""):
+    def __init__(self, name: str, label: str, widget: w.Widget, aliases=(), unit: str = "", number=None):
         self.name = name
+        self.number = number
         self.aliases = tuple(aliases)
         self.widget = widget
         self.error = w.HTML(value="", layout=w.Layout(margin="0 0 0 8px"))
@@ -46,12 +119,16 @@ class Field:
 
     @property
     def value(self):
-        """The widget's current value."""
+        """The widget's current value: parsed if a number field, on the slider's grid if a float slider."""
+        if self.number is not None:
+            return parse_number(self.widget.value, self.name, self.number)
+        if isinstance(self.widget, w.FloatSlider):
+            return _snap(self.widget.value, self.widget.step)
         return self.widget.value
 
     @value.setter
     def value(self, v):
-        self.widget.value = v
+        self.widget.value = _number_text(v) if isinstance(self.widget, w.Text) and not isinstance(v, str) else v
 
     def show_error(self, message: str) -> None:
         """Show ``message`` (a refused value's error) beside the widget."""

@@ -34,7 +34,8 @@ from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, in
                                    validate_row)
 from ..plotting import polar_row
 from ..vibration.plots import plot_build_up
-from .common import Field, Panel, accepts, error_argument, nice_ceil, number_span, parse_angles
+from ..vibration.contact import contact_duration_s
+from .common import Field, Panel, accepts, error_argument, nice_ceil, number_box, number_span, parse_angles, parse_number
 from .search import OptimisePanel, pulse_kw
 from .sources import (PrecomputedBuildUps, check_n_inserts, check_speed_range, pulse_available, stored_optimum,
                       thesis_case)
@@ -44,6 +45,21 @@ __all__ = ["RowExplorer", "IMPULSE", "PULSE", "ROWS", "CASES"]
 IMPULSE, PULSE = "point impulse", "contact pulse"
 ROWS = ("even", "thesis", "bitlab optimum", "typed")
 CASES = {"60 rpm": "60", "90 rpm": "90", "150 rpm": "150", "60/75/90 rpm": "60-75-90"}
+
+
+def _pulse_s(text):
+    """The contact-pulse box -> ``pulse_s``: "arc" (the contact arc's duration at each speed, the
+    compendium's default, :func:`bitlab.vibration.contact.contact_duration_s`) or a duration typed in ms."""
+    if str(text).strip().lower() == "arc":
+        return "arc"
+    return check_positive("pulse_ms", parse_number(text, "pulse_ms")) / 1e3
+
+
+def _pulse_ms_text(pulse_s, rpm: float) -> str:
+    """"12.0 ms (contact arc)" or "4 ms": the pulse the summary states."""
+    if pulse_s == "arc":
+        return f"{contact_duration_s(rpm) * 1e3:.1f} ms (contact arc)"
+    return f"{pulse_s * 1e3:g} ms"
 
 
 class RowExplorer:
@@ -65,21 +81,21 @@ class RowExplorer:
         self.pulse = pulse_available()
         lay = w.Layout(width="220px")
         f = [Field("mode", "motion", w.Dropdown(options=MODES, value=motion, layout=lay)),
-             Field("n_inserts", "inserts", w.IntText(value=n_inserts, layout=lay)),
+             Field("n_inserts", "inserts", number_box(n_inserts, lay), number=int),
              Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, readout_format=".1f",
                                                      continuous_update=False, layout=w.Layout(width="320px")), unit="rpm"),
-             Field("damping_ratio", "damping ratio", w.FloatText(value=damping_ratio, step=0.001, layout=lay)),
+             Field("damping_ratio", "damping ratio", number_box(damping_ratio, lay), number=float),
              Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE] if self.pulse else [IMPULSE],
                                                           value=IMPULSE, layout=lay),
                    unit="" if self.pulse else "(contact pulse: not in this bitlab yet)"),
-             Field("pulse_ms", "contact pulse", w.FloatText(value=2.0, step=0.5, layout=lay), aliases=("pulse_s",),
-                   unit="ms"),
+             Field("pulse_ms", "contact pulse", w.Text(value="arc", continuous_update=False, layout=lay),
+                   aliases=("pulse_s",), unit="ms, or arc: the contact arc's duration at the speed"),
              Field("row", "row", w.Dropdown(options=ROWS, value=row, layout=lay)),
              Field("case", "thesis case", w.Dropdown(options=list(CASES), value=case, layout=lay)),
              Field("angles_deg", "typed angles", w.Text(value=angles, placeholder="0, 18, 40, ... (deg)",
                                                         continuous_update=False, layout=w.Layout(width="320px")),
                    aliases=("angles",)),
-             Field("min_gap_deg", "minimum gap", w.FloatText(value=min_gap_deg, layout=lay), unit="deg"),
+             Field("min_gap_deg", "minimum gap", number_box(min_gap_deg, lay), unit="deg", number=float),
              Field("speed_range", "speed range", w.FloatRangeSlider(value=tuple(speed_range), min=5.0, max=400.0,
                                                                     step=5.0, continuous_update=False,
                                                                     layout=w.Layout(width="320px")), unit="rpm")]
@@ -139,7 +155,9 @@ class RowExplorer:
             return even_row(n), f"even, {n} inserts"
         if choice == "thesis":
             case = thesis_case(mode, n, pattern)
-            return validate_row(chapter6.thesis_pattern(case), gap, name="angles_deg"), f"thesis, Table {case.table}"
+            # a refused thesis row is the row's (and the gap's) matter, not the typed-angles box's
+            return (validate_row(chapter6.thesis_pattern(case), gap, name=f"row = 'thesis' (Table {case.table})"),
+                    f"thesis, Table {case.table}")
         if choice == "bitlab optimum":
             if self.optimum is not None and (self.optimum[0].mode, self.optimum[0].n_inserts) == (mode, n):
                 opt = self.optimum[0]
@@ -148,7 +166,8 @@ class RowExplorer:
             if a is None:
                 raise ValueError(f"row = 'bitlab optimum': none for {mode}, {n} inserts, {pattern} rpm yet; "
                                  "allowed: press Optimise, or a chapter-6 case (6 or 20 inserts)")
-            return validate_row(a, gap - 1e-7, name="angles_deg"), f"bitlab optimum (notebook 06, {pattern} rpm)"
+            return (validate_row(a, gap - 1e-7, name="row = 'bitlab optimum'"),
+                    f"bitlab optimum (notebook 06, {pattern} rpm)")
         text = self.fields["angles_deg"].value
         if not str(text).strip():
             raise ValueError("angles_deg = '' is empty; allowed: angles in degrees separated by commas")
@@ -170,12 +189,19 @@ class RowExplorer:
             except (ValueError, TypeError) as exc:
                 errors.setdefault(self._route(str(exc)) or key, str(exc))
 
-        fv = {k: x.value for k, x in self.fields.items()}
+        fv = {}
+        for k, x in self.fields.items():          # a box that holds no number of its kind is refused first
+            take(k, lambda x=x: x.value)
+            if k in v:
+                fv[k] = v.pop(k)
+        if errors:
+            self._show_errors(errors)
+            raise ValueError("; ".join(errors.values()))
         take("mode", lambda: check_choice("mode", fv["mode"], MODES))
         take("min_gap_deg", lambda: check_real("min_gap_deg", fv["min_gap_deg"], lo=0.0, hi=180.0))
         take("rpm", lambda: check_positive("rpm", fv["rpm"]))
         take("damping_ratio", lambda: check_damping_ratio("damping_ratio", fv["damping_ratio"]))
-        take("pulse_s", lambda: None if fv["excitation"] == IMPULSE else check_positive("pulse_ms", fv["pulse_ms"]) / 1e3)
+        take("pulse_s", lambda: None if fv["excitation"] == IMPULSE else _pulse_s(fv["pulse_ms"]))
         take("speed_range", lambda: check_speed_range(fv["speed_range"]))
         if "min_gap_deg" in v and "mode" in v:
             take("n_inserts", lambda: check_n_inserts(fv["n_inserts"], v["min_gap_deg"]))
@@ -360,7 +386,7 @@ class RowExplorer:
             f_exc = float(insert_passing_frequency_hz(v["n_inserts"], v["rpm"], self.ratio))
             fn = self.string.natural_frequencies(v["mode"])
             k = int(np.argmin(np.abs(fn - f_exc)))
-            exc_text = IMPULSE if v["pulse_s"] is None else f"{PULSE} of {v['pulse_s'] * 1e3:g} ms"
+            exc_text = IMPULSE if v["pulse_s"] is None else f"{PULSE} of {_pulse_ms_text(v['pulse_s'], v['rpm'])}"
             self.last_update_s = time.perf_counter() - t0
             e, e0, red = nums["energy_j"], nums["even_energy_j"], nums["reduction_pct"]
             self.summary.value = (

@@ -21,10 +21,31 @@ from ..patterns.search import METHODS, optimise_row
 from .common import accepts
 from .record import optimisation_record, write_record
 
-__all__ = ["OptimisationCancelled", "OptimisePanel", "pulse_kw"]
+__all__ = ["EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations", "pulse_kw"]
 
-#: rough evaluation counts (quick, normal budget) of a search, for the progress bar only
-EXPECTED_EVALUATIONS = {"best": (2600, 8000), "ga": (1820, 1820), "de": (9000, 60000), "polish": (400, 1200)}
+#: evaluation counts of a search, for the progress bar only: (fixed, per free angle) for (quick, normal),
+#: so that a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm,
+#: lateral 20 @ 90, torsional 6 @ 60): best 2512-2891 / 7615-15456, ga 1820, de 781-822 / 7706-8111 per
+#: free angle, polish 35-36 / 89-92 per free angle; the largest is kept.
+EXPECTED_EVALUATIONS = {"best": ((2900, 0), (15500, 0)), "ga": ((1820, 0), (1820, 0)),
+                        "de": ((0, 822), (0, 8111)), "polish": ((0, 36), (0, 92))}
+
+
+def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
+    """The evaluations a search of ``method`` and ``budget`` usually takes on a row of ``n_inserts``.
+
+    Parameters
+    ----------
+    method : str
+        A key of :data:`EXPECTED_EVALUATIONS`.
+    budget : str
+        "quick" or "normal".
+    n_inserts : int
+        Inserts of the row (the search has ``n_inserts - 1`` free angles).
+    """
+    fixed, per = EXPECTED_EVALUATIONS[method][budget == "normal"]
+    return int(fixed + per * (n_inserts - 1))
+
 
 
 class OptimisationCancelled(Exception):
@@ -113,7 +134,7 @@ class OptimisePanel:
         except (ValueError, TypeError) as exc:
             self.status.value = _red(str(exc))
             return None
-        expected = EXPECTED_EVALUATIONS[method][budget == "normal"]
+        expected = expected_evaluations(method, budget, v["n_inserts"])
         self._cancel.clear()
         self.progress.value, self.progress.bar_style = 0.0, ""
         self.status.value = "running ..."
@@ -127,6 +148,8 @@ class OptimisePanel:
             if now - last[0] > 0.1:          # at most 10 progress messages a second
                 last[0] = now
                 self.progress.value = min(0.99, evaluations / expected)
+                more = "" if evaluations <= expected else f", more than the usual {expected}; still searching"
+                self.status.value = f"running: {evaluations} evaluations{more} ..."
 
         params = {"mode": v["mode"], "n_inserts": v["n_inserts"], "rpm": [v["rpm"]], "method": method, "seed": seed,
                   "min_gap_deg": v["min_gap_deg"], "cone_to_bit_ratio": self.explorer.ratio,
@@ -184,7 +207,10 @@ class OptimisePanel:
 
     def save(self, folder=None) -> Path:
         """Write :meth:`record` into ``folder`` (default: the folder field); returns the file."""
-        folder = Path(self.folder.value if folder is None else folder)
+        folder = self.folder.value if folder is None else folder
+        if not str(folder).strip():         # Path("") is ".", which would put the file at the repository root
+            raise ValueError("folder = '' is empty; allowed: a folder path for the result file")
+        folder = Path(folder)
         return write_record(self.record(), folder if folder.is_absolute() else paths.ROOT / folder)
 
     def _save_clicked(self):

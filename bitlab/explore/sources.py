@@ -111,5 +111,5 @@ def check_speed_range(r) -> tuple:
     """(low, high) bit speeds of the speed map (rpm), 0 < low < high."""
     lo, hi = (check_positive("speed_range", float(x)) for x in r)
     if hi <= lo:
-        raise ValueError(f"speed_range = {tuple(r)!r} is empty; allowed: low < high (rpm)")
+        raise ValueError(f"speed_range = ({float(r[0]):g}, {float(r[1]):g}) is empty; allowed: low < high (rpm)")
     return lo, hi

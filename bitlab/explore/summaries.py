@@ -50,8 +50,8 @@ def bearing_summary(calculator) -> str:
     if not s:
         raise ValueError("calculator.shown is empty: the calculator's current inputs were refused; fix them first")
     d = s["design"]
-    bearing = calculator.fields["bearing"].widget.value
-    required = calculator.fields["required_hours"].widget.value
+    bearing = calculator.fields["bearing"].value
+    required = calculator.fields["required_hours"].value
     return "\n".join([
         f"{bearing} bearing, radial {s['radial_n'] / 1e3:.2f} kN, axial {s['axial_n'] / 1e3:.2f} kN",
         f"  C  = {d['C_n'] / 1e3:.2f} kN   C0 = {d['C0_n'] / 1e3:.2f} kN",

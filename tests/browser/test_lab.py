@@ -237,6 +237,15 @@ def _drive_explorer(page, out, thesis):
     page.locator(".bitlab-row-summary .bitlab-energy").last.wait_for()
     assert _number(page, "energy")[0] == bitlab.energy_rms(thesis, "axial", angles, rpm)
 
+    # a pasted "2.5" reaches the kernel as typed (a browser number box would show 25 and send 2)
+    inserts = page.locator(".bitlab-input-n_inserts input").last
+    inserts.fill("2.5")
+    inserts.press("Enter")
+    err = page.locator(".bitlab-error-n_inserts").last.filter(has_text="not a whole number")
+    err.wait_for()
+    assert err.inner_text().strip() == "n_inserts = '2.5' is not a whole number; allowed: a count such as 6 or 20"
+    assert inserts.input_value() == "2.5"
+
     # the bearing calculator rendered with the front bearing's numbers
     table = page.locator(".bitlab-bearing-table").last
     table.scroll_into_view_if_needed()
