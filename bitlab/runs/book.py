@@ -31,9 +31,12 @@ from pathlib import Path
 from .. import paths
 from .links import link_notebook_mentions, notebook_files, number_to_file, site_links
 
-__all__ = ["BOOK_SOURCES", "MATHJAX_DIR", "MATHJAX_URL", "reading_order", "notebook_title", "figure_index",
+__all__ = ["BOOK_SOURCES", "REMOVE_INPUT_TAGS", "front_door_lede", "MATHJAX_DIR", "MATHJAX_URL", "reading_order", "notebook_title", "figure_index",
            "figures_readme", "write_figures_readme", "link_notebook_mentions", "mathjax_source", "copy_mathjax",
            "exporter", "build", "check_site", "main"]   # link_... from .links
+
+#: Cell tags whose cells the book shows without their code (nbconvert's TagRemovePreprocessor).
+REMOVE_INPUT_TAGS = ("remove-input",)
 
 #: Markdown sources of the book's own pages (references, nomenclature).
 BOOK_SOURCES: Path = paths.ROOT / "book"
@@ -236,7 +239,12 @@ def exporter():
     from jinja2 import DictLoader
     from nbconvert import HTMLExporter
 
-    exp = HTMLExporter(template_name="lab", template_file=_TEMPLATE_NAME,
+    from traitlets.config import Config
+
+    config = Config()          # a cell tagged "remove-input" shows only its output in the book (the summary's code)
+    config.TagRemovePreprocessor.enabled = True
+    config.TagRemovePreprocessor.remove_input_tags = set(REMOVE_INPUT_TAGS)
+    exp = HTMLExporter(template_name="lab", template_file=_TEMPLATE_NAME, config=config,
                        extra_loaders=[DictLoader({_TEMPLATE_NAME: _TEMPLATE})], mathjax_url=MATHJAX_URL)
     exp.exclude_input_prompt = True
     exp.exclude_output_prompt = True
@@ -306,10 +314,23 @@ def _markdown_page(markdown: str, title: str, nav: str, exp) -> str:
     return _insert_nav(body, nav)
 
 
+def front_door_lede() -> str:
+    """The summary notebook's answer as its last run stored it (its first Markdown output, "**In short.** ..."),
+    with links for the site; empty if the summary has not been executed."""
+    nb = _read(paths.NOTEBOOKS / "00-summary.ipynb")
+    for cell in nb["cells"]:
+        for out in cell.get("outputs", []):
+            text = out.get("data", {}).get("text/markdown", "")
+            if text.startswith("**In short.**"):
+                return site_links(link_notebook_mentions(text, ".html", number_to_file()))
+    return ""
+
+
 def _index_markdown(order: list) -> str:
     lines = ["# bitlab: the compendium", "",
              "*Innovations in Rotary Drill Bit Design to Reduce Vibration and Improve Durability*, reproduced, "
-             "checked and extended. Start with the summary; the chapters follow the thesis. Runtimes are those "
+             "checked and extended.", "", front_door_lede(), "",
+             "Start with the [summary](00-summary.html); the chapters follow the thesis. Runtimes are those "
              "recorded by `bitlab reproduce --record-runtimes` (one BLAS thread).", "",
              "| # | notebook | thesis sections | runtime |", "|---|---|---|---|"]
     for o in order:
