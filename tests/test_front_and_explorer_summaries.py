@@ -23,9 +23,19 @@ def test_figure_list_has_one_bullet_per_captioned_figure():
     index = book.figure_index()
     assert len(lines) == len(index)
     f = index[0]
-    assert lines[0] == (f"* **Figure {f['figure']}** ({f['thesis']}): [{f['file']}.svg](../figures/{f['file']}.svg) · "
-                        f"[PNG](../figures/{f['file']}.png), in [{f['notebook']}]({f['notebook']}), "
-                        f"cell {f['figure_cell']}")
+    # the link text names the notebook as a reader does ("notebook 02"), not as a file
+    assert lines[0] == (f"* **Figure {f['figure']}** ({f['thesis']}): [SVG](../figures/{f['file']}.svg) · "
+                        f"[PNG](../figures/{f['file']}.png), in [notebook 02]({f['notebook']})")
+    assert f["notebook"].startswith("02-")
+
+
+def test_key_figures_are_captioned_figures_with_their_alt_text():
+    text = front_matter.key_figures_markdown()
+    index = {f["file"]: f for f in book.figure_index()}
+    for name in front_matter.KEY_FIGURES:
+        assert f"](../figures/{name}.svg)" in text and f"**Figure {index[name]['figure']}**" in text
+    with pytest.raises(ValueError, match=r"names = \['nope'\]: not captioned figures"):
+        front_matter.key_figures_markdown(("nope",))
 
 
 def test_row_summary_is_energy_rms_of_the_thesis_row(thesis):

@@ -165,12 +165,12 @@ def test_book_builds_and_every_internal_link_resolves(tmp_path):
     summary = (out / "00-summary.html").read_text()
     assert 'href="06-optimisation-results.html"' in summary
     # the front door reads as an abstract: no code, the key figures inline, the answer on the index page
-    assert "jp-InputArea" not in summary and summary.count("jp-OutputArea-output") >= 8
+    assert "hl-ipython3" not in summary and summary.count("jp-OutputArea-output") >= 8      # no code shown
     from bitlab.runs import front_matter
     for name in front_matter.KEY_FIGURES:
         assert f'src="figures/{name}.svg"' in summary
     chapter = (out / "06-optimisation-results.html").read_text()
-    assert "jp-InputArea" in chapter                        # the chapters keep their code
+    assert "hl-ipython3" in chapter                         # the chapters keep their code
     index = (out / "index.html").read_text()
     lede = book.front_door_lede()
     assert lede.startswith("**In short.**") and "In short." in index and 'href="00-summary.html"' in index
