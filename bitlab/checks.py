@@ -36,7 +36,13 @@ def _fmt(value) -> str:
 
 
 def scalar(value):
-    """``value`` itself, or the Python scalar a 0-d NumPy array holds."""
+    """``value`` itself, or the Python scalar a 0-d NumPy array holds.
+
+    Parameters
+    ----------
+    value : object
+        Any value; a 0-d NumPy array is unwrapped, anything else is returned as it is.
+    """
     if isinstance(value, np.ndarray) and value.ndim == 0:
         return value.item()
     return value

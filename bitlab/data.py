@@ -19,7 +19,15 @@ __all__ = ["bearing_load_equations", "bit_specification", "chevallier_properties
 
 
 def read_csv(path, **kwargs) -> pd.DataFrame:
-    """A transcribed CSV as a DataFrame: BOM and spaces around header names and text cells removed."""
+    """A transcribed CSV as a DataFrame: BOM and spaces around header names and text cells removed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The CSV file; ``ValueError`` if it does not exist or cannot be read as UTF-8 CSV.
+    **kwargs
+        Passed to :func:`pandas.read_csv`.
+    """
     path = Path(path)
     if not path.exists():
         raise ValueError(f"path = {str(path)!r} does not exist")
@@ -47,7 +55,7 @@ def estimates(name: str) -> dict:
     Returns
     -------
     dict
-        quantity -> value (float, in the row's unit; see the file's ``basis`` column for the source).
+        Quantity -> value (float, in the row's unit; see the file's ``basis`` column for the source).
 
     Examples
     --------
@@ -64,7 +72,13 @@ def estimates(name: str) -> dict:
 
 def table_path(table: str):
     """The CSV of thesis table ``table`` (e.g. ``"6-1"``, or a full stem such as ``"6-2-to-6-11_patterns"``);
-    ``ValueError`` if none."""
+    ``ValueError`` if none.
+
+    Parameters
+    ----------
+    table : str
+        The thesis table number (``"6-1"``) or a full file stem (``"6-2-to-6-11_patterns"``).
+    """
     exact = paths.THESIS_DATA / f"table_{table}.csv"
     matches = [exact] if exact.exists() else sorted(paths.THESIS_DATA.glob(f"table_{table}_*.csv"))
     if not matches:
@@ -75,12 +89,26 @@ def table_path(table: str):
 
 def load_table(table: str, **kwargs) -> pd.DataFrame:
     """Thesis table ``table`` (:func:`table_path`) as a DataFrame, exactly as transcribed; ``kwargs`` go to
-    :func:`read_csv` (e.g. ``dtype``)."""
+    :func:`read_csv` (e.g. ``dtype``).
+
+    Parameters
+    ----------
+    table : str
+        The thesis table, e.g. ``"6-1"`` or a full file stem (:func:`table_path`).
+    **kwargs
+        Passed to :func:`read_csv` (and so to :func:`pandas.read_csv`), e.g. ``dtype``.
+    """
     return read_csv(table_path(table), **kwargs)
 
 
 def natural_frequencies(mode: str) -> pd.Series:
-    """Published natural frequencies of the 16-element model (Tables 6-1, 6-4, 6-7), Hz by mode number."""
+    """Published natural frequencies of the 16-element model (Tables 6-1, 6-4, 6-7), Hz by mode number.
+
+    Parameters
+    ----------
+    mode : {"lateral", "torsional", "axial"}
+        The motion whose published frequencies are returned.
+    """
     table = {"lateral": "6-1", "torsional": "6-4", "axial": "6-7"}
     if mode not in table:
         raise ValueError(f"mode = {mode!r} is not one of {sorted(table)}")
@@ -113,7 +141,8 @@ def text_values() -> dict:
         ``eq_6-2_torsional_estimate_hz`` and ``eq_6-4_axial_estimate_hz`` (the one-element rod
         estimates of eqs. 6-2 and 6-4, Hz) and chapter 11's resonance example:
         ``resonance_example_inserts``, ``resonance_example_rpm``, ``resonance_example_excitation_hz``,
-        ``resonance_example_reduction_pct``.
+        ``resonance_example_reduction_pct``; and ``published_damping_ratio_max_pct``, the upper end of the
+        1-65 % range of published damping ratios that section 2.2.5 cites (Brakel, 1986).
     """
     df = read_csv(paths.THESIS_DATA / "text_values.csv")
     return {r.quantity: float(r.value) for r in df.itertuples()}
@@ -144,7 +173,13 @@ def new_model_settings() -> dict:
 
 
 def chevallier_properties(column: str) -> dict:
-    """Table 4-1's properties of ``column`` ("drill_pipes" or "drill_collars"): {property: float}, SI."""
+    """Table 4-1's properties of ``column`` ("drill_pipes" or "drill_collars"): {property: float}, SI.
+
+    Parameters
+    ----------
+    column : {"drill_pipes", "drill_collars"}
+        The column of Table 4-1.
+    """
     df = load_table("4-1").set_index("property")
     if column not in df.columns:
         raise ValueError(f"column = {column!r}; allowed: {sorted(c for c in df.columns if c != 'unit')}")

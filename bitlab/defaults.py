@@ -47,9 +47,12 @@ class OperatingLoads:
 
     Attributes
     ----------
-    wob_n : total weight on bit, N.
-    torque_nm : rotary torque, N m.
-    bit_diameter_m : bit diameter, m.
+    wob_n : float
+        Total weight on bit, N.
+    torque_nm : float
+        Rotary torque, N m.
+    bit_diameter_m : float
+        Bit diameter, m.
     """
 
     wob_n: float
@@ -58,7 +61,13 @@ class OperatingLoads:
 
 
 def operating_loads(bound: str = "high") -> OperatingLoads:
-    """Table 8-1's weight on bit and torque (``bound`` "high": the maxima used in section 8.3), SI."""
+    """Table 8-1's weight on bit and torque (``bound`` "high": the maxima used in section 8.3), SI.
+
+    Parameters
+    ----------
+    bound : {"high", "low"}, default "high"
+        Which end of Table 8-1's ranges: the maxima (section 8.3) or the minima.
+    """
     return OperatingLoads(lbf_to_n(data.bit_specification("total_wob_per_bit", bound)),
                           ftlbf_to_nm(data.bit_specification("rotary_torque", bound)),
                           inch_to_m(data.bit_specification("bit_diameter", bound)))

@@ -40,7 +40,13 @@ def output_dir() -> Path:
 
 
 def data_file(*parts: str) -> Path:
-    """Path of a file under ``data/``; raises ``FileNotFoundError`` if missing."""
+    """Path of a file under ``data/``; raises ``FileNotFoundError`` if missing.
+
+    Parameters
+    ----------
+    *parts : str
+        Path components under ``data/``, e.g. ``"estimates", "bit_body.csv"``.
+    """
     path = DATA.joinpath(*parts)
     if not path.exists():
         raise FileNotFoundError(f"bitlab data file not found: {path}")
@@ -48,14 +54,26 @@ def data_file(*parts: str) -> Path:
 
 
 def figure_file(name: str) -> Path:
-    """Path under ``<output_dir>/figures/`` for a figure called ``name`` (folder created)."""
+    """Path under ``<output_dir>/figures/`` for a figure called ``name`` (folder created).
+
+    Parameters
+    ----------
+    name : str
+        File name of the figure, e.g. ``"02_damping_models.png"``.
+    """
     folder = output_dir() / "figures"
     folder.mkdir(parents=True, exist_ok=True)
     return folder / name
 
 
 def results_dir(*parts: str) -> Path:
-    """A folder under ``<output_dir>/results/`` (created)."""
+    """A folder under ``<output_dir>/results/`` (created).
+
+    Parameters
+    ----------
+    *parts : str
+        Path components under ``<output_dir>/results/``.
+    """
     path = (output_dir() / "results").joinpath(*parts)
     path.mkdir(parents=True, exist_ok=True)
     return path

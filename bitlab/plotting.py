@@ -5,7 +5,9 @@ PNG, deterministically: no dates or software versions in the files, a fixed ``sv
 existing file untouched when the new rendering equals it within the tolerances of :func:`same_figure` (a
 figure of numbers that moved by round-off is not a new figure), so a re-executed notebook leaves ``git
 status`` clean unless a figure really changed. Each file carries its alt text (PNG ``Description`` chunk,
-SVG ``<desc>``). :func:`use_style` sets mathtext-friendly fonts; :func:`panel_letters` labels the panels
+SVG ``<desc>``), generated from the data the figure draws: the figure functions attach one with
+:func:`describe_figure`, and :func:`figure_alt_text` describes any other figure from its artists;
+:func:`alt_numbers_not_shown` lists the numbers an alt text quotes that the figure does not show. :func:`use_style` sets mathtext-friendly fonts; :func:`panel_letters` labels the panels
 (a), (b), ...
 """
 from __future__ import annotations
@@ -15,15 +17,18 @@ import re
 import string as _string
 
 import matplotlib
+import matplotlib.patches
+import matplotlib.text
 
 import numpy as np
 
 from . import paths
 from .provenance import write_if_changed
 
-__all__ = ["draw_drillstring", "FIGURE_DPI", "FIGURE_FORMATS", "panel_letters", "plot_mode_shapes", "polar_row",
-           "PNG_TOLERANCE_LEVELS", "PNG_TOLERANCE_RMS", "same_figure", "save_figure", "SVG_TOLERANCE", "synthetic_mark",
-           "use_style"]
+__all__ = ["alt_numbers", "alt_numbers_not_shown", "draw_drillstring", "describe_figure", "FIGURE_DPI",
+           "FIGURE_FORMATS", "figure_alt_text", "fmt_pct", "panel_letters", "plot_mode_shapes", "polar_row",
+           "PNG_TOLERANCE_LEVELS", "PNG_TOLERANCE_RMS", "same_figure", "save_figure", "shown_numbers", "stored_alt_text", "SVG_TOLERANCE",
+           "synthetic_mark", "use_style"]
 
 #: Resolution of the PNG copy (dpi).
 FIGURE_DPI = 300
@@ -123,12 +128,15 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
     Parameters
     ----------
     fig : matplotlib.figure.Figure
+        The figure.
     name : str
         Plain file name, with or without ``.png``.
     dpi : int
         Resolution of the PNG (default 300).
     alt : str, optional
-        Alt text stored in the files' description metadata (and listed in ``figures/README.md``).
+        Alt text stored in the files' description metadata (and listed in ``figures/README.md``); by default
+        :func:`figure_alt_text` of ``fig``: the text its figure function generated from the data it draws
+        (:func:`describe_figure`), else a description generated from the figure's own artists.
     formats : tuple of str
         Any of "png", "svg", "pdf".
 
@@ -151,6 +159,7 @@ def save_figure(fig, name: str, dpi: int = FIGURE_DPI, alt: str | None = None, f
     if bad or not formats:
         raise ValueError(f"formats = {formats!r}; allowed: a non-empty tuple of 'png', 'svg', 'pdf'")
     stem = name[:-4] if name.endswith(".png") else name
+    alt = figure_alt_text(fig) if alt is None else alt
     meta = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
             "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}}
     if alt:
@@ -299,3 +308,236 @@ def polar_row(ax, angles_deg, label: str = "", color=None, radius: float = 1.0):
     ax.set_rticks([])
     ax.set_ylim(0, radius * 1.15)
     return ax
+
+
+# ---- alt text generated from the data a figure draws, and the check that it quotes only what is shown
+#: A number quoted in an alt text: not part of a word ("L10", "2nd", "log-2"), an optional sign (also U+2212).
+_ALT_NUMBER = re.compile(r"(?<![\w.\-−^])([-+−]?\d+(?:\.\d+)?)(?!\w)")
+
+
+def fmt_pct(value: float, decimals: int = 0, sign: bool = False) -> str:
+    """``value`` (%) formatted with ``decimals`` decimals, never as "-0" (a value that rounds to zero prints 0).
+
+    Parameters
+    ----------
+    value : float
+        A percentage (%).
+    decimals : int, default 0
+        Decimals printed.
+    sign : bool, default False
+        Print "+" before a positive value (a reduction, in the tables' convention).
+    """
+    text = f"{float(value):{'+' if sign else ''}.{int(decimals)}f}"
+    if float(text) == 0.0:
+        return f"{0.0:.{int(decimals)}f}"
+    return text
+
+
+def describe_figure(fig, alt: str, values=(), labels=()):
+    """Attach to ``fig`` its alt text and the numbers it plots; return ``fig``.
+
+    Figure functions call this with an alt text generated from the data they draw; :func:`save_figure` stores
+    it in the files, and :func:`alt_numbers_not_shown` checks that every number it quotes is shown.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes, texts and lines are read).
+    alt : str
+        The alt text.
+    values : array-like of float
+        Numbers the figure plots beyond its artists' data (e.g. counts it shows as panels); optional.
+    labels : sequence of str
+        Text it shows beyond its artists' text; optional.
+    """
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError(f"alt = {alt!r}; allowed: a non-empty string")
+    fig.bitlab_alt = alt.strip()
+    fig.bitlab_values = np.asarray(values, dtype=float).ravel()
+    fig.bitlab_labels = tuple(str(x) for x in labels)
+    return fig
+
+
+def _figure_texts(fig) -> list:
+    """Every visible text of ``fig``: titles, axis labels, tick labels, legends, annotations."""
+    fig.draw_without_rendering()          # tick labels are set at draw time
+    ticks, texts = set(), []
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            for minor in (False, True):
+                labels, locs = axis.get_ticklabels(minor=minor), axis.get_ticklocs(minor=minor)
+                ticks |= {id(t) for t in labels}
+                texts += [t.get_text() for t, v in zip(labels, locs)      # only the ticks inside the view
+                          if lo - 1e-9 * abs(lo) <= v <= hi + 1e-9 * abs(hi)]
+    texts += [t.get_text() for t in fig.findobj(matplotlib.text.Text) if t.get_visible() and id(t) not in ticks]
+    return [t for t in texts if t] + list(getattr(fig, "bitlab_labels", ()))
+
+
+def _artist_ranges(fig) -> list:
+    """(low, high) of the data each axis draws, per direction: lines, bars and filled areas."""
+    out = []
+    for ax in fig.axes:
+        xs, ys = [], []
+        for line in ax.get_lines():               # a point is drawn only where both coordinates are finite
+            x, y = np.broadcast_arrays(np.asarray(line.get_xdata(), dtype=float), np.asarray(line.get_ydata(), dtype=float))
+            ok = np.isfinite(x) & np.isfinite(y)
+            in_x, in_y = line.get_transform().contains_branch_seperately(ax.transData)   # axhline: x in axes units
+            xs.append(x[ok] if in_x else np.array([]))
+            ys.append(y[ok] if in_y else np.array([]))
+        for p in ax.patches:
+            if isinstance(p, matplotlib.patches.Rectangle):
+                xs.append(np.array([p.get_x(), p.get_x() + p.get_width()]))
+                ys.append(np.array([p.get_y(), p.get_y() + p.get_height()]))
+        for c in ax.collections:
+            for path in c.get_paths():
+                v = np.asarray(path.vertices, dtype=float)
+                if v.size:
+                    xs.append(v[:, 0])
+                    ys.append(v[:, 1])
+            off = np.asarray(c.get_offsets(), dtype=float)
+            if off.size:
+                xs.append(off[:, 0])
+                ys.append(off[:, 1])
+        for d in (xs, ys):
+            v = np.concatenate([a.ravel() for a in d]) if d else np.array([])
+            v = v[np.isfinite(v)]
+            if v.size:
+                out.append((float(v.min()), float(v.max())))
+    return out
+
+
+def shown_numbers(fig):
+    """What ``fig`` shows: (numbers in its texts, (low, high) ranges of its plotted data and recorded values).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes, texts and lines are read).
+    """
+    numbers = [float(m.replace("−", "-")) for t in _figure_texts(fig) for m in _ALT_NUMBER.findall(t.replace("$", " "))]
+    ranges = _artist_ranges(fig)
+    rec = getattr(fig, "bitlab_values", np.array([]))
+    numbers += [float(v) for v in rec]
+    return numbers, ranges
+
+
+def alt_numbers(alt: str) -> list:
+    """The numbers an alt text quotes, as written ("62.7", "-235", "16").
+
+    Parameters
+    ----------
+    alt : str
+        The alt text.
+    """
+    return [m.replace("−", "-") for m in _ALT_NUMBER.findall(alt)]
+
+
+def alt_numbers_not_shown(fig, alt: str | None = None) -> list:
+    """The numbers quoted in ``alt`` (default ``fig``'s :func:`figure_alt_text`) that ``fig`` does not show.
+
+    A quoted number is shown when it equals, to the digits it is written with, a number in one of the figure's
+    texts or recorded values (:func:`describe_figure`), or lies within the range of the data one of its
+    axes plots in x or in y (widened by half a unit of its last digit, and by 2 % for rounding).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes, texts and lines are read).
+    alt : str, optional
+        The alt text checked.
+    """
+    alt = figure_alt_text(fig) if alt is None else alt
+    numbers, ranges = shown_numbers(fig)
+    bad = []
+    for q in alt_numbers(alt):
+        v = float(q)
+        half = 0.5 * 10.0 ** -(len(q.split(".")[1]) if "." in q else 0)
+        if any(abs(v - n) <= half + 1e-9 * abs(n) for n in numbers):
+            continue
+        if any(lo - half - 0.02 * abs(lo) <= v <= hi + half + 0.02 * abs(hi) for lo, hi in ranges):
+            continue
+        bad.append(q)
+    return bad
+
+
+_TEX_COMMAND = re.compile(r"\\(mathrm|mathit|mathbf|operatorname|left|right|,|;|!)")
+
+
+def _plain(text: str) -> str:
+    """``text`` without mathtext markup: "$E_{\\mathrm{rms}}$" -> "E_rms", "1.5\\tan" -> "1.5 tan"."""
+    text = _TEX_COMMAND.sub("", text)
+    text = re.sub(r"\\([A-Za-z]+)", r" \1", text)
+    return re.sub(r"\s+", " ", text.replace("$", "").replace("{", "").replace("}", "")).strip()
+
+
+def _series_phrase(ax, line) -> str | None:
+    """"label (from a to b)" of a labelled line, its y range where y is data, else its x position."""
+    label = line.get_label()
+    if not label or label.startswith("_"):
+        return None
+    in_x, in_y = line.get_transform().contains_branch_seperately(ax.transData)
+    x, y = np.broadcast_arrays(np.asarray(line.get_xdata(), dtype=float), np.asarray(line.get_ydata(), dtype=float))
+    ok = np.isfinite(x) & np.isfinite(y)
+    v = y[ok] if in_y else x[ok] if in_x else np.array([])
+    if not v.size:
+        return _plain(label)
+    where = "" if in_y else "at x = "
+    lo, hi = v.min(), v.max()
+    return f"{_plain(label)} ({where}{lo:.3g})" if np.isclose(lo, hi) else f"{_plain(label)} (from {lo:.3g} to {hi:.3g})"
+
+
+def _panel_phrase(ax) -> str:
+    """One panel of :func:`figure_alt_text`: title, axes, x range drawn, each labelled line's range."""
+    xs = [np.asarray(ln.get_xdata(), dtype=float) for ln in ax.get_lines()
+          if ln.get_transform().contains_branch_seperately(ax.transData)[0]]
+    xs = np.concatenate([x[np.isfinite(x)] for x in xs]) if xs else np.array([])
+    what = f"{_plain(ax.get_ylabel()) or 'values'} against {_plain(ax.get_xlabel()) or 'position'}"
+    if xs.size:
+        what += f" from {xs.min():.3g} to {xs.max():.3g}"
+    bars = [p.get_height() for p in ax.patches if isinstance(p, matplotlib.patches.Rectangle)]
+    if bars:
+        what += f", {len(bars)} bars from {min(bars):.3g} to {max(bars):.3g}"
+    series = [p for p in (_series_phrase(ax, ln) for ln in ax.get_lines()) if p]
+    head = f"{_plain(ax.get_title())}: " if ax.get_title() else ""
+    return head + what + (f"; {', '.join(series)}" if series else "")
+
+
+def figure_alt_text(fig) -> str:
+    """Alt text of ``fig``: the one its figure function generated (:func:`describe_figure`), else one generated
+    from its artists: the figure's title, then per panel its title, the quantities on its axes with the x
+    range drawn, its bars' range and each labelled line's range.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes, texts and lines are read).
+    """
+    alt = getattr(fig, "bitlab_alt", None)
+    if alt:
+        return alt
+    axes = [ax for ax in fig.axes if ax.get_visible() and ax.get_label() != "<colorbar>"]
+    title = _plain(fig._suptitle.get_text()) + ". " if getattr(fig, "_suptitle", None) else ""
+    n = len(axes)
+    return title + (f"{n} panels. " if n > 1 else "") + ". ".join(_panel_phrase(ax)[:1].upper() + _panel_phrase(ax)[1:]
+                                                                  for ax in axes) + "."
+
+
+def stored_alt_text(name: str) -> str | None:
+    """The alt text stored in the committed ``figures/<name>.png`` (its ``Description`` chunk, written by :func:`save_figure`
+    from the figure's data), or None when the file or the chunk is missing.
+
+    Parameters
+    ----------
+    name : str
+        Plain file name, with or without ``.png``.
+    """
+    from PIL import Image
+
+    stem = name[:-4] if name.endswith(".png") else name
+    path = paths.FIGURES / f"{stem}.png"
+    if not path.exists():
+        return None
+    with Image.open(path) as im:
+        alt = im.info.get("Description")
+    return alt.strip() if isinstance(alt, str) and alt.strip() else None

@@ -71,6 +71,11 @@ def run_info(start: float | None = None) -> dict:
     """Where and how a run happened: start time (UTC, ISO 8601), duration (s), host, Python, BLAS settings.
 
     ``start`` is a :func:`time.time` stamp taken when the run began (the duration is measured to now).
+
+    Parameters
+    ----------
+    start : float, optional
+        :func:`time.time` when the run began (default: now, a duration of zero).
     """
     import datetime
     import platform

@@ -120,6 +120,15 @@ class Table:
 
     Build it with :func:`show`. ``.styler`` is the underlying :class:`pandas.io.formats.style.Styler`,
     ``.text`` the formatted :class:`pandas.DataFrame` of strings.
+
+    Parameters
+    ----------
+    text : pandas.DataFrame
+        The formatted table, strings.
+    styler : pandas.io.formats.style.Styler
+        Its HTML form.
+    caption : str, optional
+        Caption.
     """
 
     def __init__(self, text: pd.DataFrame, styler, caption: str | None = None):

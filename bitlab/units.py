@@ -19,50 +19,110 @@ RPM_HZ = 1.0 / 60.0                 #: 1 rev/min in rev/s
 
 
 def inch_to_m(x):
-    """Inches to metres."""
+    """Inches to metres.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Length, inches.
+    """
     return x * INCH_M
 
 
 def m_to_inch(x):
-    """Metres to inches."""
+    """Metres to inches.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Length, m.
+    """
     return x / INCH_M
 
 
 def lbf_to_n(x):
-    """Pound-force to newtons."""
+    """Pound-force to newtons.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Force, lbf.
+    """
     return x * LBF_N
 
 
 def n_to_lbf(x):
-    """Newtons to pound-force."""
+    """Newtons to pound-force.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Force, N.
+    """
     return x / LBF_N
 
 
 def ftlbf_to_nm(x):
-    """Foot pound-force (torque) to newton metres."""
+    """Foot pound-force (torque) to newton metres.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Torque, ft lbf.
+    """
     return x * FT_LBF_NM
 
 
 def nm_to_ftlbf(x):
-    """Newton metres to foot pound-force."""
+    """Newton metres to foot pound-force.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Torque, N m.
+    """
     return x / FT_LBF_NM
 
 
 def psi_to_pa(x):
-    """Pounds per square inch to pascals."""
+    """Pounds per square inch to pascals.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Pressure, psi.
+    """
     return x * PSI_PA
 
 
 def pa_to_psi(x):
-    """Pascals to pounds per square inch."""
+    """Pascals to pounds per square inch.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Pressure, Pa.
+    """
     return x / PSI_PA
 
 
 def fahrenheit_to_celsius(x):
-    """Degrees Fahrenheit to degrees Celsius."""
+    """Degrees Fahrenheit to degrees Celsius.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Temperature, degrees Fahrenheit.
+    """
     return (x - 32.0) * 5.0 / 9.0
 
 
 def celsius_to_fahrenheit(x):
-    """Degrees Celsius to degrees Fahrenheit."""
+    """Degrees Celsius to degrees Fahrenheit.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Temperature, degrees Celsius.
+    """
     return x * 9.0 / 5.0 + 32.0

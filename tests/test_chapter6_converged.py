@@ -93,7 +93,8 @@ def test_optimum_rows_and_converged_figures():
     rows = {c: c6.thesis_pattern(c) for c in cases}
     fig = f6.optimum_rows_figure(rows)
     assert len(fig.axes) == 24
-    assert fig.axes[17].get_title() == f"axi 20 150\n-{c6.evaluate_pattern(cases[17], rows[cases[17]]):.0f} %"
+    red = c6.evaluate_pattern(cases[17], rows[cases[17]])
+    assert red > 0 and fig.axes[17].get_title() == f"axial, 20 inserts, 150 rpm\nreduction +{red:.1f} %"
     idx = pd.MultiIndex.from_tuples([("6-2", "lateral", 6, "60"), ("6-8", "axial", 6, "60")], names=se.KEY)
     t = pd.DataFrame({"claim": [58.0, 10.0], "x": [1.0, -2.0]}, index=idx)
     fig = f6.converged_figure(t)

@@ -27,7 +27,13 @@ DEFAULT_CAGE = "Molding"
 
 
 def cage_wall_thickness_m(method: str = DEFAULT_CAGE) -> float:
-    """Wall thickness (m) of one of Table 9-3's cages: ``"Molding"`` (glass fibre) or ``"Metal stamping"`` (steel)."""
+    """Wall thickness (m) of one of Table 9-3's cages: ``"Molding"`` (glass fibre) or ``"Metal stamping"`` (steel).
+
+    Parameters
+    ----------
+    method : {"Molding", "Metal stamping"}, default "Molding"
+        How the cage is made: glass-fibre moulding or steel stamping (Table 9-3).
+    """
     df = load_table("9-3").set_index("method")
     check_choice("method", method, list(df.index))
     return inch_to_m(float(df.loc[method, "wall_thickness_in"]))

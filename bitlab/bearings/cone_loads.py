@@ -34,6 +34,18 @@ __all__ = ["BearingLoads", "combine", "fit_torque_geometry", "torque_split", "To
 
 @dataclass(frozen=True)
 class WobSplit:
+    """One bearing's share of the weight on bit, eqs. (9-1)..(9-3) (:func:`wob_split`).
+
+    Parameters
+    ----------
+    per_bearing_n : float
+        The share, N.
+    radial_n : float
+        Its component across the cone axis, N.
+    axial_n : float
+        Its component along the cone axis, N.
+    """
+
     per_bearing_n: float
     radial_n: float
     axial_n: float
@@ -67,6 +79,20 @@ def wob_split(total_wob_n: float, cones: int = 3, bearings_per_cone: int = 2,
 
 @dataclass(frozen=True)
 class TorqueSplit:
+    """The rotary torque shared over one cone's contact points, eqs. (9-4)..(9-7) (:func:`torque_split`).
+
+    Parameters
+    ----------
+    cone_torque_nm : float
+        One cone's share of the torque, N m.
+    point_forces_n : numpy.ndarray
+        Force at each of the four contact points, N.
+    front_n : float
+        Force on the front bearing, N: the mean of points 1 and 2 (near the cone's apex: small r).
+    back_n : float
+        Force on the back bearing, N: the mean of points 3 and 4.
+    """
+
     cone_torque_nm: float
     point_forces_n: np.ndarray
     front_n: float      # mean of points 1 and 2 (near the cone's apex: small r)
@@ -106,7 +132,19 @@ def torque_split(bit_torque_nm: float, r_m, x_m, cones: int = 3) -> TorqueSplit:
 @dataclass(frozen=True)
 class TorqueGeometry:
     """Four contact points equally spaced along the cone from ``x1_m`` to the gauge ``x4_m`` (distances from
-    the bit axis) with cone radii in the ratio 1 : 1 + d : 1 + 2d : 1 + 3d (``r1_m`` the smallest)."""
+    the bit axis) with cone radii in the ratio 1 : 1 + d : 1 + 2d : 1 + 3d (``r1_m`` the smallest).
+
+    Parameters
+    ----------
+    x1_m : float
+        Distance of the innermost contact point from the bit axis, m.
+    x4_m : float
+        Distance of the gauge contact point from the bit axis, m.
+    r1_m : float
+        Cone radius at the innermost contact point (the smallest), m.
+    d : float
+        Step of the radius ratio between neighbouring points (-).
+    """
 
     x1_m: float
     x4_m: float
@@ -169,6 +207,16 @@ def fit_torque_geometry(bit_torque_nm: float, front_n: float, back_n: float, gau
 
 @dataclass(frozen=True)
 class BearingLoads:
+    """Radial and axial load on one bearing, eqs. (9-8)..(9-11) (:func:`combine`).
+
+    Parameters
+    ----------
+    radial_n : float
+        Radial load, N.
+    axial_n : float
+        Axial load, N.
+    """
+
     radial_n: float
     axial_n: float
 

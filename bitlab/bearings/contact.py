@@ -24,7 +24,21 @@ STEEL_NU = _STEEL["poissons_ratio"]     #: Poisson's ratio of bearing steel (an 
 @dataclass(frozen=True)
 class LineContact:
     """Hertz line contact: half-width ``b_m`` (m), peak pressure ``sigma_max_pa`` (eq. 8-2), equivalent radius
-    (m), load (N) and contact length (m)."""
+    (m), load (N) and contact length (m).
+
+    Parameters
+    ----------
+    b_m : float
+        Half-width of the contact, m.
+    sigma_max_pa : float
+        Peak contact pressure, Pa (eq. 8-2).
+    equivalent_radius_m : float
+        Equivalent radius of the two bodies, m.
+    load_n : float
+        Contact load, N.
+    length_m : float
+        Contact length, m.
+    """
 
     b_m: float
     sigma_max_pa: float
@@ -51,11 +65,15 @@ def hertz_line_contact(load_n: float, length_m: float, radius_1_m: float, radius
         Radius R1 of the first cylinder (m), > 0.
     radius_2_m : float, default inf
         Radius R2 of the second body (m): inf for a flat, negative for a concave raceway, never 0.
-    e1_pa, e2_pa : float, default bearing steel
-        Young's moduli E1, E2 of the two bodies (Pa).
-    nu1, nu2 : float, default bearing steel
-        Poisson's ratios of the two bodies (dimensionless), in (-1, 0.5]
+    e1_pa : float, default bearing steel
+        Young's modulus E1 of the first body (Pa).
+    nu1 : float, default bearing steel
+        Poisson's ratio of the first body (dimensionless), in (-1, 0.5]
         (:func:`bitlab.plausibility.check_poisson_ratio`).
+    e2_pa : float, default bearing steel
+        Young's modulus E2 of the second body (Pa).
+    nu2 : float, default bearing steel
+        Poisson's ratio of the second body (dimensionless), in (-1, 0.5].
     """
     q = check_nonnegative("load_n", load_n)
     l = check_positive("length_m", length_m)

@@ -43,7 +43,13 @@ THESIS_BIT_RPM = BEARING_BIT_RPM      #: Table 8-5 (from :mod:`bitlab.defaults`)
 
 
 def thesis_bearings(assumptions: RatingAssumptions = ISO) -> dict:
-    """Table 8-4's bearings as :class:`TaperedRollerBearing` (SI), keyed "back" and "front"."""
+    """Table 8-4's bearings as :class:`TaperedRollerBearing` (SI), keyed "back" and "front".
+
+    Parameters
+    ----------
+    assumptions : RatingAssumptions, optional
+        The reading of the ISO 281 / ISO 76 formulas the bearings are rated under (default: bitlab's).
+    """
     df = load_table("8-4")
     out = {}
     for r in df.itertuples():
@@ -118,6 +124,27 @@ class DesignResult(Record):
     """Result of :func:`design_search`: both bearings, their lives (h at Table 8-5's speed) and S0.
 
     A :class:`bitlab.records.Record`: ``to_dict`` / ``from_dict`` (the bearings as nested dicts, SI).
+
+    Parameters
+    ----------
+    back : TaperedRollerBearing
+        The back bearing.
+    front : TaperedRollerBearing
+        The front bearing.
+    front_life_h : float
+        Life of the front bearing, h at Table 8-5's speed.
+    back_life_h : float
+        Life of the back bearing, h at Table 8-5's speed.
+    front_s0 : float
+        Static safety factor of the front bearing (-).
+    back_s0 : float
+        Static safety factor of the back bearing (-).
+    min_safety : float
+        The required static safety factor of the search (-).
+    cage_web_m : float, default 0
+        Room left for the cage web, m.
+    seed : int, default 0
+        Seed of the design search.
     """
 
     back: TaperedRollerBearing

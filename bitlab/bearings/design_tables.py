@@ -42,7 +42,7 @@ def describe_bearing(b) -> dict:
     Returns
     -------
     dict
-        d_m, cone and cup angles, l_t, D_min, D_max (appendix A), Z, appendix A's largest Z and
+        The values d_m, cone and cup angles, l_t, D_min, D_max (appendix A), Z, appendix A's largest Z and
         2 pi R_max / D_max, the clearance between neighbouring rollers and the envelope radius d'_max (in).
     """
     return {"d_m (in)": round(m_to_inch(b.mean_diameter_m), 3), "cone (deg)": round(b.cone_angle_deg, 2),
@@ -147,7 +147,13 @@ def seed_spread_table(runs) -> pd.DataFrame:
 
 def seed_spread_summary(spread: pd.DataFrame) -> str:
     """One sentence: the range of the front and back lives in :func:`seed_spread_table` and the front spread,
-    100 (max - min) / max, in % of the best."""
+    100 (max - min) / max, in % of the best.
+
+    Parameters
+    ----------
+    spread : pandas.DataFrame
+        The table of :func:`seed_spread_table`: front and back lives (h) per seed of the design search.
+    """
     fl, bl = spread["front life (h)"], spread["back life (h)"]
     return (f"front life over {len(spread)} seeds: {fl.min()}-{fl.max()} h "
             f"(spread {100 * (fl.max() - fl.min()) / fl.max():.1f} % of the best); back life {bl.min()}-{bl.max()} h")

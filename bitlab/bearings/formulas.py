@@ -38,6 +38,11 @@ def fc_factor(gamma: float) -> float:
     """ISO 281 Table 9 factor f_c (N, mm) for radial roller bearings, linearly interpolated.
 
     ``gamma`` = D_we cos(alpha) / D_pw (eq. 8-7) must lie in the table's range [0.01, 0.30].
+
+    Parameters
+    ----------
+    gamma : float
+        D_we cos(alpha) / D_pw (eq. 8-7), dimensionless, in [0.01, 0.30].
     """
     g, fc = fc_table()
     x = check_real("gamma", gamma, lo=float(g[0]), hi=float(g[-1]))
@@ -112,12 +117,16 @@ def static_rating_n(rows: int, length_m: float, contact_angle_deg: float, roller
 
     Parameters
     ----------
-    rows, rollers : int
-        Rows i and rollers per row Z, >= 1.
-    length_m, diameter_m, pitch_diameter_m : float
-        Roller length L_we, roller diameter D_we and pitch diameter D_pw (m), > 0; used in mm.
+    rows : int
+        Rows i, >= 1.
+    length_m : float
+        Roller length L_we (m), > 0; used in mm.
     contact_angle_deg : float
         Contact angle alpha (degrees), in (0, 90); gamma = D_we cos(alpha) / D_pw must lie in (0, 1).
+    rollers : int
+        Rollers per row Z, >= 1.
+    diameter_m, pitch_diameter_m : float
+        Roller diameter D_we and pitch diameter D_pw (m), > 0; used in mm.
     """
     i, L, a, z, D, gamma = _rating_inputs(rows, length_m, contact_angle_deg, rollers, diameter_m, pitch_diameter_m)
     if not 0.0 < gamma < 1.0:

@@ -5,9 +5,10 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
+from ..plotting import describe_figure
 from .design_tables import thesis_front_life_h, thesis_min_safety_factor
 
-__all__ = ["life_vs_safety"]
+__all__ = ["life_vs_safety", "life_vs_safety_alt_text"]
 
 
 def life_vs_safety(trade, thesis_life_h: float | None = None, thesis_min_s0: float | None = None,
@@ -59,4 +60,33 @@ def life_vs_safety(trade, thesis_life_h: float | None = None, thesis_min_s0: flo
     ax.yaxis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
         lambda v, _: f"{v:g}" if f"{v:g}"[0] in "2345" else ""))
     fig.tight_layout()
-    return fig
+    return describe_figure(fig, life_vs_safety_alt_text(trade, thesis_life_h, thesis_min_s0, required_h))
+
+
+def life_vs_safety_alt_text(trade, thesis_life_h: float, thesis_min_s0: float,
+                            required_h: float = REQUIRED_LIFE_H) -> str:
+    """Alt text of :func:`life_vs_safety`, generated from the trade-off it draws.
+
+    Parameters
+    ----------
+    trade : pandas.DataFrame
+        As for :func:`life_vs_safety` (lives in h, indexed by the required S0).
+    thesis_life_h : float
+        Life of the thesis's front bearing, h.
+    thesis_min_s0 : float
+        Smaller static safety factor of the thesis's bearings.
+    required_h : float
+        The life requirement, h.
+    """
+    drawn = trade[["front life (h)", "back life (h)"]].dropna()        # a requirement no design met is not drawn
+    if drawn.empty:
+        return (f"Log-scale plot of L10 life in hours against the required static safety factor: no searched design; "
+                f"a black segment at the thesis's front-bearing life of {thesis_life_h:.0f} hours up to {thesis_min_s0:.2f}.")
+    x = drawn.index.to_numpy(dtype=float)
+    front, back = drawn["front life (h)"].to_numpy(dtype=float), drawn["back life (h)"].to_numpy(dtype=float)
+    return (f"Log-scale plot of L10 life in hours at {BEARING_BIT_RPM:g} rpm against the required static safety "
+            f"factor from {x.min():g} to {x.max():g}: the searched front bearing's life falls from "
+            f"{front[0]:.0f} hours at {x[0]:g} to {front[-1]:.0f} hours at {x[-1]:g}; the back bearing's lies "
+            f"between {back.min():.0f} and {back.max():.0f} hours, above the dotted {required_h:g}-hour "
+            f"requirement; a black segment at the thesis's front-bearing life of {thesis_life_h:.0f} hours runs from "
+            f"{min(x.min(), 1.0):g} to {thesis_min_s0:.2f}.")

@@ -46,6 +46,17 @@ class RatingAssumptions(Record):
     ``cos_alpha_in_length``: (i L cos alpha)^(7/9) as ISO and Table 8-2 print it (True), or (i L)^(7/9) (False: Table 8-5);
     ``roller_diameter``: "mean" (D_m, Table 7-3) or "max" (D_max);
     ``contact_angle``: "cup" (alpha_o, ISO's outer raceway) or "cone" (alpha_i).
+
+    Parameters
+    ----------
+    b_m : float, default 1.1
+        ISO 281 rating factor (1.1 for tapered; 1.0 = ANSI f_cm without it).
+    cos_alpha_in_length : bool, default True
+        (i L cos alpha)^(7/9) as ISO and Table 8-2 print it (True), or (i L)^(7/9) (False: Table 8-5).
+    roller_diameter : {"mean", "max"}, default "mean"
+        The roller diameter of the formulas: D_m (Table 7-3) or D_max.
+    contact_angle : {"cup", "cone"}, default "cup"
+        The contact angle: alpha_o (ISO's outer raceway) or alpha_i.
     """
 
     b_m: float = B_M_TAPERED
@@ -70,14 +81,24 @@ class TaperedRollerBearing(Record):
 
     Parameters
     ----------
-    mean_diameter_m : bearing mean diameter d_m (m)
-    cone_angle_deg : half-angle of the cone (inner raceway), alpha_i, in (0, 90)
-    cup_angle_deg : half-angle of the cup (outer raceway), alpha_o, in (alpha_i, 90)
-    roller_length_m : roller length l_t (m)
-    roller_min_diameter_m : small-end roller diameter D_min (m)
-    rollers : number of rollers Z per row, at most :attr:`max_rollers` (appendix A)
-    rows : number of rows i
-    assumptions : :class:`RatingAssumptions` (default ISO 281 / ISO 76)
+    mean_diameter_m : float
+        Bearing mean diameter d_m (m)
+    cone_angle_deg : float
+        Half-angle of the cone (inner raceway), alpha_i, in (0, 90)
+    cup_angle_deg : float
+        Half-angle of the cup (outer raceway), alpha_o, in (alpha_i, 90)
+    roller_length_m : float
+        Roller length l_t (m)
+    roller_min_diameter_m : float
+        Small-end roller diameter D_min (m)
+    rollers : int
+        Number of rollers Z per row, at most :attr:`max_rollers` (appendix A)
+    rows : int, default 1
+        Number of rows i
+    assumptions : RatingAssumptions, optional
+        :class:`RatingAssumptions` (default ISO 281 / ISO 76)
+    name : str, default ""
+        Label, e.g. ``"front"``.
     """
 
     mean_diameter_m: float
@@ -201,7 +222,13 @@ class TaperedRollerBearing(Record):
         return self.rating_diameter_m * np.cos(np.deg2rad(self.contact_angle_deg)) / self.mean_diameter_m
 
     def with_assumptions(self, assumptions: RatingAssumptions) -> "TaperedRollerBearing":
-        """The same bearing rated under other :class:`RatingAssumptions`."""
+        """The same bearing rated under other :class:`RatingAssumptions`.
+
+        Parameters
+        ----------
+        assumptions : RatingAssumptions
+            The reading of the rating formulas to rate the same geometry under.
+        """
         return TaperedRollerBearing(self.mean_diameter_m, self.cone_angle_deg, self.cup_angle_deg,
                                     self.roller_length_m, self.roller_min_diameter_m, self.rollers, self.rows,
                                     assumptions, self.name)
@@ -283,7 +310,13 @@ class TaperedRollerBearing(Record):
         return float("inf") if p0 == 0 else self.static_capacity_n() / p0
 
     def max_roller_load_n(self, radial_n: float) -> float:
-        """Stribeck's largest roller load, eq. (8-3)."""
+        """Stribeck's largest roller load, eq. (8-3).
+
+        Parameters
+        ----------
+        radial_n : float
+            Radial load on the bearing, N (> 0).
+        """
         return stribeck_radial_roller_load_n(radial_n, self.rollers, self.contact_angle_deg)
 
     def contact_stress(self, roller_load_n: float, raceway: str = "inner") -> LineContact:

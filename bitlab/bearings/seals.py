@@ -43,6 +43,22 @@ def elastomers() -> pd.DataFrame:
 
 @dataclass(frozen=True)
 class SealChoice:
+    """The seal chosen for a pressure and temperature, with its margins (:func:`select_seal`).
+
+    Parameters
+    ----------
+    seal : str
+        The seal's name.
+    max_pressure_psi : float
+        Its rated pressure, psi.
+    elastomers : tuple
+        (name, max temperature F) of the elastomers that hold the temperature, best first.
+    pressure_margin : float
+        Rated / applied pressure (-).
+    temperature_margin_c : float
+        The best elastomer's limit minus the applied temperature, C.
+    """
+
     seal: str
     max_pressure_psi: float
     elastomers: tuple          # (name, max temperature F) that hold the temperature, best first

@@ -63,6 +63,19 @@ class BearingCalculator:
 
     ``bearing`` ("back" or "front") picks the thesis bearing whose Table 8-4 geometry fills the inputs, whose
     loads eqs. 9-8..9-11 give, and whose Table 8-5 results stand beside the computed ones.
+
+    Parameters
+    ----------
+    bearing : {"front", "back"}, default "front"
+        The thesis bearing whose geometry fills the inputs.
+    wob_lbf : float, optional
+        Weight on bit, lbf (default Table 8-1's maximum).
+    torque_ftlbf : float, optional
+        Rotary torque, ft lbf (default Table 8-1's maximum).
+    bit_rpm : float
+        Bit speed, rpm (default Table 8-5's).
+    cone_to_bit_ratio : float, default 2
+        Cone speed / bit speed (eq. 4-1).
     """
 
     def __init__(self, bearing: str = "front", *, wob_lbf: float | None = None, torque_ftlbf: float | None = None,
@@ -120,7 +133,13 @@ class BearingCalculator:
         self.update()
 
     def load_thesis_geometry(self, update: bool = True) -> None:
-        """Fill the geometry with the chosen bearing's Table 8-4 design (inches, degrees, count)."""
+        """Fill the geometry with the chosen bearing's Table 8-4 design (inches, degrees, count).
+
+        Parameters
+        ----------
+        update : bool, default True
+            Recompute the table after filling the geometry (False while another change is being applied).
+        """
         b = thesis_bearings()[self.fields["bearing"].value]
         vals = {"mean_diameter_in": m_to_inch(b.mean_diameter_m), "cone_angle_deg": b.cone_angle_deg,
                 "cup_angle_deg": b.cup_angle_deg, "roller_length_in": m_to_inch(b.roller_length_m),
@@ -175,7 +194,13 @@ class BearingCalculator:
 
     # ------------------------------------------------------------------ update
     def update(self, *_):
-        """Recompute from the widgets' values; a refused value is shown beside its widget."""
+        """Recompute from the widgets' values; a refused value is shown beside its widget.
+
+        Parameters
+        ----------
+        *_
+            Ignored: the change events of ipywidgets' ``observe``.
+        """
         t0 = time.perf_counter()
         for x in self.fields.values():
             x.clear()

@@ -100,6 +100,21 @@ class Field:
     are further names that route to this field (e.g. the SI name of an inch input). ``number`` (float or
     int) makes the field a number typed as text (:func:`number_box`): :attr:`value` parses it and refuses,
     naming the field, what is not a number of that kind.
+
+    Parameters
+    ----------
+    name : str
+        The argument name a ValueError would mention, e.g. ``"damping_ratio"``.
+    label : str
+        The label shown beside the control.
+    widget : ipywidgets.Widget
+        The input control.
+    aliases : sequence of str, default ()
+        Further names that route to this field (e.g. the SI name of an inch input).
+    unit : str, default ""
+        The unit shown after the control.
+    number : {float, int}, optional
+        The kind of number typed as text, or None for a control holding its own value.
     """
 
     def __init__(self, name: str, label: str, widget: w.Widget, aliases=(), unit: str = "", number=None):
@@ -131,7 +146,13 @@ class Field:
         self.widget.value = _number_text(v) if isinstance(self.widget, w.Text) and not isinstance(v, str) else v
 
     def show_error(self, message: str) -> None:
-        """Show ``message`` (a refused value's error) beside the widget."""
+        """Show ``message`` (a refused value's error) beside the widget.
+
+        Parameters
+        ----------
+        message : str
+            The error message; an empty string clears the line.
+        """
         self.error.value = f'<span style="{_ERROR_STYLE}">{html.escape(message)}</span>'
 
     def clear(self) -> None:
@@ -217,7 +238,13 @@ def number_span(key: str, value: float, text: str) -> str:
 
 def nice_ceil(x: float) -> float:
     """The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten that is >= ``x`` (> 0):
-    a stable axis limit that changes only when the data move past it."""
+    a stable axis limit that changes only when the data move past it.
+
+    Parameters
+    ----------
+    x : float
+        The value to round up (> 0).
+    """
     if not x > 0 or not math.isfinite(x):
         return 1.0
     e = 10.0 ** math.floor(math.log10(x))
@@ -225,7 +252,13 @@ def nice_ceil(x: float) -> float:
 
 
 def png_bytes(fig) -> bytes:
-    """PNG bytes of what a figure's Agg canvas holds now (fast zlib level; no software stamp)."""
+    """PNG bytes of what a figure's Agg canvas holds now (fast zlib level; no software stamp).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure drawn on an Agg canvas.
+    """
     from PIL import Image
 
     canvas = fig.canvas
@@ -242,6 +275,17 @@ class Panel:
     :meth:`show` redraws the whole *frame* (axes, ticks, the slowly changing artists) only when its key
     changes; otherwise it restores the cached frame and draws just the *animated* artists over it
     (blitting), which is what keeps a slider move well under 200 ms on a slow machine.
+
+    Parameters
+    ----------
+    size : tuple of float
+        Figure size (width, height), inches.
+    polar : bool, default False
+        Polar axes.
+    dpi : int, default 80
+        Resolution of the PNG, dots per inch.
+    **adjust
+        Passed to :meth:`matplotlib.figure.Figure.subplots_adjust`.
     """
 
     def __init__(self, size, polar: bool = False, dpi: int = 80, **adjust):

@@ -42,7 +42,13 @@ def optimisation_record(string, params: dict, opt) -> dict:
 
 
 def record_file_name(params: dict) -> str:
-    """:func:`bitlab.runs.parameters.optimisation_result_name` of ``params`` (every non-default parameter)."""
+    """:func:`bitlab.runs.parameters.optimisation_result_name` of ``params`` (every non-default parameter).
+
+    Parameters
+    ----------
+    params : dict
+        The optimisation's parameters, as in the record's ``"parameters"``.
+    """
     return optimisation_result_name(params)
 
 

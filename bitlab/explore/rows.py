@@ -68,6 +68,35 @@ class RowExplorer:
     Parameters are the initial values; ``drillstring`` (old keyword ``string=``, deprecated) defaults to
     :func:`bitlab.thesis_drillstring`;
     ``results_dir`` is where *Save* writes (default ``results/explorer``).
+
+    Parameters
+    ----------
+    drillstring : Drillstring, optional
+        The FE model (default :func:`bitlab.thesis_drillstring`; old keyword ``string``).
+    motion : {"axial", "lateral", "torsional"}, default "axial"
+        The motion (old keyword ``mode``).
+    n_inserts : int, default 20
+        Inserts in the row.
+    rpm : float, default 150
+        Bit speed, rpm.
+    damping_ratio : float, default 0.01
+        Modal damping ratio.
+    row : {"even", "thesis", "bitlab optimum", "typed"}, default "thesis"
+        Which row is shown first.
+    case : str, default "150 rpm"
+        The chapter-6 case of the thesis's row.
+    angles : str, default ""
+        A typed row, degrees separated by commas.
+    min_gap_deg : float, default 9
+        Smallest gap between neighbouring inserts, degrees.
+    speed_range : tuple of float, default (30, 250)
+        Bit speeds of the speed map, rpm.
+    results_dir : str or pathlib.Path, optional
+        Where *Save* writes (default ``results/explorer``).
+    cone_to_bit_ratio : float, default 2
+        Cone speed / bit speed (eq. 4-1).
+    speeds : int, default 160
+        Points of the speed map.
     """
 
     @renamed_keywords(string="drillstring", mode="motion")
@@ -228,7 +257,14 @@ class RowExplorer:
 
     # ------------------------------------------------------------------ numbers and drawing
     def numbers(self, v: dict) -> dict:
-        """Steady RMS energy of the row and of the even row (J) and the reduction (%), via bitlab.energy_rms."""
+        """Steady RMS energy of the row and of the even row (J) and the reduction (%), via bitlab.energy_rms.
+
+        Parameters
+        ----------
+        v : dict
+            The explorer's checked inputs (:meth:`inputs`): mode, angles_deg, n_inserts, rpm, damping_ratio,
+            min_gap_deg and pulse_s.
+        """
         kw = pulse_kw(energy_rms, v["pulse_s"])
         args = (v["rpm"], v["damping_ratio"], self.ratio)
         e = energy_rms(self.string, v["mode"], v["angles_deg"], *args, min_gap_deg=v["min_gap_deg"] - 1e-7, **kw)
@@ -236,7 +272,13 @@ class RowExplorer:
         return {"energy_j": e, "even_energy_j": e0, "reduction_pct": reduction_pct(e, e0)}
 
     def speed_curve(self, v: dict):
-        """(speeds, energy of the row, energy of the even row) over the speed range (each row's curve cached)."""
+        """(speeds, energy of the row, energy of the even row) over the speed range (each row's curve cached).
+
+        Parameters
+        ----------
+        v : dict
+            The explorer's checked inputs (:meth:`inputs`), with the speed range (rpm).
+        """
         speeds = np.linspace(*v["speed_range"], self.n_speeds)
         return (speeds, self._curve(v, speeds, v["angles_deg"]), self._curve(v, speeds, even_row(v["n_inserts"])))
 
@@ -359,7 +401,13 @@ class RowExplorer:
         return {"pulse_s": pulse_s} if pulse_s is not None else {}
 
     def update(self, *_):
-        """Recompute and redraw from the widgets' values; refused values are shown beside their widget."""
+        """Recompute and redraw from the widgets' values; refused values are shown beside their widget.
+
+        Parameters
+        ----------
+        *_
+            Ignored: the change events of ipywidgets' ``observe``.
+        """
         with self._lock:
             t0 = time.perf_counter()
             for x in self.fields.values():
@@ -412,7 +460,13 @@ class RowExplorer:
             self.fields["row"].value = "bitlab optimum"
 
     def optimise(self, wait: bool = False):
-        """Press *Optimise* (see :class:`bitlab.explore.search.OptimisePanel`)."""
+        """Press *Optimise* (see :class:`bitlab.explore.search.OptimisePanel`).
+
+        Parameters
+        ----------
+        wait : bool, default False
+            Block until the search ends (True) or return at once while it runs in the background.
+        """
         return self.search.start(wait)
 
     def cancel(self) -> None:
@@ -420,5 +474,11 @@ class RowExplorer:
         self.search.cancel()
 
     def save(self, folder=None):
-        """Save the last optimisation as notebook 05's JSON record; returns the file."""
+        """Save the last optimisation as notebook 05's JSON record; returns the file.
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path, optional
+            Where to write the record (default: the panel's folder field).
+        """
         return self.search.save(folder)

@@ -89,6 +89,13 @@ class OptimisePanel:
 
     ``explorer`` is a :class:`bitlab.explore.RowExplorer`; its ``inputs()`` give the problem and its
     ``set_optimum(opt, params)`` receives the result.
+
+    Parameters
+    ----------
+    explorer : bitlab.explore.RowExplorer
+        The explorer: its ``inputs()`` give the problem, its ``set_optimum(opt, params)`` receives the result.
+    results_dir : str or pathlib.Path, optional
+        The initial result folder.
     """
 
     def __init__(self, explorer, results_dir=None):
@@ -122,7 +129,13 @@ class OptimisePanel:
         return self._thread is not None and self._thread.is_alive()
 
     def start(self, wait: bool = False):
-        """Start the search (nothing if one is running); returns the thread, or None if an input is refused."""
+        """Start the search (nothing if one is running); returns the thread, or None if an input is refused.
+
+        Parameters
+        ----------
+        wait : bool, default False
+            Block until the search ends (True) or return at once while it runs in the background.
+        """
         if self.running:
             return self._thread
         try:
@@ -194,7 +207,13 @@ class OptimisePanel:
         self._cancel.set()
 
     def wait(self, timeout: float | None = None) -> None:
-        """Block until the running search (if any) ends."""
+        """Block until the running search (if any) ends.
+
+        Parameters
+        ----------
+        timeout : float, optional
+            Longest wait, s (default: as long as the search runs).
+        """
         if self._thread is not None:
             self._thread.join(timeout)
 
@@ -206,7 +225,13 @@ class OptimisePanel:
         return optimisation_record(self.explorer.string, params, opt)
 
     def save(self, folder=None) -> Path:
-        """Write :meth:`record` into ``folder`` (default: the folder field); returns the file."""
+        """Write :meth:`record` into ``folder`` (default: the folder field); returns the file.
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path, optional
+            Where to write the record (default: the panel's folder field); an empty one is refused.
+        """
         folder = self.folder.value if folder is None else folder
         if not str(folder).strip():         # Path("") is ".", which would put the file at the repository root
             raise ValueError("folder = '' is empty; allowed: a folder path for the result file")

@@ -66,7 +66,16 @@ def stored_optimum(mode: str, n_inserts: int, pattern: str):
 
 
 class PrecomputedBuildUps:
-    """Stands in for the energy model in :func:`bitlab.vibration.plots.plot_build_up`: hands back build-ups already computed."""
+    """Stands in for the energy model in :func:`bitlab.vibration.plots.plot_build_up`: hands back build-ups
+    already computed.
+
+    Parameters
+    ----------
+    builds : dict
+        {row name: build-up} already computed.
+    rows : dict
+        {row name: angles (degrees)} of the same rows.
+    """
 
     def __init__(self, builds: dict, rows: dict):
         self._by_row = {tuple(np.asarray(rows[k], dtype=float)): b for k, b in builds.items()}
@@ -108,7 +117,13 @@ def check_n_inserts(n, gap: float) -> int:
 
 
 def check_speed_range(r) -> tuple:
-    """(low, high) bit speeds of the speed map (rpm), 0 < low < high."""
+    """(low, high) bit speeds of the speed map (rpm), 0 < low < high.
+
+    Parameters
+    ----------
+    r : sequence of two floats
+        (low, high) bit speeds, rpm; ``ValueError`` unless 0 < low < high.
+    """
     lo, hi = (check_positive("speed_range", float(x)) for x in r)
     if hi <= lo:
         raise ValueError(f"speed_range = ({float(r[0]):g}, {float(r[1]):g}) is empty; allowed: low < high (rpm)")

@@ -63,7 +63,13 @@ def bearing_summary(calculator) -> str:
 
 def panel_images(explorer) -> list:
     """Static PNG copies (:class:`IPython.display.Image`) of the explorer's live panels, in their order (the row
-    against the even row, energy against speed, the build-up), for a rendered page."""
+    against the even row, energy against speed, the build-up), for a rendered page.
+
+    Parameters
+    ----------
+    explorer : bitlab.explore.RowExplorer
+        The explorer whose panels are copied.
+    """
     from IPython.display import Image
 
     return [Image(data=panel.image.value, format="png") for panel in explorer.panels.values()]

@@ -68,7 +68,13 @@ def one_element_rod_estimate_hz(length_m: float, modulus_pa: float, density_kgm3
 
 
 def cantilever_beta_l(n: int = 5) -> np.ndarray:
-    """Roots beta_k L of 1 + cos(x) cosh(x) = 0 (1.8751, 4.6941, 7.8548, ...)."""
+    """Roots beta_k L of 1 + cos(x) cosh(x) = 0 (1.8751, 4.6941, 7.8548, ...).
+
+    Parameters
+    ----------
+    n : int, default 5
+        Number of roots, the lowest first.
+    """
     n = check_int("n", n, lo=1)
     f = lambda x: 1.0 + np.cos(x) * np.cosh(x)
     # 1 + cos x cosh x changes sign between (k-1) pi and k pi, where cos x = +-1

@@ -42,7 +42,19 @@ __all__ = ["AssembledModel", "Drillstring", "MAX_ELEMENTS", "MODES", "Material",
 
 @dataclass(frozen=True)
 class Material:
-    """Isotropic elastic material (SI). Defaults: the steel of Table 4-1 and eq. (6-2)."""
+    """Isotropic elastic material (SI). Defaults: the steel of Table 4-1 and eq. (6-2).
+
+    Parameters
+    ----------
+    name : str, default "steel"
+        Label.
+    youngs_modulus_pa : float
+        Young's modulus E, Pa (default Table 4-1's).
+    shear_modulus_pa : float
+        Shear modulus G, Pa (default eq. 6-2's).
+    density_kgm3 : float
+        Density, kg/m^3 (default Table 4-1's).
+    """
 
     name: str = "steel"
     youngs_modulus_pa: float = chevallier_properties("drill_collars")["youngs_modulus"]
@@ -77,6 +89,8 @@ class Segment:
     name : str, default ""
         Label, e.g. ``"drill collar"``
 
+    Notes
+    -----
     ``length_m`` must lie in [1e-3, 2e4] m (a length in millimetres is refused naming the slip) and
     ``n_elements`` in [1, :data:`MAX_ELEMENTS`].
     """
@@ -152,6 +166,19 @@ class RigidBody:
 
     ``mass_kg`` adds to the lateral and axial translation, ``transverse_inertia_kgm2``
     to the lateral rotation (slope) and ``polar_inertia_kgm2`` to the twist.
+
+    Parameters
+    ----------
+    depth_m : float
+        Depth of its node from the top, m.
+    mass_kg : float, default 0
+        Mass, kg (lateral and axial translation).
+    polar_inertia_kgm2 : float, default 0
+        Polar moment of inertia, kg m^2 (twist).
+    transverse_inertia_kgm2 : float, default 0
+        Transverse moment of inertia, kg m^2 (lateral rotation).
+    name : str, default ""
+        Label, e.g. ``"bit"``.
     """
 
     depth_m: float
@@ -174,6 +201,25 @@ class AssembledModel:
     ``K`` and ``M`` act on the free DOFs only; ``dof_labels[i]`` names free DOF i
     (node index and kind); ``bit_dof`` is the index of the DOF that the bit's
     impulses load (lateral displacement, axial displacement or twist of the last node).
+
+    Parameters
+    ----------
+    mode : str
+        The motion: "lateral", "torsional" or "axial".
+    K : numpy.ndarray
+        Stiffness matrix on the free DOFs.
+    M : numpy.ndarray
+        Mass matrix on the free DOFs.
+    dof_labels : tuple
+        Name of each free DOF (node index and kind).
+    bit_dof : int
+        Index of the free DOF the bit's impulses load.
+    node_depths_m : numpy.ndarray
+        Depth of each node from the top, m.
+    free_dofs : numpy.ndarray
+        Indices of the free DOFs among all DOFs.
+    n_full_dofs : int
+        Number of DOFs before the constraints.
     """
 
     mode: str
@@ -209,11 +255,13 @@ class Drillstring:
         lateral mode (M_i: mud inside the bore; C_m M_o: C_m times the mud the tube
         displaces); both 0 by default (section 4.4: no added mass). The density is refused above
         3500 kg/m^3 and warned below 50 kg/m^3 (a specific gravity or ppg given as kg/m^3)
-
-    The total number of elements is at most :data:`MAX_ELEMENTS`. Compression past the string's lateral
-    buckling load is refused (for every motion) before any eigen-solve.
     name : str, default ""
         Label
+
+    Notes
+    -----
+    The total number of elements is at most :data:`MAX_ELEMENTS`. Compression past the string's lateral
+    buckling load is refused (for every motion) before any eigen-solve.
     """
 
     segments: tuple
@@ -358,7 +406,13 @@ class Drillstring:
                 el.torsional_mass(le, mat.density_kgm3, seg.polar_moment_m4))
 
     def matrices(self, mode: str) -> AssembledModel:
-        """Assemble and constrain K and M for ``mode`` (see the module docstring)."""
+        """Assemble and constrain K and M for ``mode`` (see the module docstring).
+
+        Parameters
+        ----------
+        mode : {"lateral", "torsional", "axial"}
+            The motion to assemble.
+        """
         check_choice("mode", mode, MODES)
         cache = self._cache
         if ("asm", mode) not in cache:
@@ -415,7 +469,13 @@ class Drillstring:
 
     # ------------------------------------------------------------------ modal
     def modal(self, mode: str):
-        """The :class:`bitlab.fe.modal.ModalModel` of ``mode`` (cached)."""
+        """The :class:`bitlab.fe.modal.ModalModel` of ``mode`` (cached).
+
+        Parameters
+        ----------
+        mode : {"lateral", "torsional", "axial"}
+            The motion whose modal model is returned.
+        """
         from .modal import ModalModel
         asm = self.matrices(mode)
         if ("modal", mode) not in self._cache:
@@ -489,13 +549,25 @@ class Drillstring:
         return self.modal(motion).frequencies_hz.copy()
 
     def with_elements_per_element(self, factor: int) -> "Drillstring":
-        """Deprecated name of :meth:`refined` (kept for one release; warns)."""
+        """Deprecated name of :meth:`refined` (kept for one release; warns).
+
+        Parameters
+        ----------
+        factor : int
+            Elements per former element (>= 1).
+        """
         warnings.warn("Drillstring.with_elements_per_element() is deprecated; use Drillstring.refined()",
                       DeprecationWarning, stacklevel=2)
         return self.refined(factor)
 
     def refined(self, factor: int) -> "Drillstring":
-        """The same string with every segment's mesh refined ``factor`` (>= 1) times."""
+        """The same string with every segment's mesh refined ``factor`` (>= 1) times.
+
+        Parameters
+        ----------
+        factor : int
+            Elements per former element (>= 1).
+        """
         check_int("factor", factor, lo=1)
         if self.n_elements * factor > MAX_ELEMENTS:
             raise ValueError(f"factor = {factor} refines {self.n_elements} elements to {self.n_elements * factor}, "

@@ -32,6 +32,7 @@ def lateral_element_matrices(segment: Segment):
     Parameters
     ----------
     segment : bitlab.Segment
+        The segment.
 
     Returns
     -------
@@ -58,7 +59,13 @@ def matrix_text(matrix, labels=BEAM_DOF_LABELS) -> str:
 
 
 def lateral_element_text(segment: Segment) -> str:
-    """K (eq. 3-1) and M (eq. 3-2) of one element of ``segment`` as text, with their units."""
+    """K (eq. 3-1) and M (eq. 3-2) of one element of ``segment`` as text, with their units.
+
+    Parameters
+    ----------
+    segment : Segment
+        The segment whose element is written out.
+    """
     k, m = lateral_element_matrices(segment)
     return (f"K (eq. 3-1), N/m, N, N m:\n{matrix_text(k)}\n\n"
             f"M (eq. 3-2), kg, kg m, kg m^2:\n{matrix_text(m)}")
@@ -70,6 +77,7 @@ def rigid_body_checks(segment: Segment, element_mass_kg: float = 100.0) -> dict:
     Parameters
     ----------
     segment : bitlab.Segment
+        The segment.
     element_mass_kg : float
         Mass (kg) of the test element whose translational mass (eq. 3-2) a rigid translation must see.
 
@@ -99,6 +107,11 @@ def rod_element_text(segment: Segment) -> str:
 
     One line each: k11, k12 (N m/rad or N/m), m11, m12 (kg m^2 or kg) and whether the rigid motion
     [1, 1] meets zero force.
+
+    Parameters
+    ----------
+    segment : Segment
+        The segment whose elements are written out.
     """
     le, mat = segment.element_length_m, segment.material
     lines = []

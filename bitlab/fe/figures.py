@@ -37,6 +37,7 @@ def mode_shapes_figure(drillstring, n_modes: int = 4, motions=("lateral", "torsi
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     n_modes : int
         Modes per panel (frequencies in Hz in the legends).
     motions : tuple of str

@@ -24,15 +24,24 @@ class ModalModel:
 
     Attributes
     ----------
-    mode : ``"lateral"``, ``"axial"`` or ``"torsional"``
-    K, M : reduced stiffness and mass matrices (SI)
-    omega : natural circular frequencies (rad/s), ascending
-    shapes : mass-normalised mode shapes, one column per mode (``shapes.T @ M @ shapes = I``)
-    bit_dof : index of the DOF the bit impulses load
-    dof_labels : (node, kind) of every free DOF
-    node_depths_m : depth of every node (m)
-    free_dofs : indices of the free DOFs in the unconstrained numbering
-    n_full_dofs : DOF count before constraints
+    mode : str
+        ``"lateral"``, ``"axial"`` or ``"torsional"``
+    K, M : numpy.ndarray
+        Reduced stiffness and mass matrices (SI)
+    omega : numpy.ndarray
+        Natural circular frequencies (rad/s), ascending
+    shapes : numpy.ndarray
+        Mass-normalised mode shapes, one column per mode (``shapes.T @ M @ shapes = I``)
+    bit_dof : int
+        Index of the DOF the bit impulses load
+    dof_labels : tuple
+        (node, kind) of every free DOF
+    node_depths_m : numpy.ndarray
+        Depth of every node (m)
+    free_dofs : numpy.ndarray
+        Indices of the free DOFs in the unconstrained numbering
+    n_full_dofs : int
+        DOF count before constraints
     """
 
     mode: str
@@ -48,6 +57,19 @@ class ModalModel:
 
     @classmethod
     def from_assembled(cls, asm) -> "ModalModel":
+        """The modal model of an assembled, constrained model: the eigenpairs of K phi = omega^2 M phi.
+
+        Parameters
+        ----------
+        asm : bitlab.fe.drillstring.AssembledModel
+            K, M (free DOFs) and the labels of one motion (:meth:`bitlab.Drillstring.matrices`).
+
+        Returns
+        -------
+        ModalModel
+            Angular frequencies (rad/s) ascending and M-orthonormal shapes, signed so that the bit's entry
+            (or the largest) is positive; ``ValueError`` if an eigenvalue is not positive (buckled or free).
+        """
         w2, phi = scipy.linalg.eigh(asm.K, asm.M)
         if np.any(w2 <= 0):
             raise ValueError(
@@ -71,7 +93,13 @@ class ModalModel:
         return self.omega / (2.0 * np.pi)
 
     def participation(self, dof: int | None = None) -> np.ndarray:
-        """Modal amplitude of a unit load at ``dof`` (default: the bit): ``shapes[dof, :]`` (eq. 3-17)."""
+        """Modal amplitude of a unit load at ``dof`` (default: the bit): ``shapes[dof, :]`` (eq. 3-17).
+
+        Parameters
+        ----------
+        dof : int, optional
+            Index of the loaded degree of freedom among the free ones (default: the bit's).
+        """
         if dof is None and self.bit_dof is None:
             raise ValueError("dof = None (the bit) is constrained in this model; allowed: a free DOF index")
         d = self.bit_dof if dof is None else check_int("dof", dof, lo=0, hi=self.K.shape[0] - 1)
@@ -96,7 +124,13 @@ class ModalModel:
         return full[component::per]
 
     def truncated(self, n_modes: int) -> "ModalModel":
-        """The same model keeping only the lowest ``n_modes`` modes."""
+        """The same model keeping only the lowest ``n_modes`` modes.
+
+        Parameters
+        ----------
+        n_modes : int
+            Number of modes kept, in [1, the model's mode count].
+        """
         n = check_int("n_modes", n_modes, lo=1, hi=self.n_modes)
         return ModalModel(self.mode, self.K, self.M, self.omega[:n], self.shapes[:, :n], self.bit_dof,
                           self.dof_labels, self.node_depths_m, self.free_dofs, self.n_full_dofs)

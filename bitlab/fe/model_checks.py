@@ -15,7 +15,13 @@ __all__ = ["bit_participation", "mode_shape_text", "model_summary", "stabiliser_
 
 
 def model_summary(drillstring) -> str:
-    """One line: name, length (m), elements, stabiliser depths (m) and the lateral/axial/torsional mode counts."""
+    """One line: name, length (m), elements, stabiliser depths (m) and the lateral/axial/torsional mode counts.
+
+    Parameters
+    ----------
+    drillstring : Drillstring
+        The model to describe.
+    """
     s = drillstring
     return (f"{s.name}: length {s.length_m:.2f} m, {s.n_elements} elements, stabilisers at {s.stabiliser_depths_m} m, "
             f"{len(s.natural_frequencies('lateral'))} lateral / {len(s.natural_frequencies('axial'))} axial / "
@@ -29,6 +35,7 @@ def stabiliser_displacements(drillstring, n_modes: int = 4) -> list:
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     n_modes : int
         Modes checked.
     """
@@ -44,6 +51,7 @@ def bit_participation(drillstring, n_modes: int = 5, motions=("lateral", "torsio
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     n_modes : int
         Modes per motion.
     motions : tuple of str
@@ -61,6 +69,7 @@ def mode_shape_text(drillstring, n_stabiliser_modes: int = 4, n_bit_modes: int =
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     n_stabiliser_modes, n_bit_modes : int
         Modes of each check.
     """

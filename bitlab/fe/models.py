@@ -32,6 +32,11 @@ def thesis_drillstring(n_elements: int = 16) -> Drillstring:
     axial force of 10 kN, clamped top, pinned stabilisers at 16.8 m and 31.2 m,
     free bit end, no added mass. ``n_elements`` (a multiple of 16, so the
     stabilisers stay on nodes) refines the mesh for convergence studies.
+
+    Parameters
+    ----------
+    n_elements : int, default 16
+        Number of drill-collar elements the 38.4 m string is divided into, a multiple of 16.
     """
     check_int("n_elements", n_elements, lo=16)
     if n_elements % 16:
@@ -56,6 +61,11 @@ def chevallier_bha(element_length_m: float = 0.48) -> Drillstring:
     ``element_length_m=2.4`` gives the literal reading of Table 4-1 (192 m; the
     stabilisers then fall on nodes 7 and 13), kept to show it cannot be the model
     behind Table 6-1 (notebook 04).
+
+    Parameters
+    ----------
+    element_length_m : float, default 0.48
+        Length of each of the 80 elements, m (2.4: the literal 192 m reading of Table 4-1).
     """
     le = check_positive("element_length_m", element_length_m)
     n_pipe, n_collar = int(_PIPE["number_of_elements"]), int(_COLLAR["number_of_elements"])

@@ -61,7 +61,9 @@ class CompositeObjective(GapConstrainedRows):
     drillstring : :class:`bitlab.Drillstring`
         The string (old keyword ``string=`` warns).
     n_inserts : int
+        Inserts in the row.
     terms : sequence of :class:`Term`
+        The weighted terms of the objective.
     perturbations : array (S, N) or None
         Added to the row's angles (degrees; column 0 must be zero); None means none.
     min_gap_deg, cone_to_bit_ratio : float
@@ -92,7 +94,13 @@ class CompositeObjective(GapConstrainedRows):
         return a, (a[:, None, :] + self.delta[None, :, :]).reshape(B * self.delta.shape[0], N)
 
     def value_and_gradient(self, angles):
-        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), per degree."""
+        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), per degree.
+
+        Parameters
+        ----------
+        angles : numpy.ndarray
+            Rows of insert angles, degrees, shape (B, N) or (N,).
+        """
         a, rows = self._perturbed(angles)
         B, N = a.shape
         S = self.delta.shape[0]
@@ -126,6 +134,31 @@ class CompositeOptimum(Record):
     ``objective`` and ``even_objective`` are dimensionless (the even row scores sum of weights without
     perturbations); ``reduction_pct`` = 100 (1 - objective / even_objective); ``terms`` are :class:`Term`
     records; ``history`` holds (evaluations, best objective so far) pairs and is not written by ``to_dict``.
+
+    Parameters
+    ----------
+    angles_deg : numpy.ndarray
+        The optimum row, degrees.
+    objective : float
+        Its composite objective (-).
+    even_objective : float
+        The even row's (-).
+    reduction_pct : float
+        100 (1 - objective / even_objective), %.
+    terms : tuple of Term
+        The weighted terms of the objective.
+    n_inserts : int
+        Inserts in the row.
+    seed : int
+        Optimiser seed.
+    min_gap_deg : float
+        Smallest gap, degrees.
+    cone_to_bit_ratio : float
+        Cone speed / bit speed.
+    evaluations : int
+        Objective evaluations.
+    history : list
+        (evaluations, best objective so far) pairs (not written by ``to_dict``).
     """
 
     angles_deg: np.ndarray

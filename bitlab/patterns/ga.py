@@ -29,7 +29,27 @@ __all__ = ["GaOptions", "rank_expectation", "run_ga", "stochastic_uniform"]
 
 @dataclass(frozen=True)
 class GaOptions:
-    """MATLAB ga settings of the thesis (Table 5-1 and gaoptimset defaults of its era)."""
+    """MATLAB ga settings of the thesis (Table 5-1 and gaoptimset defaults of its era).
+
+    Parameters
+    ----------
+    population_size : int, default 20
+        Individuals per generation.
+    elite_count : int, default 2
+        Best individuals kept unchanged.
+    crossover_fraction : float, default 0.8
+        Fraction of the next generation made by crossover.
+    generations : int, default 100
+        Most generations.
+    stall_generations : int, default 50
+        Generations without improvement before stopping.
+    tol_fun : float, default 1e-6
+        Improvement that counts as one.
+    init_range_width : float, default 1
+        Width of the initial population's range (PopInitRange [0; 1]; sets the largest adaptive mutation step).
+    seed_with_even_row : bool, default True
+        Put the even row in the first population.
+    """
 
     population_size: int = 20
     elite_count: int = 2

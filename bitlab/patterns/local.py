@@ -15,7 +15,13 @@ __all__ = ["distinct_best", "fd_gradient", "gap_constraint_matrix", "polish_from
 
 
 def gap_constraint_matrix(n: int):
-    """A x >= b for x = angles of inserts 2..N: x1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g."""
+    """A x >= b for x = angles of inserts 2..N: x1 >= g, x_{k+1} - x_k >= g, 360 - x_{N-1} >= g.
+
+    Parameters
+    ----------
+    n : int
+        Number of inserts N of the row (>= 2).
+    """
     m = n - 1
     A = np.zeros((n, m))
     A[0, 0] = 1.0

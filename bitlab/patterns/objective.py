@@ -30,7 +30,13 @@ __all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repai
 
 def check_rpms(rpm):
     """One speed or a non-empty list of speeds (rpm), each in (0, MAX_RPM]; returns a tuple of floats
-    (:func:`bitlab.vibration.excitation.check_rpms`)."""
+    (:func:`bitlab.vibration.excitation.check_rpms`).
+
+    Parameters
+    ----------
+    rpm : float or sequence of float
+        Bit speed or speeds, rpm.
+    """
     return check_speeds(rpm)
 
 
@@ -56,13 +62,25 @@ class GapConstrainedRows:
         self.evaluations = 0
 
     def angles_from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Feasible rows (B, N) from points of the unit cube (B, N-1) (sorted-uniform map)."""
+        """Feasible rows (B, N) from points of the unit cube (B, N-1) (sorted-uniform map).
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Points of the unit cube, shape (B, N-1).
+        """
         u = np.sort(np.clip(np.atleast_2d(u), 0.0, 1.0), axis=1)
         k = np.arange(1, self.n)
         return np.concatenate([np.zeros((u.shape[0], 1)), k * self.gap + self.slack * u], axis=1)
 
     def unit_from_angles(self, angles: np.ndarray) -> np.ndarray:
-        """Points of the unit cube (B, N-1) of feasible rows (B, N), degrees: the inverse of :meth:`angles_from_unit`."""
+        """Points of the unit cube (B, N-1) of feasible rows (B, N), degrees: the inverse of :meth:`angles_from_unit`.
+
+        Parameters
+        ----------
+        angles : numpy.ndarray
+            Feasible rows, degrees, shape (B, N).
+        """
         a = np.atleast_2d(angles)[:, 1:]
         k = np.arange(1, self.n)
         return (a - k * self.gap) / self.slack if self.slack > 0 else np.zeros_like(a)
@@ -94,7 +112,13 @@ class GapConstrainedRows:
         return ok_range & np.all(cyclic_gaps_deg(a) >= self.gap - tol, axis=1)
 
     def repair(self, angles: np.ndarray) -> np.ndarray:
-        """Nearest-in-spirit feasible row: map to the unit cube and back (clips slight violations)."""
+        """Nearest-in-spirit feasible row: map to the unit cube and back (clips slight violations).
+
+        Parameters
+        ----------
+        angles : numpy.ndarray
+            Rows, degrees, shape (B, N), feasible or slightly off.
+        """
         u = self.unit_from_angles(np.asarray(angles, dtype=float)[None, :])
         return self.angles_from_unit(u)[0]
 
@@ -179,7 +203,13 @@ class RowObjective(GapConstrainedRows):
         return total / len(self.rpms)
 
     def value_and_gradient(self, angles: np.ndarray):
-        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), J per degree."""
+        """Objective (B,) and its exact gradient w.r.t. every angle (B, N), J per degree.
+
+        Parameters
+        ----------
+        angles : numpy.ndarray
+            Rows of insert angles, degrees, shape (B, N) or (N,).
+        """
         a = np.atleast_2d(np.asarray(angles, dtype=float))
         self.evaluations += a.shape[0]
         total = np.zeros(a.shape[0])
@@ -209,6 +239,13 @@ class Tracker:
     ``callback(evaluations, best)``, if given, is called after every recorded evaluation (or batch) with
     the running count and the best objective so far; an exception it raises stops the search and
     propagates to the caller (cooperative cancel, used by :mod:`bitlab.explore`).
+
+    Parameters
+    ----------
+    obj : GapConstrainedRows
+        The objective.
+    callback : callable, optional
+        ``callback(evaluations, best)`` after every recorded evaluation; an exception it raises stops the search.
     """
 
     def __init__(self, obj: GapConstrainedRows, callback=None):

@@ -59,6 +59,29 @@ class GlobalBudget:
     sweeps per descent, SLSQP ``maxiter`` and ``ftol`` (relative to the even row's energy) for the
     polishes inside the descents (the winner gets a final polish to 1e-12), a descent from the best
     row's ``mirror`` image, then ``kicks`` restarts from the best row with ``kick_inserts`` inserts moved.
+
+    Parameters
+    ----------
+    screen : int, default 4096
+        Sobol points screened (a power of two).
+    chains : int, default 3
+        Descents.
+    step_deg : float, default 2
+        Relocation grid, degrees.
+    polish_per_sweep : int, default 3
+        SLSQP polishes per relocation sweep.
+    max_sweeps : int, default 40
+        Most sweeps per descent.
+    maxiter : int, default 60
+        SLSQP iterations of each polish inside the descents.
+    ftol : float, default 1e-9
+        SLSQP tolerance, relative to the even row's energy.
+    mirror : bool, default True
+        A descent from the best row's mirror image.
+    kicks : int, default 4
+        Restarts from the best row.
+    kick_inserts : int, default 2
+        Inserts moved at each restart.
     """
 
     screen: int = 4096
@@ -93,7 +116,13 @@ class SearchTracker:
     """Evaluates an objective in batches and records the best value against the evaluation count.
 
     ``history`` is a list of (evaluations, best objective so far) pairs, as in
-    :class:`bitlab.patterns.search.RowOptimum`.
+    :class:`bitlab.patterns.search.RowOptimum`; ``finals`` the final objective of every descent of
+    :func:`global_search` (J), the winner's replaced by the returned row's.
+
+    Parameters
+    ----------
+    obj : RowObjective
+        The objective, evaluated in batches.
     """
 
     def __init__(self, obj):
@@ -101,6 +130,7 @@ class SearchTracker:
         self.best = np.inf
         self.best_x = None
         self.history = []
+        self.finals = []
 
     def note(self, rows, values):
         """Record the batch ``rows`` with their objective ``values`` (keeps the best).
@@ -131,6 +161,11 @@ def canonical_row(angles_deg) -> np.ndarray:
 
     Among rotations whose preceding gaps tie within 1e-6 degree, the one whose gap sequence is
     lexicographically largest is taken, so every rotation of a row gives the same result.
+
+    Parameters
+    ----------
+    angles_deg : array_like
+        Insert angles of one row, degrees.
     """
     a = np.sort(np.mod(np.asarray(angles_deg, dtype=float), 360.0))
     gaps = cyclic_gaps_deg(a)                      # gaps[k]: from a[k] to a[k+1]
@@ -298,7 +333,8 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
 
     Returns
     -------
-    (row, value, track): the best row in canonical rotation (degrees), its objective (J) and the tracker
+    tuple
+        (row, value, track): the best row in canonical rotation (degrees), its objective (J) and the tracker.
     """
     seed = check_int("seed", seed, lo=0)
     if isinstance(budget, str):
@@ -324,15 +360,20 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
         mirror = np.mod(mirror - mirror[0], 360.0)
         y, fy, _ = descend(track, mirror, budget)
         results.append((fy, y))
-    fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))
+    first = len(track.finals)
+    track.finals.extend(r[0] for r in results)
+    winner = first + min(range(len(results)), key=lambda i: _key(results[i][0], results[i][1], scale))
+    fx, x = results[winner - first]
     rng = np.random.default_rng(seed)
     for _ in range(budget.kicks):
         y, fy, _ = descend(track, _kick(x, obj.gap, budget.kick_inserts, rng), budget)
+        track.finals.append(fy)
         if _key(fy, y, scale) < _key(fx, x, scale):
-            fx, x = fy, y
+            fx, x, winner = fy, y, len(track.finals) - 1
     y, fy = polish_row(track, x, 200, 1e-12)
     if _key(fy, y, scale) < _key(fx, x, scale):
         fx, x = fy, y
     row = canonical_row(x)
     value = float(obj(row[None, :], count=False)[0])
+    track.finals[winner] = value                   # the winning descent ends on the returned row
     return row, value, track

@@ -31,10 +31,25 @@ Methods (all seeded and deterministic):
     tie-break in a canonical rotation); budgets "quick", "normal" and "long". Slower (about 25-40 s a
     case) and better on the cases measured, but not yet seed-independent to 0.5 pp on all 24 chapter-6
     cases (issue 10), so it is not the default.
+
+Budgets: ``"quick"``, ``"normal"`` (``"vnd"`` also ``"long"``), or a time in seconds: an *anytime* search that
+repeats complete ``budget="quick"`` searches, restart ``k`` with the seed
+:func:`bitlab.patterns.restarts.restart_seed` ``(seed, k)`` (restart 0 is the ``budget="quick"`` search of
+``seed`` itself), while the time spent plus one mean restart fits, at least one, and returns the best row of
+all. It is seeded and deterministic in everything but how many restarts fit in the time; it is never worse
+than ``budget="quick"`` with the same seed (the same row when no later restart is strictly lower).
+
+Every result carries its search record: evaluations, wall time, the budget, the restarts and the spread of
+their final objectives (:attr:`RowOptimum.restarts`; the restarts are the polish starts of ``"best"`` and
+``"polish"``, the descents of ``"vnd"``, the one run of ``"ga"`` and ``"de"``, or the quick searches of a
+time budget). ``workers=2`` runs the independent restarts (polish starts, quick searches) in two processes,
+with the serial run's result to the last bit (:mod:`bitlab.patterns.restarts`).
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 import scipy.optimize
@@ -51,8 +66,9 @@ from .local import distinct_best, polish_from
 from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, Tracker, check_rpms
 from .relocation import SearchTracker, global_search
+from .restarts import anytime, check_budget, check_workers, run_restarts, spread_pct
 
-__all__ = ["METHODS", "RowOptimum", "optimise_row", "run_de", "vars_of"]
+__all__ = ["METHODS", "RowOptimum", "SEARCH_RECORD", "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
 
@@ -91,6 +107,20 @@ class RowOptimum(Record):
         The excitation (:class:`bitlab.Excitation`) and the reduced evaluation's tolerance.
     robust : dict or None
         The scatter whose expected energy was minimised (fields of :class:`bitlab.vibration.robust.Scatter`).
+    budget : str, float or None
+        The search's budget: a name, or seconds of an anytime search (None: not recorded).
+    wall_time_s : float or None
+        Wall time of the search, s (varies from run to run: not compared by ``==``, not in the repr).
+    restarts : int or None
+        Independent restarts whose final objectives give the spread (see :mod:`bitlab.patterns.search`).
+    restart_best_pct, restart_median_pct, restart_worst_pct : float or None
+        Best, median and worst of the restarts' final reductions against the even row, %; the best is
+        :attr:`reduction_pct` (the row returned is the best restart's).
+    restart_energies_j : tuple
+        Each restart's final objective, J, in restart order; not written by :meth:`to_dict`.
+
+    The search-record fields are None in records stored before they existed, and are then left out by
+    :meth:`to_dict` (the schema of the stored records is kept).
     """
 
     mode: str
@@ -113,6 +143,13 @@ class RowOptimum(Record):
     pulse_shape: str = "half-sine"
     impulse: object = 1.0
     robust: object = None
+    budget: object = None
+    wall_time_s: float = field(default=None, repr=False, compare=False)
+    restarts: int = None
+    restart_best_pct: float = None
+    restart_median_pct: float = None
+    restart_worst_pct: float = None
+    restart_energies_j: tuple = field(default=(), repr=False, compare=False, metadata={"record": False})
 
     @property
     def motion(self) -> str:
@@ -162,11 +199,42 @@ class RowOptimum(Record):
         for key in ("pulse_s", "impulse"):
             if isinstance(out.get(key), tuple):
                 out[key] = list(out[key])
+        for key in SEARCH_RECORD:
+            if out.get(key) is None:
+                out.pop(key, None)
         return out
+
+    def search_lines(self) -> list:
+        """The search record in words (what ``bitlab optimise`` prints after the result).
+
+        Returns
+        -------
+        list of str
+            ``"search: budget ..., N evaluations, T s"`` and ``"restarts: K, final reductions a-b % (median m %)"``
+            (only what the record holds).
+        """
+        budget = "" if self.budget is None else (f"budget {self.budget:g} s, " if isinstance(self.budget, float)
+                                                  else f"budget {self.budget}, ")
+        wall = "" if self.wall_time_s is None else f", {self.wall_time_s:.2f} s"
+        lines = [f"search: {budget}{self.evaluations} evaluations{wall}"]
+        if self.restarts is not None:
+            lines.append(f"restarts: {self.restarts}, final reductions {self.restart_worst_pct:.1f}-"
+                         f"{self.restart_best_pct:.1f} % (median {self.restart_median_pct:.1f} %)")
+        return lines
+
+
+#: The fields of a :class:`RowOptimum`'s search record that older stored records lack (None there).
+SEARCH_RECORD = ("budget", "wall_time_s", "restarts", "restart_best_pct", "restart_median_pct", "restart_worst_pct")
 
 
 def vars_of(scatter: Scatter) -> dict:
-    """The fields of a :class:`Scatter` as a dict (the record's ``robust``)."""
+    """The fields of a :class:`Scatter` as a dict (the record's ``robust``).
+
+    Parameters
+    ----------
+    scatter : Scatter
+        The insert scatter of a robust optimisation.
+    """
     return {k: getattr(scatter, k) for k in ("duration", "impulse", "angle_deg", "samples", "seed")}
 
 
@@ -200,20 +268,30 @@ def run_de(track: Tracker, rng_seed: int, maxiter: int, popsize: int):
     return res
 
 
-def _search_polish(obj: RowObjective, track: Tracker, seed: int, quick: bool) -> None:
-    """Method "polish": SLSQP from the (slightly perturbed) even row and random feasible rows."""
+def _polish_start(track: Tracker, start, maxiter: int = 200) -> None:
+    """One restart of the polish: SLSQP from ``start`` (:func:`bitlab.patterns.local.polish_from`)."""
+    polish_from(track, start, maxiter=maxiter)
+
+
+def _search_polish(obj: RowObjective, track: Tracker, seed: int, quick: bool, workers: int = 1) -> list:
+    """Method "polish": SLSQP from the (slightly perturbed) even row and random feasible rows; the starts'
+    final objectives (J)."""
     n = obj.n
     rng = np.random.default_rng(seed)
     starts = np.concatenate([even_row(n)[None, :] + np.r_[0, rng.normal(0, 1e-3, n - 1)][None, :],
                              obj.random_feasible(rng, 4 if quick else 12)])
+    fixed = []
     for s in starts:
         s = np.sort(s)
         s[0] = 0.0
-        polish_from(track, obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
+        fixed.append(obj.repair(s) if not obj.feasible(s[None, :])[0] else s)
+    return [r.best for r in run_restarts(track, _polish_start, fixed, workers)]
 
 
-def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, progress: bool = False) -> None:
-    """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows."""
+def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, progress: bool = False,
+                 workers: int = 1) -> list:
+    """Method "best": GA (the thesis's own search), DE, then SLSQP from many distinct good and random rows;
+    the polish starts' final objectives (J)."""
     n = obj.n
     rng = np.random.default_rng(seed)
     ga_best = run_ga(track, seed, GaOptions(generations=40 if quick else 100))
@@ -227,13 +305,18 @@ def _search_best(obj: RowObjective, track: Tracker, seed: int, quick: bool, prog
     values = obj(pool, count=False)
     starts = [ga_best, even_start] + list(distinct_best(pool, values, n_starts // 2))
     starts += list(obj.random_feasible(rng, n_starts - len(starts)))
-    from ..progress import progress as bar
-    for s in bar(starts, desc="polish starts", unit="start", disable=not progress or None):
-        polish_from(track, s, maxiter=100 if quick else 200)
+    from ..progress import progress as progress_bar
+
+    def bar(it, total):
+        return progress_bar(it, total=total, desc="polish starts", unit="start", disable=not progress or None)
+    runs = run_restarts(track, partial(_polish_start, maxiter=100 if quick else 200), starts, workers, bar)
+    return [r.best for r in runs]
 
 
-def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budget: str, progress: bool) -> None:
-    """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row)."""
+def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budget: str, progress: bool,
+                workers: int = 1) -> list:
+    """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row);
+    returns the final objectives (J) of its restarts."""
     quick = budget == "quick"
     if obj.slack <= 1e-12:
         track(even_row(obj.n)[None, :])
@@ -242,22 +325,36 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
     elif method == "de":
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
-        _search_polish(obj, track, seed, quick)
+        return _search_polish(obj, track, seed, quick, workers)
     elif method == "vnd":
         row, value, found = global_search(obj, seed, budget, SearchTracker(obj))
         track.best, track.best_x, track.history = value, row, found.history
+        return list(found.finals) or [value]
     else:
-        _search_best(obj, track, seed, quick, progress)
+        return _search_best(obj, track, seed, quick, progress, workers)
+    return [track.best]
+
+
+def _quick_restart(track: Tracker, seed: int, method: str) -> None:
+    """One restart of an anytime search: the complete ``budget="quick"`` search of ``method`` with ``seed``."""
+    _run_method(track.obj, track, method, seed, "quick", False)
+
+
+def _search(obj: RowObjective, track: Tracker, method: str, seed: int, budget, progress: bool, workers: int):
+    """The search of ``budget`` (a name or seconds); returns the restarts' final objectives (J)."""
+    if isinstance(budget, str):
+        return _run_method(obj, track, method, seed, budget, progress, workers)
+    return [r.best for r in anytime(track, partial(_quick_restart, method=method), seed, budget, workers)]
 
 
 # ---------------------------------------------------------------------- public call
 @renamed_keywords(string="drillstring", mode="motion")
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget: str = "normal",
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget="normal",
                  callback=None, progress: bool = False, *, pulse_s=0.0,
                  tolerance=DEFAULT_TOLERANCE, excitation=None, impulse=1.0, pulse_shape="half-sine",
-                 part="total", robust=None) -> RowOptimum:
+                 part="total", robust=None, workers: int = 1) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -281,9 +378,12 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         Modal damping ratio in [1e-6, 0.999] or a damping model
     cone_to_bit_ratio : float, default 2
         Cone revolutions per bit revolution (default 2)
-    budget : str, default "normal"
+    budget : str or float, default "normal"
         ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests);
-        ``method="vnd"`` also takes ``"long"``
+        ``method="vnd"`` also takes ``"long"``; or a time in seconds (finite, > 0): an anytime search of
+        ``budget="quick"`` restarts with seeds fixed by ``seed`` until the time is spent (at least one
+        restart; it ends within ``budget`` plus one restart), never worse than ``budget="quick"``; seeded
+        and deterministic in everything but how many restarts fit in the time
     callback : callable, optional
         Optional ``callback(evaluations, best_energy_j)`` after every evaluation; an exception it
         raises stops the search (see :class:`bitlab.patterns.objective.Tracker`)
@@ -304,6 +404,15 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         ``"total"`` (the thesis's objective) or ``"vibration"`` (about the static deflection under the mean force)
     robust : Scatter, optional
         Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`)
+    workers : int, default 1
+        Processes for the independent restarts (the polish starts of "best" and "polish", the quick searches
+        of a time budget); the result is the serial run's to the last bit. With a ``callback`` the search
+        runs in this process.
+
+    Returns
+    -------
+    RowOptimum
+        The best row, with its search record (evaluations, wall time, restarts and their spread).
 
     Examples
     --------
@@ -313,23 +422,28 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     """
     check_choice("motion", motion, MOTIONS)
     check_choice("method", method, METHODS)
-    check_choice("budget", budget, ("normal", "quick", "long") if method == "vnd" else ("normal", "quick"))
+    budget = check_budget(budget, method)
+    workers = check_workers(workers)
     seed = check_seed("seed", seed)
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
                        pulse_s=pulse_s, tolerance=tolerance, excitation=excitation, impulse=impulse,
                        pulse_shape=pulse_shape, part=part, robust=robust)
     track = Tracker(obj, callback)
-    n = obj.n
-    _run_method(obj, track, method, seed, budget, progress)
-    best = track.best_x
-    value = track.best
+    t0 = time.perf_counter()
+    finals = _search(obj, track, method, seed, budget, progress, workers)
+    wall = time.perf_counter() - t0
+    best, value = track.best_x, track.best
     if not obj.feasible(best[None, :], tol=1e-7)[0]:  # pragma: no cover - guarded by construction
         raise RuntimeError("optimiser returned an infeasible row")
     validate_row(best, max(obj.gap - 1e-7, 0.0))
+    spread = spread_pct(finals, obj.even_value)
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
-                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.motion, n_inserts=n,
+                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.motion, n_inserts=obj.n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
                       history=track.history, pulse_s=obj.excitation.pulse_s, tolerance=obj.tolerance,
                       part=obj.excitation.part, pulse_shape=obj.excitation.pulse_shape.name,
-                      impulse=obj.excitation.impulse, robust=None if obj.robust is None else vars_of(obj.robust))
+                      impulse=obj.excitation.impulse, robust=None if obj.robust is None else vars_of(obj.robust),
+                      budget=budget, wall_time_s=wall, restarts=len(finals),
+                      restart_best_pct=reduction_pct(value, obj.even_value), restart_median_pct=spread[1],
+                      restart_worst_pct=spread[2], restart_energies_j=tuple(float(f) for f in finals))

@@ -115,6 +115,19 @@ class PressEquivalence(Record):
     ``press`` and ``field`` map each bearing to its :class:`bitlab.bearings.cone_loads.BearingLoads`;
     ``press_p_n`` and ``field_p_n`` to ISO 281's equivalent dynamic load P (eq. 8-9) at the bearing's
     contact angle.
+
+    Parameters
+    ----------
+    press_force_n : float
+        Press force on the cone, N.
+    press : dict
+        {bearing: :class:`bitlab.bearings.cone_loads.BearingLoads`} under the press.
+    field : dict
+        {bearing: :class:`bitlab.bearings.cone_loads.BearingLoads`} in the field.
+    press_p_n : dict
+        {bearing: ISO 281's equivalent dynamic load P (eq. 8-9), N} under the press.
+    field_p_n : dict
+        {bearing: P, N} in the field.
     """
 
     press_force_n: float

@@ -58,6 +58,19 @@ class Record:
 
     Acceleration recorded in another unit (``g``, ``mm/s^2``, ...) is converted to m/s^2 on
     reading; ``meta["unit_as_recorded"]`` keeps the file's unit.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time, s.
+    x : numpy.ndarray
+        Signal, in ``unit``.
+    name : str
+        Name of the signal.
+    unit : str
+        SI unit of ``x``.
+    meta : dict
+        Metadata of the file (``unit_as_recorded`` among them).
     """
 
     t: np.ndarray
@@ -240,6 +253,11 @@ def read_record(path) -> Record:
     and the row or field): a missing units entry, non-numeric, NaN or infinite samples,
     implausible magnitudes (acceleration above :data:`MAX_ACCELERATION_MS2`), time that does
     not increase, non-uniform sampling.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The record's CSV file.
     """
     path = _record_path(path)
     meta, df = _read_table(path)
@@ -455,7 +473,13 @@ def refusals(path, folder=None) -> dict:
 
 
 def rms(record: Record) -> float:
-    """RMS of the signal about its mean."""
+    """RMS of the signal about its mean.
+
+    Parameters
+    ----------
+    record : Record
+        A rig record.
+    """
     return float(np.sqrt(np.mean((record.x - record.x.mean()) ** 2)))
 
 

@@ -97,7 +97,13 @@ def press_summary(eq: PressEquivalence, wob_per_cone_lbf: float) -> str:
 def press_table(eq: PressEquivalence) -> pd.DataFrame:
     """Per bearing (columns "front", "back"): the press's and the field's radial and axial loads (lbf, rounded),
     P_press / P_field (ISO 281's equivalent load, eq. 8-9), the life ratio (P_field / P_press)^(10/3) and the
-    press factor matching the field (front 1.452 and back 1.178 at Table 8-1's maxima)."""
+    press factor matching the field (front 1.452 and back 1.178 at Table 8-1's maxima).
+
+    Parameters
+    ----------
+    eq : PressEquivalence
+        The press force and the field loads to compare (:func:`bitlab.rig.plan.press_equivalence`).
+    """
     rows = {}
     for k in _BEARINGS:
         rows[k] = {"press radial (lbf)": round(n_to_lbf(eq.press[k].radial_n)),

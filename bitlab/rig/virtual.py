@@ -101,7 +101,13 @@ def records_summary(files: dict, records: dict) -> str:
 
 def refusals_summary(path) -> str:
     """One line per broken copy of the record at ``path`` (:func:`bitlab.rig.records.refusals`): the case and
-    the ``ValueError`` message the file check gives."""
+    the ``ValueError`` message the file check gives.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A valid rig record, whose broken copies are made and checked.
+    """
     return "\n".join(f"{name:18s}: {message}" for name, message in refusals(path).items())
 
 

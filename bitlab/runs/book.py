@@ -29,6 +29,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 from .. import paths
+from ..plotting import stored_alt_text
 from .links import link_notebook_mentions, notebook_files, number_to_file, site_links
 
 __all__ = ["BOOK_SOURCES", "REMOVE_INPUT_TAGS", "front_door_lede", "MATHJAX_DIR", "MATHJAX_URL", "reading_order", "notebook_title", "figure_index",
@@ -64,7 +65,13 @@ def _read(path: Path) -> dict:
 
 
 def notebook_title(nb: dict) -> str:
-    """The first level-1 heading of a notebook (without the ``#``)."""
+    """The first level-1 heading of a notebook (without the ``#``).
+
+    Parameters
+    ----------
+    nb : dict
+        A notebook as read by :func:`nbformat.read` (or its JSON).
+    """
     for cell in nb["cells"]:
         if cell["cell_type"] == "markdown":
             for line in "".join(cell["source"]).splitlines():
@@ -128,7 +135,9 @@ def _captions(nb: dict):
             fig_cell = i - 1
             while fig_cell >= 0 and cells[fig_cell]["cell_type"] != "code":
                 fig_cell -= 1
-            yield {"figure": m.group("number"), "file": f.group("name") if f else None, "thesis": t or "—", "alt": a.group("alt").strip() if a else None,
+            stored = stored_alt_text(f.group("name")) if f else None       # generated from the figure's data
+            yield {"figure": m.group("number"), "file": f.group("name") if f else None, "thesis": t or "—",
+                   "alt": stored or (a.group("alt").strip() if a else None),
                    "caption_cell": i, "figure_cell": fig_cell}
 
 
@@ -147,7 +156,8 @@ def figures_readme() -> str:
              "Written by the notebooks through `bitlab.plotting.save_figure`: each as SVG and as a 300-dpi PNG,",
              "deterministically (no dates or versions inside). Generated from the caption cells by",
              "`python -m bitlab.runs.book figures`; do not edit by hand. *cell* is the 0-based index of the code cell",
-             "that draws the figure.", "",
+             "that draws the figure. The alt text is the one stored in the figure's files, generated from the data",
+             "the figure draws (`bitlab.plotting.figure_alt_text`), else the caption's.", "",
              "| figure | file | notebook | cell | thesis figure | alt text |", "|---|---|---|---|---|---|"]
     for f in figure_index():
         name = f["file"] or "?"
@@ -215,6 +225,11 @@ def copy_mathjax(out_dir) -> int:
     """Copy the MathJax files the pages need into ``out_dir / MATHJAX_DIR``; return their size in bytes.
 
     Files already there with the same size and modification time are not copied again.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        The site's folder.
     """
     src, dst = mathjax_source(), Path(out_dir) / MATHJAX_DIR
     total = 0
@@ -421,6 +436,11 @@ def check_site(out_dir) -> list:
 
     Returns a list of strings (empty when the site is sound). External links (``<a href="http...">``,
     ``mailto``) and ``data:`` URIs are not followed.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        The built site's folder.
     """
     out = Path(out_dir)
     problems = []
@@ -450,7 +470,13 @@ def check_site(out_dir) -> list:
 
 
 def main(argv=None) -> int:
-    """``python -m bitlab.runs.book build [--out DIR]`` (exit 1 on a broken link) or ``... figures``."""
+    """``python -m bitlab.runs.book build [--out DIR]`` (exit 1 on a broken link) or ``... figures``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+    """
     parser = argparse.ArgumentParser(prog="python -m bitlab.runs.book", description="build the compendium's web site")
     sub = parser.add_subparsers(dest="command", required=True)
     b = sub.add_parser("build", help="build the site (default build/html) and check its links")

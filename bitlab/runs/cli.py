@@ -110,11 +110,18 @@ def cmd_sweep(args, parser) -> int:
 #: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
 OPTIMISE_FLAGS = {"mode": "--mode", "n_inserts": "--inserts", "rpm": "--rpm", "method": "--method", "seed": "--seed",
                   "min_gap_deg": "--min-gap", "damping_ratio": "--damping", "cone_to_bit_ratio": "--cone-ratio",
-                  "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part", "pulse_shape": "--pulse-shape"}
+                  "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part", "pulse_shape": "--pulse-shape",
+                  "workers": "--workers"}
 
 
 def in_flags(message: str) -> str:
-    """``"n_inserts = 50 ..."`` -> ``"--inserts = 50 ..."``: library keywords followed by an operator."""
+    """``"n_inserts = 50 ..."`` -> ``"--inserts = 50 ..."``: library keywords followed by an operator.
+
+    Parameters
+    ----------
+    message : str
+        An error message of bitlab that names library keywords.
+    """
     return re.sub(r"\b(" + "|".join(OPTIMISE_FLAGS) + r")\b(?= [=*<>])", lambda m: OPTIMISE_FLAGS[m.group(1)], message)
 
 
@@ -129,6 +136,7 @@ def refined_thesis_drillstring(elements=None):
     Returns
     -------
     Drillstring
+        The thesis's model, re-meshed.
     """
     from ..checks import check_int
     from ..fe.models import thesis_drillstring
@@ -139,6 +147,14 @@ def refined_thesis_drillstring(elements=None):
         return thesis_drillstring(n)
     except ValueError as err:
         raise ValueError(str(err).replace("n_elements", "--elements")) from None
+
+
+def _budget_arg(text: str):
+    """``--budget``: a number (seconds of an anytime search), else the name itself (checked by the library)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 def _pulse_s_arg(text: str):
@@ -210,7 +226,8 @@ def cmd_optimise(args, parser) -> int:
     except ValueError as err:
         parser.error(in_flags(str(err)))
     try:
-        res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, **kwargs)
+        res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, workers=args.workers,
+                           **kwargs)
     except ValueError as err:
         parser.error(in_flags(str(err)))
     cross = res.cross_speed(string, speeds)
@@ -224,6 +241,8 @@ def cmd_optimise(args, parser) -> int:
         print(line)
     print(f"reduction against the even row: {res.reduction_pct:.2f} %  ({res.even_energy_j:.5g} J -> {res.energy_j:.5g} J)")
     print("angles (deg): " + " ".join(f"{a:.2f}" for a in res.angles_deg))
+    for line in res.search_lines():
+        print(line)
     print("change in RMS energy against the even row at other speeds:")
     for k, v in cross.items():
         print(f"  {k:7.1f} rpm  {v:+8.1f} %")
@@ -242,6 +261,13 @@ class BitlabParser(argparse.ArgumentParser):
     Plain argparse reports a missing required option before an unknown one, so ``--speed 90`` reads as "the
     following arguments are required: --rpm"; this parser checks the spelling of every ``--flag`` of a
     subcommand before parsing it.
+
+    Parameters
+    ----------
+    prog, usage, description, epilog, parents, formatter_class, prefix_chars, fromfile_prefix_chars
+        As for :class:`argparse.ArgumentParser`.
+    argument_default, conflict_handler, add_help, allow_abbrev, exit_on_error
+        As for :class:`argparse.ArgumentParser`.
     """
 
     def parse_known_args(self, args=None, namespace=None):
@@ -336,8 +362,14 @@ def _add_optimise(sub) -> None:
     op.add_argument("--elements", type=int, default=None,
                     help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
-    op.add_argument("--budget", default="normal", choices=["normal", "quick"],
-                    help="search effort: normal (default) or quick (a few seconds, for trying things out)")
+    op.add_argument("--budget", default="normal", type=_budget_arg, metavar="NAME|SECONDS",
+                    help="search effort: normal (default), quick (a few seconds, for trying things out), long "
+                         "(--method vnd only), or a time in seconds, e.g. 20: quick searches restarted with "
+                         "fixed seeds until the time is spent, the best kept (at least one; the same seed gives "
+                         "the same row except for how many restarts fit in the time)")
+    op.add_argument("--workers", type=int, default=1,
+                    help="processes for the search's independent restarts (the polish starts; the quick searches "
+                         "of a budget in seconds), an integer in [1, 64] (default 1); the row is the same as with 1")
     op.add_argument("--pulse-s", type=_pulse_s_arg, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
                     help="contact duration of each insert's pulse (s, >= 0, at most one cone revolution at every "
                          "speed); 0 = the thesis's point impulse (default); arc = the contact arc's duration at "
@@ -355,7 +387,13 @@ def _add_optimise(sub) -> None:
 
 
 def main(argv=None) -> int:
-    """Run the ``bitlab`` command with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    """Run the ``bitlab`` command with ``argv`` (default ``sys.argv[1:]``); returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     return args.func(args, args.parser)

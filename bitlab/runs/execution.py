@@ -188,7 +188,13 @@ def strip_file(path, root=None, previous: str | None = None) -> bool:
 
 
 def pinned_environment(progress: bool = False) -> dict:
-    """Environment variables every notebook kernel runs with (one BLAS thread, progress bars off)."""
+    """Environment variables every notebook kernel runs with (one BLAS thread, progress bars off).
+
+    Parameters
+    ----------
+    progress : bool, default False
+        Whether the kernels show progress bars (``BITLAB_PROGRESS``).
+    """
     env = {v: os.environ.get(v, "1") for v in BLAS_THREAD_VARIABLES}
     env["BITLAB_PROGRESS"] = "1" if progress else "0"
     return env
@@ -209,6 +215,7 @@ def kernel_manager(kernel_name: str = "python3", ipc_dir=None):
     Returns
     -------
     jupyter_client.manager.KernelManager
+        A manager of the kernel ``kernel_name``, not started yet.
     """
     from jupyter_client.manager import KernelManager
 

@@ -178,7 +178,13 @@ class ProcessExecutor:
             pass                        # the worker is already dead: poll() reports it
 
     def poll(self, timeout: float) -> list:
-        """Wait up to ``timeout`` s; return ``(key, ok, value)`` of every run that ended."""
+        """Wait up to ``timeout`` s; return ``(key, ok, value)`` of every run that ended.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+        """
         busy = [w for w in self._workers if w.key is not None]
         if not busy:
             return []
@@ -228,7 +234,13 @@ class ProcessExecutor:
 
 
 class InlineExecutor:
-    """Runs ``fn(arg)`` in the calling process, one run per :meth:`poll` (no isolation)."""
+    """Runs ``fn(arg)`` in the calling process, one run per :meth:`poll` (no isolation).
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(arg)``, run for each submitted argument.
+    """
 
     def __init__(self, fn):
         self._fn = fn
@@ -258,7 +270,13 @@ class InlineExecutor:
         self._job = (key, arg)
 
     def poll(self, timeout: float) -> list:
-        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds."""
+        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s (an inline run ends before the call returns).
+        """
         if self._job is None:
             return []
         (key, arg), self._job = self._job, None
@@ -280,6 +298,17 @@ class InlineExecutor:
 
 class DaskExecutor:
     """Runs on dask.distributed: ``"local"`` (a LocalCluster of ``workers`` processes) or an address.
+
+    Parameters
+    ----------
+    scheduler : str
+        ``"local"`` or a scheduler's address.
+    workers : int
+        Worker processes of a local cluster.
+    fn : callable
+        ``fn(arg)``, run for each submitted argument.
+    timeout_s : float, optional
+        Longest wait for the scheduler, s (default :data:`SCHEDULER_TIMEOUT_S`).
 
     Raises
     ------
@@ -333,7 +362,13 @@ class DaskExecutor:
         self._futures[self.client.submit(self._fn, arg, pure=False)] = key
 
     def poll(self, timeout: float) -> list:
-        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds."""
+        """Finished runs as (key, ok, value) tuples, waiting up to ``timeout`` seconds.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+        """
         from dask.distributed import wait
 
         if not self._futures:

@@ -56,7 +56,13 @@ SITE_PAGES = {"../README.md": "readme.html", "../book/references.md": "reference
 
 
 def site_links(text: str) -> str:
-    """Links written for the repository (notebooks, ``../figures/``, README, book pages) rewritten for the site."""
+    """Links written for the repository (notebooks, ``../figures/``, README, book pages) rewritten for the site.
+
+    Parameters
+    ----------
+    text : str
+        Markdown or HTML of a notebook cell, as written for the repository.
+    """
     text = re.sub(r"(\(|href=\")((?:\.\./notebooks/|\./)?)(\d\d[a-z]?-[A-Za-z0-9_\-]+)\.ipynb(#[^)\"]*)?",
                   lambda m: f"{m.group(1)}{m.group(3)}.html{m.group(4) or ''}", text)
     text = text.replace("](../figures/", "](figures/").replace('"../figures/', '"figures/')

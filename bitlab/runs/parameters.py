@@ -18,6 +18,7 @@ import numpy as np
 from ..checks import check_choice, check_int, check_real, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..patterns.objective import check_rpms
+from ..patterns.restarts import check_budget
 from ..patterns.search import METHODS
 from ..vibration.contact import contact_duration_s
 from ..vibration.damping import check_damping_ratio
@@ -54,7 +55,8 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
         Cone revolutions per bit revolution (in (0, 10]).
     damping_ratio : float
         Modal damping ratio (in (0, 1); section 5.5).
-    budget : {"normal", "quick"}
+    budget : {"normal", "quick"} or float
+        A named budget (``method="vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
     pulse_s : float or "arc"
         Contact duration of each insert's pulse (s, >= 0; 0 = the thesis's point impulse), at most one
         cone revolution at every speed; or ``"arc"``: the contact arc's duration at each speed
@@ -78,7 +80,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
          "min_gap_deg": check_real("min_gap_deg", min_gap_deg, lo=0.0, hi=180.0),
          "cone_to_bit_ratio": check_cone_to_bit_ratio(cone_to_bit_ratio),
          "damping_ratio": check_damping_ratio("damping_ratio", damping_ratio),
-         "budget": check_choice("budget", budget, ("normal", "quick")),
+         "budget": check_budget(budget, method),
          "pulse_s": _check_run_pulse_s(pulse_s),
          "part": check_choice("part", part, ENERGY_PARTS),
          "pulse_shape": check_choice("pulse_shape", pulse_shape, tuple(PULSE_SHAPES))}
@@ -135,6 +137,11 @@ def slug(params: dict) -> str:
     Floats are written as short as they round-trip (``150``, ``0.0100001``), so different values
     give different labels; a label that needed other characters replaced by ``_``, or is longer than
     :data:`MAX_NAME` characters, is cut and ends in the first 12 hex digits of the SHA-256 of the label.
+
+    Parameters
+    ----------
+    params : dict
+        Parameter names and values.
     """
     text = "_".join(f"{k}={_text(v)}" for k, v in params.items())
     safe = re.sub(r"[^A-Za-z0-9=._-]+", "_", text)
@@ -175,6 +182,11 @@ def declared_and_injected(history) -> tuple:
     papermill puts the cell it injects (first line exactly ``# Parameters``) right after the cell
     tagged ``parameters``, so the latest injected cell and the cell before it are read. Both are
     None when no parameters were injected.
+
+    Parameters
+    ----------
+    history : list of str
+        The kernel's input history, oldest cell first.
     """
     cells = [c for c in (history or []) if isinstance(c, str)]
     for j in range(len(cells) - 1, 0, -1):

@@ -68,6 +68,7 @@ def optimisation_record(params: dict, optimum: RowOptimum, cross: dict) -> Optim
     Returns
     -------
     OptimisationRecord
+        Parameters, result, cross-speed change and provenance, ready for JSON.
     """
     missing = [k for k in SLUG_KEYS if k not in params]
     if missing:

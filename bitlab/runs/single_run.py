@@ -44,7 +44,13 @@ _THESIS_SETTINGS = {"min_gap_deg": DEFAULT_MIN_GAP_DEG, "cone_to_bit_ratio": DEF
 
 def thesis_case(params: dict):
     """The :class:`bitlab.thesis.chapter6.Case` with these mode, inserts and speeds under the thesis's settings
-    (9 degree gap, ratio 2, 1 % damping), or None."""
+    (9 degree gap, ratio 2, 1 % damping), or None.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters: ``mode``, ``n_inserts`` and ``rpm`` are matched against the chapter-6 cases.
+    """
     if any(abs(float(params[k]) - v) > 1e-12 for k, v in _THESIS_SETTINGS.items()):
         return None
     speeds = tuple(float(r) for r in params["rpm"])
@@ -61,7 +67,13 @@ def _fmt(v):
 
 
 def case_table(params: dict) -> pd.DataFrame:
-    """Parameter, this run's value, the default, and whether it differs; then the thesis's case, if any."""
+    """Parameter, this run's value, the default, and whether it differs; then the thesis's case, if any.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters (notebook 05a's ``parameters`` cell, as papermill set them).
+    """
     rows = [{"parameter": k, "this run": _fmt(v), "default": _fmt(DEFAULTS[k]),
              "differs from default": "yes" if v != DEFAULTS[k] else ""} for k, v in params.items()]
     case = thesis_case(params)
@@ -77,7 +89,13 @@ def case_table(params: dict) -> pd.DataFrame:
 def result_name(params: dict) -> str:
     """The run's file name: :func:`bitlab.runs.parameters.optimisation_result_name` (mode, inserts, speeds,
     method and seed, then every other parameter that differs from its default), the same as notebook 05's
-    and a sweep's, so two runs never share a file."""
+    and a sweep's, so two runs never share a file.
+
+    Parameters
+    ----------
+    params : dict
+        The run's parameters.
+    """
     return optimisation_result_name(params)
 
 
@@ -109,6 +127,7 @@ def optimise(drillstring, params: dict, **kwargs):
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     params : dict
         :func:`bitlab.runs.parameters.optimisation_parameters` (mode, n_inserts, rpm, method, seed,
         min_gap_deg, damping_ratio, cone_to_bit_ratio, budget, pulse_s, part, pulse_shape).
@@ -118,6 +137,7 @@ def optimise(drillstring, params: dict, **kwargs):
     Returns
     -------
     bitlab.RowOptimum
+        The optimum row and its energies.
     """
     return optimise_row(drillstring, params["mode"], params["n_inserts"], params["rpm"], method=params["method"],
                         seed=params["seed"], min_gap_deg=params["min_gap_deg"], damping_ratio=params["damping_ratio"],
@@ -135,6 +155,7 @@ def optimum_text(params: dict, optimum) -> str:
     params : dict
         The run's parameters.
     optimum : bitlab.RowOptimum
+        The optimisation result.
     """
     return "\n".join([
         f"{params['mode']}, {params['n_inserts']} inserts at {params['rpm']} rpm, method {params['method']!r}, "
@@ -154,6 +175,7 @@ def optimum_table(params: dict, optimum) -> pd.DataFrame:
     params : dict
         The run's parameters.
     optimum : bitlab.RowOptimum
+        The optimisation result.
 
     Returns
     -------
@@ -183,9 +205,11 @@ def cross_speed_change(drillstring, params: dict, optimum) -> dict:
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     params : dict
         The run's parameters.
     optimum : bitlab.RowOptimum
+        The optimisation result.
     """
     return optimum.cross_speed(drillstring, sorted(set(CROSS_SPEEDS) | set(params["rpm"])))
 
@@ -216,9 +240,11 @@ def run_figure(drillstring, params: dict, optimum, labels=("even row", "bitlab o
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     params : dict
         The run's parameters.
     optimum : bitlab.RowOptimum
+        The optimisation result.
     labels : tuple of str
         Legend labels of the even row and the optimum.
     """

@@ -42,7 +42,13 @@ class FolderLocked(ValueError):
 
 
 def sha256_file(path) -> str:
-    """Hex SHA-256 of the file at ``path``."""
+    """Hex SHA-256 of the file at ``path``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to hash.
+    """
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -79,7 +85,13 @@ def check_out_dir(folder, argument: str = "--out") -> Path:
 
 
 def missing_ancestors(folder) -> list:
-    """The folders of ``folder``'s path that do not exist yet, deepest first (for :func:`remove_empty`)."""
+    """The folders of ``folder``'s path that do not exist yet, deepest first (for :func:`remove_empty`).
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A folder about to be created.
+    """
     folder, out = Path(folder).absolute(), []
     while not folder.exists() and folder.parent != folder:
         out.append(folder)
@@ -88,7 +100,13 @@ def missing_ancestors(folder) -> list:
 
 
 def remove_empty(folders) -> None:
-    """Remove ``folders`` (deepest first) that hold nothing but a lock file: undo a refused sweep's mkdir."""
+    """Remove ``folders`` (deepest first) that hold nothing but a lock file: undo a refused sweep's mkdir.
+
+    Parameters
+    ----------
+    folders : list of pathlib.Path
+        Folders created by the sweep (:func:`missing_ancestors`), deepest first.
+    """
     for folder in folders:
         try:
             (Path(folder) / LOCK_FILE).unlink(missing_ok=True)
@@ -107,6 +125,11 @@ def lock_folder(folder, argument: str = "--out"):
         The sweep folder (created if missing).
     argument : str, default "--out"
         Name of the command-line argument, used in the messages.
+
+    Yields
+    ------
+    pathlib.Path
+        ``folder``, locked until the ``with`` block ends.
 
     Raises
     ------
@@ -138,7 +161,13 @@ def lock_folder(folder, argument: str = "--out"):
 
 
 def read_record(run_dir):
-    """``(record, problem)``: the run's provenance record, or None and why it could not be read."""
+    """``(record, problem)``: the run's provenance record, or None and why it could not be read.
+
+    Parameters
+    ----------
+    run_dir : str or pathlib.Path
+        The run's folder.
+    """
     f = Path(run_dir) / PROVENANCE_FILE
     if not f.exists():
         return None, None
@@ -243,7 +272,13 @@ def read_results(run_dir, record: dict) -> dict:
 
 
 def clean_temporaries(run_dir) -> None:
-    """Remove the temporary notebooks (``.*.running.ipynb``) a killed run left in ``run_dir``."""
+    """Remove the temporary notebooks (``.*.running.ipynb``) a killed run left in ``run_dir``.
+
+    Parameters
+    ----------
+    run_dir : str or pathlib.Path
+        The run's folder.
+    """
     run_dir = Path(run_dir)
     if run_dir.is_dir():
         for tmp in run_dir.glob(".*.running.ipynb"):

@@ -89,7 +89,13 @@ def parse_grid(items, argument: str = "--grid") -> dict:
 
 
 def grid_product(grid: dict) -> list:
-    """Every combination of the grid's values, in a fixed order (first key slowest)."""
+    """Every combination of the grid's values, in a fixed order (first key slowest).
+
+    Parameters
+    ----------
+    grid : dict
+        Parameter name -> list of values.
+    """
     keys = list(grid)
     return [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
 
@@ -105,7 +111,13 @@ def _merge(grid: dict, fixed: dict | None) -> list:
 
 # ---------------------------------------------------------------------- notebook runs
 def resolve_notebook(name) -> Path:
-    """A notebook by path, by file name in ``notebooks/``, or by its number (``"05"``)."""
+    """A notebook by path, by file name in ``notebooks/``, or by its number (``"05"``).
+
+    Parameters
+    ----------
+    name : str or pathlib.Path
+        A path, a file name in ``notebooks/`` or a notebook's number.
+    """
     p = Path(name)
     if p.suffix == ".ipynb" and p.exists():
         return p.resolve()
@@ -117,7 +129,13 @@ def resolve_notebook(name) -> Path:
 
 
 def notebook_parameters(notebook: Path) -> dict:
-    """Names and defaults (as source text) of the notebook's ``parameters`` cell (via papermill)."""
+    """Names and defaults (as source text) of the notebook's ``parameters`` cell (via papermill).
+
+    Parameters
+    ----------
+    notebook : pathlib.Path
+        The notebook.
+    """
     import papermill
 
     return {k: v["default"] for k, v in papermill.inspect_notebook(str(notebook)).items()}
@@ -173,7 +191,19 @@ def validate_runs(notebook: Path, runs: list) -> None:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One notebook run: the notebook's path, its parameters, its folder, whether to pass ``result_dir``."""
+    """One notebook run: the notebook's path, its parameters, its folder, whether to pass ``result_dir``.
+
+    Parameters
+    ----------
+    notebook : str
+        Path of the notebook.
+    params : dict
+        Its parameters.
+    run_dir : str
+        The run's folder.
+    pass_result_dir : bool
+        Whether the notebook gets ``result_dir``.
+    """
 
     notebook: str
     params: dict
@@ -183,6 +213,11 @@ class RunSpec:
 
 def run_notebook(spec: RunSpec) -> dict:
     """Execute one run (in a worker); a notebook error is returned as data, never raised.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The notebook, its parameters and its folder.
 
     Returns
     -------
@@ -310,8 +345,8 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
     ----------
     task : str or callable
         A name in :data:`TASKS` or a picklable ``fn(params) -> dict``.
-    grid, fixed : dict
-        ``{name: [values]}`` to combine and ``{name: value}`` for every run.
+    grid : dict
+        ``{name: [values]}`` to combine.
     workers : int
         Parallel runs. With ``workers=1``, no ``scheduler`` and no ``out`` the runs go in this process.
     scheduler : str, optional
@@ -323,6 +358,8 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
         as ``out/<task>/sweep.csv``; finished runs are then reused by the ``rerun`` policy.
     rerun : {"never", "failed", "stale", "all"}
         Which stored runs to do again.
+    fixed : dict, optional
+        ``{name: value}`` for every run.
 
     Returns
     -------

@@ -381,6 +381,12 @@ def damping_models(drillstring, motion: str, n_inserts: int, rpm: float, ratios,
 
 def damping_models_table(both: dict) -> pd.DataFrame:
     """The reductions (%, 0.1) of :func:`damping_models`' tables side by side (the even-row energies left out),
-    one column group per number of inserts."""
+    one column group per number of inserts.
+
+    Parameters
+    ----------
+    both : dict
+        The result of :func:`damping_models`: a table per number of inserts.
+    """
     return pd.concat({k: v.drop(columns=[c for c in v.columns if "even" in c]).round(1) + 0.0
                       for k, v in both.items()}, axis=1)

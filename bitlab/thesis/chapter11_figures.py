@@ -9,16 +9,23 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..plotting import panel_letters
+from ..plotting import describe_figure, panel_letters
 from ..vibration.contact import DEFAULT_PULSE_S
 
-__all__ = ["speed_map_figure", "tolerance_figure", "mesh_models_figure", "damping_models_figure"]
+__all__ = ["speed_map_figure", "tolerance_figure", "INSERT_COLORS", "mesh_models_figure", "MODEL_STYLES",
+           "damping_models_figure"]
 
 
 def speed_map_figure(study):
     """Figure 11.1: RMS energy (J, log) of each row of ``study`` (:class:`bitlab.thesis.chapter11.SpeedBandStudy`)
     against bit speed (rpm); the even row black; dotted: the even row's resonances (1st and 2nd harmonic of
-    N x cone speed meeting a natural frequency); grey: the band."""
+    N x cone speed meeting a natural frequency); grey: the band.
+
+    Parameters
+    ----------
+    study : bitlab.thesis.chapter11.SpeedBandStudy
+        The speed map to draw.
+    """
     fig, ax = plt.subplots(figsize=(9, 4))
     for col in study.energy:
         even = col == "even"
@@ -61,11 +68,33 @@ def tolerance_figure(under: dict, motion: str, n_inserts: int, rpm: float, toler
     return fig
 
 
+#: Colours of :func:`mesh_models_figure`: one per number of inserts, the same in both panels.
+INSERT_COLORS = {20: "tab:red", 6: "tab:blue"}
+#: Marker and line per excitation model in :func:`mesh_models_figure` (point impulse dashed squares, pulse solid
+#: circles, the re-optimised point-impulse row dotted triangles).
+MODEL_STYLES = {"point": dict(marker="s", ls="--"), "pulse": dict(marker="o", ls="-"),
+                "re-optimised": dict(marker="^", ls=":")}
+
+
+def _plot_distinct(ax, x, y, drawn: list, label: str, **style):
+    """Plot (x, y); a series equal to one already drawn gets open, larger markers and says so in its label."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    same = [name for xd, yd, name in drawn if xd.shape == x.shape and np.allclose(xd, x)
+            and np.allclose(yd, y, rtol=1e-3, atol=0.05)]
+    if same:
+        style.update(mfc="none", ms=8, mew=1.2)
+        label += f" (coincides with: {same[0]})"
+    ax.plot(x, y, lw=1.2, ms=style.pop("ms", 4.5), label=label, **style)
+    drawn.append((x, y, label))
+
+
 def mesh_models_figure(point_study, conv: dict, motion: str, rpm: float, pulse_s: float = DEFAULT_PULSE_S):
-    """Figure 11.3, both models against the element count (log 2): (a) the even row's RMS energy relative to
-    its 16-element value, point impulse (dashed) and contact pulse (solid), per number of inserts; (b) the
-    optimum's reduction (%): under the point impulse the 16-element optimum evaluated on each mesh and a row
-    re-optimised there (``point_study``), under the pulse the optimum on each mesh (``conv``).
+    """Figure 11.3, both models against the element count (log 2, ticks at the counts): (a) the even row's RMS
+    energy relative to its 16-element value, point impulse (dashed squares) and contact pulse (solid circles),
+    per number of inserts (one colour each, :data:`INSERT_COLORS`, in both panels); (b) the optimum's
+    reduction (%): under the point impulse the 16-element optimum evaluated on each mesh and a row
+    re-optimised there (``point_study``), under the pulse the optimum on each mesh (``conv``). A series that
+    coincides with one drawn before it has open markers and says so in the legend.
 
     Parameters
     ----------
@@ -81,30 +110,48 @@ def mesh_models_figure(point_study, conv: dict, motion: str, rpm: float, pulse_s
     pulse_s : float
         Contact duration of the pulse model, s (legend).
     """
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.5))
+    fig, ax = plt.subplots(1, 2, figsize=(10.5, 3.8))
+    drawn = ([], [])
+    colour = {n: INSERT_COLORS.get(int(n), f"C{k + 2}") for k, n in enumerate(conv)}
     for n, t in conv.items():
         ne = t.index.to_numpy()
-        ax[0].plot(ne, t["even_point_j"] / t["even_point_j"].iloc[0], "s--", label=f"{n} inserts, point impulse")
-        ax[0].plot(ne, t["even_pulse_j"] / t["even_pulse_j"].iloc[0], "o-",
-                   label=f"{n} inserts, {pulse_s * 1e3:.1f} ms pulse")
+        _plot_distinct(ax[0], ne, t["even_point_j"] / t["even_point_j"].iloc[0], drawn[0],
+                       f"{n} inserts, point impulse", color=colour[n], **MODEL_STYLES["point"])
+        _plot_distinct(ax[0], ne, t["even_pulse_j"] / t["even_pulse_j"].iloc[0], drawn[0],
+                       f"{n} inserts, {pulse_s * 1e3:.1f} ms pulse", color=colour[n], **MODEL_STYLES["pulse"])
     ax[0].set_ylabel("even-row $E_{\\mathrm{rms}}$ / its 16-element value (–)")
     ax[0].set_title(f"the objective ({motion}, {rpm:g} rpm)", fontsize=9)
     n0 = next(iter(conv))
-    ax[1].plot(point_study.index, point_study["16-element optimum, reduction (%)"], "s--",
-               label=f"{n0} inserts, point: 16-element optimum")
-    ax[1].plot(point_study.index, point_study["re-optimised, reduction (%)"], "^:",
-               label=f"{n0} inserts, point: re-optimised")
+    _plot_distinct(ax[1], point_study.index, point_study["16-element optimum, reduction (%)"], drawn[1],
+                   f"{n0} inserts, point: 16-element optimum", color=colour[n0], **MODEL_STYLES["point"])
+    _plot_distinct(ax[1], point_study.index, point_study["re-optimised, reduction (%)"], drawn[1],
+                   f"{n0} inserts, point: re-optimised", color=colour[n0], **MODEL_STYLES["re-optimised"])
     for n, t in conv.items():
-        ax[1].plot(t.index, t["reduction_pulse_pct"], "o-", label=f"{n} inserts, pulse: optimum")
+        _plot_distinct(ax[1], t.index, t["reduction_pulse_pct"], drawn[1], f"{n} inserts, pulse: optimum",
+                       color=colour[n], **MODEL_STYLES["pulse"])
     ax[1].set_ylabel("reduction against the even row (%)")
     ax[1].set_title("the optimum", fontsize=9)
+    ticks = sorted({int(e) for t in conv.values() for e in t.index} | {int(e) for e in point_study.index})
     for a in ax:
         a.set_xscale("log", base=2)
+        a.set_xticks(ticks, [str(e) for e in ticks])
+        a.minorticks_off()
         a.set_xlabel(r"elements $n_e$ (–)")
         a.legend(fontsize=6)
     panel_letters(ax)
     fig.tight_layout()
-    return fig
+    return describe_figure(fig, _mesh_alt_text(drawn, ticks, motion, rpm))
+
+
+def _mesh_alt_text(drawn, ticks, motion: str, rpm: float) -> str:
+    """Alt text of :func:`mesh_models_figure` from the series it drew."""
+    def series(items, digits):
+        return "; ".join(f"{name}: from {y[0]:.{digits}f} at {x[0]:.0f} to {y[-1]:.{digits}f} at {x[-1]:.0f} elements"
+                         for x, y, name in items)
+    return (f"Two panels against the number of elements from {ticks[0]} to {ticks[-1]} on a log-2 axis, {motion} "
+            f"vibration at {rpm:g} rpm. (a) The even row's RMS energy relative to its 16-element value: "
+            f"{series(drawn[0], 2)}. (b) The optimum's reduction against the even row in per cent: "
+            f"{series(drawn[1], 1)}.")
 
 
 def damping_models_figure(point_study, both: dict, motion: str, rpm: float):

@@ -70,6 +70,7 @@ def resonance_table(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, motions=
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     inserts : tuple of int
         Row sizes.
     rpms : tuple of float
@@ -103,6 +104,7 @@ def even_row_build_ups(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, secon
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     inserts : tuple of int
         Row sizes.
     rpms : tuple of float
@@ -161,6 +163,7 @@ def pulse_sensitivity_table(drillstring, params: dict, durations_s=PULSE_DURATIO
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     params : dict
         The run's parameters (:func:`bitlab.runs.parameters.optimisation_parameters`): mode, n_inserts,
         rpm, seed and damping_ratio are used.

@@ -42,7 +42,19 @@ _TABLES = {("lateral", 6): "6-2", ("lateral", 20): "6-3", ("torsional", 6): "6-5
 @dataclass(frozen=True)
 class Case:
     """One chapter-6 optimisation: ``motion`` "lateral", "torsional" or "axial"; ``pattern`` "60", "90", "150"
-    or "60-75-90"."""
+    or "60-75-90".
+
+    Parameters
+    ----------
+    table : str
+        The thesis table, e.g. ``"6-9"``.
+    motion : {"lateral", "torsional", "axial"}
+        The motion.
+    n_inserts : int
+        Inserts in the row (6 or 20).
+    pattern : {"60", "90", "150", "60-75-90"}
+        The speed or speeds, rpm.
+    """
 
     table: str
     motion: str
@@ -107,14 +119,26 @@ def thesis_pattern(case: Case, column: str | None = None) -> np.ndarray:
 
 
 def thesis_reduction(case: Case) -> float:
-    """The reduction (%) the thesis claims for ``case``."""
+    """The reduction (%) the thesis claims for ``case``.
+
+    Parameters
+    ----------
+    case : Case
+        One of :func:`cases`.
+    """
     df = _read("reductions")
     sel = df[(df["table"] == case.table) & (df["mode"] == case.motion) & (df["pattern"] == case.pattern)]
     return float(sel["claimed_reduction_pct"].iloc[0])
 
 
 def thesis_cross_speed(case: Case) -> dict:
-    """Published "Change in Total Absorbed Energy" (%) of the case's pattern at each listed speed."""
+    """Published "Change in Total Absorbed Energy" (%) of the case's pattern at each listed speed.
+
+    Parameters
+    ----------
+    case : Case
+        One of :func:`cases`.
+    """
     df = _read("cross_speed")
     sel = df[(df["table"] == case.table) & (df["mode"] == case.motion) & (df["pattern"] == case.pattern)]
     return {float(r): (None if pd.isna(v) else float(v)) for r, v in zip(sel["evaluated_rpm"], sel["change_pct"])}
@@ -274,12 +298,14 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
     ----------
     case_list : list of Case or None
         The cases (default: all 24 of :func:`cases`).
-    method, budget : str
+    method : str
         Of :func:`bitlab.optimise_row`.
     seed : int
         Seed of every optimisation.
     workers : int
         Worker processes (1: in this process).
+    budget : str
+        Of :func:`bitlab.optimise_row`.
     elements : int
         Elements of the thesis drillstring (16 = the thesis model; a multiple of 16).
     pulse_s : float
@@ -333,7 +359,13 @@ def rounding_spread(case: Case, angles, half_width_deg: float = 0.5, samples: in
 
 
 def optimum_angles(optimum) -> np.ndarray:
-    """The angles (degrees) of an optimum given as a :class:`bitlab.RowOptimum` or as the angles themselves."""
+    """The angles (degrees) of an optimum given as a :class:`bitlab.RowOptimum` or as the angles themselves.
+
+    Parameters
+    ----------
+    optimum : RowOptimum or array_like
+        An optimum, or its angles in degrees.
+    """
     return np.asarray(getattr(optimum, "angles_deg", optimum), dtype=float)
 
 
@@ -344,6 +376,11 @@ def results_table(optima: dict) -> pd.DataFrame:
     :func:`evaluate_pattern`, so a stored row gives the same number on any machine (to round-off).
     Columns: table, mode, inserts, speeds, thesis claim (%), thesis pattern in bitlab (%), bitlab optimum (%),
     optimum - thesis pattern, optimum - claim (rounded to 0.1; the column "mode" holds the motion).
+
+    Parameters
+    ----------
+    optima : dict
+        {Case: RowOptimum or angles (degrees)}.
     """
     rows = []
     for case, res in optima.items():

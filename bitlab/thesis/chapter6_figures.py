@@ -5,23 +5,35 @@ Every function returns a :class:`matplotlib.figure.Figure`; notebook 06 saves it
 """
 from __future__ import annotations
 
+import matplotlib.lines
+import matplotlib.patches
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 from ..fe.models import thesis_drillstring
-from ..plotting import panel_letters, polar_row
+from ..plotting import describe_figure, fmt_pct, panel_letters, polar_row
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cone_period_s, even_row
 from ..vibration.plots import energy_vs_time
 from . import chapter6 as c6
 
-__all__ = ["METHOD_COLORS", "converged_figure", "energy_vs_time_figure", "method_comparison_figure",
+__all__ = ["CONVERGED_CLIP_PCT", "CONVERGED_COLORS", "METHOD_COLORS", "METHOD_NAMES", "METHOD_STYLES",
+           "converged_alt_text", "converged_figure", "method_comparison_alt_text", "optimum_rows_alt_text",
+           "ZERO_BAR_PCT", "energy_vs_time_figure", "method_comparison_figure",
            "optimum_rows_figure"]
 
 #: colours of the optimisers in :func:`method_comparison_figure`
 METHOD_COLORS = {"ga": "tab:blue", "de": "tab:orange", "msl": "tab:green", "polish": "tab:olive",
                  "best": "tab:purple", "vnd": "tab:red"}
+#: the optimisers in words (:func:`bitlab.optimise_row`'s ``method``; "msl" is the stored name of "polish")
+METHOD_NAMES = {"ga": "GA (the thesis's search)", "de": "differential evolution",
+                "msl": "multi-start SLSQP", "polish": "multi-start SLSQP",
+                "best": "GA, then DE, then SLSQP (default)", "vnd": "variable-neighbourhood descent"}
+#: line styles: "best" (which begins as the GA) wide and pale underneath, the GA dashed with markers on top
+METHOD_STYLES = {"best": dict(lw=3.2, alpha=0.55, zorder=2), "ga": dict(lw=1.2, ls="--", marker="o", ms=2.5, zorder=5),
+                 "de": dict(lw=1.3, ls="-.", zorder=3), "msl": dict(lw=1.3, ls=":", zorder=3),
+                 "polish": dict(lw=1.3, ls=":", zorder=3), "vnd": dict(lw=1.5, zorder=4)}
 
 
 def energy_vs_time_figure(motion: str, optima: dict, drillstring=None):
@@ -50,23 +62,57 @@ def energy_vs_time_figure(motion: str, optima: dict, drillstring=None):
 
 
 def optimum_rows_figure(optima: dict):
-    """One polar panel per case: bitlab's optimum row (red) against the even row (grey), titled with the
-    motion, inserts, speeds and the reduction (:func:`bitlab.thesis.chapter6.evaluate_pattern`, %)."""
-    fig, axes = plt.subplots(3, 8, figsize=(16, 6.5), subplot_kw={"projection": "polar"})
+    """One polar panel per case: bitlab's optimum row (red) against the even row (grey), titled in words with the
+    motion, inserts and speeds and the reduction (:func:`bitlab.thesis.chapter6.evaluate_pattern`, %) with the
+    tables' sign (a reduction is positive, "+62.7 %").
+
+    Parameters
+    ----------
+    optima : dict
+        {Case: RowOptimum or angles (degrees)}.
+    """
+    fig, axes = plt.subplots(3, 8, figsize=(17, 7.0), subplot_kw={"projection": "polar"})
+    reductions = {}
     for ax, (c, opt) in zip(axes.ravel(), optima.items()):
         a = c6.optimum_angles(opt)
         polar_row(ax, even_row(c.n_inserts), color="0.7", radius=0.8)
         polar_row(ax, a, color="tab:red")
-        ax.set_title(f"{c.motion[:3]} {c.n_inserts} {c.pattern}\n-{c6.evaluate_pattern(c, a):.0f} %", fontsize=7)
+        reductions[c.label] = c6.evaluate_pattern(c, a)
+        ax.set_title(f"{c.label}\nreduction {fmt_pct(reductions[c.label], 1, sign=True)} %", fontsize=7)
         ax.set_xticks([])
-    fig.suptitle("bitlab's optimum rows (red) against the even row (grey)", fontsize=10)
-    return fig
+    for ax in axes.ravel()[len(optima):]:
+        ax.set_visible(False)
+    fig.suptitle("bitlab's optimum rows (red, outer circle) against the even row (grey, inner circle); "
+                 "reduction of the RMS energy against the even row", fontsize=10)
+    fig.tight_layout(h_pad=2.5)
+    return describe_figure(fig, optimum_rows_alt_text(reductions), values=[len(reductions)])
+
+
+def optimum_rows_alt_text(reductions: dict) -> str:
+    """Alt text of :func:`optimum_rows_figure`, generated from its reductions.
+
+    Parameters
+    ----------
+    reductions : dict
+        {case label: reduction (%)}, in the order drawn.
+    """
+    v = np.array(list(reductions.values()), dtype=float)
+    lo, hi = min(reductions, key=reductions.get), max(reductions, key=reductions.get)
+    return (f"A grid of {len(reductions)} small polar plots, one per case: the even row's inserts as grey dots "
+            "evenly spaced on an inner circle, bitlab's optimum as red dots irregularly spaced on an outer circle. "
+            f"Reductions against the even row from {fmt_pct(v.min(), 1, sign=True)} % ({lo}) to "
+            f"{fmt_pct(v.max(), 1, sign=True)} % ({hi}): "
+            + "; ".join(f"{k} {fmt_pct(x, 1, sign=True)} %" for k, x in reductions.items()) + ".")
 
 
 def method_comparison_figure(table: pd.DataFrame, reference: dict | None = None):
     """Best reduction against objective evaluations, one panel per case of ``table``
     (:func:`bitlab.thesis.method_comparison.comparison_runs` columns): median over seeds (line) and the
     min-max band; ``reference`` {case label: best-known reduction (%)} draws a dashed line.
+
+    The methods are named in words (:data:`METHOD_NAMES`) and drawn in :data:`METHOD_STYLES`: "best" (which
+    starts as the GA) wide and pale underneath, the GA dashed with markers on top, so neither hides the
+    other; the y-axis runs from below every run's first value to above the best known.
 
     Parameters
     ----------
@@ -77,45 +123,165 @@ def method_comparison_figure(table: pd.DataFrame, reference: dict | None = None)
     """
     labels = list(dict.fromkeys(table["case"]))
     fig, axes = plt.subplots(1, len(labels), figsize=(5.2 * len(labels), 3.8), squeeze=False)
+    finals = {}
     for ax, label in zip(axes[0], labels):
         sub = table[table["case"] == label]
         for method in dict.fromkeys(sub["method"]):
             m = sub[sub["method"] == method].pivot_table(index="evaluations", columns="seed",
                                                           values="best_reduction_pct", dropna=False)
-            color = METHOD_COLORS.get(method)
-            ax.fill_between(m.index, m.min(axis=1), m.max(axis=1), color=color, alpha=0.15, lw=0)
-            ax.semilogx(m.index, m.median(axis=1), color=color, lw=1.3, label=method)
+            style = dict(METHOD_STYLES.get(method, {}))
+            color = style.pop("color", METHOD_COLORS.get(method))
+            ax.fill_between(m.index, m.min(axis=1), m.max(axis=1), color=color, alpha=0.12, lw=0,
+                            zorder=style.get("zorder", 3) - 1)
+            med = m.median(axis=1)
+            ax.semilogx(m.index, med, color=color, label=METHOD_NAMES.get(method, method), **style)
+            if med.notna().any():
+                finals[(label, method)] = float(med.dropna().iloc[-1])
+        top = float(np.nanmax(sub["best_reduction_pct"]))
         if reference and label in reference:
-            ax.axhline(reference[label], color="k", ls="--", lw=0.8, label="best known")
+            ax.axhline(reference[label], color="k", ls="--", lw=0.8, label="best known row")
+            top = max(top, reference[label])
+        low = float(np.nanmin(sub["best_reduction_pct"]))
+        pad = 0.04 * (top - low) + 0.5
+        ax.set_ylim(low - pad, top + pad)
         ax.set_title(label, fontsize=9)
         ax.set_xlabel("objective evaluations (–)")
         ax.set_ylabel("best reduction so far (%)")
-        ax.set_ylim(bottom=max(0.0, float(np.nanpercentile(sub["best_reduction_pct"], 5))))
-        ax.legend(fontsize=7, loc="lower right")
+    handles, names = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, names, fontsize=7, loc="lower center", ncol=3, frameon=False)
     panel_letters(axes[0])
-    fig.tight_layout()
-    return fig
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
+    return describe_figure(fig, method_comparison_alt_text(table, finals, reference))
+
+
+def method_comparison_alt_text(table: pd.DataFrame, finals: dict, reference: dict | None = None) -> str:
+    """Alt text of :func:`method_comparison_figure`, generated from the runs it draws.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The runs (reductions in %).
+    finals : dict
+        {(case label, method): the median's last value (%)}.
+    reference : dict or None
+        {case label: best-known reduction (%)}.
+    """
+    labels = list(dict.fromkeys(table["case"]))
+    ev = table["evaluations"]
+    parts = []
+    for label in labels:
+        ends = sorted(((v, m) for (c, m), v in finals.items() if c == label), reverse=True)
+        text = f"{label}: final medians " + ", ".join(f"{METHOD_NAMES.get(m, m)} {v:.1f} %" for v, m in ends)
+        if reference and label in reference:
+            text += f" (best known row {reference[label]:.1f} %)"
+        parts.append(text)
+    return (f"{len(labels)} panels of the best reduction in per cent found so far against objective evaluations "
+            f"from {ev.min():.0f} to {ev.max():.0f} on a logarithmic axis, median of the seeds as a line and "
+            "their range as a band, per method. " + "; ".join(parts) + ".")
+
+
+#: Lower end of :func:`converged_figure`'s reduction axis (%): bars below it are drawn to it and labelled with
+#: their value, so one -235 % bar does not squash the other 100 bars.
+CONVERGED_CLIP_PCT = -60.0
+#: A bar of :func:`converged_figure` shorter than this (%, rounds to 0 %) is marked on the zero line and labelled "0".
+ZERO_BAR_PCT = 0.5
+#: Colours of :func:`converged_figure`: one hue per model (blue: the thesis model, orange: the converged model),
+#: light for the thesis's row and dark for bitlab's optimum; grey for the thesis's claim.
+CONVERGED_COLORS = {"claim": "0.6", ("thesis row", "thesis model"): "#9ecae1",
+                    ("bitlab optimum", "thesis model"): "#2171b5", ("thesis row", "converged model"): "#fdae6b",
+                    ("bitlab optimum", "converged model"): "#d94801"}
+
+
+def _converged_colour(col: str, k: int):
+    if col.startswith("claim"):
+        return CONVERGED_COLORS["claim"]
+    return next((c for key, c in CONVERGED_COLORS.items() if isinstance(key, tuple) and all(w in col for w in key)),
+                f"C{k}")
+
+
+def _converged_bars(ax, x, values, width, colour, lo):
+    """One column's bars: clipped at ``lo`` (value printed), near-zero ones marked on the zero line."""
+    shown = np.maximum(values, lo)
+    bars = ax.bar(x, shown, width, color=colour, edgecolor="0.25", linewidth=0.3)
+    for xi, v, bar in zip(x, values, bars):
+        if v < lo:
+            bar.set_hatch("////")
+            ax.text(xi, lo + 2.0, f"{v:.0f} %", rotation=90, ha="center", va="bottom", fontsize=7,
+                    bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none"))
+        elif abs(v) < ZERO_BAR_PCT:
+            ax.plot([xi], [0.0], "o", ms=3.5, mfc=colour, mec="0.1", mew=0.6, zorder=4)
+            ax.text(xi, 2.0, "0", ha="center", va="bottom", fontsize=5.5)
 
 
 def converged_figure(table: pd.DataFrame):
     """Per motion, per case: the thesis's claim, its row and bitlab's optimum on the thesis model and on the
-    converged model (:func:`bitlab.thesis.converged.five_way_table`), as grouped bars of reduction (%)."""
+    converged model (:func:`bitlab.thesis.converged.five_way_table`), as grouped bars of reduction (%).
+
+    Colours :data:`CONVERGED_COLORS` (one hue per model, legend once); a bar that rounds to 0 % (below
+    :data:`ZERO_BAR_PCT`) is a marker on the zero line labelled "0"; the axis is clipped at
+    :data:`CONVERGED_CLIP_PCT` (a hatched bar reaching it carries its value). The alt text is generated from
+    the table (:func:`converged_alt_text`).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Index with levels "motion", "inserts", "speeds"; columns reductions (%).
+    """
     motions = list(dict.fromkeys(table.index.get_level_values("motion")))
-    fig, axes = plt.subplots(len(motions), 1, figsize=(11, 2.6 * len(motions)), squeeze=False)
+    fig, axes = plt.subplots(len(motions), 1, figsize=(11, 2.6 * len(motions)), squeeze=False, sharey=True)
     cols = list(table.columns)
     width = 0.8 / len(cols)
+    values = table.to_numpy(dtype=float)
+    lo = CONVERGED_CLIP_PCT if np.nanmin(values) < CONVERGED_CLIP_PCT else min(float(np.nanmin(values)), 0.0) - 8.0
+    hi = max(float(np.nanmax(values)), 0.0) + 8.0
     for ax, motion in zip(axes[:, 0], motions):
         sub = table.xs(motion, level="motion")
         x = np.arange(len(sub))
         for k, col in enumerate(cols):
-            ax.bar(x + (k - (len(cols) - 1) / 2) * width, sub[col].to_numpy(), width, label=col)
+            _converged_bars(ax, x + (k - (len(cols) - 1) / 2) * width, sub[col].to_numpy(dtype=float), width,
+                            _converged_colour(col, k), lo)
         ax.set_xticks(x, [f"{n} @ {s}" for n, s in zip(sub.index.get_level_values("inserts"),
                                                        sub.index.get_level_values("speeds"))], fontsize=8)
         ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylim(lo, hi)
         ax.set_title(motion, fontsize=9)
         ax.set_ylabel("reduction (%)")
     axes[-1, 0].set_xlabel("inserts @ bit speed (rpm)")
-    axes[0, 0].legend(fontsize=7, ncol=len(cols), loc="upper left", bbox_to_anchor=(0.0, 1.35))
+    handles = [matplotlib.patches.Patch(fc=_converged_colour(c, k), ec="0.25", lw=0.3, label=c)
+               for k, c in enumerate(cols)]
+    handles.insert(1, matplotlib.lines.Line2D([], [], ls="none", marker="o", ms=3.5, mfc="white", mec="0.1",
+                                              label=f"on the zero line: 0 % (|reduction| < {ZERO_BAR_PCT:g} %)"))
+    if np.nanmin(values) < lo:
+        handles.append(matplotlib.patches.Patch(fc="white", ec="0.25", hatch="////",
+                                                label=f"hatched: below {lo:.0f} %, value printed"))
+    fig.legend(handles=handles, fontsize=7, ncol=4, loc="upper center", frameon=False)
     panel_letters(axes[:, 0])
-    fig.tight_layout()
-    return fig
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    return describe_figure(fig, converged_alt_text(table, lo), values=[len(table), lo, ZERO_BAR_PCT])
+
+
+def converged_alt_text(table: pd.DataFrame, clip_pct: float = CONVERGED_CLIP_PCT) -> str:
+    """Alt text of :func:`converged_figure`, generated from ``table`` (reductions in %).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        As for :func:`converged_figure`.
+    clip_pct : float
+        The axis' lower end (%).
+    """
+    motions = list(dict.fromkeys(table.index.get_level_values("motion")))
+    values = table.to_numpy(dtype=float)
+    parts = [f"{len(motions)} bar charts of reduction against the even row in per cent, one per motion "
+             f"({', '.join(motions)}), {len(table.columns)} bars per case for {len(table)} cases"]
+    for col in table.columns:
+        v = table[col].to_numpy(dtype=float)
+        zero = int(np.sum(np.abs(v) < ZERO_BAR_PCT))
+        parts.append(f"{col.replace(' (%)', '')}: from {fmt_pct(np.nanmin(v))} to {fmt_pct(np.nanmax(v))} %, "
+                     f"median {fmt_pct(np.nanmedian(v))} %" + (f", 0 % in {zero} case{'s' if zero > 1 else ''} (marked on the zero line)"
+                                                               if zero else ""))
+    low = values < clip_pct
+    if low.any():
+        parts.append(f"{int(low.sum())} bars below the axis end at {clip_pct:.0f} % are hatched and carry their "
+                     f"values, down to {fmt_pct(np.nanmin(values))} %")
+    return "; ".join(parts) + "."

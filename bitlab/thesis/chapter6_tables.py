@@ -82,7 +82,13 @@ def baseline_table() -> pd.DataFrame:
 
 def cone_ratio_summary(ratios=(2.0, 0.5)) -> pd.DataFrame:
     """Every published row under each reading of eq. 4-1: median |reduction - claim| (pp) and the rows that
-    beat the even row, out of 24. Index: cone-to-bit ratio."""
+    beat the even row, out of 24. Index: cone-to-bit ratio.
+
+    Parameters
+    ----------
+    ratios : sequence of float, default (2.0, 0.5)
+        The cone-to-bit ratios of the readings of eq. 4-1 compared.
+    """
     claim = np.array([c6.thesis_reduction(c) for c in c6.cases()])
     rows = []
     for q in ratios:
@@ -150,6 +156,11 @@ def cross_speed_summary(optima: dict) -> pd.DataFrame:
     energy against the even row there (%), and whether it lowers the energy at every speed of its table.
 
     Index case label; columns "worst change at the table's speeds (%)", "at (rpm)", "lower at every speed".
+
+    Parameters
+    ----------
+    optima : dict
+        {Case: RowOptimum or angles (degrees)}.
     """
     rows = []
     for c, a in optima.items():
@@ -163,7 +174,7 @@ def cross_speed_summary(optima: dict) -> pd.DataFrame:
 
 def best_known_check(rows: dict | None = None, stored: pd.DataFrame | None = None, polish_iterations: int = 20,
                      tolerance_pp: float = 0.05) -> pd.DataFrame:
-    """Re-evaluate each best-known row live and polish it briefly (SLSQP, exact gradient): is it a local optimum?
+    """Each best-known row re-evaluated live and polished briefly (SLSQP, exact gradient), to test its optimality.
 
     Parameters
     ----------

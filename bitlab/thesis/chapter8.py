@@ -184,7 +184,13 @@ def static_safety_readings(loads: dict | None = None) -> pd.DataFrame:
 
 def static_safety_summary(s0_table: pd.DataFrame) -> str:
     """One sentence on :func:`static_safety_readings`: how many readings round to Table 8-5, which diameters
-    and angles they use, and which diameter is excluded (with the front S0 of its cup reading)."""
+    and angles they use, and which diameter is excluded (with the front S0 of its cup reading).
+
+    Parameters
+    ----------
+    s0_table : pandas.DataFrame
+        The table of :func:`static_safety_readings`.
+    """
     ref = data.load_table("8-5").set_index("bearing")["static_safety_factor"]
     ok = s0_table["rounds to Table 8-5"]
     diam_ok = sorted({d for (d, a), v in ok.items() if v})
@@ -239,7 +245,13 @@ def hours_check_table() -> pd.DataFrame:
 
 def hours_check_summary(hours_check: pd.DataFrame) -> str:
     """One sentence on :func:`hours_check_table`: the printed hours per Mrev, the cone speed they imply
-    (1e6 / (60 x h per Mrev), rev/min) and the hours the printed revolutions give at the bitlab cone speed."""
+    (1e6 / (60 x h per Mrev), rev/min) and the hours the printed revolutions give at the bitlab cone speed.
+
+    Parameters
+    ----------
+    hours_check : pandas.DataFrame
+        The table of :func:`hours_check_table`.
+    """
     cone = _cone_rpm()
     per_mrev = hours_check["printed hours per Mrev"].unique()
     hours = hours_check[f"Mrev / {cone:g} rev/min (h)"].round().astype(int).tolist()

@@ -54,7 +54,15 @@ class Evidence:
         return self.drillstring.natural_frequencies(motion)[:n]
 
     def case_row(self, table: str, **match) -> pd.Series:
-        """The row of the chapter-6 table of Table ``table`` whose columns equal ``match``."""
+        """The row of the chapter-6 table of Table ``table`` whose columns equal ``match``.
+
+        Parameters
+        ----------
+        table : str
+            The chapter-6 table, e.g. ``"6-9"``.
+        **match
+            Column values the row must have, e.g. ``motion="axial", n_inserts=20``.
+        """
         t = self.chapter6_table
         sel = t["table"] == table
         for k, v in match.items():

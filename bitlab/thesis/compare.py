@@ -86,6 +86,11 @@ def rod_checks(length_m: float = LENGTH_M) -> pd.DataFrame:
 
     The moduli and the density are those of :data:`bitlab.fe.drillstring.STEEL` (Table 4-1, eq. 6-2);
     ``length_m`` defaults to the new model's 38.4 m (section 4.4). Frequencies in Hz.
+
+    Parameters
+    ----------
+    length_m : float, default 38.4
+        Length of the rod, m.
     """
     s = thesis_drillstring()
     stated = thesis_data.text_values()
@@ -167,7 +172,13 @@ def within_printed_precision(table: pd.DataFrame, decimals: int, unit: str = "Hz
 
 
 def rod_frequency_tables(drillstring=None) -> pd.DataFrame:
-    """Tables 6-4 (torsional) and 6-7 (axial) against bitlab side by side, columns grouped by table (Hz)."""
+    """Tables 6-4 (torsional) and 6-7 (axial) against bitlab side by side, columns grouped by table (Hz).
+
+    Parameters
+    ----------
+    drillstring : Drillstring, optional
+        The model compared (default :func:`bitlab.thesis_drillstring`).
+    """
     return pd.concat({f"{mode} (Table {_TABLES[mode]})": frequency_table(mode, drillstring)
                       for mode in ("torsional", "axial")}, axis=1)
 
@@ -178,6 +189,11 @@ def literal_chevallier_error(element_length_m: float | None = None) -> str:
 
     The literal 192 m string buckles under its 10 kN compression; returns the ValueError's message, or ""
     if the model turns out stable.
+
+    Parameters
+    ----------
+    element_length_m : float, optional
+        Length of each of the 80 elements, m (default Table 4-1's 2.4 m).
     """
     if element_length_m is None:
         element_length_m = thesis_data.chevallier_properties("drill_collars")["element_length"]
@@ -252,6 +268,7 @@ def impulse_method_table(drillstring, t_s=None, damping_ratio: float = DEFAULT_D
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     t_s : array, optional
         Times (s); default 201 points over 0.5 s.
     damping_ratio : float
@@ -288,6 +305,7 @@ def time_domain_table(drillstring, cases=TIME_DOMAIN_CASES) -> pd.DataFrame:
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     cases : tuple
         (motion, angles in deg, rpm) per row.
 

@@ -28,7 +28,13 @@ CONVERGED_ELEMENTS = 256
 
 
 def converged_drillstring(elements: int = CONVERGED_ELEMENTS):
-    """The thesis drillstring (Table 4-1 geometry) meshed with ``elements`` elements."""
+    """The thesis drillstring (Table 4-1 geometry) meshed with ``elements`` elements.
+
+    Parameters
+    ----------
+    elements : int, default 256
+        Number of elements.
+    """
     return thesis_drillstring(int(elements))
 
 
@@ -42,12 +48,14 @@ def converged_runs(case_list=None, seeds=(0, 1, 2), method: str = "best", elemen
         Default: all 24.
     seeds : sequence of int
         Seeds of :func:`bitlab.optimise_row`.
-    method, budget : str
+    method : str
         Of :func:`bitlab.optimise_row`.
     elements : int
         Elements of the converged model.
     pulse_s : float
         Contact pulse of the converged model, s.
+    budget : str
+        Of :func:`bitlab.optimise_row`.
     checkpoint : str or Path, optional
         A CSV each finished run is appended to (seed by seed over all cases).
 
@@ -69,7 +77,13 @@ def converged_runs(case_list=None, seeds=(0, 1, 2), method: str = "best", elemen
 
 
 def converged_optima(runs: pd.DataFrame) -> dict:
-    """{Case: angles (degrees)} of the best converged-model row over the seeds of ``runs``."""
+    """{Case: angles (degrees)} of the best converged-model row over the seeds of ``runs``.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The table of :func:`converged_runs`.
+    """
     conv = runs[runs["model"] == "converged"]
     by_key = {case_key(c): c for c in cases()}
     out = {}
@@ -103,6 +117,11 @@ def time_ratio(runs: pd.DataFrame) -> pd.DataFrame:
     """Per motion and overall: total seconds of the converged-model runs over those of the thesis-model runs.
 
     Columns: thesis (s), converged (s), ratio (-); index the motions and "all".
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The table of :func:`converged_runs`, with the thesis-model and converged-model runs.
     """
     t = runs.pivot_table(index="motion", columns="model", values="seconds", aggfunc="sum")
     t.loc["all"] = t.sum()
@@ -238,7 +257,7 @@ def zero_cause(gain_pct: float, pulse_weight: float, static_share_pct: float, pa
 
 
 def motion_verdicts(table: pd.DataFrame, pays_off_pct: float = 5.0) -> pd.DataFrame:
-    """Per motion, from :func:`five_way_table`: does uneven spacing still pay off on the converged model?
+    """Per motion, from :func:`five_way_table`: whether uneven spacing still pays off on the converged model.
 
     Columns: cases, median reduction of bitlab's optimum on the thesis model and on the converged model (%),
     the largest converged reduction (%), the threshold ``pays_off_pct`` (%), the cases whose converged optimum

@@ -138,10 +138,12 @@ def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s
         Bit speed(s) (rpm = rev/min).
     durations_s : iterable of float
         Contact-pulse durations (s); 0 is the point impulse.
-    method, budget : str, default "polish", "quick"
-        Optimiser and evaluation budget of :func:`bitlab.optimise_row`.
+    method : str, default "polish"
+        Optimiser of :func:`bitlab.optimise_row`.
     seed : int, default 0
         Optimiser seed.
+    budget : str, default "quick"
+        Evaluation budget of :func:`bitlab.optimise_row`.
     damping_ratio : float, default 0.01
         Modal damping ratio.
     tolerance : float, default 1e-6

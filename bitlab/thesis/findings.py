@@ -18,13 +18,14 @@ from ..bearings.rating import B_M_TAPERED, RatingAssumptions
 from ..fe import element_checks
 from ..fe.models import thesis_drillstring
 from ..rig import plan as rig_plan
+from .. import data
 from ..units import n_to_lbf
 from ..vibration import chapter2
 from . import claims as thesis_claims
 from . import compare, summary
 
-__all__ = ["NOTEBOOK_CLAIMS", "bearing_criteria_findings", "claims_findings", "damping_findings",
-           "element_findings", "rig_findings"]
+__all__ = ["NOTEBOOK_CLAIMS", "bearing_criteria_findings", "chevallier_reading_markdown", "claims_findings",
+           "damping_findings", "element_findings", "rig_findings"]
 
 #: The thesis's claims each notebook checks (prefixes of :func:`bitlab.thesis.claims.claims_table`'s ``claim``).
 NOTEBOOK_CLAIMS = {
@@ -191,3 +192,40 @@ def rig_findings(**plan_inputs) -> str:
         f"{plan.n_cones} cones for {plan.hours_per_cone:.0f} h each ({total:.0f} cone-hours) at "
         f"{plan.cone_rpm:.0f} rpm of the cone.",
     ])
+
+
+def chevallier_reading_markdown() -> str:
+    """Table 4-1's inconsistency and bitlab's reading of Chevallier's model (section 4.3), as Markdown.
+
+    The lengths are computed from Table 4-1's element counts and length and the new model's length of
+    section 4.4 (``data/thesis/``); the checks from :func:`bitlab.thesis.compare.literal_chevallier_error`
+    and :func:`bitlab.thesis.compare.chevallier_table`.
+
+    Returns
+    -------
+    str
+        Two paragraphs: the inconsistency, and bitlab's decision with the two checks that support it.
+    """
+    pipe, collar = data.chevallier_properties("drill_pipes"), data.chevallier_properties("drill_collars")
+    n_pipe, n_collar = int(pipe["number_of_elements"]), int(collar["number_of_elements"])
+    n, length = n_pipe + n_collar, data.new_model_settings()["length"]
+    literal, element = n * collar["element_length"], length / n
+    buckles = "buckles" in compare.literal_chevallier_error()
+    table = compare.chevallier_table()
+    worst = float(table["relative (%)"].abs().max())
+    rms = compare.chevallier_rms_differences(table)
+    closer = "closer" if rms["bitlab_reading_hz"] < rms["new_model_hz"] else "though not closer"
+    return (f"Table 4-1 lists {n_pipe} drill-pipe and {n_collar} drill-collar elements, each "
+            f"{collar['element_length']:g} m long. Taken literally that is {literal:g} m, but the text says the BHA "
+            f"is about 38 m long with stabilisers at 16.8 m and 31.2 m, and calls the pipes \"one third\" of the "
+            f"length, while {n_pipe} of {n} elements is 1/{n // n_pipe}.\n\n"
+            f"**bitlab's decision.** Keep the element *counts*, the stabiliser positions and the {length:g} m length "
+            f"of the new model: the elements are {length:g}/{n} = {element:g} m, the {n_pipe} pipe elements "
+            f"({n_pipe * element:g} m) are at the top without axial force, the {n_collar} collar elements below carry "
+            f"the {collar['compressive_force'] / 1e3:g} kN compression. Two checks support it:\n\n"
+            f"1. the literal {literal:g} m reading is {'not even a stable structure' if buckles else 'stable'}: "
+            f"{n_collar * collar['element_length']:g} m of collar under {collar['compressive_force'] / 1e3:g} kN with a "
+            f"free end {'buckles (a negative eigenvalue), so it cannot have produced Table 6-1' if buckles else 'stands'};\n"
+            f"2. the {length:g} m reading lands within {worst:.1f} % of every one of Chevallier's published "
+            f"frequencies, {closer} overall than the {int(data.new_model_settings()['elements'])}-element new model "
+            f"(RMS differences {rms['bitlab_reading_hz']:.3f} and {rms['new_model_hz']:.3f} Hz).")

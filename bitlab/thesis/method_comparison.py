@@ -69,7 +69,13 @@ def comparison_runs(case_list, methods=("ga", "de", "polish", "best", "vnd"), se
 
 def final_values(table: pd.DataFrame) -> pd.DataFrame:
     """Per case and method of a :func:`comparison_runs` table: min, median and max over seeds of the final
-    reduction (%), the spread over seeds (pp) and the median wall time (s)."""
+    reduction (%), the spread over seeds (pp) and the median wall time (s).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The table of :func:`comparison_runs`.
+    """
     last = table.groupby(["case", "method", "seed"], sort=False).agg(
         final=("final_reduction_pct", "first"), seconds=("seconds", "first"),
         evaluations=("evaluations", "max")).reset_index()

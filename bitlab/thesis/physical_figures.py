@@ -5,7 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..defaults import MOTIONS
-from ..plotting import panel_letters
+from ..plotting import fmt_pct, panel_letters
 from ..vibration.contact import ASSUMED_PENETRATION_M, REFERENCE_RPM, contact_duration_s
 from .physical_study import PAYOFF_PCT
 
@@ -69,7 +69,7 @@ def duration_map_alt_text(table, verdicts) -> str:
         :func:`bitlab.thesis.physical_study.payoff_verdicts` of it.
     """
     d = table["duration (ms)"]
-    parts = [f"{r.motion} {r.inserts} inserts: {r.verdict} (worst {r._3:.0f} %, best {r._4:.0f} %)"
+    parts = [f"{r.motion} {r.inserts} inserts: {r.verdict} (worst {fmt_pct(r._3)} %, best {fmt_pct(r._4)} %)"
              for r in verdicts.itertuples()]
     return (f"Reduction of the optimum against the even row versus contact duration from {d.min():.1f} to "
             f"{d.max():.1f} ms, per motion, for 0, 5 and 10 % scatter: " + "; ".join(parts) + ".")

@@ -55,7 +55,13 @@ STORED_DECIMALS = {"reduction_pct": 4, "reduction (%)": 3, "standard error (pp)"
 
 def at_stored_precision(record: dict) -> dict:
     """A stored row (a run of :func:`physical_runs` or a point of :func:`duration_map`) at the precision it has
-    (:data:`STORED_DECIMALS`; energies in J to 7 significant digits)."""
+    (:data:`STORED_DECIMALS`; energies in J to 7 significant digits).
+
+    Parameters
+    ----------
+    record : dict
+        One row of a run or of the duration map.
+    """
     out = dict(record)
     for key, decimals in STORED_DECIMALS.items():
         if key in out:

@@ -43,19 +43,37 @@ KEY = ["table", "motion", "inserts", "speeds"]
 
 
 def result_path(name: str) -> Path:
-    """``results/<name>`` in the repository (the stored evidence; :func:`bitlab.paths.results_dir` for new runs)."""
+    """``results/<name>`` in the repository (the stored evidence; :func:`bitlab.paths.results_dir` for new runs).
+
+    Parameters
+    ----------
+    name : str
+        File name in ``results/``.
+    """
     return paths.RESULTS / name
 
 
 def read_result(name_or_path) -> pd.DataFrame:
-    """A stored result table (``results/<name>`` or a path): ``table`` and ``speeds`` read as text."""
+    """A stored result table (``results/<name>`` or a path): ``table`` and ``speeds`` read as text.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        The table's name in ``results/`` or its path.
+    """
     p = Path(name_or_path)
     p = p if p.is_absolute() or p.exists() else result_path(str(name_or_path))
     return read_csv(p, dtype={"speeds": str, "table": str})
 
 
 def read_provenance(name_or_path) -> dict:
-    """The ``.provenance.json`` beside a stored result table (command, versions, date, BLAS setting)."""
+    """The ``.provenance.json`` beside a stored result table (command, versions, date, BLAS setting).
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        The result table's name in ``results/`` or its path.
+    """
     import json
 
     p = Path(name_or_path)
@@ -93,17 +111,35 @@ def write_result(table: pd.DataFrame, path, command: str, **extra) -> Path:
 
 
 def case_key(case: Case) -> tuple:
-    """(table, motion, inserts, speeds) of a chapter-6 case, the join key of the tables here."""
+    """(table, motion, inserts, speeds) of a chapter-6 case, the join key of the tables here.
+
+    Parameters
+    ----------
+    case : Case
+        A chapter-6 case.
+    """
     return (case.table, case.motion, case.n_inserts, case.pattern)
 
 
 def format_row(angles) -> str:
-    """A row as stored: space-separated angles, degrees, 9 decimals."""
+    """A row as stored: space-separated angles, degrees, 9 decimals.
+
+    Parameters
+    ----------
+    angles : array_like
+        Insert angles, degrees.
+    """
     return " ".join(f"{a:.9f}" for a in np.asarray(angles, dtype=float))
 
 
 def parse_row(text: str) -> np.ndarray:
-    """The angles (degrees) of a stored row (:func:`format_row`)."""
+    """The angles (degrees) of a stored row (:func:`format_row`).
+
+    Parameters
+    ----------
+    text : str
+        A row as :func:`format_row` writes it.
+    """
     return np.array(str(text).split(), dtype=float)
 
 
@@ -115,10 +151,12 @@ def one_run(case: Case, method: str = "best", seed: int = 0, budget: str = "norm
     ----------
     case : Case
         The chapter-6 case.
-    method, budget : str
+    method : str
         Of :func:`bitlab.optimise_row`.
     seed : int
         Its seed.
+    budget : str
+        Of :func:`bitlab.optimise_row`.
     elements : int
         Elements of the thesis drillstring (a multiple of 16).
     pulse_s : float
@@ -201,6 +239,11 @@ def best_known(*tables) -> pd.DataFrame:
 
     Ties (reductions equal to 1e-9 pp) go to the first row. Columns: KEY, reduction_pct, method, budget,
     seed, angles_deg, in the thesis's case order.
+
+    Parameters
+    ----------
+    *tables : pandas.DataFrame
+        Run tables with KEY, method, budget, seed and angles_deg columns.
     """
     rows = pd.concat([t[KEY + ["method", "budget", "seed", "angles_deg"]] for t in tables], ignore_index=True)
     by_key = {case_key(c): c for c in cases()}
@@ -216,7 +259,13 @@ def best_known(*tables) -> pd.DataFrame:
 
 
 def best_known_rows(table: pd.DataFrame | None = None) -> dict:
-    """{Case: angles (degrees)} of the best-known rows (default: ``results/best_known_rows.csv``)."""
+    """{Case: angles (degrees)} of the best-known rows (default: ``results/best_known_rows.csv``).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        The table of :func:`best_known` (default: ``results/best_known_rows.csv``).
+    """
     table = read_result("best_known_rows.csv") if table is None else table
     by_key = {case_key(c): c for c in cases()}
     return {by_key[tuple(r[k] for k in KEY)]: parse_row(r["angles_deg"]) for _, r in table.iterrows()}

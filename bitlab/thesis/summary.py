@@ -36,7 +36,13 @@ def chapter6_table() -> pd.DataFrame:
 
 
 def headline_claims(claims: pd.DataFrame) -> pd.DataFrame:
-    """The rows of ``claims`` named in :data:`HEADLINE_CLAIMS`, in that order, without the reasons."""
+    """The rows of ``claims`` named in :data:`HEADLINE_CLAIMS`, in that order, without the reasons.
+
+    Parameters
+    ----------
+    claims : pandas.DataFrame
+        The claims table (:func:`bitlab.thesis.claims.claims_table`).
+    """
     rows = []
     for prefix in HEADLINE_CLAIMS:
         hit = claims[claims["claim"].str.startswith(prefix)]
@@ -49,7 +55,13 @@ def headline_claims(claims: pd.DataFrame) -> pd.DataFrame:
 
 
 def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
-    """How many claims are reproduced, partly reproduced and not reproduced."""
+    """How many claims are reproduced, partly reproduced and not reproduced.
+
+    Parameters
+    ----------
+    claims : pandas.DataFrame
+        The claims table (:func:`bitlab.thesis.claims.claims_table`).
+    """
     order = ["reproduced", "partly", "not reproduced"]
     counts = claims["verdict"].value_counts()
     return pd.DataFrame({"claims": [int(counts.get(v, 0)) for v in order]}, index=pd.Index(order, name="verdict"))
@@ -57,7 +69,13 @@ def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
 
 def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
     """Per mode: the thesis's claimed reductions, its rows evaluated by bitlab, and bitlab's optima
-    (median and range over the mode's 8 cases, %)."""
+    (median and range over the mode's 8 cases, %).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The results table of :func:`bitlab.thesis.chapter6.results_table`.
+    """
     out = {}
     for mode, g in table.groupby("mode", sort=False):
         out[mode] = {}
@@ -71,7 +89,7 @@ def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def converged_verdicts(pays_off_pct: float = 5.0) -> pd.DataFrame:
-    """Per motion: does uneven spacing still pay off on the converged model (notebook 06's verdict table)?
+    """Per motion: whether uneven spacing still pays off on the converged model (notebook 06's verdict table).
 
     bitlab's best-known rows on the thesis model (``results/best_known_rows.csv``) and its stored optima on the
     converged model (``results/chapter6_converged_optima.csv``: a half-sine contact pulse on a mesh-converged
@@ -96,7 +114,7 @@ def converged_verdicts(pays_off_pct: float = 5.0) -> pd.DataFrame:
 
 
 def physical_verdicts(duration_map: pd.DataFrame | None = None, optima: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Per motion: does uneven spacing pay off on bitlab's physical model, across its uncertainties?
+    """Per motion: whether uneven spacing pays off on bitlab's physical model, across its uncertainties.
 
     From the stored duration map (``results/physical_duration_map.csv``: the optimum's reduction across the
     plausible contact durations, 0, 5 and 10 % insert scatter) and the 24 chapter-6 cases re-optimised on the

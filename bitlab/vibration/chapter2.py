@@ -65,6 +65,7 @@ def damping_energy_table(drillstring, models: dict, n_inserts: int = 20, rpms=(6
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     models : dict
         Label -> damping model (:func:`damping_models`).
     n_inserts : int
@@ -95,14 +96,24 @@ def damping_energy_table(drillstring, models: dict, n_inserts: int = 20, rpms=(6
 class ZVDemo:
     """A ZV shaper on one mode and the mode's response to it (section 2.2.6).
 
-    Attributes
+    Parameters
     ----------
-    frequency_hz : design frequency f1 (Hz); damping_ratio : zeta (-)
-    times_s, amplitudes : the shaper's impulse times (s) and amplitudes (-, sum 1)
-    t_s : time grid (s); single, shaped : modal displacement (m per N s, unit modal mass) after one unit
-        impulse and after the shaped pair
-    residual : residual vibration of the pair relative to one impulse at f1 (-)
-    frequency_ratio : f / f1 (-) of the sensitivity curve; sensitivity : residual vibration there (-)
+    frequency_hz : float
+        Design frequency f1, Hz.
+    damping_ratio : float
+        Damping ratio zeta (-).
+    times_s, amplitudes : numpy.ndarray
+        The shaper's impulse times (s) and amplitudes (-, sum 1).
+    t_s : numpy.ndarray
+        Time grid, s.
+    single, shaped : numpy.ndarray
+        Modal displacement (m per N s, unit modal mass) after one unit impulse and after the shaped pair.
+    residual : float
+        Residual vibration of the pair relative to one impulse at f1 (-).
+    frequency_ratio : numpy.ndarray
+        f / f1 (-) of the sensitivity curve.
+    sensitivity : numpy.ndarray
+        Residual vibration there (-).
     """
 
     frequency_hz: float
@@ -155,10 +166,14 @@ class TwoInsertSweep:
 
     Attributes
     ----------
-    theta2_deg : angles of the second insert (deg); the first sits at 0
-    rpm : bit speed (rpm)
-    energy_j : motion -> RMS energy at each angle (J)
-    even_j : motion -> RMS energy of the evenly spaced row, theta2 = 180 deg (J)
+    theta2_deg : numpy.ndarray
+        Angles of the second insert (deg); the first sits at 0
+    rpm : float
+        Bit speed (rpm)
+    energy_j : dict
+        Motion -> RMS energy at each angle (J)
+    even_j : dict
+        Motion -> RMS energy of the evenly spaced row, theta2 = 180 deg (J)
     """
 
     theta2_deg: np.ndarray
@@ -167,7 +182,13 @@ class TwoInsertSweep:
     even_j: dict
 
     def relative(self, motion: str) -> np.ndarray:
-        """E_rms(theta2) / E_rms(180 deg) (-) of ``motion``."""
+        """E_rms(theta2) / E_rms(180 deg) (-) of ``motion``.
+
+        Parameters
+        ----------
+        motion : {"lateral", "torsional", "axial"}
+            The motion.
+        """
         return self.energy_j[motion] / self.even_j[motion]
 
     def summary(self) -> pd.DataFrame:
@@ -189,6 +210,7 @@ def two_insert_sweep(drillstring, rpm: float = 90.0, step_deg: float = 0.5, min_
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     rpm : float
         Bit speed (rpm), default 90.
     step_deg : float
@@ -201,6 +223,7 @@ def two_insert_sweep(drillstring, rpm: float = 90.0, step_deg: float = 0.5, min_
     Returns
     -------
     TwoInsertSweep
+        The second insert's angles (degrees) and the RMS energies (J) per motion.
     """
     bad = [m for m in motions if m not in MOTIONS]
     if bad:

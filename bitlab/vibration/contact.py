@@ -94,14 +94,26 @@ DEFAULT_PULSE_S = contact_duration_s()
 
 
 def bit_body(string: Drillstring) -> RigidBody:
-    """The estimated bit body (mass, polar and transverse inertia) as a RigidBody at ``string``'s bit node."""
+    """The estimated bit body (mass, polar and transverse inertia) as a RigidBody at ``string``'s bit node.
+
+    Parameters
+    ----------
+    string : Drillstring
+        The drillstring whose bit is estimated.
+    """
     est = bit_body_estimates()
     return RigidBody(float(string.length_m), est["mass"][0], est["polar_inertia"][0],
                      est["transverse_inertia"][0], name="drill bit (estimate)")
 
 
 def with_bit_body(string: Drillstring) -> Drillstring:
-    """``string`` with :func:`bit_body` added at its bit node."""
+    """``string`` with :func:`bit_body` added at its bit node.
+
+    Parameters
+    ----------
+    string : Drillstring
+        The drillstring without a bit body.
+    """
     return Drillstring(string.segments, string.stabiliser_depths_m, string.top,
                        tuple(string.rigid_bodies) + (bit_body(string),), string.mud_density_kgm3,
                        string.added_mass_coefficient, (string.name + " + bit body").strip())

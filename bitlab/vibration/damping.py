@@ -68,11 +68,23 @@ class DampingModel:
     """Base class: subclasses define :meth:`ratios`."""
 
     def ratios(self, omega: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
-        """Modal damping ratios at the natural angular frequencies ``omega`` (rad/s), dimensionless."""
+        """Modal damping ratios at the natural angular frequencies ``omega`` (rad/s), dimensionless.
+
+        Parameters
+        ----------
+        omega : numpy.ndarray
+            Natural angular frequencies, rad/s.
+        """
         raise NotImplementedError
 
     def matrix(self, model) -> np.ndarray:
-        """Physical damping matrix C (N s/m) of a :class:`bitlab.fe.modal.ModalModel` (all modes)."""
+        """Physical damping matrix C (N s/m) of a :class:`bitlab.fe.modal.ModalModel` (all modes).
+
+        Parameters
+        ----------
+        model : bitlab.fe.modal.ModalModel
+            The modal model (its M, mode shapes and angular frequencies).
+        """
         z = self.ratios(model.omega)
         Mphi = model.M @ model.shapes
         return Mphi @ np.diag(2.0 * z * model.omega) @ Mphi.T
@@ -80,7 +92,13 @@ class DampingModel:
 
 @dataclass(frozen=True)
 class ConstantDamping(DampingModel):
-    """The same ratio ``zeta`` (in :data:`DAMPING_RATIO_RANGE`, [1e-6, 0.999]) for every mode."""
+    """The same ratio ``zeta`` (in :data:`DAMPING_RATIO_RANGE`, [1e-6, 0.999]) for every mode.
+
+    Parameters
+    ----------
+    zeta : float, default 0.01
+        The damping ratio, in [1e-6, 0.999].
+    """
 
     zeta: float = DEFAULT_DAMPING_RATIO
 
@@ -88,13 +106,27 @@ class ConstantDamping(DampingModel):
         check_damping_ratio("damping_ratio", self.zeta)
 
     def ratios(self, omega):
-        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s).
+
+        Parameters
+        ----------
+        omega : array_like
+            Natural angular frequencies, rad/s.
+        """
         return np.full(np.shape(omega), float(self.zeta))
 
 
 @dataclass(frozen=True)
 class RayleighDamping(DampingModel):
-    """C = alpha M + beta K (eq. 2-1); modal ratio zeta = alpha / (2 omega) + beta omega / 2."""
+    """C = alpha M + beta K (eq. 2-1); modal ratio zeta = alpha / (2 omega) + beta omega / 2.
+
+    Parameters
+    ----------
+    alpha : float
+        Mass coefficient, 1/s.
+    beta : float
+        Stiffness coefficient, s.
+    """
 
     alpha: float
     beta: float
@@ -107,7 +139,19 @@ class RayleighDamping(DampingModel):
 
     @classmethod
     def fit(cls, f1_hz: float, f2_hz: float, zeta1: float = DEFAULT_DAMPING_RATIO, zeta2: float | None = None) -> "RayleighDamping":
-        """Coefficients that give ``zeta1`` at ``f1_hz`` and ``zeta2`` (default zeta1) at ``f2_hz``."""
+        """Coefficients that give ``zeta1`` at ``f1_hz`` and ``zeta2`` (default zeta1) at ``f2_hz``.
+
+        Parameters
+        ----------
+        f1_hz : float
+            First frequency, Hz (> 0).
+        f2_hz : float
+            Second frequency, Hz (> 0, not ``f1_hz``).
+        zeta1 : float, default 0.01
+            Damping ratio at ``f1_hz``.
+        zeta2 : float, optional
+            Damping ratio at ``f2_hz`` (default ``zeta1``).
+        """
         f1 = check_positive("f1_hz", f1_hz)
         f2 = check_positive("f2_hz", f2_hz)
         if f1 == f2:
@@ -123,18 +167,38 @@ class RayleighDamping(DampingModel):
         return cls(float(alpha), float(beta))
 
     def ratios(self, omega):
-        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s).
+
+        Parameters
+        ----------
+        omega : array_like
+            Natural angular frequencies, rad/s.
+        """
         omega = np.asarray(omega, dtype=float)
         return _check_ratios(self.alpha / (2.0 * omega) + self.beta * omega / 2.0, "RayleighDamping")
 
     def matrix(self, model):
-        """Rayleigh damping matrix C = alpha M + beta K (N s/m) of the model's full matrices (eq. 2-1)."""
+        """Rayleigh damping matrix C = alpha M + beta K (N s/m) of the model's full matrices (eq. 2-1).
+
+        Parameters
+        ----------
+        model : bitlab.fe.modal.ModalModel
+            The modal model (its full M and K).
+        """
         return self.alpha * model.M + self.beta * model.K
 
 
 @dataclass(frozen=True)
 class PowerLawDamping(DampingModel):
-    """zeta = a f^b with f the natural frequency in Hz (eq. 2-2, Spanos et al. 1997; Payne 1992)."""
+    """zeta = a f^b with f the natural frequency in Hz (eq. 2-2, Spanos et al. 1997; Payne 1992).
+
+    Parameters
+    ----------
+    a : float
+        Coefficient a of zeta = a f^b.
+    b : float
+        Exponent b.
+    """
 
     a: float
     b: float
@@ -144,13 +208,25 @@ class PowerLawDamping(DampingModel):
         check_real("b", self.b)
 
     def ratios(self, omega):
-        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s)."""
+        """Damping ratio of each mode at the angular frequencies ``omega`` (rad/s).
+
+        Parameters
+        ----------
+        omega : array_like
+            Natural angular frequencies, rad/s.
+        """
         f = np.asarray(omega, dtype=float) / (2 * np.pi)
         return _check_ratios(self.a * f**self.b, "PowerLawDamping")
 
 
 def as_damping(damping) -> DampingModel:
-    """Accept a :class:`DampingModel` or a number (a constant ratio)."""
+    """Accept a :class:`DampingModel` or a number (a constant ratio).
+
+    Parameters
+    ----------
+    damping : DampingModel or float
+        A damping model, or one ratio for every mode (in [1e-6, 0.999]).
+    """
     if isinstance(damping, DampingModel):
         return damping
     return ConstantDamping(check_damping_ratio("damping_ratio", damping))

@@ -104,7 +104,13 @@ def _cached_energy_model(drillstring, motion, damping, excitation, tolerance):
 
 
 def damping_key(damping_ratio):
-    """A hashable damping argument: a ratio in [1e-6, 0.999] as a float, or a damping model (for the model cache)."""
+    """A hashable damping argument: a ratio in [1e-6, 0.999] as a float, or a damping model (for the model cache).
+
+    Parameters
+    ----------
+    damping_ratio : float or DampingModel
+        The damping argument of an energy call.
+    """
     if isinstance(damping_ratio, (int, float)) and not isinstance(damping_ratio, bool):
         return float(check_damping_ratio("damping_ratio", damping_ratio))
     return as_damping(damping_ratio)
@@ -129,24 +135,37 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
 
     Parameters
     ----------
-    drillstring : :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
-    motion : ``"lateral"``, ``"axial"`` or ``"torsional"``
-    angles_deg : insert angles of one cone row (degrees, in [0, 360)); per-insert values follow this order
-    rpm : bit speed (rev/min), > 0
-    damping_ratio : modal damping ratio in [1e-6, 0.999] (default 1 %, section 5.5; outside it the closed form
+    drillstring : Drillstring
+        :class:`bitlab.Drillstring`, e.g. ``bitlab.thesis_drillstring()``
+    motion : {"lateral", "axial", "torsional"}
+        ``"lateral"``, ``"axial"`` or ``"torsional"``
+    angles_deg : array_like
+        Insert angles of one cone row (degrees, in [0, 360)); per-insert values follow this order
+    rpm : float
+        Bit speed (rev/min), > 0
+    damping_ratio : float or DampingModel
+        Modal damping ratio in [1e-6, 0.999] (default 1 %, section 5.5; outside it the closed form
         loses accuracy, :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`) or a damping model
-    cone_to_bit_ratio : cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
-    min_gap_deg : minimum cyclic gap to enforce when validating the row (default 0: any
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution (default 2, see :mod:`bitlab.vibration.excitation`)
+    min_gap_deg : float
+        Minimum cyclic gap to enforce when validating the row (default 0: any
         distinct angles; the optimisers use 9 degrees)
-    pulse_s : contact duration of each insert's pulse (s), in [0, one cone revolution]; 0 (default) is the
+    pulse_s : float, array_like or "arc"
+        Contact duration of each insert's pulse (s), in [0, one cone revolution]; 0 (default) is the
         thesis's point impulse; one value per insert; or ``"arc"``, the contact arc's duration at ``rpm``
-    tolerance : relative error of the RMS energy allowed to the reduced evaluation of large models
+    tolerance : float or None
+        Relative error of the RMS energy allowed to the reduced evaluation of large models
         under a pulse (:mod:`bitlab.vibration.reduced`), in (0, 0.1), default 1e-6; None: exact. Point
         impulses are always evaluated exactly.
-    impulse : impulse of each strike (N s, or N m s in torsion), > 0, default 1; or one per insert
-    pulse_shape : ``"half-sine"`` (default) or ``"loading"`` (:mod:`bitlab.vibration.pulse_shape`)
-    part : ``"total"`` (default, the thesis's objective) or ``"vibration"`` (about the static deflection)
-    excitation : a :class:`bitlab.Excitation` in place of impulse, pulse_s, pulse_shape and part
+    impulse : float or array_like
+        Impulse of each strike (N s, or N m s in torsion), > 0, default 1; or one per insert
+    pulse_shape : {"half-sine", "loading"}
+        ``"half-sine"`` (default) or ``"loading"`` (:mod:`bitlab.vibration.pulse_shape`)
+    part : {"total", "vibration"}
+        ``"total"`` (default, the thesis's objective) or ``"vibration"`` (about the static deflection)
+    excitation : Excitation, optional
+        A :class:`bitlab.Excitation` in place of impulse, pulse_s, pulse_shape and part
 
     Examples
     --------
@@ -175,11 +194,11 @@ def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping
 
     Parameters
     ----------
-    drillstring, motion, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg, pulse_s, tolerance
+    drillstring, motion
         As for :func:`energy_rms`.
     patterns_deg : array_like
         Rows of insert angles, degrees, shape (B, N).
-    impulse, pulse_shape, part, excitation
+    rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg, pulse_s, tolerance, impulse, pulse_shape, part, excitation
         As for :func:`energy_rms`.
     """
     exc = excitation_of(excitation, impulse=impulse, pulse_s=pulse_s, pulse_shape=pulse_shape, part=part)

@@ -137,6 +137,7 @@ def check_operating_point(drillstring, motion: str, rpm, cone_to_bit_ratio=DEFAU
     Parameters
     ----------
     drillstring : Drillstring
+        The FE model.
     motion : str
         "lateral", "axial" or "torsional".
     rpm : float
@@ -214,13 +215,25 @@ def insert_passing_frequency_hz(n_inserts: int, rpm, cone_to_bit_ratio: float = 
 
 
 def even_row(n_inserts: int) -> np.ndarray:
-    """Angles (degrees) of N evenly spaced inserts, starting at 0."""
+    """Angles (degrees) of N evenly spaced inserts, starting at 0.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Number of inserts N (>= 1).
+    """
     n = check_int("n_inserts", n_inserts, lo=1)
     return 360.0 * np.arange(n) / n
 
 
 def cyclic_gaps_deg(angles_deg: np.ndarray) -> np.ndarray:
-    """Gaps between consecutive sorted angles, the last one wrapping through 360 (degrees)."""
+    """Gaps between consecutive sorted angles, the last one wrapping through 360 (degrees).
+
+    Parameters
+    ----------
+    angles_deg : numpy.ndarray
+        Insert angles, degrees (any order).
+    """
     a = np.sort(np.asarray(angles_deg, dtype=float), axis=-1)
     return np.diff(np.concatenate([a, a[..., :1] + 360.0], axis=-1), axis=-1)
 

@@ -45,6 +45,7 @@ def input_shaping_figure(demo):
     Parameters
     ----------
     demo : bitlab.vibration.chapter2.ZVDemo
+        The demonstration to draw.
 
     Returns
     -------
@@ -75,6 +76,7 @@ def two_insert_figure(sweep):
     Parameters
     ----------
     sweep : bitlab.vibration.chapter2.TwoInsertSweep
+        The sweep to draw.
 
     Returns
     -------

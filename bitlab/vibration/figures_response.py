@@ -15,6 +15,7 @@ def sdof_figure(check):
     Parameters
     ----------
     check : bitlab.vibration.impulse_checks.SDOFCheck
+        The check to draw.
 
     Returns
     -------

@@ -26,11 +26,18 @@ __all__ = ["SDOFCheck", "resolved_impulse_energies", "sdof_check"]
 class SDOFCheck:
     """Eq. 3-10 against bitlab's modal superposition for a one-element axial rod.
 
-    Attributes
+    Parameters
     ----------
-    t_s : times (s); x_modal, x_sdof : displacement of the free end per unit impulse (m per N s)
-    mass_kg, stiffness_npm : the SDOF mass (kg) and stiffness (N/m); frequency_hz : its f_n (Hz)
-    damping_ratio : zeta (-)
+    t_s : numpy.ndarray
+        Times, s.
+    x_modal, x_sdof : numpy.ndarray
+        Displacement of the free end per unit impulse, m per N s: by modes and by eq. 3-10.
+    mass_kg, stiffness_npm : float
+        The SDOF mass (kg) and stiffness (N/m).
+    frequency_hz : float
+        Its natural frequency f_n, Hz.
+    damping_ratio : float
+        Damping ratio zeta (-).
     """
 
     t_s: np.ndarray
@@ -64,6 +71,7 @@ def sdof_check(segment: Segment, damping_ratio: float = 0.05, duration_s: float 
     Returns
     -------
     SDOFCheck
+        The modal and the single-degree-of-freedom responses and their parameters.
     """
     one = Drillstring((Segment(segment.element_length_m, segment.outer_diameter_m, segment.inner_diameter_m, 1,
                                segment.material),))
@@ -83,6 +91,7 @@ def resolved_impulse_energies(drillstring, damping_ratio: float = DEFAULT_DAMPIN
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     damping_ratio : float
         Modal damping ratio (default 1 %).
     durations_s : dict, optional

@@ -12,10 +12,10 @@ import numpy as np
 
 from .. import data
 from ..fe.models import LENGTH_M
-from ..plotting import panel_letters
+from ..plotting import describe_figure, fmt_pct, panel_letters
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, insert_passing_frequency_hz
 
-__all__ = ["build_up_grid", "energy_vs_time", "impulse_energy", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
+__all__ = ["build_up_grid", "DENSE_POINTS", "energy_vs_time", "energy_vs_time_alt_text", "impulse_energy", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
            "plot_build_up",
            "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "ROW_STYLES", "thesis_resonance_map"]
 
@@ -140,6 +140,7 @@ def thesis_resonance_map(drillstring, motions=("lateral", "torsional", "axial"),
     Parameters
     ----------
     drillstring : bitlab.Drillstring
+        The FE model.
     motions : tuple of str
         One panel per motion.
     **kwargs
@@ -148,6 +149,7 @@ def thesis_resonance_map(drillstring, motions=("lateral", "torsional", "axial"),
     Returns
     -------
     matplotlib.figure.Figure
+        The resonance map.
     """
     text = data.text_values()
     n, rpm, hz = int(text["resonance_example_inserts"]), text["resonance_example_rpm"], text["resonance_example_excitation_hz"]
@@ -343,8 +345,47 @@ def impulse_energy(responses: dict, f_max_hz: dict | None = None):
     return fig
 
 
+#: :func:`energy_vs_time` draws a series with more points than this on its time axis as windowed bands.
+DENSE_POINTS = 60
+
+
+def _windowed(t, y, t_max: float, windows: int = DENSE_POINTS):
+    """(window centres, mean, min, max) of ``y`` over ``windows`` equal windows of [0, ``t_max``]."""
+    edges = np.linspace(0.0, t_max, windows + 1)
+    k = np.digitize(t, edges) - 1
+    rows = [(0.5 * (edges[i] + edges[i + 1]), y[k == i].mean(), y[k == i].min(), y[k == i].max())
+            for i in range(windows) if np.any(k == i)]
+    return tuple(np.array(c) for c in zip(*rows))
+
+
+def _energy_panel(ax, builds: dict, ref: float, t_max: float):
+    """One panel of :func:`energy_vs_time`; returns whether a series was drawn as bands."""
+    banded = False
+    for label, b in builds.items():
+        style = dict(ROW_STYLES.get(label, {}))
+        y = b.rms / ref
+        inside = b.t_end <= t_max * (1 + 1e-9)
+        name = label if label == "even row" else f"{label}: {fmt_pct(100 * (1 - b.steady_rms / ref))} %"
+        if inside.sum() > DENSE_POINTS:
+            tc, mean, lo, hi = _windowed(b.t_end[inside], y[inside], t_max)
+            ax.fill_between(tc, lo, hi, color=style.get("color", "k"), alpha=0.18, lw=0)
+            ax.plot(tc, mean, **style, label=name)
+            banded = True
+        else:
+            ax.plot(b.t_end[inside], y[inside], marker="o", ms=2.5, **style, label=name)
+        ax.axhline(b.steady_rms / ref, color=style.get("color", "k"), lw=0.6, ls=":", zorder=0)
+    return banded
+
+
 def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, ncols: int = 3):
     """RMS energy from rest of the even row, the thesis's row and bitlab's optimum, normalised.
+
+    Every panel has the same time axis: 1.3 times the slowest settling time (to ``rel_tol``) of any panel and
+    at least ``min_revolutions`` revolutions, within the shortest simulated time. A series with more than
+    :data:`DENSE_POINTS` revolutions on it is drawn as the mean over :data:`DENSE_POINTS` equal time windows
+    (line) and its range in each (band), so a transient that swings from one revolution to the next reads
+    as its envelope; sparse series are drawn per revolution with markers. Reductions in the legend print
+    "0 %", never "-0 %".
 
     Parameters
     ----------
@@ -353,23 +394,19 @@ def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, nco
         the even row's steady state normalises the panel, so the right-hand levels read as
         1 - reduction.
     rel_tol, min_revolutions
-        The time axis runs to 1.3 times the slowest settling time (to ``rel_tol``) and at least
-        ``min_revolutions`` revolutions; per-revolution points are marked when there are few.
+        The time axis, as above.
     ncols : int, default 3
         Panels per row of the figure.
     """
     nrow = int(np.ceil(len(panels) / ncols))
     fig, axes = plt.subplots(nrow, ncols, figsize=(4.0 * ncols, 3.0 * nrow), squeeze=False)
+    builds_all = [b for _, builds in panels for b in builds.values()]
+    t_max = max(max(1.3 * _settle_time(b, rel_tol), min_revolutions * b.period_s) for b in builds_all)
+    t_max = min(t_max, min(float(b.t_end[-1]) for b in builds_all))
+    banded = False
     for ax, (title, builds) in zip(axes.ravel(), panels):
         even = builds.get("even row") or next(iter(builds.values()))
-        ref = even.steady_rms
-        t_max = max(max(1.3 * _settle_time(b, rel_tol), min_revolutions * b.period_s) for b in builds.values())
-        for label, b in builds.items():
-            style = dict(ROW_STYLES.get(label, {}))
-            few = t_max / b.period_s < 60
-            ax.plot(b.t_end, b.rms / ref, marker="o" if few else None, ms=2.5, **style,
-                    label=f"{label}: {100 * (1 - b.steady_rms / ref):.0f} %" if label != "even row" else label)
-            ax.axhline(b.steady_rms / ref, color=style.get("color", "k"), lw=0.6, ls=":", zorder=0)
+        banded |= _energy_panel(ax, builds, even.steady_rms, t_max)
         ax.set_xlim(0, t_max)
         ax.set_ylim(0, None)
         ax.set_title(title)
@@ -379,5 +416,29 @@ def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, nco
     for ax in axes.ravel()[len(panels):]:
         ax.set_visible(False)
     panel_letters(axes.ravel()[:len(panels)])
-    fig.tight_layout()
-    return fig
+    if banded:
+        fig.text(0.5, 0.0, f"Lines: mean over each {t_max / DENSE_POINTS:.2g} s window; bands: the range of the "
+                 "per-revolution values in it; dotted: the steady states.", ha="center", va="bottom", fontsize=7)
+    fig.tight_layout(rect=(0, 0.03 if banded else 0, 1, 1))
+    return describe_figure(fig, energy_vs_time_alt_text(panels, t_max))
+
+
+def energy_vs_time_alt_text(panels, t_max: float) -> str:
+    """Alt text of :func:`energy_vs_time`, generated from its build-ups.
+
+    Parameters
+    ----------
+    panels : list of (title, dict)
+        As for :func:`energy_vs_time`.
+    t_max : float
+        The time axis' end (s).
+    """
+    parts = []
+    for title, builds in panels:
+        even = builds.get("even row") or next(iter(builds.values()))
+        red = [f"{k} {fmt_pct(100 * (1 - b.steady_rms / even.steady_rms))} %" for k, b in builds.items() if b is not even]
+        peak = max(float(np.max(b.rms / even.steady_rms)) for b in builds.values())
+        parts.append(f"{title}: peak {peak:.2f}, reductions " + ", ".join(red))
+    return (f"{len(panels)} panels of the RMS energy per revolution, normalised by the even row's steady state, "
+            f"against time from rest from 0 to {t_max:.3g} s in every panel; the even row levels off at 1 and the "
+            "other rows at 1 minus their reduction. " + "; ".join(parts) + ".")

@@ -56,7 +56,13 @@ PROBE_ROWS = 6
 
 
 def check_tolerance(tolerance) -> float:
-    """A relative RMS error in the open interval (0, 0.1)."""
+    """A relative RMS error in the open interval (0, 0.1).
+
+    Parameters
+    ----------
+    tolerance : float
+        The relative RMS error to check.
+    """
     return check_real("tolerance", tolerance, lo=0.0, hi=0.1, lo_open=True, hi_open=True)
 
 

@@ -82,7 +82,21 @@ def sdof_impulse_velocity(t, mass_kg: float, stiffness_npm: float, damping_ratio
 @dataclass(frozen=True)
 class ImpulseResponse:
     """Response on the time vector ``t`` (s): displacements ``x`` and velocities ``v``
-    (shape (len(t), n_dof), SI) and the kinetic, potential and total energies (J)."""
+    (shape (len(t), n_dof), SI) and the kinetic, potential and total energies (J).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    x : numpy.ndarray
+        Displacements, shape (len(t), n_dof).
+    v : numpy.ndarray
+        Velocities, shape (len(t), n_dof).
+    kinetic : numpy.ndarray
+        Kinetic energy at each time, J.
+    potential : numpy.ndarray
+        Potential energy at each time, J.
+    """
 
     t: np.ndarray
     x: np.ndarray
@@ -152,7 +166,23 @@ def impulse_response_modal(model, t, damping=DEFAULT_DAMPING_RATIO, dof=None, im
 
 @dataclass(frozen=True)
 class StateSpace:
-    """``xdot = A x + B u``, ``y = C x + D u`` of eqs. (3-23)..(3-28) for state [x; xdot]."""
+    """``xdot = A x + B u``, ``y = C x + D u`` of eqs. (3-23)..(3-28) for state [x; xdot].
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix.
+    B : numpy.ndarray
+        Input matrix.
+    C : numpy.ndarray
+        Output matrix.
+    D : numpy.ndarray
+        Feedthrough matrix.
+    M : numpy.ndarray
+        Mass matrix.
+    K : numpy.ndarray
+        Stiffness matrix.
+    """
 
     A: np.ndarray
     B: np.ndarray
@@ -167,7 +197,13 @@ class StateSpace:
         return self.M.shape[0]
 
     def energies(self, states: np.ndarray):
-        """Kinetic and potential energy of each state row, eqs. (3-29), (3-30) (J)."""
+        """Kinetic and potential energy of each state row, eqs. (3-29), (3-30) (J).
+
+        Parameters
+        ----------
+        states : numpy.ndarray
+            State rows [x, v], shape (T, 2n).
+        """
         n = self.n_dof
         x, v = states[..., :n], states[..., n:]
         ke = 0.5 * np.einsum("...i,ij,...j->...", v, self.M, v)

@@ -9,53 +9,22 @@ no ``$...$`` may remain in the rendered text, no request may have tried the netw
 missing. A screenshot goes to the test's temporary folder.
 
 Skipped when Playwright or a Chromium binary is missing (set ``BITLAB_CHROMIUM`` to the binary, or install
-``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead.
+``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead
+(tests/browser/conftest.py, which also launches the browser and starts the Lab server).
 """
 from __future__ import annotations
 
-import os
 import re
-import shutil
 from pathlib import Path
 
 import pytest
 
 from bitlab.runs import book
 
-CANDIDATES = ("chromium-headless-shell", "chromium", "chromium-browser", "/usr/lib/chromium/chromium-headless-shell",
-              "/usr/lib/chromium/chromium")
-LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-               "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 MATH_NOTEBOOK = "07-bearing-design-criteria.ipynb"
 LOCAL = ("file:", "data:", "blob:", "about:")      # what is not the network
+pytestmark = pytest.mark.browser
 
-
-def find_browser() -> str | None:
-    """The Chromium binary to drive: ``BITLAB_CHROMIUM``, else the first candidate found."""
-    env = os.environ.get("BITLAB_CHROMIUM")
-    if env:
-        return env if Path(env).exists() else None
-    for c in CANDIDATES:
-        p = shutil.which(c) or (c if Path(c).is_file() and os.access(c, os.X_OK) else None)
-        if p:
-            return p
-    return None
-
-
-def _playwright_missing() -> bool:
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        return True
-    return False
-
-
-BROWSER = find_browser()
-_MISSING = "no Chromium binary (install chromium-headless-shell or set BITLAB_CHROMIUM)" if BROWSER is None else \
-    ("playwright is not installed" if _playwright_missing() else None)
-if _MISSING and os.environ.get("BITLAB_REQUIRE_BROWSER") == "1":
-    raise RuntimeError(f"BITLAB_REQUIRE_BROWSER=1 but {_MISSING}")
-pytestmark = [pytest.mark.browser, pytest.mark.skipif(_MISSING is not None, reason=_MISSING or "")]
 
 # every TeX expression typeset: as many HTML-CSS renderings as MathJax's script elements holding the TeX
 _TYPESET = """() => {
@@ -72,8 +41,8 @@ def site(tmp_path_factory):
 
 
 @pytest.mark.parametrize("page_name", [f"{Path(MATH_NOTEBOOK).stem}.html", "nomenclature.html"])
-def test_a_page_typesets_its_mathematics_with_the_network_blocked(site, page_name, tmp_path):
-    from playwright.sync_api import TimeoutError as PlaywrightTimeout, sync_playwright
+def test_a_page_typesets_its_mathematics_with_the_network_blocked(browser, site, page_name, tmp_path):
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
     page_file = site / page_name
     blocked, failed = [], []
@@ -85,31 +54,29 @@ def test_a_page_typesets_its_mathematics_with_the_network_blocked(site, page_nam
             blocked.append(route.request.url)
             route.abort()
 
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=BROWSER, args=LAUNCH_ARGS, headless=True)
+    context = browser.new_context(viewport={"width": 1200, "height": 900})
+    try:
+        context.route("**/*", only_files)
+        page = context.new_page()
+        page.on("requestfailed", lambda r: r.url.startswith("about:") or failed.append(f"{r.url}: {r.failure}"))
+        page.set_default_timeout(60_000)
+        page.goto(page_file.as_uri())
         try:
-            context = browser.new_context(viewport={"width": 1200, "height": 900})
-            context.route("**/*", only_files)
-            page = context.new_page()
-            page.on("requestfailed", lambda r: r.url.startswith("about:") or failed.append(f"{r.url}: {r.failure}"))
-            page.set_default_timeout(60_000)
-            page.goto(page_file.as_uri())
-            try:
-                page.wait_for_function(_TYPESET, timeout=30_000)
-            except PlaywrightTimeout:
-                pytest.fail(f"MathJax did not typeset {page_name}; blocked network requests: {blocked}, "
-                            f"failed requests: {failed}")
-            finally:
-                page.screenshot(path=str(tmp_path / f"{Path(page_name).stem}-offline.png"))
-            n_tex = page.locator('script[type^="math/tex"]').count()
-            errors = page.locator(".MathJax .merror, .MathJax_Error").count()
-            stix = page.evaluate("""async () => { await document.fonts.ready;
-                return [...document.fonts].filter(f => f.family.includes('STIXMathJax') && f.status === 'loaded')
-                                          .map(f => f.family); }""")
-            message = page.evaluate("() => (document.getElementById('MathJax_Message') || {}).innerText || ''")
-            text = "\n".join(page.locator(".jp-RenderedMarkdown").all_inner_texts())
+            page.wait_for_function(_TYPESET, timeout=30_000)
+        except PlaywrightTimeout:
+            pytest.fail(f"MathJax did not typeset {page_name}; blocked network requests: {blocked}, "
+                        f"failed requests: {failed}")
         finally:
-            browser.close()
+            page.screenshot(path=str(tmp_path / f"{Path(page_name).stem}-offline.png"))
+        n_tex = page.locator('script[type^="math/tex"]').count()
+        errors = page.locator(".MathJax .merror, .MathJax_Error").count()
+        stix = page.evaluate("""async () => { await document.fonts.ready;
+            return [...document.fonts].filter(f => f.family.includes('STIXMathJax') && f.status === 'loaded')
+                                      .map(f => f.family); }""")
+        message = page.evaluate("() => (document.getElementById('MathJax_Message') || {}).innerText || ''")
+        text = "\n".join(page.locator(".jp-RenderedMarkdown").all_inner_texts())
+    finally:
+        context.close()
     assert blocked == [], f"the page tried the network: {blocked}"
     assert failed == [], f"requests failed (missing files of the site?): {failed}"
     assert n_tex >= 20 and errors == 0

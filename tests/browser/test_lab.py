@@ -9,133 +9,32 @@ here, independently. The summary notebook (00), if present, must render without 
 go to the test's temporary folder (``--basetemp`` keeps them).
 
 Skipped when Playwright or a Chromium binary is missing (set ``BITLAB_CHROMIUM`` to the binary, or install
-``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead.
+``chromium-headless-shell``); with ``BITLAB_REQUIRE_BROWSER=1`` (CI) a missing browser fails instead
+(tests/browser/conftest.py, which also launches the browser and starts the Lab server).
 """
 from __future__ import annotations
 
 import json
-import os
 import re
-import shutil
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
-import uuid
-from pathlib import Path
 
 import pytest
 
 import bitlab
-from bitlab import paths
 from bitlab.thesis import chapter6
 
-CANDIDATES = ("chromium-headless-shell", "chromium", "chromium-browser", "/usr/lib/chromium/chromium-headless-shell",
-              "/usr/lib/chromium/chromium")
-LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-               "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 EXPLORER = "12-design-explorer.ipynb"
 SUMMARY = "00-summary.ipynb"
-
-
-def find_browser() -> str | None:
-    """The Chromium binary to drive: ``BITLAB_CHROMIUM``, else the first candidate found."""
-    env = os.environ.get("BITLAB_CHROMIUM")
-    if env:
-        return env if Path(env).exists() else None
-    for c in CANDIDATES:
-        p = shutil.which(c) or (c if Path(c).is_file() and os.access(c, os.X_OK) else None)
-        if p:
-            return p
-    return None
-
-
-def _playwright_missing() -> bool:
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        return True
-    return False
-
-
-BROWSER = find_browser()
-_MISSING = "no Chromium binary (install chromium-headless-shell or set BITLAB_CHROMIUM)" if BROWSER is None else \
-    ("playwright is not installed" if _playwright_missing() else None)
-if _MISSING and os.environ.get("BITLAB_REQUIRE_BROWSER") == "1":
-    raise RuntimeError(f"BITLAB_REQUIRE_BROWSER=1 but {_MISSING}")
-pytestmark = [pytest.mark.browser, pytest.mark.skipif(_MISSING is not None, reason=_MISSING or "")]
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+pytestmark = pytest.mark.browser
 
 
 @pytest.fixture(scope="module")
-def lab(tmp_path_factory):
+def lab(tmp_path_factory, jupyter_lab):
     """A running JupyterLab over copies of the notebooks: yields (base URL, token, root folder, output folder)."""
-    tmp = tmp_path_factory.mktemp("lab")
-    root, out, conf = tmp / "root", tmp / "screenshots", tmp / "config"
-    for d in (root, out, conf / "labconfig"):
-        d.mkdir(parents=True)
-    for name in (EXPLORER, SUMMARY):
-        if (paths.NOTEBOOKS / name).exists():
-            shutil.copy2(paths.NOTEBOOKS / name, root / name)
-    # no news or update checks: nothing but the page talks to the network
-    (conf / "labconfig" / "page_config.json").write_text(json.dumps(
-        {"disabledExtensions": {"@jupyterlab/apputils-extension:announcements": True}}))
     # every cell in the page (no virtual scrolling), so the test can find the widgets wherever they are
-    settings = tmp / "settings" / "@jupyterlab" / "notebook-extension"
-    settings.mkdir(parents=True)
-    (settings / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
-    port, token = _free_port(), uuid.uuid4().hex
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(conf), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
-               JUPYTER_DATA_DIR=str(tmp / "data"),
-               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"),
-               IPYTHONDIR=str(tmp / "ipython"), MPLCONFIGDIR=str(tmp / "mpl"), OPENBLAS_NUM_THREADS="1",
-               OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
-    cmd = [sys.executable, "-m", "jupyter", "lab", "--no-browser", f"--port={port}", "--ip=127.0.0.1",
-           f"--ServerApp.token={token}", "--ServerApp.open_browser=False", f"--ServerApp.root_dir={root}",
-           "--ServerApp.port_retries=0", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
-    if hasattr(os, "getuid") and os.getuid() == 0:
-        cmd.append("--allow-root")
-    log = open(tmp / "jupyter.log", "w")
-    proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
-    base = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                with urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2) as r:
-                    if r.status == 200:
-                        break
-            except OSError:
-                pass
-            if proc.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError(f"jupyter lab did not start:\n{(tmp / 'jupyter.log').read_text()[-3000:]}")
-            time.sleep(0.3)
-        yield base, token, root, out
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-        log.close()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=BROWSER, args=LAUNCH_ARGS, headless=True)
-        try:
-            yield b
-        finally:
-            b.close()
+    settings = {"notebook-extension/tracker": {"windowingMode": "none"}}
+    with jupyter_lab(tmp_path_factory.mktemp("lab"), (EXPLORER, SUMMARY), settings) as server:
+        yield server
 
 
 def _open(browser, lab, name):
