@@ -95,7 +95,8 @@ def mesh_markdown(mesh, both: pd.DataFrame, case=None) -> str:
     str
         Two paragraphs: the point impulse (no mesh converged) and the contact pulse (converged).
     """
-    study = mesh if isinstance(mesh, pd.DataFrame) else ch11.mesh_study_table(mesh)
+    # the study as notebook 11 shows it (re-optimised columns to their stable precision), raw or already shown
+    study = mesh if "re-optimised, at least (%)" in getattr(mesh, "columns", ()) else ch11.mesh_study_table(mesh)
     both = both.apply(pd.to_numeric)            # the energies are stored as their four printed digits
     prefixes = [c.split(":")[0] for c in both.columns if c.endswith(": even, point (J)")]
     if len(prefixes) != 2:
