@@ -124,10 +124,23 @@ def test_pure_python_sweep_energy_matches_direct_calls_and_dask():
     pd.testing.assert_frame_equal(local, remote)
 
 
+def test_pure_python_sweep_refuses_a_bad_row_before_any_run(monkeypatch):
+    calls = []
+    monkeypatch.setitem(sweep.TASKS, "optimise", lambda params: calls.append(params) or {})
+    with pytest.raises(ValueError, match=r"run \{.*'n_inserts': 50.*\}: n_inserts \* min_gap_deg = 50 \* 9 exceeds 360"):
+        sweep.sweep("optimise", {"mode": ["axial"], "n_inserts": [6, 50], "rpm": [60.0], "method": ["ga"]})
+    assert calls == []                                  # not even the good row ran
+
+
 def test_pure_python_sweep_records_failures():
-    df = sweep.sweep("optimise", {"mode": ["axial"], "n_inserts": [6, 50], "rpm": [60.0], "method": ["ga"]})
-    assert list(df["status"]) == ["ok", "failed"]
-    assert "n_inserts * min_gap_deg" in df["error"].iloc[1]
+    df = sweep.sweep(failing_task, {"x": [1, 13]})
+    assert list(df["status"]) == ["ok", "failed"] and "x = 13 is unlucky" in df["error"].iloc[1]
+
+
+def failing_task(params):
+    if params["x"] == 13:
+        raise ValueError("x = 13 is unlucky")
+    return {"y": params["x"]}
 
 
 def test_sweep_kernels_use_encrypted_transport(nb, tmp_path):

@@ -48,6 +48,7 @@ with the serial run's result to the last bit (:mod:`bitlab.patterns.restarts`).
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from functools import partial
 
@@ -68,9 +69,13 @@ from .objective import RowObjective, Tracker, check_rpms
 from .relocation import SearchTracker, global_search
 from .restarts import anytime, check_budget, check_workers, run_restarts, spread_pct
 
-__all__ = ["METHODS", "RowOptimum", "SEARCH_RECORD", "optimise_row", "run_de", "vars_of"]
+__all__ = ["METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds", "estimated_evaluations",
+           "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
+#: A search :func:`estimate_seconds` puts above this many seconds warns before it starts (s).
+LONG_SEARCH_S = 120.0
+_GRADIENT_ROWS = 3          # cost of one value-and-gradient evaluation, in row evaluations (adjoint; measured ~2-3)
 
 
 @dataclass(frozen=True)
@@ -347,6 +352,75 @@ def _search(obj: RowObjective, track: Tracker, method: str, seed: int, budget, p
     return [r.best for r in anytime(track, partial(_quick_restart, method=method), seed, budget, workers)]
 
 
+def estimated_evaluations(n_inserts: int, method: str, budget: str):
+    """The most row evaluations ``method`` spends on ``n_inserts`` inserts under ``budget`` (None for "vnd").
+
+    Differential evolution: (generations + 1) x its population (population per dimension x (N - 1), rounded
+    up to a power of 2 by the Sobol start); the GA: its population x (generations + 1); SLSQP polish:
+    starts x iterations x :data:`_GRADIENT_ROWS`. Searches that converge stop earlier, so this is an upper
+    bound of the count, the figure of a long run.
+
+    Parameters
+    ----------
+    n_inserts : int
+        Inserts of the row (>= 2).
+    method, budget : str
+        As for :func:`optimise_row`.
+    """
+    quick, dim = budget == "quick", n_inserts - 1
+    ga = GaOptions()
+
+    def de(generations, per_dim):
+        return (generations + 1) * 2 ** int(np.ceil(np.log2(per_dim * dim)))
+
+    if method == "de":
+        return de(60 if quick else 300, 8 if quick else 15)
+    if method == "ga":
+        return ga.population_size * (ga.generations + 1)
+    if method == "polish":
+        return (1 + (4 if quick else 12)) * 200 * _GRADIENT_ROWS
+    if method == "best":
+        small = n_inserts <= 8
+        return (ga.population_size * ((40 if quick else 100) + 1)
+                + de((30 if quick else 100) if small else (8 if quick else 20), (8 if quick else 15) if small else 5)
+                + (6 if quick else 24) * (100 if quick else 200) * _GRADIENT_ROWS)
+    return None
+
+
+def estimate_seconds(obj: RowObjective, method: str, budget: str):
+    """``(seconds, evaluations, seconds per row)`` a search is estimated to take on this machine, or None.
+
+    The objective is timed on 16 random feasible rows (not counted in its evaluations; a generator of its
+    own, so the search's result does not change) and multiplied by :func:`estimated_evaluations`.
+
+    Parameters
+    ----------
+    obj : RowObjective
+        The search's objective.
+    method, budget : str
+        As for :func:`optimise_row`.
+    """
+    evaluations = estimated_evaluations(obj.n, method, budget)
+    if evaluations is None or obj.slack <= 1e-12:
+        return None
+    rows = obj.random_feasible(np.random.default_rng(20240601), 16)
+    t0 = time.perf_counter()
+    obj(rows, count=False)
+    per_row = (time.perf_counter() - t0) / len(rows)
+    return evaluations * per_row, evaluations, per_row
+
+
+def _warn_if_long(obj: RowObjective, method: str, budget) -> None:
+    # a budget in seconds runs at least one complete quick search: that is what may be long
+    est = estimate_seconds(obj, method, budget if isinstance(budget, str) else "quick")
+    if est is not None and est[0] > LONG_SEARCH_S:
+        seconds, evaluations, per_row = est
+        warnings.warn(f"optimise_row: method={method!r}, budget={budget!r} on {obj.n} inserts is estimated at up to "
+                      f"about {seconds / 60:.0f} min ({evaluations:,} evaluations at {per_row * 1e3:.2g} ms each on "
+                      f"this machine); fewer inserts, a larger min_gap_deg (less slack) or budget='quick' is faster",
+                      UserWarning, stacklevel=3)
+
+
 # ---------------------------------------------------------------------- public call
 @renamed_keywords(string="drillstring", mode="motion")
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
@@ -414,6 +488,12 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     RowOptimum
         The best row, with its search record (evaluations, wall time, restarts and their spread).
 
+    Warns
+    -----
+    UserWarning
+        Before the search, when :func:`estimate_seconds` puts it above :data:`LONG_SEARCH_S` (e.g. 400
+        inserts 0.5 degrees apart: about 195,000 evaluations of a few ms each).
+
     Examples
     --------
     >>> import bitlab; r = bitlab.optimise_row(bitlab.thesis_drillstring(), "axial", 6, 150.0, budget="quick")
@@ -428,6 +508,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
                        pulse_s=pulse_s, tolerance=tolerance, excitation=excitation, impulse=impulse,
                        pulse_shape=pulse_shape, part=part, robust=robust)
+    _warn_if_long(obj, method, budget)
     track = Tracker(obj, callback)
     t0 = time.perf_counter()
     finals = _search(obj, track, method, seed, budget, progress, workers)

@@ -1,7 +1,8 @@
 """The ``bitlab`` command line.
 
 * ``bitlab reproduce`` executes every numbered notebook in order with papermill, in place,
-  regenerating ``figures/`` and ``results/``;
+  regenerating ``figures/`` and ``results/``; a notebook is replaced only once it ran to its end, so a
+  Ctrl-C (exit status 130, one line) or a failing cell leaves it as it was;
 * ``bitlab sweep NOTEBOOK --grid rpm=60,75,90 n_inserts=6,20`` runs a parameter grid through
   papermill (see :mod:`bitlab.runs.sweep`);
 * ``bitlab optimise --mode lateral --inserts 20 --rpm 150`` optimises one insert row.
@@ -22,10 +23,11 @@ import time
 from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..provenance import pin_blas_threads
+from ..thesis.converged import CONVERGED_ELEMENTS
 from ..version import __version__
 
 __all__ = ["BitlabParser", "FLAG_HINTS", "build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring",
-           "excitation_lines"]
+           "excitation_lines", "mesh_warning"]
 
 
 def numbered_notebooks():
@@ -62,6 +64,10 @@ def cmd_reproduce(args, parser) -> int:
         print(f"[{i}/{len(books)}] {nb.name} ...", flush=True)
         try:
             execution.execute_notebook(nb, nb, cwd=paths.NOTEBOOKS, kernel_name=args.kernel)
+        except KeyboardInterrupt:
+            print(f"bitlab reproduce: interrupted during {nb.name}; it is left as it was "
+                  f"({i - 1} of {len(books)} notebooks reproduced)", file=sys.stderr)
+            return 130
         except papermill.PapermillExecutionError as exc:
             print(f"bitlab reproduce: {nb.name} failed in cell {exc.exec_count}: {exc.ename}: {exc.evalue}",
                   file=sys.stderr)
@@ -80,6 +86,7 @@ def cmd_reproduce(args, parser) -> int:
 
 def cmd_sweep(args, parser) -> int:
     from .sweep import parse_grid, resolve_notebook, sweep_notebook
+    from .warm_kernels import overhead_line
 
     try:
         nb = resolve_notebook(args.notebook)
@@ -91,17 +98,22 @@ def cmd_sweep(args, parser) -> int:
         parser.error(f"--workers {args.workers}: allowed >= 1")
     try:
         summary = sweep_notebook(nb, grid, fixed, workers=args.workers, out=args.out, scheduler=args.scheduler,
-                                 progress=not args.no_progress, rerun=args.rerun)
+                                 progress=not args.no_progress, rerun=args.rerun, warm=not args.cold_kernels)
     except ValueError as err:
         parser.error(str(err))
     print(f"sweep of {nb.name}: {summary.ok} ran, {summary.skipped} already done, {summary.failed} failed"
           + (" (interrupted: finished runs kept; rerun to continue)" if summary.interrupted else ""))
     print(f"table: {summary.out_dir / 'sweep.csv'}")
+    line = overhead_line(summary.timings)
+    if line:
+        print(line)
     for run, why in summary.redone:
         print(f"  {run}: {why}", file=sys.stderr)
     for warning in summary.warnings:
         print(f"  warning: {warning}", file=sys.stderr)
     for row in summary.table.to_dict("records"):
+        if row.get("action") == "kept":
+            print(f"  kept: {row.get('run')}: {row.get('note')}", file=sys.stderr)
         if row.get("status") == "failed":
             print(f"  failed: {row.get('run')}: {row.get('error')}", file=sys.stderr)
     return 130 if summary.interrupted else (1 if summary.failed else 0)
@@ -214,6 +226,28 @@ def _check_optimise_args(args, rpm, kwargs) -> tuple:
     return params, speeds, refined_thesis_drillstring(args.elements)
 
 
+def mesh_warning(params: dict, n_elements: int):
+    """What ``bitlab optimise`` warns of before a refined mesh under point impulses, or None.
+
+    A point impulse excites every mode a mesh has, so the point-impulse model has no mesh limit: its energy
+    and the reduction against the even row keep changing as the elements are refined (notebook 11's mesh
+    study) while the run grows slower. Only contact pulses converge.
+
+    Parameters
+    ----------
+    params : dict
+        The run's checked parameters (``pulse_s``: s or ``"arc"``).
+    n_elements : int
+        Finite elements of the thesis string.
+    """
+    if params["pulse_s"] != 0.0 or n_elements <= 16:
+        return None
+    return (f"bitlab optimise: warning: --elements {n_elements} with point impulses (--pulse-s 0): the point-impulse "
+            "model has no mesh limit - a point impulse excites every mode the mesh has, so its reduction changes as "
+            "the mesh is refined (notebook 11's mesh study) and is that mesh's, not the drillstring's; for a converged "
+            f"model give a contact pulse (--pulse-s arc) and {CONVERGED_ELEMENTS} or more elements")
+
+
 def cmd_optimise(args, parser) -> int:
     from ..patterns.search import optimise_row
 
@@ -225,6 +259,9 @@ def cmd_optimise(args, parser) -> int:
         params, speeds, string = _check_optimise_args(args, rpm, kwargs)
     except ValueError as err:
         parser.error(in_flags(str(err)))
+    warning = mesh_warning(params, string.n_elements)
+    if warning:
+        print(warning, file=sys.stderr, flush=True)
     try:
         res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, workers=args.workers,
                            **kwargs)
@@ -331,6 +368,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="which finished runs to do again: never; failed (default); stale = also runs made by "
                          "another bitlab version or git revision; all")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.add_argument("--cold-kernels", action="store_true",
+                    help="start every run's kernel when the run starts (default: started, with the notebook's "
+                         "imports, during the run before; every run still gets a fresh kernel)")
     sw.set_defaults(func=cmd_sweep, parser=sw)
 
     _add_optimise(sub)
@@ -396,7 +436,11 @@ def main(argv=None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    return args.func(args, args.parser)
+    try:
+        return args.func(args, args.parser)
+    except KeyboardInterrupt:               # one line, no traceback; what was finished is kept
+        print(f"bitlab {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

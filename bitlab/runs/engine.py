@@ -5,7 +5,10 @@
 (:mod:`bitlab.runs.executors`), writes each run's provenance record in the parent as its outcome
 arrives (a dead worker's run is recorded failed with the reason) and, after the last run ended,
 writes the table of this grid's runs. SIGINT: the first stops new runs and waits for those in
-flight, the second stops them; the table is written after either.
+flight, the second stops them; the table is written after either. A run writes into a staging
+folder that replaces its earlier folder only once its record is written: a redo stopped by an
+interrupt, a kill of its worker or of the sweep keeps the earlier record and files (``action``
+"kept" in the table).
 """
 from __future__ import annotations
 
@@ -41,13 +44,17 @@ class SweepSummary:
         One row per run of this grid, in grid order (``status`` is ``"not run"`` for runs an
         interrupt kept from starting).
     ok, failed, skipped : int
-        Runs that ran and succeeded, ran and failed, and were reused.
+        Runs that ran and succeeded, ran and failed, and were reused (or kept).
     interrupted : bool
         Whether a SIGINT ended the sweep early.
     redone : list of (str, str)
-        ``(run, reason)`` of finished runs done again (corrupt, changed, stale, ...).
+        ``(run, reason)`` of finished runs done again (corrupt, changed, stale, ...); a redo that did not
+        finish keeps the earlier record (``action`` "kept", counted in ``skipped``) and is not listed.
     warnings : list of str
         Problems found and ignored, e.g. an unreadable record of a run outside this grid.
+    timings : list of dict
+        The ``timing`` of every run that ran and reported one (notebook runs:
+        :func:`bitlab.runs.warm_kernels.run_timing`), in grid order.
     """
 
     out_dir: Path | None
@@ -58,6 +65,7 @@ class SweepSummary:
     interrupted: bool = False
     redone: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
+    timings: list = field(default_factory=list)
 
 
 class _Interrupts:
@@ -104,6 +112,12 @@ def _drive(executor, jobs, on_result, bar, inline: bool) -> bool:
     return bool(intr.count)
 
 
+def _interrupted(value) -> bool:
+    """Whether a worker's outcome is a notebook stopped by SIGINT (its kernel raised KeyboardInterrupt)."""
+    error = value.get("error") if isinstance(value, dict) else None
+    return isinstance(error, dict) and error.get("ename") == "KeyboardInterrupt"
+
+
 def _cell(v):
     return json.dumps(v) if isinstance(v, (list, dict)) else v
 
@@ -115,7 +129,9 @@ def _row(name, params, rec, res, action, note, flat: bool, stored: bool) -> dict
     if flat:
         row = ({"run": name} if stored else {}) | dict(params) | dict(res) | {"status": status, "error": error}
         return row | ({"action": action, "note": note} if stored else {})
+    timing = rec.get("timing") if isinstance(rec.get("timing"), dict) else {}
     row = {"run": name, "status": status, "action": action, "note": note, "seconds": rec.get("seconds"),
+           "overhead_s": timing.get("overhead_s"), "kernel": timing.get("kernel"),
            "bitlab_version": rec.get("bitlab_version"), "git_revision": rec.get("git_revision"), "error": error}
     row |= {f"param.{k}": _cell(v) for k, v in params.items()}
     return row | {f"result.{k}": _cell(v) for k, v in res.items()}
@@ -135,7 +151,9 @@ def run_grid(runs, sweep_dir, worker_fn, make_arg, *, workers: int = 1, schedule
         ``worker_fn(arg) -> dict`` run in a worker; the dict has ``status``, ``error`` and either
         ``files`` (names it wrote in the run folder) or ``result`` (fields, written as ``result.json``).
     make_arg : callable
-        ``make_arg(name, params) -> arg`` for ``worker_fn``.
+        ``make_arg(folder, params) -> arg`` for ``worker_fn``; ``folder`` is where the run writes, relative to
+        ``sweep_dir``: its staging folder (:func:`bitlab.runs.store.stage_name`), moved into place
+        as ``sweep_dir/name`` once its record is written (the run's name itself for an in-memory sweep).
     workers, scheduler : int, str or None
         See :func:`bitlab.runs.executors.make_executor`.
     rerun : {"never", "failed", "stale", "all"}
@@ -190,11 +208,16 @@ class _Grid:
         self.runs, self.dir, self.label, self.flat = runs, sweep_dir, label, flat
         self.stamp = provenance.stamp()
         self.records, self.notes, self.actions, self.results, self.redone = {}, {}, {}, {}, []
+        self.kept = {}                    # index -> the earlier verified record of a run being redone
         self.interrupted = False
 
     def plan(self, rerun: str, make_arg) -> list:
-        """Reuse what verifies; return ``(index, arg)`` of the runs to do (their old record removed)."""
+        """Reuse what verifies; return ``(index, arg)`` of the runs to do, each run writing into its staging
+        folder (``make_arg`` gets that folder relative to the sweep folder); an earlier record that verifies
+        is kept until the redo's record replaces it."""
         todo = []
+        if self.dir is not None:
+            store.recover_staging(self.dir)
         for i, (name, params) in enumerate(self.runs):
             rec, note = (None, None) if self.dir is None else store.assess(self.dir / name, params, rerun, self.stamp)
             if rec is not None:
@@ -204,14 +227,26 @@ class _Grid:
                 self.notes[i] = note
                 self.redone.append((name, note))
             if self.dir is not None:
-                store.clean_temporaries(self.dir / name)
-                (self.dir / name / store.PROVENANCE_FILE).unlink(missing_ok=True)
-            todo.append((i, make_arg(name, params)))
+                kept, _ = store.verified_record(self.dir / name, params)
+                if kept is not None:
+                    self.kept[i] = kept
+            todo.append((i, make_arg(name if self.dir is None else store.stage_name(name), params)))
         return todo
 
+    def _keep(self, i: int, why: str) -> None:
+        """A redo of run ``i`` that did not finish: its earlier record and files stay as they were."""
+        name = self.runs[i][0]
+        store.discard_stage(self.dir, name)
+        self.redone = [(n, w) for n, w in self.redone if n != name]
+        self.records[i], self.actions[i] = self.kept[i], "kept"
+        self.notes[i] = f"the redo did not finish ({why}); the earlier record is kept"
+
     def on_result(self, i: int, ok: bool, value) -> None:
-        """Record run ``i``'s outcome (a worker's dict, or the reason it has none) in the parent."""
+        """Record run ``i``'s outcome (a worker's dict, or the reason it has none) in the parent; a run
+        stopped part-way (the reason, or a notebook interrupted by SIGINT) keeps its earlier record."""
         name, params = self.runs[i]
+        if i in self.kept and (not ok or _interrupted(value)):
+            return self._keep(i, value if not ok else "interrupted (KeyboardInterrupt)")
         if not ok:
             value = {"status": "failed", "error": value if self.flat else
                      {"cell": None, "ename": value.split(":")[0], "evalue": value}}
@@ -221,15 +256,19 @@ class _Grid:
         if "result" in value:
             self.results[i] = value["result"]
             if self.dir is not None and value["status"] == "ok":
-                provenance.write_json_atomic(self.dir / name / "result.json", {"result": value["result"]})
+                stage = self.dir / store.stage_name(name)
+                stage.mkdir(parents=True, exist_ok=True)
+                provenance.write_json_atomic(stage / "result.json", {"result": value["result"]})
                 files.append("result.json")
         if self.dir is not None:
-            rec = store.write_record(self.dir / name, rec, files)
+            rec = store.commit_run(self.dir, name, rec, files)
         self.records[i], self.actions[i] = rec, "ran"
 
     def finish(self) -> SweepSummary:
         """The table of this grid's runs (written atomically when stored) and the summary."""
         rows, warnings = [], []
+        for i in sorted(set(self.kept) - set(self.actions)):  # an interrupt kept these redos from starting
+            self._keep(i, "the sweep was interrupted before it started")
         for i, (name, params) in enumerate(self.runs):
             rec = self.records.get(i, {})
             res = self.results.get(i, {}) if self.dir is None else store.read_results(self.dir / name, rec)
@@ -239,9 +278,11 @@ class _Grid:
         if self.dir is not None:
             for name, _ in self.runs:
                 store.clean_temporaries(self.dir / name)
+            store.recover_staging(self.dir)
             warnings = store.foreign_problems(self.dir, {n for n, _ in self.runs})
             store.write_table(table, self.dir)
         ran = [i for i, a in self.actions.items() if a == "ran"]
         ok = sum(self.records[i]["status"] == "ok" for i in ran)
+        timings = [self.records[i]["timing"] for i in sorted(ran) if isinstance(self.records[i].get("timing"), dict)]
         return SweepSummary(self.dir, table, ok, len(ran) - ok, len(self.actions) - len(ran), self.interrupted,
-                            self.redone, warnings)
+                            self.redone, warnings, timings)

@@ -11,7 +11,14 @@
   CurveZMQ-encrypted when the installation supports it (no "running over TCP without encryption"
   warning), with one BLAS thread, strips the result and keeps the unchanged images;
 * :func:`pinned_environment` is the environment every notebook kernel gets (one BLAS thread, progress
-  bars off).
+  bars off);
+* :func:`kernel_dir` is the one temporary folder of a kernel (its connection file, its Unix sockets),
+  named after the process that owns it, and :func:`remove_stale_kernel_dirs` removes the ones whose
+  owner is gone (a run killed before its own clean-up).
+
+:func:`execute_notebook` writes into a temporary file beside its destination and replaces the
+destination only when the notebook ran to its end: an interrupt (SIGINT), a failing cell or a kill
+leaves a notebook as it was, never half-executed.
 """
 from __future__ import annotations
 
@@ -19,6 +26,10 @@ import base64
 import binascii
 import json
 import os
+import shutil
+import signal
+import tempfile
+import threading
 from pathlib import Path
 
 from .. import paths
@@ -27,6 +38,7 @@ from ..provenance import BLAS_THREAD_VARIABLES, write_text_atomic
 
 __all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "WIDGET_VIEW_MIME", "BLAS_THREAD_VARIABLES", "strip_volatile",
            "strip_file", "keep_unchanged_images", "pinned_environment", "kernel_manager", "execute_notebook",
+           "KERNEL_DIR_PREFIX", "kernel_dir", "remove_stale_kernel_dirs", "running_name", "run_papermill",
            "RUNTIMES_FILE", "read_runtimes", "update_runtimes"]
 
 #: papermill keys of the notebook metadata that change on every run.
@@ -200,6 +212,42 @@ def pinned_environment(progress: bool = False) -> dict:
     return env
 
 
+#: Prefix of a kernel's temporary folder: ``bitlab-kernel-<owner PID>-<random>`` in :func:`tempfile.gettempdir`.
+KERNEL_DIR_PREFIX = "bitlab-kernel-"
+
+
+def kernel_dir() -> Path:
+    """A new temporary folder for one kernel's connection file and sockets, named after this process's PID."""
+    return Path(tempfile.mkdtemp(prefix=f"{KERNEL_DIR_PREFIX}{os.getpid()}-"))
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:             # another user's process
+        return True
+    return True
+
+
+def remove_stale_kernel_dirs(tmp=None) -> list:
+    """Remove the kernel folders (:func:`kernel_dir`) whose owner process is gone; return the ones removed.
+
+    Parameters
+    ----------
+    tmp : path-like, optional
+        The temporary folder searched (default :func:`tempfile.gettempdir`).
+    """
+    removed = []
+    for folder in Path(tmp or tempfile.gettempdir()).glob(f"{KERNEL_DIR_PREFIX}*-*"):
+        owner = folder.name[len(KERNEL_DIR_PREFIX):].split("-", 1)[0]
+        if folder.is_dir() and owner.isdigit() and not _pid_alive(int(owner)):
+            shutil.rmtree(folder, ignore_errors=True)
+            removed.append(folder)
+    return removed
+
+
 def kernel_manager(kernel_name: str = "python3", ipc_dir=None):
     """A Jupyter kernel manager: CurveZMQ-encrypted TCP when available (else plain TCP), or Unix sockets.
 
@@ -208,9 +256,10 @@ def kernel_manager(kernel_name: str = "python3", ipc_dir=None):
     kernel_name : str
         The kernel spec.
     ipc_dir : str or Path or None
-        A folder for the kernel's Unix-domain sockets (``transport="ipc"``): no TCP port is chosen at all,
-        so kernels started at the same moment by parallel sweep workers cannot race for one port (with TCP,
-        each picks a free port and binds it later; a second process can take it in between). None: TCP.
+        A folder for the kernel's Unix-domain sockets (``transport="ipc"``) and its connection file: no TCP
+        port is chosen at all, so kernels started at the same moment by parallel sweep workers cannot race
+        for one port (with TCP, each picks a free port and binds it later; a second process can take it in
+        between). None: TCP, the connection file in Jupyter's runtime folder.
 
     Returns
     -------
@@ -220,11 +269,100 @@ def kernel_manager(kernel_name: str = "python3", ipc_dir=None):
     from jupyter_client.manager import KernelManager
 
     if ipc_dir is not None:
-        return KernelManager(kernel_name=kernel_name, transport="ipc", ip=str(Path(ipc_dir) / "kernel"))
+        return KernelManager(kernel_name=kernel_name, transport="ipc", ip=str(Path(ipc_dir) / "kernel"),
+                             connection_file=str(Path(ipc_dir) / "kernel.json"))
     try:
         return KernelManager(kernel_name=kernel_name, transport_encryption="auto")
     except Exception:  # older jupyter_client or pyzmq without curve: the plain manager
         return KernelManager(kernel_name=kernel_name)
+
+
+_PAPERMILL_GRACE_S = 0.5     # s papermill gets to return after its kernel was killed
+
+
+def run_papermill(km, src, dst, **kwargs):
+    """:func:`papermill.execute_notebook` of ``src`` into ``dst`` on the kernel manager ``km``, in a helper thread.
+
+    nbclient, run in the main thread, takes SIGINT and SIGTERM for itself and does not stop a kernel it does not
+    own, so a Ctrl-C or a sweep's SIGTERM would leave the cell running. In a helper thread it installs no
+    handler; an exception that reaches this (main) thread while the notebook runs - ``KeyboardInterrupt`` from
+    SIGINT, ``SystemExit`` from a SIGTERM handler - kills the kernel at once and is raised again (after at
+    most :data:`_PAPERMILL_GRACE_S` s for papermill to return: nbclient may wait for ever for the output of a
+    dead kernel, so its thread, a daemon, is then left behind).
+
+    Parameters
+    ----------
+    km : jupyter_client.manager.KernelManager
+        The kernel manager (the caller shuts its kernel down).
+    src, dst : str
+        The notebook executed and where the executed notebook goes.
+    **kwargs
+        Passed to :func:`papermill.execute_notebook`.
+    """
+    import papermill
+
+    box, done = {}, threading.Event()     # an Event, not join(): a join cut by KeyboardInterrupt loses the thread
+
+    def target():
+        try:
+            box["nb"] = papermill.execute_notebook(src, dst, km=km, **kwargs)
+        except BaseException as exc:  # noqa: BLE001 - handed to the calling thread
+            box["error"] = exc
+        finally:
+            done.set()
+
+    threading.Thread(target=target, name="bitlab-papermill", daemon=True).start()
+    try:
+        while not done.wait(0.1):
+            pass
+    except BaseException:
+        if km.has_kernel:
+            try:
+                km.signal_kernel(signal.SIGKILL)
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        done.wait(_PAPERMILL_GRACE_S)      # nbclient may wait for a dead kernel's output for ever: not us
+
+        raise
+    if "error" in box:
+        raise box["error"]
+    return box["nb"]
+
+
+def running_name(dst) -> Path:
+    """The temporary file a notebook is executed into before it replaces ``dst``: ``.<name>.<PID>.running.ipynb``.
+
+    Parameters
+    ----------
+    dst : path-like
+        The notebook the run will replace.
+
+    Returns
+    -------
+    pathlib.Path
+        Beside ``dst``, named after it and this process's PID.
+    """
+    dst = Path(dst)
+    return dst.with_name(f".{dst.stem}.{os.getpid()}.running.ipynb")
+
+
+def _remove_stale_running(folder: Path) -> None:
+    """Remove temporary notebooks (:func:`running_name`) of ``folder`` whose process is gone (a kill)."""
+    for tmp in folder.glob(".*.running.ipynb"):
+        pid = tmp.name[:-len(".running.ipynb")].rsplit(".", 1)[-1]
+        if pid.isdigit() and not _pid_alive(int(pid)):
+            tmp.unlink(missing_ok=True)
+
+
+def _record_output_path(tmp: Path, dst: Path) -> None:
+    """Write ``dst``, not the temporary file, as papermill's ``output_path`` of the executed notebook ``tmp``."""
+    import nbformat
+
+    nb = nbformat.read(str(tmp), as_version=4)
+    pm = nb.metadata.get("papermill")
+    if isinstance(pm, dict) and pm.get("output_path") != str(dst):
+        pm["output_path"] = str(dst)
+        write_text_atomic(tmp, nbformat.writes(nb))
 
 
 def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name: str = "python3",
@@ -233,8 +371,10 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
 
     The kernel gets :func:`pinned_environment`; ``kwargs`` go to :func:`papermill.execute_notebook`. With
     ``strip``, embedded images that equal the ones ``dst`` held before within the figure tolerances keep
-    their stored bytes (:func:`keep_unchanged_images`).
-    Returns the executed notebook (``nbformat.NotebookNode``).
+    their stored bytes (:func:`keep_unchanged_images`). The notebook is executed into a temporary file beside
+    ``dst`` (:func:`running_name`) that replaces ``dst`` only when every cell ran: an exception
+    (``KeyboardInterrupt`` included) or a kill leaves ``dst`` as it was, and ``dst`` is not rewritten when
+    nothing in it changed. Returns the executed notebook (``nbformat.NotebookNode``).
 
     Parameters
     ----------
@@ -253,8 +393,6 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
     **kwargs
         Passed to :func:`papermill.execute_notebook`.
     """
-    import papermill
-
     src = Path(src)
     dst = Path(dst) if dst else src
     previous = dst.read_text() if dst.is_file() else None
@@ -262,15 +400,27 @@ def execute_notebook(src, dst=None, parameters: dict | None = None, kernel_name:
         os.environ.setdefault(k, v)
     kwargs.setdefault("progress_bar", False)
     kwargs.setdefault("log_output", False)
+    kwargs.setdefault("request_save_on_cell_execute", False)   # written once, at the end (or on a cell's error)
+    _remove_stale_running(dst.parent)
+    remove_stale_kernel_dirs()
+    tmp, kdir = running_name(dst), kernel_dir()
     km = kernel_manager(kernel_name)
+    km.connection_file = str(kdir / "kernel.json")
     try:
-        nb = papermill.execute_notebook(str(src), str(dst), parameters=parameters or {}, kernel_name=kernel_name,
-                                        cwd=str(cwd or src.parent), km=km, **kwargs)
+        nb = run_papermill(km, str(src), str(tmp), parameters=parameters or {}, kernel_name=kernel_name,
+                           cwd=str(cwd or src.parent), **kwargs)
+        _record_output_path(tmp, dst)
+        if strip:
+            strip_file(tmp, previous=previous)
+        if previous is not None and tmp.read_text() == previous:
+            tmp.unlink()                    # nothing changed: dst keeps its bytes and its time
+        else:
+            os.replace(tmp, dst)
     finally:
         if km.has_kernel:           # papermill does not own a kernel manager it was given
             km.shutdown_kernel(now=False)
-    if strip:
-        strip_file(dst, previous=previous)
+        tmp.unlink(missing_ok=True)
+        shutil.rmtree(kdir, ignore_errors=True)
     return nb
 
 

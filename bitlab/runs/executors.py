@@ -16,6 +16,8 @@ tracks one by one, so that
   changes. Jupyter kernels started by a worker (papermill) poll their own parent the same way
   (``JPY_PARENT_PID``), so they follow within about a second;
 * workers ignore SIGINT (a terminal's Ctrl-C reaches the whole process group); the parent decides.
+  SIGTERM (the parent stopping a run) raises ``SystemExit`` in the worker, so the run's own clean-up
+  (its kernel, its temporary folder) runs before the worker exits; SIGKILL follows after a grace time.
 
 Worker processes are forked on Linux (start-up in milliseconds) and spawned elsewhere. The death
 signal is tied to the thread that starts the workers, so drive an executor from one thread.
@@ -75,9 +77,14 @@ def die_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, name="bitlab-parent-watchdog", daemon=True).start()
 
 
+def _exit_on_sigterm(signum, frame):
+    raise SystemExit(128 + signum)        # the run's finally blocks clean up (its kernel, its temporary folder)
+
+
 def _worker_main(conn, parent_pid: int, fn) -> None:
     die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
     while True:
         try:
             arg = conn.recv()
@@ -87,6 +94,8 @@ def _worker_main(conn, parent_pid: int, fn) -> None:
             return
         try:
             out = (True, fn(arg))
+        except SystemExit:                # SIGTERM from the parent: the run is stopped, the worker ends
+            raise
         except BaseException as exc:  # noqa: BLE001 - a run's failure is data, never the worker's end
             out = (False, f"{type(exc).__name__}: {exc}")
         try:

@@ -7,12 +7,16 @@
   two runs never overwrite each other;
 * :func:`result_record` is the JSON record: parameters, result, cross-speed changes, provenance and
   the run's start time, duration, host, Python and BLAS settings;
+* :func:`check_result_dir` refuses, in the notebook's first cell, a ``result_dir`` the result could not be
+  written to (a file, a folder that cannot be written), before the optimisation;
 * :func:`optimise`, :func:`optimum_text`, :func:`optimum_table`, :func:`cross_speed_change`,
   :func:`cross_speed_table`, :func:`run_figure`, :func:`write_result` and :func:`run_table`: the run's
   steps as notebooks 05 and 05a show them.
 """
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +29,11 @@ from ..thesis import chapter6 as c6
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from ..vibration.figures_run import row_comparison_figure
+from ..checks import BadTypeError
 from .parameters import optimisation_parameters, optimisation_result_name
+from .store import check_out_dir
 
-__all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "cross_speed_change", "cross_speed_table", "optimise",
+__all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "check_result_dir", "cross_speed_change", "cross_speed_table", "optimise",
            "optimum_table", "optimum_text", "result_name", "result_record", "run_figure", "run_table",
            "thesis_case", "write_result"]
 
@@ -273,6 +279,49 @@ def write_result(result_dir, params: dict, record: dict) -> str:
         return "no result_dir given: nothing written (a sweep passes one)"
     out = write_json_atomic(Path(result_dir) / result_name(params), record)
     return f"result written to {out.name} in result_dir"
+
+
+def check_result_dir(result_dir, params: dict) -> str:
+    """Refuse, before any work, a ``result_dir`` that :func:`write_result` could not write the result into.
+
+    Parameters
+    ----------
+    result_dir : str or Path
+        Folder of the result (created by :func:`write_result` if missing); empty: nothing will be written.
+    params : dict
+        The run's checked parameters (the result's file name, :func:`result_name`, comes from them).
+
+    Returns
+    -------
+    str
+        The folder, absolute ("" for an empty ``result_dir``).
+
+    Raises
+    ------
+    ValueError
+        When ``result_dir`` is a file, lies under a file, cannot be written (a write is tried, so a read-only
+        file system is caught whoever runs it), or the result's file name is taken by a folder.
+    """
+    if isinstance(result_dir, str) and not result_dir:
+        return ""
+    if not isinstance(result_dir, (str, os.PathLike)):
+        raise BadTypeError(f"result_dir = {result_dir!r} is a {type(result_dir).__name__}; allowed: a folder path "
+                           "(str) or '' to write nothing")
+    folder = check_out_dir(result_dir, "result_dir")
+    probe = folder
+    while not probe.exists():
+        probe = probe.parent
+    try:
+        with tempfile.TemporaryFile(dir=probe):
+            pass
+    except OSError as exc:
+        raise ValueError(f"result_dir {folder}: cannot write in {probe} ({exc.strerror}); give a folder you can "
+                         "write, or '' to write nothing") from None
+    target = folder / result_name(params)
+    if target.is_dir():
+        raise ValueError(f"result_dir {folder}: the result's file name {target.name} is a folder there; "
+                         "move it or give another result_dir")
+    return str(folder)
 
 
 def run_table(params: dict, record: dict) -> pd.DataFrame:

@@ -6,6 +6,13 @@ A sweep folder ``OUT/<name>/`` holds one folder per run and the sweep's table::
     OUT/<name>/<run-slug>/provenance.json
     OUT/<name>/<run-slug>/<result files>
     OUT/<name>/sweep.csv               this grid's runs only (and sweep.parquet with pyarrow)
+    OUT/<name>/.partial/new/<run-slug>/  where a run writes while it runs (its staging folder)
+    OUT/<name>/.partial/old/<run-slug>/  a run's earlier folder for the instant of the swap
+
+A run is written into its staging folder and moved into place only once its record is complete and
+checksummed (:func:`commit_run`: two renames); until then the earlier folder, record and files stay as
+they were, so a redo that is interrupted or killed loses nothing (:func:`recover_staging` undoes a swap
+cut between its two renames and removes what an interrupted sweep left in ``.partial``).
 
 ``provenance.json`` records the run's parameters, status, error, times, the bitlab version and git
 revision that made it, and the SHA-256 of every file the run produced (``files``). A finished run
@@ -20,6 +27,7 @@ import fcntl
 import hashlib
 import json
 import os
+import shutil
 from pathlib import Path
 
 import pandas as pd
@@ -28,13 +36,16 @@ from .. import provenance
 
 __all__ = ["PROVENANCE_FILE", "LOCK_FILE", "RERUN_POLICIES", "FolderLocked", "sha256_file", "check_out_dir",
            "lock_folder", "read_record", "write_record", "assess", "read_results", "clean_temporaries",
-           "foreign_problems", "write_table", "missing_ancestors", "remove_empty"]
+           "foreign_problems", "write_table", "missing_ancestors", "remove_empty", "STAGING_DIR", "stage_name",
+           "verified_record", "commit_run", "discard_stage", "recover_staging"]
 
 PROVENANCE_FILE = "provenance.json"
 LOCK_FILE = ".sweep.lock"
 #: ``never``: reuse every verified run; ``failed``: redo failed runs; ``stale``: also redo runs made by
 #: another bitlab version or git revision; ``all``: redo every run.
 RERUN_POLICIES = ("never", "failed", "stale", "all")
+#: Folder of a sweep folder where runs are staged (``new/<run>``) and swapped (``old/<run>``).
+STAGING_DIR = ".partial"
 
 
 class FolderLocked(ValueError):
@@ -202,6 +213,40 @@ def _canonical(params: dict):
     return json.loads(json.dumps(params, default=float))
 
 
+def verified_record(run_dir, params: dict):
+    """``(record, problem)``: the run's record if it parses, has ``params`` and every file has its checksum.
+
+    Parameters
+    ----------
+    run_dir : path-like
+        The run's folder.
+    params : dict
+        The run's parameters (must equal the recorded ones).
+
+    Returns
+    -------
+    (record or None, str or None)
+        The verified record, or None and what is wrong (None too for a run never started).
+    """
+    rec, problem = read_record(run_dir)
+    if problem:
+        return None, problem
+    if rec is None:
+        return None, ("an earlier attempt did not finish" if Path(run_dir).exists() else None)
+    if _canonical(params) != rec.get("parameters"):
+        return None, f"the folder held a run with other parameters {rec.get('parameters')}"
+    files = rec.get("files")
+    if not isinstance(files, dict):
+        return None, "the record has no checksums (made by an older bitlab)"
+    for name, digest in files.items():
+        f = Path(run_dir) / name
+        if not f.is_file():
+            return None, f"result file {name} is missing"
+        if sha256_file(f) != digest:
+            return None, f"result file {name} was changed or truncated (SHA-256 differs from the record)"
+    return rec, None
+
+
 def assess(run_dir, params: dict, policy: str, stamp: dict):
     """Whether a run can be reused.
 
@@ -222,22 +267,9 @@ def assess(run_dir, params: dict, policy: str, stamp: dict):
         The record to reuse, or None and a note saying why the run is (re)done; the note is None
         for a run never started.
     """
-    rec, problem = read_record(run_dir)
-    if problem:
-        return None, f"redone: {problem}"
+    rec, problem = verified_record(run_dir, params)
     if rec is None:
-        return None, ("redone: an earlier attempt did not finish" if Path(run_dir).exists() else None)
-    if _canonical(params) != rec.get("parameters"):
-        return None, f"redone: the folder held a run with other parameters {rec.get('parameters')}"
-    files = rec.get("files")
-    if not isinstance(files, dict):
-        return None, "redone: the record has no checksums (made by an older bitlab)"
-    for name, digest in files.items():
-        f = Path(run_dir) / name
-        if not f.is_file():
-            return None, f"redone: result file {name} is missing"
-        if sha256_file(f) != digest:
-            return None, f"redone: result file {name} was changed or truncated (SHA-256 differs from the record)"
+        return None, (f"redone: {problem}" if problem else None)
     if policy == "all":
         return None, "redone: --rerun all"
     if rec["status"] != "ok" and policy != "never":
@@ -247,6 +279,84 @@ def assess(run_dir, params: dict, policy: str, stamp: dict):
             if rec.get(key) != stamp.get(key):
                 return None, f"redone: stale, made by {key} {rec.get(key)} (now {stamp.get(key)})"
     return rec, None
+
+
+def stage_name(name: str) -> str:
+    """The staging folder of run ``name``, relative to the sweep folder, where the run writes while it runs.
+
+    Parameters
+    ----------
+    name : str
+        The run's folder name (its parameter slug).
+
+    Returns
+    -------
+    str
+        ``.partial/new/<name>``.
+    """
+    return f"{STAGING_DIR}/new/{name}"
+
+
+def discard_stage(sweep_dir, name: str) -> None:
+    """Remove run ``name``'s staging folder (a redo that did not finish; the earlier folder is untouched).
+
+    Parameters
+    ----------
+    sweep_dir : str or path
+        The sweep folder.
+    name : str
+        The run's folder name.
+    """
+    shutil.rmtree(Path(sweep_dir) / stage_name(name), ignore_errors=True)
+
+
+def commit_run(sweep_dir, name: str, record: dict, files=()) -> dict:
+    """Write ``record`` into run ``name``'s staging folder, then swap the folder into ``sweep_dir/name``.
+
+    The earlier run folder is renamed to ``.partial/old/<name>``, the staging folder to ``<name>``, and the
+    earlier folder removed: a kill between the two renames leaves the earlier folder for
+    :func:`recover_staging` to put back, never a folder with a half-written record.
+
+    Parameters
+    ----------
+    sweep_dir : str or path
+        The sweep folder.
+    name : str
+        The run's folder name.
+    record : dict
+        Its provenance record (``files`` are checksummed in the staging folder, see :func:`write_record`).
+    files : iterable of str
+        Names of the run's result files in the staging folder.
+    """
+    sweep_dir = Path(sweep_dir)
+    stage, final, old = sweep_dir / stage_name(name), sweep_dir / name, sweep_dir / STAGING_DIR / "old" / name
+    stage.mkdir(parents=True, exist_ok=True)
+    clean_temporaries(stage)
+    record = write_record(stage, record, files)
+    shutil.rmtree(old, ignore_errors=True)
+    if final.exists():
+        old.parent.mkdir(parents=True, exist_ok=True)
+        os.rename(final, old)
+    os.rename(stage, final)
+    shutil.rmtree(old, ignore_errors=True)
+    return record
+
+
+def recover_staging(sweep_dir) -> None:
+    """Put back run folders a swap was cut from (``.partial/old/<run>`` without ``<run>``); remove ``.partial``.
+
+    Parameters
+    ----------
+    sweep_dir : str or path
+        The sweep folder (locked by the caller: no run of it is in flight).
+    """
+    sweep_dir = Path(sweep_dir)
+    old = sweep_dir / STAGING_DIR / "old"
+    if old.is_dir():
+        for folder in old.iterdir():
+            if folder.is_dir() and not (sweep_dir / folder.name).exists():
+                os.rename(folder, sweep_dir / folder.name)
+    shutil.rmtree(sweep_dir / STAGING_DIR, ignore_errors=True)
 
 
 def read_results(run_dir, record: dict) -> dict:
@@ -297,7 +407,7 @@ def foreign_problems(sweep_dir, grid_runs) -> list:
     """
     out = []
     for prov in sorted(Path(sweep_dir).glob(f"*/{PROVENANCE_FILE}")):
-        if prov.parent.name not in grid_runs:
+        if prov.parent.name not in grid_runs and not prov.parent.name.startswith("."):
             rec, problem = read_record(prov.parent)
             if problem:
                 out.append(f"ignored (not in this grid): {problem}")

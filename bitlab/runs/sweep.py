@@ -18,6 +18,11 @@ Faults cost only what they hit:
   written atomically after the last run ended. A first SIGINT lets the runs in flight finish, a
   second one stops them; the table is written after either.
 
+Every notebook run gets a fresh kernel, started (with the notebook's imports done in it) while the
+worker's run before executes (:mod:`bitlab.runs.warm_kernels`; ``warm=False`` starts each cold); each
+run's ``timing`` (wall time, time in the cells, the rest) is in its record, the table (``overhead_s``,
+``kernel``) and :attr:`SweepSummary.timings`, and no kernel or connection file outlives the sweep.
+
 Parameters are validated before any folder or kernel is made.
 """
 from __future__ import annotations
@@ -29,7 +34,6 @@ import json
 import os
 import pickle
 import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,12 +41,13 @@ from pathlib import Path
 import pandas as pd
 
 from .. import paths, provenance
-from . import store
+from ..checks import BadTypeError, check_choice, check_int
+from . import store, warm_kernels
 from .engine import SweepSummary, run_grid
-from .execution import kernel_manager
+from .execution import kernel_dir, kernel_manager, remove_stale_kernel_dirs, run_papermill
 from .parameters import optimisation_parameters, slug
 
-__all__ = ["PROVENANCE_FILE", "TASKS", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
+__all__ = ["PROVENANCE_FILE", "TASKS", "TASK_CHECKS", "check_grid", "check_task_runs", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
            "validate_runs", "RunSpec", "run_notebook", "SweepSummary", "sweep_notebook", "sweep"]
 
 PROVENANCE_FILE = store.PROVENANCE_FILE
@@ -100,7 +105,43 @@ def grid_product(grid: dict) -> list:
     return [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
 
 
+def check_grid(grid, argument: str = "grid") -> dict:
+    """Refuse a grid that is not ``{name: [values]}`` with at least one value per name, before any work.
+
+    Parameters
+    ----------
+    grid : dict or None
+        ``{name: list or tuple of values}``; None or ``{}`` is one run of the fixed parameters.
+    argument : str
+        How the caller named the grid, for the messages.
+
+    Raises
+    ------
+    BadTypeError
+        For a grid that is not a dict, a name that is not a str, or a single value where a list belongs.
+    ValueError
+        For a name with no values (a sweep of no runs would report success having done nothing).
+    """
+    if grid is None:
+        return {}
+    if not isinstance(grid, dict):
+        raise BadTypeError(f"{argument} = {grid!r} is a {type(grid).__name__}; allowed: a dict "
+                           "{name: [values]}, e.g. {'rpm': [90.0, 150.0]}")
+    for name, values in grid.items():
+        if not isinstance(name, str) or not name.isidentifier():
+            raise BadTypeError(f"{argument} key {name!r} is not a parameter name (a str such as 'rpm')")
+        if not isinstance(values, (list, tuple, range)):
+            raise BadTypeError(f"{argument}[{name!r}] = {values!r} is a {type(values).__name__}, not a list of "
+                               f"values; write {{{name!r}: [{values!r}]}} for one run, or pass it in fixed=")
+        if len(values) == 0:
+            raise ValueError(f"{argument}[{name!r}] is empty: the grid has no runs; give at least one value")
+    return grid
+
+
 def _merge(grid: dict, fixed: dict | None) -> list:
+    check_grid(grid)
+    if fixed is not None and not isinstance(fixed, dict):
+        raise BadTypeError(f"fixed = {fixed!r} is a {type(fixed).__name__}; allowed: a dict {{name: value}}")
     both = sorted(set(grid or {}) & set(fixed or {}))
     if both:
         raise ValueError(f"parameter {both[0]!r} is given both as fixed (--param) and in grid (--grid); "
@@ -191,7 +232,8 @@ def validate_runs(notebook: Path, runs: list) -> None:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One notebook run: the notebook's path, its parameters, its folder, whether to pass ``result_dir``.
+    """One notebook run: the notebook's path, its parameters, its folder, whether to pass ``result_dir``, and
+    for a warm kernel (:mod:`bitlab.runs.warm_kernels`) the notebook's imports and the sweep's kernel folder.
 
     Parameters
     ----------
@@ -203,12 +245,20 @@ class RunSpec:
         The run's folder.
     pass_result_dir : bool
         Whether the notebook gets ``result_dir``.
+    warm : tuple or None, default None
+        :func:`bitlab.runs.warm_kernels.notebook_imports` of the notebook, for a kernel started and warmed
+        during the run before; None: a kernel started cold for this run.
+    kernel_dir : str, default ""
+        The sweep's kernel folder (:func:`bitlab.runs.warm_kernels.kernel_folder`); empty: the system's
+        temporary folder.
     """
 
     notebook: str
     params: dict
     run_dir: str
     pass_result_dir: bool
+    warm: tuple | None = None
+    kernel_dir: str = ""
 
 
 def run_notebook(spec: RunSpec) -> dict:
@@ -231,34 +281,55 @@ def run_notebook(spec: RunSpec) -> dict:
     run_dir, nb = Path(spec.run_dir), Path(spec.notebook)
     run_dir.mkdir(parents=True, exist_ok=True)
     params = dict(spec.params, **({"result_dir": str(run_dir)} if spec.pass_result_dir else {}))
-    start, t0 = _dt.datetime.now(_dt.timezone.utc), time.time_ns()
+    start, t0, wall0 = _dt.datetime.now(_dt.timezone.utc), time.time_ns(), time.perf_counter()
     tmp_nb = run_dir / f".{nb.stem}.running.ipynb"
-    status, error = "ok", None
-    ipc_dir = tempfile.mkdtemp(prefix="bitlab-kernel-")   # Unix sockets: no TCP port race between workers
-    km = kernel_manager("python3", ipc_dir=ipc_dir)
+    status, error, done = "ok", None, None
+    km, release, info, engine = _kernel_for(spec)
     try:
-        papermill.execute_notebook(str(nb), str(tmp_nb), parameters=params, cwd=str(paths.NOTEBOOKS),
-                                   kernel_name="python3", progress_bar=False, log_output=False, km=km)
+        # in a helper thread (run_papermill): a Ctrl-C or the sweep's SIGTERM stops the kernel, not just the wait
+        done = run_papermill(km, str(nb), str(tmp_nb), parameters=params, cwd=str(paths.NOTEBOOKS),
+                             kernel_name="python3", progress_bar=False, log_output=False,
+                             request_save_on_cell_execute=False, **engine)
     except papermill.PapermillExecutionError as exc:
         status, error = "failed", {"cell": exc.exec_count, "ename": exc.ename, "evalue": exc.evalue}
     except Exception as exc:  # noqa: BLE001 - kernel died, bad parameter injection, ...
         status, error = "failed", {"cell": None, "ename": type(exc).__name__, "evalue": str(exc)}
-    finally:
-        if km.has_kernel:                   # papermill does not own a kernel manager it was given
-            km.shutdown_kernel(now=False)
-        shutil.rmtree(ipc_dir, ignore_errors=True)
+    finally:                      # also on SystemExit (the sweep's SIGTERM): no kernel, no folder left
+        release()                 # papermill does not own a kernel manager it was given
     if tmp_nb.exists():
         os.replace(tmp_nb, run_dir / nb.name)
     end = _dt.datetime.now(_dt.timezone.utc)
     files = sorted(p.name for p in run_dir.iterdir() if p.is_file() and not p.name.startswith(".")
                    and p.name != PROVENANCE_FILE and p.stat().st_mtime_ns >= t0 - 10**7)
     return {"status": status, "error": error, "files": files, "start": start.isoformat(), "end": end.isoformat(),
-            "seconds": (end - start).total_seconds()}
+            "seconds": (end - start).total_seconds(),
+            "timing": warm_kernels.run_timing(time.perf_counter() - wall0, done, info)}
+
+
+def _kernel_for(spec: RunSpec):
+    """The run's kernel manager (kernel started), its release, how it was had, the papermill engine options."""
+    if spec.warm is not None:
+        pool = warm_kernels.worker_pool(spec.kernel_dir)
+        try:
+            km, info = pool.take("python3", str(paths.NOTEBOOKS), spec.warm)
+        except Exception:  # noqa: BLE001 - no kernel could be started here: papermill starts one (and reports)
+            return _kernel_for(RunSpec(spec.notebook, spec.params, spec.run_dir, spec.pass_result_dir))
+        pool.prepare("python3", str(paths.NOTEBOOKS), spec.warm)     # the next runs' kernels, while this one runs
+        return km, lambda: pool.retire(km, info), info, {"engine_name": warm_kernels.ENGINE_NAME}
+    ipc_dir = kernel_dir()        # Unix sockets and the connection file: no TCP port race between workers
+    km = kernel_manager("python3", ipc_dir=ipc_dir)          # cold: papermill starts the kernel for this run
+
+    def release():
+        if km.has_kernel:
+            km.shutdown_kernel(now=False)
+        shutil.rmtree(ipc_dir, ignore_errors=True)
+    return km, release, {"kernel": "cold"}, {}
 
 
 # ---------------------------------------------------------------------- notebook sweeps
 def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int = 1, out=None,
-                   scheduler: str | None = None, progress: bool = True, rerun: str = "failed") -> SweepSummary:
+                   scheduler: str | None = None, progress: bool = True, rerun: str = "failed",
+                   warm: bool = True) -> SweepSummary:
     """Run ``notebook`` over the Cartesian product of ``grid`` plus the ``fixed`` parameters.
 
     Parameters
@@ -278,18 +349,26 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
         Show a progress bar.
     rerun : {"never", "failed", "stale", "all"}
         Which finished runs to do again (see :data:`bitlab.runs.store.RERUN_POLICIES`).
+    warm : bool, default True
+        Start each run's (fresh) kernel, with the notebook's imports, during the run before
+        (:mod:`bitlab.runs.warm_kernels`); False: every kernel started cold when its run starts.
     """
+    if not isinstance(warm, bool):
+        raise TypeError(f"warm = {warm!r}; allowed: True or False")
     nb = resolve_notebook(notebook)
     runs = _merge(grid, fixed)
     validate_runs(nb, runs)
     pass_result_dir = "result_dir" in notebook_parameters(nb)
     sweep_dir = store.check_out_dir(Path(out) if out else paths.output_dir() / "results" / "sweeps") / nb.stem
+    remove_stale_kernel_dirs()            # left by runs killed before their own clean-up
 
-    def make_arg(name, params):
-        return RunSpec(str(nb), params, str(sweep_dir / name), pass_result_dir)
+    imports = warm_kernels.notebook_imports(nb) if warm else None
+    with warm_kernels.kernel_folder() as kernel_dir:      # no kernel and no connection file outlives the sweep
+        def make_arg(name, params):
+            return RunSpec(str(nb), params, str(sweep_dir / name), pass_result_dir, imports, kernel_dir)
 
-    return run_grid([(slug(r), r) for r in runs], sweep_dir, run_notebook, make_arg, workers=workers,
-                    scheduler=scheduler, rerun=rerun, progress=progress, label=nb.stem, flat=False)
+        return run_grid([(slug(r), r) for r in runs], sweep_dir, run_notebook, make_arg, workers=workers,
+                        scheduler=scheduler, rerun=rerun, progress=progress, label=nb.stem, flat=False)
 
 
 # ---------------------------------------------------------------------- pure-Python sweeps
@@ -326,6 +405,76 @@ def _task_energy(params: dict) -> dict:
 
 #: Registered pure-Python tasks: name -> ``fn(params) -> dict of results``.
 TASKS = {"optimise": _task_optimise, "energy": _task_energy}
+
+_ENERGY_KEYS = ("rpm", "angles_deg", "n_inserts", "n_elements", "mode", "damping_ratio", "cone_to_bit_ratio",
+                "min_gap_deg", "pulse_s", "tolerance", "impulse", "pulse_shape", "part", "excitation")
+
+
+def _unknown(task: str, params: dict, allowed) -> None:
+    unknown = sorted(set(params) - set(allowed))
+    if unknown:
+        near = difflib.get_close_matches(unknown[0], list(allowed), n=1)
+        raise ValueError(f"parameter {unknown[0]!r} is not a parameter of task {task!r}"
+                         + (f" (did you mean {near[0]!r}?)" if near else "") + f"; allowed: {sorted(allowed)}")
+
+
+def _check_optimise(params: dict) -> None:
+    import inspect
+
+    allowed = set(inspect.signature(optimisation_parameters).parameters)
+    _unknown("optimise", params, allowed)
+    optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
+
+
+def _check_energy(params: dict) -> None:
+    from ..defaults import MOTIONS
+    from ..vibration.damping import check_damping_ratio
+    from ..vibration.excitation import check_cone_to_bit_ratio, check_rpm, validate_row
+
+    _unknown("energy", params, _ENERGY_KEYS)
+    if "rpm" not in params:
+        raise ValueError("task 'energy' needs 'rpm' (the bit speed, rev/min) in the grid or in fixed")
+    check_rpm(params["rpm"])
+    check_choice("mode", params.get("mode", "lateral"), MOTIONS)
+    n_el = check_int("n_elements", params.get("n_elements", 16), lo=16)
+    if n_el % 16:
+        raise ValueError(f"n_elements = {n_el}; allowed: a multiple of 16 (the thesis string's stabilisers sit on nodes)")
+    if "angles_deg" in params:
+        angles = params["angles_deg"]
+        validate_row(json.loads(angles) if isinstance(angles, str) else angles, params.get("min_gap_deg", 0.0))
+    else:
+        check_int("n_inserts", params.get("n_inserts", 20), lo=2)
+    if isinstance(params.get("damping_ratio"), (int, float)):      # else a damping model, checked by the run
+        check_damping_ratio("damping_ratio", params["damping_ratio"])
+    if "cone_to_bit_ratio" in params:
+        check_cone_to_bit_ratio(params["cone_to_bit_ratio"])
+
+
+#: Checks of a registered task's parameters, run on every run of a grid before any work: name -> ``fn(params)``.
+TASK_CHECKS = {"optimise": _check_optimise, "energy": _check_energy}
+
+
+def check_task_runs(task, runs: list) -> None:
+    """Refuse, before any run starts, a run of a registered task with a parameter it does not take or a bad value.
+
+    Parameters
+    ----------
+    task : str or callable
+        The task (a callable is not checked: its parameters are its own).
+    runs : list of dict
+        The parameters of every run.
+
+    Raises
+    ------
+    ValueError
+        Naming the run, the parameter, its value and the allowed range.
+    """
+    check = TASK_CHECKS.get(task) if isinstance(task, str) else None
+    for params in runs if check is not None else []:
+        try:
+            check(params)
+        except ValueError as err:
+            raise type(err)(f"run {params}: {err}") from None
 
 
 def _call(args):
@@ -377,6 +526,7 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
             raise TypeError(f"task = {task!r} cannot be sent to worker processes ({exc}); "
                             "give a module-level function") from None
     runs = _merge(grid, fixed)
+    check_task_runs(task, runs)
     label = task if isinstance(task, str) else getattr(task, "__name__", "task")
     sweep_dir = store.check_out_dir(out, "out") / label if out is not None else None
     summary = run_grid([(slug(r), r) for r in runs], sweep_dir, _call, lambda name, params: (task, params),

@@ -1,0 +1,192 @@
+"""Warm kernels for notebook sweeps: the same notebooks as cold kernels, the overhead reported, no kernel left."""
+import json
+import os
+import signal
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import nbformat
+import pandas as pd
+import pytest
+
+from bitlab.runs import cli, sweep, warm_kernels
+from bitlab.runs.execution import strip_volatile
+
+BODY = (
+    "import json, os, pathlib\n"
+    "import numpy as np\n"
+    "import pandas as pd\n"
+    "import matplotlib.pyplot as plt\n"
+    "from bitlab.tables import show\n"
+    "rng = np.random.default_rng(x)\n"
+    "values = rng.normal(size=3)\n"
+    "show(pd.DataFrame({'x': [x], 'mean': [values.mean()]}), caption='the run')\n")
+FIGURE = (
+    "fig, ax = plt.subplots(figsize=(3, 2))\n"
+    "ax.plot(np.arange(5), np.arange(5) * x, label='line')\n"
+    "ax.set_xlabel(r'$t$ (s)'); ax.legend(); ax.set_title(f'x = {x}')\n"
+    "plt.show()\n")
+WRITE = (
+    "print('mean', round(float(values.mean()), 12), 'modules', 'bitlab.tables' in __import__('sys').modules)\n"
+    "(pathlib.Path(result_dir) / 'result.json').write_text(json.dumps({'result': {'mean': float(values.mean()),"
+    " 'pid': os.getpid()}}))\n")
+
+
+def probe_notebook(path, extra=""):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    params = nbformat.v4.new_code_cell("x = 1\nresult_dir = ''")
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell(BODY), nbformat.v4.new_code_cell(FIGURE),
+                nbformat.v4.new_code_cell(extra + WRITE)]
+    nbformat.write(nb, path)
+    return path
+
+
+@pytest.fixture
+def own_tmp(monkeypatch):
+    """Every temporary folder (the sweep's kernel folder too) in a new short folder, so leftovers can be seen
+    (short: a kernel's Unix socket paths must stay under about 100 bytes)."""
+    d = Path(tempfile.mkdtemp(prefix="bt-", dir="/tmp"))
+    monkeypatch.setattr(tempfile, "tempdir", str(d))
+    yield d
+    monkeypatch.undo()
+    import shutil
+    shutil.rmtree(d, ignore_errors=True)
+
+
+def kernels_under(folder) -> list:
+    """PIDs of live processes whose command line names ``folder`` (a kernel's connection file there)."""
+    found = []
+    for p in Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                cmd = (p / "cmdline").read_bytes().decode(errors="replace")
+                state = next((ln for ln in (p / "status").read_text().splitlines() if ln.startswith("State:")), "")
+            except OSError:
+                continue
+            if str(folder) in cmd and "zombie" not in state:
+                found.append(int(p.name))
+    return found
+
+
+def stripped_runs(out):
+    """Run folder -> (executed notebook without volatile metadata and the injected cell, result)."""
+    runs = {}
+    for run in sorted(p for p in out.iterdir() if p.is_dir()):
+        nb = strip_volatile(json.loads((run / "probe.ipynb").read_text()))
+        nb["cells"] = [c for c in nb["cells"] if "injected-parameters" not in c["metadata"].get("tags", [])]
+        nb["metadata"].pop("papermill")                   # the parameters, result_dir among them
+        runs[run.name] = (nb, json.loads((run / "result.json").read_text())["result"])
+    return runs
+
+
+def test_prewarm_reads_the_imports_and_leaves_the_namespace_alone(tmp_path):
+    nb = probe_notebook(tmp_path / "probe.ipynb", extra="%time 1\nfrom . import nothing\n")
+    imports = warm_kernels.notebook_imports(nb)
+    assert imports == (("json", ()), ("os", ()), ("pathlib", ()), ("numpy", ()), ("pandas", ()),
+                       ("matplotlib.pyplot", ()), ("bitlab.tables", ("show",)))
+    ns = {}
+    exec(warm_kernels.prewarm_code(imports + (("no_such_module_xyz", ()),)), ns)
+    report = json.loads(eval(warm_kernels._TAKE_RESULT, ns))        # what the kernel's user expression does
+    assert set(ns) == {"__builtins__"}                               # nothing left in the run's namespace
+    assert report["failed"] == ["no_such_module_xyz"] and report["warnings"] == []
+    assert 0 < report["seconds"] < 120 and abs(report["done"] - time.time()) < 120
+
+
+def test_run_timing_and_the_summary_line():
+    nb = {"cells": [{"cell_type": "code", "metadata": {"papermill": {"duration": 0.5}}},
+                    {"cell_type": "markdown", "metadata": {"papermill": {"duration": 9.0}}},
+                    {"cell_type": "code", "metadata": {"papermill": {"duration": 0.25}}}]}
+    t = warm_kernels.run_timing(1.0, nb, {"kernel": "warm", "kernel_wait_s": 0.125, "kernel_start_s": 2.5,
+                                          "prewarm_s": 1.5, "_folder": "/x"})
+    assert t == {"wall_s": 1.0, "cells_s": 0.75, "overhead_s": 0.25, "kernel": "warm", "kernel_wait_s": 0.125,
+                 "kernel_start_s": 2.5, "prewarm_s": 1.5}
+    cold = warm_kernels.run_timing(3.0, nb, {"kernel": "cold"})
+    assert cold["overhead_s"] == 2.25 and warm_kernels.run_timing(3.0, None, {})["overhead_s"] is None
+    line = warm_kernels.overhead_line([cold, t, None])
+    assert line.startswith("overhead: 1.25 s a run outside the notebook's cells (2.00 s a run, 0.75 s in the cells; "
+                           "2 runs, 1 with a warm kernel: its start and imports, 2.50 s, ran behind the run before, "
+                           "0.12 s waited for)")
+    assert warm_kernels.overhead_line([]) is None
+
+
+def test_warm_sweep_gives_the_cold_sweeps_notebooks_and_reports_its_overhead(tmp_path, own_tmp, capsys):
+    nb = probe_notebook(tmp_path / "probe.ipynb")
+    grid = {"x": [1, 2, 3]}
+    cold = sweep.sweep_notebook(nb, grid, out=tmp_path / "cold", progress=False, warm=False)
+    assert cold.ok == 3 and [t["kernel"] for t in cold.timings] == ["cold"] * 3
+    rc = cli.main(["sweep", str(nb), "--grid", "x=1,2,3", "--out", str(tmp_path / "warm"), "--no-progress"])
+    printed = capsys.readouterr().out
+    assert rc == 0
+    a, b = stripped_runs(tmp_path / "cold" / "probe"), stripped_runs(tmp_path / "warm" / "probe")
+    assert list(a) == list(b) == ["x=1", "x=2", "x=3"]
+    for run in a:
+        assert a[run][0] == b[run][0], run                       # outputs, figure bytes, execution counts
+        assert a[run][1]["mean"] == b[run][1]["mean"]
+    pids = {b[r][1]["pid"] for r in b} | {a[r][1]["pid"] for r in a}
+    assert len(pids) == 6                                         # a fresh kernel for every run
+    # the overhead: measured per run, stored in the record and the table, printed
+    table = pd.read_csv(tmp_path / "warm" / "probe" / "sweep.csv")
+    assert list(table["kernel"]) == ["cold", "warm", "warm"]
+    recs = [json.loads((tmp_path / "warm" / "probe" / r / "provenance.json").read_text()) for r in table["run"]]
+    for rec, over in zip(recs, table["overhead_s"]):
+        t = rec["timing"]
+        assert t["wall_s"] >= t["cells_s"] > 0 and abs(t["overhead_s"] - (t["wall_s"] - t["cells_s"])) < 1e-3
+        assert over == pytest.approx(t["overhead_s"])
+    assert all(r["timing"]["kernel_start_s"] > 0 for r in recs[1:])
+    line = next(ln for ln in printed.splitlines() if ln.startswith("overhead:"))
+    assert "3 runs, 2 with a warm kernel" in line
+    print(line)
+    print("cold:", warm_kernels.overhead_line(cold.timings))
+    # nothing left: no kernel process, no kernel folder or connection file
+    assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
+
+
+def test_a_killed_worker_leaves_no_kernel_and_no_file(tmp_path, own_tmp):
+    """SIGKILL a worker during a run: its kernels (the run's and the spares) are killed when the sweep ends."""
+    flag = tmp_path / "worker.json"
+    nb = probe_notebook(tmp_path / "probe.ipynb", extra=(
+        "if x == 2:\n"
+        f"    pathlib.Path({str(flag)!r}).write_text(json.dumps({{'worker': os.getppid()}}))\n"
+        "    import time; time.sleep(60)\n"))
+    seen = {}
+
+    def killer():
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not (flag.exists() and flag.read_text().endswith("}")):
+            time.sleep(0.05)
+        time.sleep(1.0)                                  # the spares are starting by then
+        seen["kernels"] = kernels_under(own_tmp)
+        os.kill(json.loads(flag.read_text())["worker"], signal.SIGKILL)
+
+    t = threading.Thread(target=killer)
+    t.start()
+    s = sweep.sweep_notebook(nb, {"x": [1, 2]}, out=tmp_path / "o", progress=False)
+    t.join()
+    assert (s.ok, s.failed) == (1, 1)
+    assert "SIGKILL" in s.table.set_index("run").loc["x=2", "error"]
+    assert len(seen["kernels"]) >= 2                     # the run's kernel and at least one spare were alive
+    assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
+
+
+def test_imports_that_warn_get_a_cold_kernel_and_the_warning_stays_in_the_notebook(tmp_path, own_tmp, monkeypatch):
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    (lib / "warnme.py").write_text("import warnings\nwarnings.warn('warnme: imported', UserWarning)\n")
+    monkeypatch.setenv("PYTHONPATH", str(lib) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    params = nbformat.v4.new_code_cell("x = 1\nresult_dir = ''")
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell("import warnme\nprint(x)")]
+    nbformat.write(nb, tmp_path / "probe.ipynb")
+    s = sweep.sweep_notebook(tmp_path / "probe.ipynb", {"x": [1, 2]}, out=tmp_path / "o", progress=False)
+    assert s.ok == 2
+    assert [t["kernel"] for t in s.timings] == ["cold", "cold"]
+    assert s.timings[1]["cold_reason"] == "the imports warned"
+    out = json.loads((tmp_path / "o" / "probe" / "x=2" / "probe.ipynb").read_text())["cells"][-1]["outputs"]
+    assert any("warnme: imported" in "".join(o.get("text", "")) for o in out if o.get("name") == "stderr")
+    assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
