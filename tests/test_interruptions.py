@@ -49,7 +49,7 @@ def start(tmp_path, fault_dir, out, rerun):
     script.write_text(PARENT.format(tests=str(TESTS)))
     env = dict(os.environ, **{ENV: str(fault_dir)}, OPENBLAS_NUM_THREADS="1", TMPDIR=str(tmp_path))
     return subprocess.Popen([sys.executable, str(script), str(out), rerun], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=as_from_a_shell)
 
 
 def finished_sweep(out, fault_dir):
@@ -161,6 +161,16 @@ def test_a_finished_redo_replaces_the_record(tmp_path, fault_dir):
 
 
 # ---------------------------------------------------------------------- notebooks executed in place
+
+def as_from_a_shell():
+    """``preexec_fn``: start the child as a terminal's shell would, SIGINT at its default and no signal
+    blocked. A child inherits an ignored SIGINT and the blocked-signal mask of the process that starts it,
+    and a pytest-xdist worker that has run kernels and dask clusters is not a shell."""
+    signal.pthread_sigmask(signal.SIG_SETMASK, [])
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def slow_notebook(path: Path, marker: Path, outputs: bool) -> bytes:
     """A three-cell notebook whose second cell announces itself in ``marker`` and then sleeps a minute."""
     cells = [nbformat.v4.new_code_cell("print('first')"),
@@ -198,11 +208,14 @@ def test_ctrl_c_during_reproduce_leaves_the_notebook_and_exits_130(tmp_path):
     script.write_text(REPRODUCE)
     env = dict(os.environ, BITLAB_OUTPUT_DIR=str(tmp_path / "out"), TMPDIR=str(tmp), OPENBLAS_NUM_THREADS="1")
     proc = subprocess.Popen([sys.executable, str(script), str(books)], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=as_from_a_shell)
     try:
         wait_for(lambda: (tmp_path / "in-cell-2").exists(), timeout=120)   # the kernel is in the second cell
         proc.send_signal(signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=30)
+        t0 = time.monotonic()
+        # within seconds on an idle machine; the bound leaves room for a CI machine busy with both workers
+        stdout, stderr = proc.communicate(timeout=120)
+        assert time.monotonic() - t0 < 120
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -277,21 +290,29 @@ def test_notebook_sweep_interrupted_twice_keeps_records_and_leaves_no_kernel_fil
     tmp.mkdir()
     monkeypatch.setattr(tempfile, "tempdir", str(tmp))
     nb = hanging_notebook(tmp_path / "hang.ipynb")
-    first = sw.sweep_notebook(nb, {"x": [1, 2]}, out=out, progress=False, workers=2)
-    assert (first.ok, first.failed) == (2, 0)
+    env = dict(os.environ, TMPDIR=str(tmp), OPENBLAS_NUM_THREADS="1", **{ENV: str(fault_dir)})
+    bitlab = Path(sys.executable).with_name("bitlab")
+    sweep = [str(bitlab), "sweep", str(nb), "--grid", "x=1,2", "--workers", "2", "--out", str(out), "--no-progress",
+             "--cold-kernels"]
+    # the first sweep in a process of its own too: its workers are forked, and a fork of a process that has
+    # already run a Jupyter kernel (this pytest worker, after other tests) can hang with the sweep's lock held
+    first = subprocess.run(sweep, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
     runs = out / "hang"
+    assert list(pd.read_csv(runs / "sweep.csv")["status"]) == ["ok", "ok"]
     before = {p.relative_to(runs): p.read_bytes() for p in runs.rglob("*") if p.is_file()
               and p.name not in (store.LOCK_FILE, "sweep.csv", "sweep.parquet")}
     for x in (1, 2):
         (fault_dir / f"started-{x}.pid").unlink()
         (fault_dir / f"hang-{x}").touch()
-    env = dict(os.environ, TMPDIR=str(tmp), OPENBLAS_NUM_THREADS="1", **{ENV: str(fault_dir)})
-    bitlab = Path(sys.executable).with_name("bitlab")
-    proc = subprocess.Popen([str(bitlab), "sweep", str(nb), "--grid", "x=1,2", "--workers", "2", "--out", str(out),
-                             "--rerun", "all", "--no-progress", "--cold-kernels"], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    proc = subprocess.Popen(sweep + ["--rerun", "all"], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=as_from_a_shell)
     try:
-        wait_for(lambda: all((fault_dir / f"started-{x}.pid").exists() for x in (1, 2)), timeout=120)
+        try:
+            wait_for(lambda: all((fault_dir / f"started-{x}.pid").exists() for x in (1, 2)), timeout=120)
+        except AssertionError:
+            os.killpg(proc.pid, signal.SIGKILL)
+            raise AssertionError(f"the sweep's runs did not start: {proc.communicate(timeout=30)[1]}") from None
         kernels = [pid_of(fault_dir, 1), pid_of(fault_dir, 2)]       # both kernels inside their second cell
         assert len(kernel_dirs(tmp)) == 2
         os.killpg(proc.pid, signal.SIGINT)                            # Ctrl-C twice, to the whole job
