@@ -6,6 +6,7 @@ as their ``TMPDIR`` too, so the kernel folders they make can be counted).
 """
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -200,9 +201,11 @@ sys.exit(cli.main(["reproduce", "--only", "01"]))
 """
 
 
-def test_ctrl_c_during_reproduce_leaves_the_notebook_and_exits_130(tmp_path):
-    books, tmp = tmp_path / "notebooks", tmp_path / "tmp"
-    books.mkdir(), tmp.mkdir()
+def test_ctrl_c_during_reproduce_leaves_the_notebook_and_exits_130(tmp_path, request):
+    import tempfile
+    books, tmp = tmp_path / "notebooks", Path(tempfile.mkdtemp(prefix="bt-", dir="/tmp"))   # short: see below
+    request.addfinalizer(lambda: shutil.rmtree(tmp, ignore_errors=True))
+    books.mkdir()
     before = slow_notebook(books / "01-slow.ipynb", tmp_path / "in-cell-2", outputs=True)
     script = tmp_path / "reproduce.py"
     script.write_text(REPRODUCE)
@@ -234,9 +237,10 @@ execute_notebook(sys.argv[1], sys.argv[2], cwd=sys.argv[3])
 """
 
 
-def test_killed_execution_keeps_the_complete_output_notebook(tmp_path):
-    tmp = tmp_path / "tmp"
-    tmp.mkdir()
+def test_killed_execution_keeps_the_complete_output_notebook(tmp_path, request):
+    import tempfile
+    tmp = Path(tempfile.mkdtemp(prefix="bt-", dir="/tmp"))      # short enough for the kernel's sockets
+    request.addfinalizer(lambda: shutil.rmtree(tmp, ignore_errors=True))
     src, dst = tmp_path / "src.ipynb", tmp_path / "dst.ipynb"
     slow_notebook(src, tmp_path / "in-cell-2", outputs=False)
     before = slow_notebook(dst, tmp_path / "unused", outputs=True)      # a complete earlier output
@@ -282,12 +286,14 @@ def hanging_notebook(path: Path) -> Path:
     return path
 
 
-def test_notebook_sweep_interrupted_twice_keeps_records_and_leaves_no_kernel_files(tmp_path, fault_dir, monkeypatch):
+def test_notebook_sweep_interrupted_twice_keeps_records_and_leaves_no_kernel_files(tmp_path, fault_dir, monkeypatch,
+                                                                                 request):
     # one kernel per run, started by the run (--cold-kernels), so the folders in TMPDIR are exactly the runs';
     # the warm path's spare kernels and their clean-up on a killed worker: tests/test_warm_kernels.py
     import tempfile
-    tmp, out = tmp_path / "tmp", tmp_path / "o"
-    tmp.mkdir()
+    # a short temporary folder: kernel sockets live in it, and pytest-xdist's tmp_path is too long for them
+    tmp, out = Path(tempfile.mkdtemp(prefix="bt-", dir="/tmp")), tmp_path / "o"
+    request.addfinalizer(lambda: shutil.rmtree(tmp, ignore_errors=True))
     monkeypatch.setattr(tempfile, "tempdir", str(tmp))
     nb = hanging_notebook(tmp_path / "hang.ipynb")
     env = dict(os.environ, TMPDIR=str(tmp), OPENBLAS_NUM_THREADS="1", **{ENV: str(fault_dir)})
@@ -344,3 +350,20 @@ def test_stale_kernel_folders_of_dead_owners_are_removed(tmp_path):
         (d / "kernel.json").write_text("{}")
     assert execution.remove_stale_kernel_dirs(tmp_path) == [stale]
     assert not stale.exists() and live.exists() and other.exists()
+
+
+def test_a_long_temporary_folder_does_not_stop_kernels(tmp_path, monkeypatch):
+    """A TMPDIR too long for a Unix socket address (107 bytes) puts the kernel folders in /tmp instead."""
+    import tempfile
+    from bitlab.runs import execution
+    deep = tmp_path / ("d" * 80)
+    deep.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(deep))
+    assert execution.kernel_parent_dir() == "/tmp"
+    folder = execution.kernel_dir()
+    try:
+        assert folder.parent == Path("/tmp") and len(str(folder / "kernel-99999")) < 100
+    finally:
+        shutil.rmtree(folder)
+    monkeypatch.setattr(tempfile, "tempdir", "/tmp")
+    assert execution.kernel_parent_dir() == "/tmp"

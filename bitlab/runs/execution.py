@@ -216,9 +216,23 @@ def pinned_environment(progress: bool = False) -> dict:
 KERNEL_DIR_PREFIX = "bitlab-kernel-"
 
 
+#: Longest temporary folder a kernel folder is made in: "<folder>/bitlab-kernel-<pid>-XXXXXXXX/kernel-NNNNN"
+#: must stay under the 107 bytes of a Unix socket address.
+MAX_KERNEL_PARENT_CHARS = 60
+
+
+def kernel_parent_dir() -> str:
+    """The folder kernel folders are made in: the system's temporary folder, or ``/tmp`` when that is too long
+    for the kernel's Unix socket addresses (:data:`MAX_KERNEL_PARENT_CHARS`; a long ``TMPDIR`` would otherwise
+    make every kernel fail to start with "ZMQError: File name too long")."""
+    folder = tempfile.gettempdir()
+    return folder if len(folder) <= MAX_KERNEL_PARENT_CHARS or not os.path.isdir("/tmp") else "/tmp"
+
+
 def kernel_dir() -> Path:
-    """A new temporary folder for one kernel's connection file and sockets, named after this process's PID."""
-    return Path(tempfile.mkdtemp(prefix=f"{KERNEL_DIR_PREFIX}{os.getpid()}-"))
+    """A new temporary folder for one kernel's connection file and sockets, named after this process's PID
+    (in :func:`kernel_parent_dir`)."""
+    return Path(tempfile.mkdtemp(prefix=f"{KERNEL_DIR_PREFIX}{os.getpid()}-", dir=kernel_parent_dir()))
 
 
 def _pid_alive(pid: int) -> bool:
@@ -237,10 +251,10 @@ def remove_stale_kernel_dirs(tmp=None) -> list:
     Parameters
     ----------
     tmp : path-like, optional
-        The temporary folder searched (default :func:`tempfile.gettempdir`).
+        The temporary folder searched (default :func:`kernel_parent_dir`).
     """
     removed = []
-    for folder in Path(tmp or tempfile.gettempdir()).glob(f"{KERNEL_DIR_PREFIX}*-*"):
+    for folder in Path(tmp or kernel_parent_dir()).glob(f"{KERNEL_DIR_PREFIX}*-*"):
         owner = folder.name[len(KERNEL_DIR_PREFIX):].split("-", 1)[0]
         if folder.is_dir() and owner.isdigit() and not _pid_alive(int(owner)):
             shutil.rmtree(folder, ignore_errors=True)
