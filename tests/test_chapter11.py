@@ -147,6 +147,6 @@ def test_mesh_study_table_shows_the_stable_precision():
                            index=pd.Index([128], name="elements"))
         t = mesh_study_table(raw)
         assert t.loc[128, "re-optimised, at least (%)"] == 76
-        assert t.loc[128, "max angle change vs 16 elements, about (deg)"] == 22
+        assert not any(c.startswith("max angle change") for c in t)      # which optimum, not the mesh
         assert t.loc[128, "16-element optimum, reduction (%)"] == 74.45       # evaluated columns kept exactly
         assert "re-optimised, reduction (%)" not in t

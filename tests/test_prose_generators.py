@@ -133,8 +133,7 @@ def test_tolerance_text_quotes_the_tolerance_table():
 def _mesh_tables():
     study = pd.DataFrame({"modes": [16, 32, 64, 128], "even energy (J)": [0.0213, 0.0285, 0.0322, 0.0346],
                           "16-element optimum, reduction (%)": [88.5, 82.2, 78.6, 74.5],
-                          "re-optimised, at least (%)": [88, 85, 82, 76],
-                          "max angle change vs 16 elements, about (deg)": [0, 29, 29, 29]},
+                          "re-optimised, at least (%)": [88, 85, 82, 76]},
                          index=pd.Index([16, 32, 64, 128], name="elements"))
     e = pd.Index([16, 32, 64, 128, 256, 512], name="elements")
     both = pd.DataFrame({"2nd mode (Hz)": [100.767, 100.495, 100.427, 100.410, 100.405, 100.404],
@@ -152,7 +151,7 @@ def test_mesh_text_quotes_both_mesh_tables():
     assert f"rises by {100 * (0.0346 / 0.0213 - 1):.0f} % from 16 to 128 elements" in text            # 62 %
     assert f"({0.03916 / 0.02126:.2f} times its 16-element value at 512 elements; {0.008334 / 0.00174:.1f} times" in text
     assert "settled at 100.41 Hz to four digits by 128 elements" in text
-    assert "88.5 % falls to 74.5 % on 128 elements (at least 76 %" in text and "about 29°" in text
+    assert "88.5 % falls to 74.5 % on 128 elements (at least 76 %" in text and "°" not in text
     assert "on every mesh from 16 elements for 20 inserts and from 64 elements for 6 inserts" in text
     assert "the even row is already the best row found" in text and "by 89.9 %" in text
 

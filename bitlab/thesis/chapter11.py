@@ -206,11 +206,14 @@ def tolerance_study(drillstring, motion: str, n_inserts: int, rpm: float, tolera
 def mesh_study_table(mesh: pd.DataFrame) -> pd.DataFrame:
     """:func:`bitlab.thesis.studies.mesh_study` as shown: the re-optimised rows' numbers to their stable precision.
 
-    A re-optimised row is a local optimum of SLSQP from three starts on a flat landscape; another BLAS thread
+    A re-optimised row is a local optimum of SLSQP from a few starts on a flat landscape; another BLAS thread
     count or kernel changes its round-off path and ends it on a neighbouring optimum, a few hundredths of a point
-    and a few tenths of a degree away (measured: 76.45-76.50 % and 22.16-22.34 degrees on 128 elements). So its
-    reduction is shown as the whole percent it reaches on any of them ("at least") and its angle change to the
-    whole degree; the evaluated columns (energy, the 16-element optimum's reduction) are exact and kept.
+    away (measured: 76.45-76.50 % on 128 elements; 82.10 and 82.12 % on 64). So its reduction is shown as the
+    whole percent it reaches on any of them ("at least"). How far its angles moved is not shown: neighbouring
+    optima of nearly the same reduction can lie far apart (on 64 elements one kernel's row moved 28.9 degrees
+    from the 16-element optimum, another's 2.7), so that number says which optimum a search happened to end
+    on, not anything about the mesh. The evaluated columns (energy, the 16-element optimum's reduction) are
+    exact and kept.
 
     Parameters
     ----------
@@ -220,12 +223,11 @@ def mesh_study_table(mesh: pd.DataFrame) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        The same rows; "re-optimised, at least (%)" (whole percent, rounded down) and "max angle change vs 16
-        elements, about (deg)" (whole degrees) replace the two raw columns.
+        The same rows; "re-optimised, at least (%)" (whole percent, rounded down) replaces the re-optimised
+        reduction, and the angle change is left out.
     """
     out = mesh.drop(columns=["re-optimised, reduction (%)", "max angle change vs 16 elements (deg)"])
     out["re-optimised, at least (%)"] = np.floor(mesh["re-optimised, reduction (%)"] + 1e-9).astype(int)
-    out["max angle change vs 16 elements, about (deg)"] = mesh["max angle change vs 16 elements (deg)"].round().astype(int)
     return out
 
 

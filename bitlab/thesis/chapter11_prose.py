@@ -54,7 +54,7 @@ def _settled_from(series: pd.Series, digits: int = 4) -> int:
 
 def _point_paragraph(study: pd.DataFrame, both: pd.DataFrame, prefixes, motion: str) -> str:
     even, opt = "even energy (J)", "16-element optimum, reduction (%)"
-    reopt, moved = "re-optimised, at least (%)", "max angle change vs 16 elements, about (deg)"
+    reopt = "re-optimised, at least (%)"
     first, last = study.index[0], study.index[-1]
     growth = {p: both[f"{p}: even, point (J)"].iloc[-1] / both[f"{p}: even, point (J)"].iloc[0] for p in prefixes}
     mode = both["2nd mode (Hz)"]
@@ -68,10 +68,10 @@ def _point_paragraph(study: pd.DataFrame, both: pd.DataFrame, prefixes, motion: 
             "with the sum of the squared bit mode shapes, and every refinement adds modes that carry a share no "
             f"spacing can remove. The {first}-element optimum's {study[opt].iloc[0]:.1f} % falls to "
             f"{study[opt].iloc[-1]:.1f} % on {last} elements (at least {study[reopt].iloc[-1]:.0f} % for a row "
-            f"re-optimised there from the {first}-element optimum and random rows, its angles moved by about "
-            f"{study[moved].iloc[-1]:.0f}°; a re-optimised row is a local optimum of a few starts, and another BLAS "
-            "thread count or kernel ends it a few hundredths of a point and a few tenths of a degree away, so the "
-            "table gives those two columns to the whole unit that holds for all of them: "
+            f"re-optimised there from the {first}-element optimum and random rows; a re-optimised row is a local "
+            "optimum of a few starts, and another BLAS thread count or kernel ends it on a neighbouring optimum a "
+            "few hundredths of a point away, so the table gives its reduction to the whole percent that holds for "
+            "all of them: "
             "`bitlab.thesis.chapter11.mesh_study_table`), and no finer point-impulse mesh settles it.")
 
 
