@@ -22,7 +22,7 @@ from bitlab.runs import sweep as sw
 
 TESTS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TESTS))                      # the workers of these sweeps import probe from there
-from test_sweep_faults import ENV, alive, pid_of, probe, wait_for  # noqa: E402
+from test_sweep_faults import ENV, alive, fault_dir, pid_of, probe, wait_for  # noqa: E402,F401 (fault_dir: a fixture)
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc, uses fork")
 GRID = {"x": [1, 2, 3, 4]}
@@ -35,14 +35,6 @@ from bitlab.runs.sweep import sweep
 df = sweep(probe, {{"x": [1, 2, 3, 4]}}, workers=2, out=sys.argv[1], rerun=sys.argv[2])
 print(json.dumps({{"status": list(df["status"]), "action": list(df["action"])}}))
 """
-
-
-@pytest.fixture
-def fault_dir(tmp_path, monkeypatch):
-    d = tmp_path / "faults"
-    d.mkdir()
-    monkeypatch.setenv(ENV, str(d))
-    return d
 
 
 def start(tmp_path, fault_dir, out, rerun):
