@@ -9,15 +9,13 @@ A 0-d NumPy array (``np.array(90.0)``) counts as the scalar it holds.
 """
 from __future__ import annotations
 
-import functools
 import math
-import warnings
 from numbers import Integral, Real
 
 import numpy as np
 
 __all__ = ["BadTypeError", "SEED_MAX", "check_choice", "check_instance", "check_int", "check_nonnegative",
-           "check_plausible", "check_positive", "check_real", "check_seed", "renamed_keywords", "scalar"]
+           "check_plausible", "check_positive", "check_real", "check_seed", "scalar"]
 
 #: Largest seed every generator bitlab uses accepts (NumPy's legacy and SciPy's seeding take 32 bits).
 SEED_MAX = 2**32 - 1
@@ -177,38 +175,6 @@ def check_choice(name: str, value, choices) -> str:
     return value
 
 
-def renamed_keywords(**old_to_new):
-    """Decorator: keep a renamed keyword argument working for one release, with a ``DeprecationWarning``.
-
-    Parameters
-    ----------
-    **old_to_new : str
-        Old keyword name -> new name, e.g. ``renamed_keywords(string="drillstring", mode="motion")``.
-
-    Examples
-    --------
-    >>> @renamed_keywords(mode="motion")
-    ... def f(motion):
-    ...     return motion
-    >>> import warnings
-    >>> with warnings.catch_warnings(record=True) as w:
-    ...     warnings.simplefilter("always")
-    ...     f(mode="axial"), w[0].category.__name__
-    ('axial', 'DeprecationWarning')
-    """
-    def wrap(func):
-        @functools.wraps(func)
-        def inner(*args, **kwargs):
-            for old, new in old_to_new.items():
-                if old in kwargs:
-                    if new in kwargs:
-                        raise TypeError(f"{func.__name__}() got both {old}= (deprecated) and {new}=; pass only {new}=")
-                    warnings.warn(f"{func.__name__}({old}=...) is deprecated; use {new}=...", DeprecationWarning,
-                                  stacklevel=2)
-                    kwargs[new] = kwargs.pop(old)
-            return func(*args, **kwargs)
-        return inner
-    return wrap
 def check_instance(name: str, value, cls, allowed: str):
     """``value`` if it is a ``cls``; otherwise :class:`BadTypeError` saying what is allowed.
 

@@ -148,7 +148,7 @@ def test_an_ordinary_search_does_not_warn():
 
 # ---------------------------------------------------------------------- bitlab optimise on refined meshes
 def test_optimise_warns_of_point_impulses_on_a_refined_mesh(capsys):
-    argv = ["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "150", "--budget", "quick", "--method", "de"]
+    argv = ["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "150", "--budget", "quick", "--method", "de"]
     assert cli.main(argv + ["--elements", "32"]) == 0
     err = capsys.readouterr().err
     assert "--elements 32 with point impulses" in err and "no mesh limit" in err and "--pulse-s arc" in err

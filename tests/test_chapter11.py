@@ -1,5 +1,4 @@
-"""Notebook 11's tables and figures (bitlab.thesis.chapter11, chapter11_figures) and the keyword renames."""
-import warnings
+"""Notebook 11's tables and figures (bitlab.thesis.chapter11, chapter11_figures)."""
 
 import matplotlib
 import numpy as np
@@ -125,16 +124,10 @@ def test_damping_models_table_and_figure():
     plt.close(fig)
 
 
-def test_studies_old_keywords_warn_and_agree(thesis):
+def test_speed_map_by_keyword_is_the_energy_at_each_speed(thesis):
     rows = {"even": even_row(6)}
     new = st.speed_map(drillstring=thesis, motion="axial", rows=rows, rpm=[90.0])
-    with warnings.catch_warnings(record=True) as w:
-        warnings.simplefilter("always")
-        old = st.speed_map(string=thesis, mode="axial", rows=rows, rpm=[90.0])
-        st.resonance_speeds(string=thesis, mode="axial", n_inserts=6, rpm_range=(30, 200))
-    assert old.equals(new) and new.iloc[0, 0] == bitlab.energy_rms(thesis, "axial", even_row(6), 90.0)
-    assert {x.category for x in w} == {DeprecationWarning}
-    assert any("drillstring=" in str(x.message) for x in w) and any("motion=" in str(x.message) for x in w)
+    assert new.iloc[0, 0] == bitlab.energy_rms(thesis, "axial", even_row(6), 90.0)
 
 
 def test_mesh_study_table_shows_the_stable_precision():

@@ -41,6 +41,7 @@ def test_physical_options_state_their_unit(flag, unit):
     (["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "90", "--sed", "3"], "--sed", "--seed"),
     (["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "90", "--zeta=0.05"], "--zeta", "--damping"),
     (["sweep", "05a", "--grids", "rpm=60"], "--grids", "--grid"),
+    (["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "90"], "--mode", "--motion"),
 ])
 def test_a_wrong_option_is_named_with_the_one_meant(argv, named, meant, capsys):
     with pytest.raises(SystemExit) as stop:
@@ -57,12 +58,10 @@ def test_an_option_with_no_near_name_lists_the_options(capsys):
     assert "unrecognised option --bogus; the options are" in err and "--rpm" in err
 
 
-def test_unique_prefixes_and_the_old_flag_name_still_parse():
+def test_unique_prefixes_parse():
     parser = cli.build_parser()
     a = parser.parse_args(["optimise", "--mot", "axial", "--ins", "6", "--rpm", "90"])
-    b = parser.parse_args(["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "90"])
-    assert (a.mode, a.n_inserts if hasattr(a, "n_inserts") else a.inserts, a.rpm) == ("axial", 6, [90.0])
-    assert b.mode == "axial"
+    assert (a.motion, a.inserts, a.rpm) == ("axial", 6, [90.0])
 
 
 def test_every_papermill_parameter_has_a_type_and_a_help_line():

@@ -145,7 +145,7 @@ def test_bad_supports_and_mode():
         Drillstring((seg,), (40.0,))
     with pytest.raises(ValueError, match=r"rigid_bodies.depth_m = 1.0 m is not at a node"):
         Drillstring((seg,), rigid_bodies=(RigidBody(1.0, 10.0),))
-    with pytest.raises(ValueError, match="mode"):
+    with pytest.raises(ValueError, match="motion = 'bending'"):
         bitlab.thesis_drillstring().natural_frequencies("bending")
     with pytest.raises(ValueError, match="top"):
         Drillstring((seg,), top="welded")
@@ -153,24 +153,19 @@ def test_bad_supports_and_mode():
         bitlab.thesis_drillstring(20)
 
 
-def test_refined_and_its_deprecated_name(thesis):
+def test_refined_mesh_lowers_the_axial_frequencies_slightly(thesis):
     fine = thesis.refined(2)
     assert fine.n_elements == 32
-    with pytest.warns(DeprecationWarning, match="refined"):
-        old = thesis.with_elements_per_element(2)
-    assert np.allclose(old.natural_frequencies("axial")[:3], fine.natural_frequencies("axial")[:3], rtol=1e-12)
+    coarse_hz, fine_hz = thesis.natural_frequencies("axial")[:3], fine.natural_frequencies("axial")[:3]
+    # consistent-mass elements bound the frequencies from above: refining lowers them, by < 1 % for the first three
+    assert np.all(fine_hz < coarse_hz) and np.all(fine_hz / coarse_hz - 1 > -0.01)
+    assert np.array_equal(thesis.refined(1).natural_frequencies("axial"), thesis.natural_frequencies("axial"))
 
 
-def test_renamed_keywords_keep_working_with_a_warning(thesis):
+def test_keywords_are_drillstring_and_motion(thesis):
     row = bitlab.even_row(6)
     e = bitlab.energy_rms(thesis, "axial", row, 90.0)
     assert bitlab.energy_rms(drillstring=thesis, motion="axial", angles_deg=row, rpm=90.0) == e
-    with pytest.warns(DeprecationWarning) as caught:
-        assert bitlab.energy_rms(string=thesis, mode="axial", angles_deg=row, rpm=90.0) == e
-    assert sorted(str(w.message) for w in caught) == ["energy_rms(mode=...) is deprecated; use motion=...",
-                                                      "energy_rms(string=...) is deprecated; use drillstring=..."]
-    with pytest.warns(DeprecationWarning, match="use motion="):
-        f = thesis.natural_frequencies(mode="axial")
-    assert np.array_equal(f, thesis.natural_frequencies(motion="axial"))
-    with pytest.raises(TypeError, match="pass only motion="):
-        thesis.natural_frequencies(mode="axial", motion="axial")
+    assert np.array_equal(thesis.natural_frequencies(motion="axial"), thesis.modal(motion="axial").frequencies_hz)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'mode'"):
+        thesis.natural_frequencies(mode="axial")

@@ -217,9 +217,8 @@ def test_bearing_calculator_bad_values():
     assert calc.shown["design"]["S0"] == pytest.approx(2.80, abs=0.01)     # Table 8-5's back bearing again
 
 
-def test_explorer_old_mode_keyword_warns(thesis):
-    with pytest.warns(DeprecationWarning, match="mode="):
-        ex = RowExplorer(thesis, mode="torsional", n_inserts=6, row="even")
+def test_explorer_motion_keyword_sets_the_mode_field(thesis):
+    ex = RowExplorer(thesis, motion="torsional", n_inserts=6, row="even")
     assert ex.fields["mode"].widget.value == "torsional"
 
 

@@ -69,9 +69,8 @@ def test_bearing_summary_numbers():
     assert np.isclose(d["L10_h"], d["L10_rev"] / (60 * 220))
 
 
-def test_row_explorer_old_keyword_string_warns(thesis):
-    with pytest.warns(DeprecationWarning, match="drillstring="):
-        ex = RowExplorer(string=thesis, n_inserts=6, row="even")
+def test_row_explorer_takes_the_drillstring_by_keyword(thesis):
+    ex = RowExplorer(drillstring=thesis, n_inserts=6, row="even")
     assert ex.string is thesis and ex.shown["energy_j"] == bitlab.energy_rms(thesis, "axial", bitlab.even_row(6), 150.0)
 
 

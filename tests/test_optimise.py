@@ -120,3 +120,20 @@ def test_bad_input(thesis, kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         optimise_row(**args)
+
+
+def test_objectives_take_drillstring_and_motion_only(thesis):
+    row = np.array([0.0, 50.0, 101.0, 132.0, 148.0, 300.0])
+    assert energy_model(drillstring=thesis, motion="axial", damping=0.01) is energy_model(thesis, "axial", 0.01)
+    by_name = RowObjective(drillstring=thesis, motion="torsional", n_inserts=6, rpms=60.0)
+    by_position = RowObjective(thesis, "torsional", 6, 60.0)
+    assert by_name.motion == "torsional" and not hasattr(by_name, "mode")
+    assert by_name(row[None, :], count=False)[0] == by_position(row[None, :], count=False)[0]
+    with pytest.raises(TypeError, match="unexpected keyword argument 'mode'"):
+        RowObjective(thesis, mode="torsional", n_inserts=6, rpms=60.0)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'string'"):
+        energy_model(string=thesis, motion="axial")
+    with pytest.raises(ValueError, match="motion = 'sideways'"):
+        energy_model(thesis, "sideways")
+    with pytest.raises(TypeError, match="drillstring = "):
+        RowObjective(None, "torsional", 6, 60.0)

@@ -165,17 +165,17 @@ def test_bad_tolerance_refused(thesis, tolerance):
 def test_cli_pulse_option(capsys):
     from bitlab.runs.cli import main
     with pytest.raises(SystemExit) as exc:
-        main(["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "150", "--pulse-s", "-1"])
+        main(["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "150", "--pulse-s", "-1"])
     assert exc.value.code == 2
     assert "--pulse-s" in capsys.readouterr().err
-    assert main(["optimise", "--mode", "torsional", "--inserts", "3", "--rpm", "150", "--pulse-s", "0.004",
+    assert main(["optimise", "--motion", "torsional", "--inserts", "3", "--rpm", "150", "--pulse-s", "0.004",
                  "--method", "polish", "--budget", "quick", "--json"]) == 0
     out = capsys.readouterr().out
     assert '"pulse_s": 0.004' in out
 
 
 def test_cli_converged_model_option(capsys):
-    """``--elements`` optimises on a refined thesis string; ``--motion`` is ``--mode``; bad counts refused."""
+    """``--elements`` optimises on a refined thesis string; bad counts refused."""
     import json
     from bitlab.runs.cli import main
     for bad, words in (("100", "--elements = 100 must be a multiple of 16"), ("2048", "--elements = 2048")):

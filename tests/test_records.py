@@ -5,8 +5,9 @@ from dataclasses import FrozenInstanceError, dataclass
 import numpy as np
 import pytest
 
-from bitlab import RowOptimum
+from bitlab import RowOptimum, thesis_drillstring
 from bitlab.bearings.design import DesignResult, thesis_bearings
+from bitlab.patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
 from bitlab.records import Record, plain
 from bitlab.rig import plan
 from bitlab.runs import records as rr
@@ -79,3 +80,17 @@ def test_optimisation_record_written_and_read(tmp_path):
         rr.read_optimisation_record(tmp_path / "other.json")
     with pytest.raises(ValueError, match="params lacks"):
         rr.optimisation_record({"mode": "axial"}, _optimum(), {})
+
+
+def test_composite_optimum_round_trips_as_a_record():
+    obj = CompositeObjective(thesis_drillstring(), 6, [Term("axial", 60.0, 0.5), Term("lateral", 90.0, 0.5)])
+    res = optimise_composite(obj, random_starts=1, seed=0, maxiter=20)
+    d = res.to_dict()
+    assert "history" not in d and d["terms"][0] == {"motion": "axial", "rpm": 60.0, "weight": 0.5,
+                                                    "damping_ratio": 0.01}
+    back = CompositeOptimum.from_dict(d)
+    assert back.terms == res.terms and isinstance(back.terms[1], Term)
+    np.testing.assert_array_equal(back.angles_deg, res.angles_deg)
+    assert back.reduction_pct == res.reduction_pct
+    # the reduction is the objective against the even row's, as a percentage
+    assert res.reduction_pct == pytest.approx(100 * (1 - res.objective / res.even_objective), rel=1e-12)

@@ -1,5 +1,4 @@
 """Chapter 10's tables, figures and virtual-rig records (bitlab.rig.report, .figures, .virtual): numbers."""
-import warnings
 
 import matplotlib
 import numpy as np
@@ -107,16 +106,6 @@ def test_records_written_read_and_compared(tmp_path):
     f, p = rs.welch_psd(recs["even"], 1.0)
     assert np.allclose(fig.axes[2].lines[0].get_ydata(), p) and "Hz" in fig.axes[2].get_xlabel()
     matplotlib.pyplot.close(fig)
-
-
-def test_virtual_record_old_keyword_string_warns():
-    s = rig.rig_structure()
-    new = rs.virtual_record(even_row(4), 220.0, duration_s=0.1, fs=1000.0, drillstring=s)[1]
-    with warnings.catch_warnings(record=True) as w:
-        warnings.simplefilter("always")
-        old = rs.virtual_record(even_row(4), 220.0, duration_s=0.1, fs=1000.0, string=s)[1]
-    assert np.array_equal(old, new)
-    assert [x.category for x in w] == [DeprecationWarning] and "drillstring=" in str(w[0].message)
 
 
 def test_field_conditions_fill_the_thesis_values_from_data():

@@ -1,6 +1,5 @@
 """Stored chapter-6 search evidence (issue 10): seed agreement, best-known rows, method comparison, GA settings."""
 import json
-import warnings
 
 import numpy as np
 import pandas as pd
@@ -15,14 +14,10 @@ from bitlab.thesis import search_evidence as se
 from bitlab.vibration.excitation import even_row
 
 
-def test_case_motion_and_deprecated_mode():
+def test_case_motion_and_label():
     c = c6.cases()[0]
     assert (c.motion, c.n_inserts, c.pattern) == ("lateral", 6, "60")
-    with pytest.warns(DeprecationWarning, match="Case.motion"):
-        assert c.mode == "lateral"
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert c.label == "lateral, 6 inserts, 60 rpm"
+    assert c.label == "lateral, 6 inserts, 60 rpm"
 
 
 def test_chapter6_tables_are_read_through_bitlab_data():

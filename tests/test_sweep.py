@@ -96,8 +96,8 @@ def test_cli_sweep_and_bad_arguments(nb, tmp_path, capsys):
     for argv, word in ((["sweep", str(nb), "--grid", "x"], "--grid"),
                        (["sweep", "nonexistent-notebook"], "NOTEBOOK"),
                        (["sweep", str(nb), "--workers", "0"], "--workers"),
-                       (["optimise", "--mode", "axial", "--inserts", "50", "--rpm", "60"], "--inserts * --min-gap"),
-                       (["optimise", "--mode", "sideways", "--inserts", "6", "--rpm", "60"], "--mode"),
+                       (["optimise", "--motion", "axial", "--inserts", "50", "--rpm", "60"], "--inserts * --min-gap"),
+                       (["optimise", "--motion", "sideways", "--inserts", "6", "--rpm", "60"], "--motion"),
                        (["frobnicate"], "invalid choice")):
         with pytest.raises(SystemExit) as exc:
             cli.main(argv)
@@ -106,7 +106,7 @@ def test_cli_sweep_and_bad_arguments(nb, tmp_path, capsys):
 
 
 def test_cli_optimise_json(capsys):
-    assert cli.main(["optimise", "--mode", "torsional", "--inserts", "6", "--rpm", "90", "--method", "ga", "--json"]) == 0
+    assert cli.main(["optimise", "--motion", "torsional", "--inserts", "6", "--rpm", "90", "--method", "ga", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     direct = bitlab.optimise_row(bitlab.thesis_drillstring(), "torsional", 6, 90.0, method="ga")
     assert out["reduction_pct"] == pytest.approx(direct.reduction_pct, rel=1e-12)

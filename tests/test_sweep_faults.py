@@ -307,9 +307,9 @@ def test_undeclared_papermill_parameter_is_refused():
 
 # ---------------------------------------------------------------------- command line
 @pytest.mark.parametrize("argv, words", [
-    (["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "60", "--cross", "-5"], ["--cross = -5"]),
-    (["optimise", "--mode", "axial", "--inserts", "50", "--rpm", "60"], ["--inserts * --min-gap"]),
-    (["optimise", "--mode", "axial", "--inserts", "6", "--rpm", "60", "--damping", "2"], ["--damping = 2"]),
+    (["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "60", "--cross", "-5"], ["--cross = -5"]),
+    (["optimise", "--motion", "axial", "--inserts", "50", "--rpm", "60"], ["--inserts * --min-gap"]),
+    (["optimise", "--motion", "axial", "--inserts", "6", "--rpm", "60", "--damping", "2"], ["--damping = 2"]),
     (["sweep", "05", "--grid", "rpm=60", "-p", "rpm=90"], ["'rpm' is given both", "--param", "--grid"]),
     (["sweep", "05", "-p", "result_dir=/tmp/elsewhere"], ["'result_dir' is set by the sweep", "--out"]),
     (["sweep", "05", "-p", "speed=90"], ["'speed' is not in", "did you mean 'seed'"]),

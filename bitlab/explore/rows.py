@@ -24,7 +24,7 @@ import ipywidgets as w
 import numpy as np
 from matplotlib.ticker import NullLocator
 
-from ..checks import check_choice, check_int, check_positive, check_real, renamed_keywords
+from ..checks import check_choice, check_int, check_positive, check_real
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..fe.models import thesis_drillstring
 from ..vibration.damping import check_damping_ratio
@@ -65,16 +65,16 @@ def _pulse_ms_text(pulse_s, rpm: float) -> str:
 class RowExplorer:
     """The insert-row explorer; display ``.widget``. Every value can be set from Python (``.fields[name].value``).
 
-    Parameters are the initial values; ``drillstring`` (old keyword ``string=``, deprecated) defaults to
+    Parameters are the initial values; ``drillstring`` defaults to
     :func:`bitlab.thesis_drillstring`;
     ``results_dir`` is where *Save* writes (default ``results/explorer``).
 
     Parameters
     ----------
     drillstring : Drillstring, optional
-        The FE model (default :func:`bitlab.thesis_drillstring`; old keyword ``string``).
+        The FE model (default :func:`bitlab.thesis_drillstring`).
     motion : {"axial", "lateral", "torsional"}, default "axial"
-        The motion (old keyword ``mode``).
+        The motion.
     n_inserts : int, default 20
         Inserts in the row.
     rpm : float, default 150
@@ -99,7 +99,6 @@ class RowExplorer:
         Points of the speed map.
     """
 
-    @renamed_keywords(string="drillstring", mode="motion")
     def __init__(self, drillstring=None, *, motion: str = "axial", n_inserts: int = 20, rpm: float = 150.0,
                  damping_ratio: float = DEFAULT_DAMPING_RATIO, row: str = "thesis", case: str = "150 rpm", angles: str = "",
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, speed_range=(30.0, 250.0), results_dir=None,

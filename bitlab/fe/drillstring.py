@@ -15,7 +15,6 @@ supports by *eliminating* the constrained degrees of freedom (no penalty springs
 """
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -25,7 +24,7 @@ from . import elements as el
 from ..data import chevallier_properties, new_model_settings
 from ..defaults import MOTIONS
 from ..checks import (BadTypeError, check_choice, check_int, check_nonnegative, check_positive, check_real,
-                      renamed_keywords, scalar)
+                      scalar)
 from ..plausibility import (check_axial_force_n, check_moduli_consistent, check_mud_density_kgm3,
                             check_segment_length_m, check_tube_diameter_m, check_tube_material)
 
@@ -405,19 +404,19 @@ class Drillstring:
         return (el.torsional_stiffness(le, mat.shear_modulus_pa, seg.polar_moment_m4),
                 el.torsional_mass(le, mat.density_kgm3, seg.polar_moment_m4))
 
-    def matrices(self, mode: str) -> AssembledModel:
-        """Assemble and constrain K and M for ``mode`` (see the module docstring).
+    def matrices(self, motion: str) -> AssembledModel:
+        """Assemble and constrain K and M for ``motion`` (see the module docstring).
 
         Parameters
         ----------
-        mode : {"lateral", "torsional", "axial"}
+        motion : {"lateral", "torsional", "axial"}
             The motion to assemble.
         """
-        check_choice("mode", mode, MODES)
+        check_choice("motion", motion, MODES)
         cache = self._cache
-        if ("asm", mode) not in cache:
-            cache[("asm", mode)] = self._assemble(mode)
-        return cache[("asm", mode)]
+        if ("asm", motion) not in cache:
+            cache[("asm", motion)] = self._assemble(motion)
+        return cache[("asm", motion)]
 
     @cached_property
     def _cache(self) -> dict:
@@ -468,20 +467,20 @@ class Drillstring:
                               n_full_dofs=n)
 
     # ------------------------------------------------------------------ modal
-    def modal(self, mode: str):
-        """The :class:`bitlab.fe.modal.ModalModel` of ``mode`` (cached).
+    def modal(self, motion: str):
+        """The :class:`bitlab.fe.modal.ModalModel` of ``motion`` (cached).
 
         Parameters
         ----------
-        mode : {"lateral", "torsional", "axial"}
+        motion : {"lateral", "torsional", "axial"}
             The motion whose modal model is returned.
         """
         from .modal import ModalModel
-        asm = self.matrices(mode)
-        if ("modal", mode) not in self._cache:
+        asm = self.matrices(motion)
+        if ("modal", motion) not in self._cache:
             self.check_buckling()
-            self._cache[("modal", mode)] = ModalModel.from_assembled(asm)
-        return self._cache[("modal", mode)]
+            self._cache[("modal", motion)] = ModalModel.from_assembled(asm)
+        return self._cache[("modal", motion)]
 
     def check_buckling(self) -> None:
         """Refuse compression past the string's lateral buckling load, whatever the motion studied.
@@ -531,14 +530,13 @@ class Drillstring:
             K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += el.beam_elastic_stiffness(seg.element_length_m, ei)
         return K[np.ix_(asm.free_dofs, asm.free_dofs)]
 
-    @renamed_keywords(mode="motion")
     def natural_frequencies(self, motion: str) -> np.ndarray:
         """Natural frequencies of ``motion`` in Hz, ascending (all modes of the model; Tables 6-1, 6-4, 6-7).
 
         Parameters
         ----------
         motion : str
-            "lateral", "axial" or "torsional" (old keyword ``mode=`` warns).
+            "lateral", "axial" or "torsional".
 
         Examples
         --------
@@ -547,18 +545,6 @@ class Drillstring:
         array([ 33.5, 100.8])
         """
         return self.modal(motion).frequencies_hz.copy()
-
-    def with_elements_per_element(self, factor: int) -> "Drillstring":
-        """Deprecated name of :meth:`refined` (kept for one release; warns).
-
-        Parameters
-        ----------
-        factor : int
-            Elements per former element (>= 1).
-        """
-        warnings.warn("Drillstring.with_elements_per_element() is deprecated; use Drillstring.refined()",
-                      DeprecationWarning, stacklevel=2)
-        return self.refined(factor)
 
     def refined(self, factor: int) -> "Drillstring":
         """The same string with every segment's mesh refined ``factor`` (>= 1) times.

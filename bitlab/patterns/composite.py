@@ -9,12 +9,11 @@ the single-motion objective.
 """
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..checks import check_int, check_positive, check_seed, renamed_keywords
+from ..checks import check_int, check_positive, check_seed
 from ..records import Record
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..vibration.energy import energy_model, reduction_pct
@@ -46,12 +45,6 @@ class Term(Record):
     weight: float = 1.0
     damping_ratio: float = DEFAULT_DAMPING_RATIO
 
-    @property
-    def mode(self) -> str:
-        """Deprecated alias of :attr:`motion` (one release)."""
-        warnings.warn("Term.mode is deprecated; use .motion", DeprecationWarning, stacklevel=2)
-        return self.motion
-
 
 class CompositeObjective(GapConstrainedRows):
     """Sum of weighted, even-row-normalised energies, each averaged over angle perturbations (dimensionless).
@@ -59,7 +52,7 @@ class CompositeObjective(GapConstrainedRows):
     Parameters
     ----------
     drillstring : :class:`bitlab.Drillstring`
-        The string (old keyword ``string=`` warns).
+        The string.
     n_inserts : int
         Inserts in the row.
     terms : sequence of :class:`Term`
@@ -70,7 +63,6 @@ class CompositeObjective(GapConstrainedRows):
         As for :class:`bitlab.patterns.objective.RowObjective`.
     """
 
-    @renamed_keywords(string="drillstring")
     def __init__(self, drillstring, n_inserts: int, terms, perturbations=None, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
         self.drillstring = string = drillstring

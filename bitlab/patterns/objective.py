@@ -12,11 +12,10 @@ records the best value against the evaluation count for any of them.
 """
 from __future__ import annotations
 
-import warnings
 
 import numpy as np
 
-from ..checks import check_choice, check_int, renamed_keywords
+from ..checks import check_choice, check_int
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..vibration.energy import damping_key, energy_model, excitation_of
 from ..vibration.robust import RobustEnergy, Scatter
@@ -129,9 +128,9 @@ class RowObjective(GapConstrainedRows):
     Parameters
     ----------
     drillstring : :class:`bitlab.Drillstring`
-        The string (old keyword ``string=`` warns).
+        The string.
     motion : {"lateral", "axial", "torsional"}
-        The motion whose energy is minimised (old keyword ``mode=`` warns; attribute ``motion``).
+        The motion whose energy is minimised (attribute ``motion``).
     n_inserts : int
         Inserts in the row.
     rpms : float or sequence of float
@@ -155,7 +154,6 @@ class RowObjective(GapConstrainedRows):
         Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`).
     """
 
-    @renamed_keywords(string="drillstring", mode="motion")
     def __init__(self, drillstring, motion: str, n_inserts: int, rpms, damping=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, min_gap_deg: float = DEFAULT_MIN_GAP_DEG,
                  pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, *, excitation=None, impulse=1.0,
@@ -185,12 +183,6 @@ class RowObjective(GapConstrainedRows):
     def pulse_s(self):
         """The excitation's contact duration (s, one per insert, or "arc")."""
         return self.excitation.pulse_s
-
-    @property
-    def mode(self) -> str:
-        """Deprecated alias of :attr:`motion` (one release)."""
-        warnings.warn("RowObjective.mode is deprecated; use .motion", DeprecationWarning, stacklevel=2)
-        return self.motion
 
     # ---- evaluation
     def __call__(self, angles: np.ndarray, count: bool = True) -> np.ndarray:

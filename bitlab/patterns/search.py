@@ -55,7 +55,7 @@ from functools import partial
 import numpy as np
 import scipy.optimize
 
-from ..checks import check_choice, check_int, check_seed, renamed_keywords
+from ..checks import check_choice, check_int, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..records import Record
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
@@ -161,7 +161,6 @@ class RowOptimum(Record):
         """The motion optimised: "lateral", "torsional" or "axial" (stored under the record key ``mode``)."""
         return self.mode
 
-    @renamed_keywords(string="drillstring")
     def cross_speed(self, drillstring, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed (the thesis's "Change in Total
         Absorbed Energy" rows of Tables 6-2 ... 6-11), under the optimum's own excitation.
@@ -169,7 +168,7 @@ class RowOptimum(Record):
         Parameters
         ----------
         drillstring : Drillstring
-            The model the row is evaluated on (old keyword ``string=`` warns).
+            The model the row is evaluated on.
         rpms : float or sequence of float
             Bit speeds, rpm.
 
@@ -422,7 +421,6 @@ def _warn_if_long(obj: RowObjective, method: str, budget) -> None:
 
 
 # ---------------------------------------------------------------------- public call
-@renamed_keywords(string="drillstring", mode="motion")
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget="normal",
@@ -435,9 +433,9 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     Parameters
     ----------
     drillstring : Drillstring
-        :class:`bitlab.Drillstring` (old keyword ``string=`` warns)
+        :class:`bitlab.Drillstring`
     motion : str
-        ``"lateral"``, ``"axial"`` or ``"torsional"`` (old keyword ``mode=`` warns)
+        ``"lateral"``, ``"axial"`` or ``"torsional"``
     n_inserts : int
         Inserts in the row, >= 2, with n_inserts * min_gap_deg <= 360
     rpm : float or list of float

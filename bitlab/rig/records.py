@@ -27,7 +27,7 @@ import pandas as pd
 from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_if_changed
-from ..checks import BadTypeError, check_positive, check_real, check_seed, renamed_keywords
+from ..checks import BadTypeError, check_positive, check_real, check_seed
 from .spectra import order_spectrum, welch_psd
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "MIN_SAMPLES", "Record",
@@ -483,7 +483,6 @@ def rms(record: Record) -> float:
     return float(np.sqrt(np.mean((record.x - record.x.mean()) ** 2)))
 
 
-@renamed_keywords(string="drillstring")
 def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: float = 5000.0,
                    noise_rms: float = 0.0, seed: int = 0, drillstring=None, damping=0.02, impulse_ns: float = 1.0,
                    settle_s: float = 2.0):
@@ -492,8 +491,7 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     Exact modal superposition of the impulse responses (bit-end acceleration of every mode),
     sampled at ``fs`` after ``settle_s`` seconds of running, plus Gaussian noise of RMS
     ``noise_rms`` from ``numpy.random.default_rng(seed)``. Returns (t, acceleration).
-    ``drillstring`` is the structure struck (default :func:`bitlab.rig.plan.rig_structure`); the old
-    keyword ``string=`` still works for one release with a ``DeprecationWarning``.
+    ``drillstring`` is the structure struck (default :func:`bitlab.rig.plan.rig_structure`).
 
     Parameters
     ----------
@@ -510,7 +508,7 @@ def virtual_record(angles_deg, cone_rpm: float, duration_s: float = 8.0, fs: flo
     seed : int, default 0
         Seed of the noise.
     drillstring : Drillstring, optional
-        Structure struck; default :func:`bitlab.rig.plan.rig_structure` (old keyword ``string``).
+        Structure struck; default :func:`bitlab.rig.plan.rig_structure`.
     damping : float or DampingModel, default 0.02
         Modal damping ratio or model.
     impulse_ns : float, default 1

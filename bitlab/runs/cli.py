@@ -5,7 +5,7 @@
   Ctrl-C (exit status 130, one line) or a failing cell leaves it as it was;
 * ``bitlab sweep NOTEBOOK --grid rpm=60,75,90 n_inserts=6,20`` runs a parameter grid through
   papermill (see :mod:`bitlab.runs.sweep`);
-* ``bitlab optimise --mode lateral --inserts 20 --rpm 150`` optimises one insert row.
+* ``bitlab optimise --motion lateral --inserts 20 --rpm 150`` optimises one insert row.
 
 Bad arguments exit with status 2 and a message naming the argument; an option that does not exist is named
 before anything else is checked, with the nearest real option (``unrecognised option --speed; did you mean
@@ -120,10 +120,10 @@ def cmd_sweep(args, parser) -> int:
 
 
 #: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
-OPTIMISE_FLAGS = {"mode": "--mode", "n_inserts": "--inserts", "rpm": "--rpm", "method": "--method", "seed": "--seed",
-                  "min_gap_deg": "--min-gap", "damping_ratio": "--damping", "cone_to_bit_ratio": "--cone-ratio",
-                  "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part", "pulse_shape": "--pulse-shape",
-                  "workers": "--workers"}
+OPTIMISE_FLAGS = {"mode": "--motion", "motion": "--motion", "n_inserts": "--inserts", "rpm": "--rpm",
+                  "method": "--method", "seed": "--seed", "min_gap_deg": "--min-gap", "damping_ratio": "--damping",
+                  "cone_to_bit_ratio": "--cone-ratio", "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part",
+                  "pulse_shape": "--pulse-shape", "workers": "--workers"}
 
 
 def in_flags(message: str) -> str:
@@ -214,7 +214,7 @@ def _check_optimise_args(args, rpm, kwargs) -> tuple:
     from ..vibration.pulse_shape import check_pulse_s
     from .parameters import optimisation_parameters, run_pulse_s
 
-    params = optimisation_parameters(mode=args.mode, n_inserts=args.inserts, rpm=rpm, **kwargs)
+    params = optimisation_parameters(mode=args.motion, n_inserts=args.inserts, rpm=rpm, **kwargs)
     for v in args.cross or []:
         check_real("--cross", v, lo=0.0, lo_open=True)
     speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(params["rpm"]))
@@ -263,7 +263,7 @@ def cmd_optimise(args, parser) -> int:
     if warning:
         print(warning, file=sys.stderr, flush=True)
     try:
-        res = optimise_row(string, args.mode, args.inserts, rpm, progress=not args.json, workers=args.workers,
+        res = optimise_row(string, args.motion, args.inserts, rpm, progress=not args.json, workers=args.workers,
                            **kwargs)
     except ValueError as err:
         parser.error(in_flags(str(err)))
@@ -287,8 +287,8 @@ def cmd_optimise(args, parser) -> int:
 
 
 #: Words a user may type for an option, and the option they mean (checked before the spelling's nearest match).
-FLAG_HINTS = {"speed": "--rpm", "speeds": "--rpm", "rpms": "--rpm", "n-inserts": "--inserts", "n": "--inserts",
-              "gap": "--min-gap", "pulse": "--pulse-s", "duration": "--pulse-s", "zeta": "--damping",
+FLAG_HINTS = {"mode": "--motion", "speed": "--rpm", "speeds": "--rpm", "rpms": "--rpm", "n-inserts": "--inserts",
+              "n": "--inserts", "gap": "--min-gap", "pulse": "--pulse-s", "duration": "--pulse-s", "zeta": "--damping",
               "ratio": "--cone-ratio", "shape": "--pulse-shape", "energy": "--part"}
 
 
@@ -380,8 +380,8 @@ def build_parser() -> argparse.ArgumentParser:
 def _add_optimise(sub) -> None:
     """The ``optimise`` subcommand and its flags."""
     op = sub.add_parser("optimise", help="optimise one insert row of the thesis drillstring")
-    op.add_argument("--motion", "--mode", required=True, choices=list(MOTIONS), dest="mode",
-                    help="the motion optimised: lateral, axial or torsional (--mode is the old name of this flag)")
+    op.add_argument("--motion", required=True, choices=list(MOTIONS),
+                    help="the motion optimised: lateral, axial or torsional")
     op.add_argument("--inserts", required=True, type=int, help="number of inserts in the row (an integer >= 2)")
     op.add_argument("--rpm", required=True, type=float, nargs="+", metavar="RPM",
                     help="bit speed(s), rev/min; several = minimise the mean energy over those speeds")

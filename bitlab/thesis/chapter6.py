@@ -24,7 +24,7 @@ from ..fe.models import thesis_drillstring
 from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
-from ..checks import check_int, renamed_keywords
+from ..checks import check_int
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
 from .chapter6_checks import optimiser_histories, time_stepped_reduction  # re-exported (notebook 06's diagnostics)
@@ -60,14 +60,6 @@ class Case:
     motion: str
     n_inserts: int
     pattern: str
-
-    @property
-    def mode(self) -> str:
-        """Deprecated name of :attr:`motion` (kept for one release; warns)."""
-        import warnings
-
-        warnings.warn("Case.mode is deprecated; use Case.motion", DeprecationWarning, stacklevel=2)
-        return self.motion
 
     @property
     def rpms(self) -> tuple:
@@ -188,7 +180,6 @@ def reduction_of(motion: str, n_inserts: int, rpms, angles, drillstring=None,
     return float(reduction_pct(e, e0))
 
 
-@renamed_keywords(string="drillstring")
 def evaluate_pattern(case: Case, angles, drillstring=None, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      damping_ratio: float = DEFAULT_DAMPING_RATIO, baseline=None) -> float:
     """Reduction (%) of ``angles`` against the even row (or ``baseline`` angles) under the case's objective.
@@ -202,7 +193,7 @@ def evaluate_pattern(case: Case, angles, drillstring=None, cone_to_bit_ratio: fl
     angles : array_like
         The row, degrees.
     drillstring : Drillstring, optional
-        The model (default :func:`bitlab.thesis_drillstring`; old keyword ``string=`` warns).
+        The model (default :func:`bitlab.thesis_drillstring`).
     cone_to_bit_ratio : float
         Cone revolutions per bit revolution (default 2, eq. 4-1).
     damping_ratio : float
@@ -214,7 +205,6 @@ def evaluate_pattern(case: Case, angles, drillstring=None, cone_to_bit_ratio: fl
                         baseline)
 
 
-@renamed_keywords(string="drillstring")
 def cross_speed_changes(case: Case, angles, speeds, drillstring=None, damping_ratio: float = DEFAULT_DAMPING_RATIO,
                         cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> dict:
     """% change in RMS energy of ``angles`` against the even row at each speed.
@@ -228,7 +218,7 @@ def cross_speed_changes(case: Case, angles, speeds, drillstring=None, damping_ra
     speeds : sequence of float
         Bit speeds, rpm.
     drillstring : Drillstring, optional
-        The model (default :func:`bitlab.thesis_drillstring`; old keyword ``string=`` warns).
+        The model (default :func:`bitlab.thesis_drillstring`).
     damping_ratio : float
         Modal damping ratio (default 0.01).
     cone_to_bit_ratio : float

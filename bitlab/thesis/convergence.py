@@ -17,7 +17,7 @@ from ..fe.models import thesis_drillstring
 from ..vibration.energy import energy_model, energy_rms
 from ..vibration.excitation import even_row
 from ..patterns.search import optimise_row
-from ..checks import check_int, renamed_keywords
+from ..checks import check_int
 
 __all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "damping_convergence",
            "CONVERGENCE_CASE"]
@@ -26,7 +26,6 @@ __all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "da
 CONVERGENCE_CASE = {"n_inserts": 20, "rpm": 150.0}
 
 
-@renamed_keywords(mode="motion")
 def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
                      rpm: float = 150.0, damping_ratio=0.01, seed: int = 0, tolerance: float = 1e-6,
                      method: str = "polish", budget: str = "quick", point_optimum: bool = False):
@@ -39,7 +38,7 @@ def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_
     Parameters
     ----------
     motion : str
-        "lateral", "axial" or "torsional" (old keyword ``mode``).
+        "lateral", "axial" or "torsional".
     elements : sequence of int, default (256, 512)
         Element counts of the thesis string.
     pulse_s : float, default ``DEFAULT_PULSE_S``
@@ -118,7 +117,6 @@ def plot_mesh_convergence(tables: dict, pulse_s: float = DEFAULT_PULSE_S):
     return fig
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s, method: str = "polish",
                       seed: int = 0, budget: str = "quick", damping_ratio=0.01, tolerance: float = 1e-6):
     """How the conclusions move with the contact duration: for each duration (s), the even row's
@@ -129,9 +127,9 @@ def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s
     Parameters
     ----------
     drillstring : Drillstring
-        The FE model (old keyword ``string``).
+        The FE model.
     motion : str
-        "lateral", "axial" or "torsional" (old keyword ``mode``).
+        "lateral", "axial" or "torsional".
     n_inserts : int
         Inserts in the row.
     rpm : float or sequence of float
@@ -163,7 +161,6 @@ def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s
     return pd.DataFrame(rows)
 
 
-@renamed_keywords(mode="motion")
 def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_16, elements: int = 256,
                         point_elements: int = 128, pulse_s: float = DEFAULT_PULSE_S, seed: int = 0,
                         tolerance: float = 1e-4):
@@ -175,7 +172,7 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
     Parameters
     ----------
     motion : str
-        "lateral", "axial" or "torsional" (old keyword ``mode``).
+        "lateral", "axial" or "torsional".
     n_inserts : int
         Inserts in the row.
     rpm : float

@@ -12,8 +12,7 @@ The composite objectives (:mod:`bitlab.patterns.composite`) are sums of terms
 w_t * mean_s E_t(angles + delta_s) / E_t(even row), each with its exact adjoint gradient, optimised by
 SLSQP from several starts under the gap constraints.
 
-Keywords: ``drillstring`` is the model and ``motion`` one of "lateral", "axial", "torsional"; the old
-keywords ``string=`` and ``mode=`` still work for one release with a ``DeprecationWarning``. Notebook 11
+Keywords: ``drillstring`` is the model and ``motion`` one of "lateral", "axial", "torsional". Notebook 11
 calls these through :mod:`bitlab.thesis.chapter11`.
 """
 from __future__ import annotations
@@ -28,7 +27,7 @@ from ..vibration.energy import energy_model
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
 from ..patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
 from ..vibration.energy import reduction_pct
-from ..checks import check_int, check_positive, check_real, check_seed, renamed_keywords
+from ..checks import check_int, check_positive, check_real, check_seed
 
 __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "multi_mode_objective",
            "resonance_speeds", "robust_optimum", "speed_map", "tolerance_reductions", "whole_bit_angles",
@@ -36,7 +35,6 @@ __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "mul
 
 
 # ---------------------------------------------------------------------- speed maps
-@renamed_keywords(string="drillstring", mode="motion")
 def speed_map(drillstring, motion: str, rows: dict, rpm, damping_ratio: float = 0.01,
               cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> pd.DataFrame:
     """RMS energy (J) of each named row at every speed of ``rpm`` (one column per row).
@@ -65,7 +63,6 @@ def speed_map(drillstring, motion: str, rows: dict, rpm, damping_ratio: float = 
     return pd.DataFrame(out).set_index("rpm")
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def resonance_speeds(drillstring, motion: str, n_inserts: int, rpm_range, harmonics=(1, 2),
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> list:
     """(rpm, mode number, harmonic) where an even row's impulse rate (or harmonic) meets a natural frequency.
@@ -95,7 +92,6 @@ def resonance_speeds(drillstring, motion: str, n_inserts: int, rpm_range, harmon
     return sorted(out)
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def band_objective(drillstring, motion: str, n_inserts: int, rpm_lo: float, rpm_hi: float, points: int = 16,
                    min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
     """Mean normalised energy over ``points`` equally spaced speeds of the band (a quadrature of its average).
@@ -144,7 +140,6 @@ def angle_errors(n_inserts: int, half_width_deg: float, samples: int, seed: int 
     return d
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def tolerance_reductions(drillstring, motion: str, angles, rpm: float, errors: np.ndarray, damping_ratio: float = 0.01,
                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO) -> np.ndarray:
     """Reduction (%) against the even row of ``angles + errors[s]`` for every error sample.
@@ -174,7 +169,6 @@ def tolerance_reductions(drillstring, motion: str, angles, rpm: float, errors: n
     return reduction_pct(e, e0)
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def robust_optimum(drillstring, motion: str, n_inserts: int, rpm: float, half_width_deg: float = 0.5, samples: int = 16,
                    seed: int = 0, starts=(), random_starts: int = 6) -> CompositeOptimum:
     """Minimise the mean energy over ``samples`` seeded angle errors of +-``half_width_deg``.
@@ -222,7 +216,6 @@ def whole_bit_angles(rows_per_cone, cone_phases_deg=(0.0, 120.0, 240.0)) -> np.n
     return np.sort(np.concatenate(angs))
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def whole_bit_energy(drillstring, motion: str, rows_per_cone, rpm: float, phase_samples: int = 32, seed: int = 0,
                      damping_ratio: float = 0.01, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Mean and spread of the whole bit's RMS energy over random cone phases (cones roll independently):
@@ -257,7 +250,6 @@ def whole_bit_energy(drillstring, motion: str, rows_per_cone, rpm: float, phase_
     return float(vals.mean()), float(np.percentile(vals, 5)), float(np.percentile(vals, 95))
 
 
-@renamed_keywords(string="drillstring")
 def multi_mode_objective(drillstring, n_inserts: int, rpm: float, weights=None,
                          min_gap_deg: float = DEFAULT_MIN_GAP_DEG) -> CompositeObjective:
     """Weighted sum of the lateral, torsional and axial energies, each normalised by its even row.
@@ -281,7 +273,6 @@ def multi_mode_objective(drillstring, n_inserts: int, rpm: float, weights=None,
 
 
 # ---------------------------------------------------------------------- mesh and damping
-@renamed_keywords(mode="motion")
 def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128), starts=(), seed: int = 0,
                random_starts: int = 4) -> pd.DataFrame:
     """Objective and optimum on refined meshes: even-row energy, the reduction of the 16-element optimum on each
@@ -323,7 +314,6 @@ def mesh_study(motion: str, n_inserts: int, rpm: float, meshes=(16, 32, 64, 128)
     return pd.DataFrame(rows).set_index("elements")
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def damping_study(drillstring, motion: str, n_inserts: int, rpm: float, angles, ratios=(0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.65),
                   reoptimise: bool = True, seed: int = 0,
                   random_starts: int = 16) -> pd.DataFrame:

@@ -16,7 +16,7 @@ from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping, check_damping_ratio
 from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, validate_row,
                          validate_rows)
-from ..checks import check_choice, renamed_keywords
+from ..checks import check_choice
 from .curves import BuildUp, EnergyCurve
 from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
 from .reduced import DEFAULT_TOLERANCE, check_tolerance
@@ -58,7 +58,6 @@ def _is_default(value, default: float) -> bool:
     return type(value) in (int, float) and value == default
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impulse=1.0, pulse_s=0.0,
                  tolerance=None, *, pulse_shape="half-sine", part="total", excitation=None) -> SteadyEnergy:
     """Cached steady-state energy engine for a drillstring, a motion (lateral, axial or torsional) and an excitation.
@@ -66,9 +65,9 @@ def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impuls
     Parameters
     ----------
     drillstring : :class:`bitlab.Drillstring`
-        The string whose modes are used (old keyword ``string=`` warns).
+        The string whose modes are used.
     motion : {"lateral", "axial", "torsional"}
-        The motion modelled (old keyword ``mode=`` warns).
+        The motion modelled.
     damping : float or damping model
         Modal damping ratio in [1e-6, 0.999] (default 0.01; :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`)
         or a model of :mod:`bitlab.vibration.damping`.
@@ -126,12 +125,11 @@ def _checked_model(drillstring, motion, damping_ratio, excitation, tolerance, rp
     return energy_model(drillstring, motion, damping_key(damping_ratio), excitation=excitation, tolerance=tolerance)
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                min_gap_deg: float = 0.0, *, pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, impulse=1.0,
                pulse_shape="half-sine", part="total", excitation=None) -> float:
-    """Steady-state RMS of the vibratory energy (J) of ``drillstring`` in ``motion`` (old keywords ``string=``, ``mode=`` warn).
+    """Steady-state RMS of the vibratory energy (J) of ``drillstring`` in ``motion``.
 
     Parameters
     ----------
@@ -185,7 +183,6 @@ def energy_rms(drillstring, motion: str, angles_deg, rpm: float, damping_ratio=D
 BATCH_ROWS = 4096
 
 
-@renamed_keywords(string="drillstring", mode="motion")
 def energy_rms_batch(drillstring, motion: str, patterns_deg, rpm: float, damping_ratio=DEFAULT_DAMPING_RATIO,
                      cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                      min_gap_deg: float = 0.0, *, pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, impulse=1.0,

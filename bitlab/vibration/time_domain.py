@@ -173,7 +173,7 @@ def rms_lsim(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, cone_
     return float(per_rev[-1]), per_rev
 
 
-def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
+def method_comparison(drillstring, motion: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO,
                       cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, lsim_dt: float = 2.5e-5,
                       lsim_revolutions: int = 30) -> dict:
     """Steady RMS from the closed form and the state-space reference; revolution ``lsim_revolutions``
@@ -181,9 +181,9 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT
 
     Parameters
     ----------
-    string : Drillstring
+    drillstring : Drillstring
         The FE model.
-    mode : str
+    motion : str
         "lateral", "axial" or "torsional".
     angles_deg : array_like
         Insert angles of the row (degrees).
@@ -200,7 +200,7 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT
     """
     from .steady import SteadyEnergy
 
-    modal = string.modal(mode)
+    modal = drillstring.modal(motion)
     e = SteadyEnergy(modal, damping)
     closed = e.rms(angles_deg, rpm, cone_to_bit_ratio)
     ss, _ = steady_rms_state_space(modal, angles_deg, rpm, damping, cone_to_bit_ratio)
@@ -214,7 +214,7 @@ def method_comparison(string, mode: str, angles_deg, rpm: float, damping=DEFAULT
             "lsim rel. diff": float(per_rev[-1] / b.rms[-1] - 1)}
 
 
-def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, rel_tol: float = 1e-3,
+def lsim_steady_state_cost(drillstring, motion: str, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, rel_tol: float = 1e-3,
                            cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
     """Wall time (s) of one lsim evaluation of the steady RMS to ``rel_tol``: the number of revolutions
     the transient needs (from the closed-form build-up) to fall below rel_tol / 2, at the largest time
@@ -223,9 +223,9 @@ def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DE
 
     Parameters
     ----------
-    string : Drillstring
+    drillstring : Drillstring
         The FE model.
-    mode : str
+    motion : str
         "lateral", "axial" or "torsional".
     angles_deg : array_like
         Insert angles of the row (degrees).
@@ -242,7 +242,7 @@ def lsim_steady_state_cost(string, mode: str, angles_deg, rpm: float, damping=DE
 
     from .steady import SteadyEnergy
 
-    modal = string.modal(mode)
+    modal = drillstring.modal(motion)
     e = SteadyEnergy(modal, damping)
     exact = e.rms(angles_deg, rpm, cone_to_bit_ratio)
     build = e.build_up(angles_deg, rpm, cone_to_bit_ratio, revolutions=5000)
