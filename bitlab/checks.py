@@ -15,7 +15,7 @@ from numbers import Integral, Real
 import numpy as np
 
 __all__ = ["BadTypeError", "SEED_MAX", "check_choice", "check_instance", "check_int", "check_nonnegative",
-           "check_plausible", "check_positive", "check_real", "check_seed", "scalar"]
+           "check_plausible", "check_positive", "check_real", "check_seed", "scalar", "type_phrase"]
 
 #: Largest seed every generator bitlab uses accepts (NumPy's legacy and SciPy's seeding take 32 bits).
 SEED_MAX = 2**32 - 1
@@ -24,6 +24,18 @@ SEED_MAX = 2**32 - 1
 class BadTypeError(TypeError, ValueError):
     """A value of the wrong type. A ``TypeError``, and also a ``ValueError`` so that callers that catch
     every refused input with ``except ValueError`` keep working."""
+
+
+def type_phrase(value) -> str:
+    """``value``'s type with its article, for messages: ``"an int"``, ``"a float"``, ``"a NoneType"``.
+
+    Parameters
+    ----------
+    value : object
+        The value whose type is named.
+    """
+    name = type(value).__name__
+    return f"{'an' if name[:1].lower() in 'aeiou' else 'a'} {name}"
 
 
 def _fmt(value) -> str:

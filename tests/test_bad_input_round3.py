@@ -65,7 +65,7 @@ def test_check_result_dir(tmp_path):
     (tmp_path / single_run.result_name(params)).mkdir()
     with pytest.raises(ValueError, match="file name .* is a folder there"):
         single_run.check_result_dir(tmp_path, params)
-    with pytest.raises(TypeError, match="result_dir = 5 is a int"):
+    with pytest.raises(TypeError, match="result_dir = 5 is an int"):
         single_run.check_result_dir(5, params)
 
 

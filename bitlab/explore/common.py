@@ -19,7 +19,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 __all__ = ["Field", "Panel", "accepts", "error_argument", "nice_ceil", "number_box", "number_span", "parse_angles",
-           "parse_number", "png_bytes"]
+           "parse_number", "parse_slider_text", "png_bytes"]
 
 LABEL_WIDTH = "150px"
 _ERROR_STYLE = "color:#b00020;font-size:90%"
@@ -93,6 +93,57 @@ def _snap(value: float, step: float) -> float:
     return round(round(value / step) * step, decimals) if step > 0 else value
 
 
+_SLIDERS = (w.FloatSlider, w.IntSlider, w.FloatRangeSlider, w.IntRangeSlider)
+_RANGE_SLIDERS = (w.FloatRangeSlider, w.IntRangeSlider)
+
+
+def _range_text(value) -> str:
+    """The text of a range slider's box: ``"30, 250"``."""
+    return ", ".join(_number_text(v) for v in value)
+
+
+def parse_slider_text(text, slider, name: str):
+    """What a slider's number box holds -> a number (a pair for a range slider) within the slider's range.
+
+    A slider's own readout can be typed into, and the browser then clamps a number beyond the range to its
+    end without a word; the explorers show a :func:`number_box` instead and refuse such a number here.
+
+    Parameters
+    ----------
+    text : str
+        The box's text: a number, or for a range slider two numbers separated by a comma.
+    slider : ipywidgets.FloatSlider, IntSlider, FloatRangeSlider or IntRangeSlider
+        The slider (its ``min`` and ``max`` are the allowed range).
+    name : str
+        Argument name used in the error message.
+
+    Returns
+    -------
+    float or int, or tuple of two
+        The number(s), of the slider's kind.
+
+    Raises
+    ------
+    ValueError
+        For text that is not a number (not two for a range slider), or a number outside ``[min, max]``.
+    """
+    kind = int if isinstance(slider, (w.IntSlider, w.IntRangeSlider)) else float
+    if not isinstance(slider, _RANGE_SLIDERS):
+        parts = [text]
+    else:
+        parts = [p for p in re.split(r"\s*[,;]\s*|\s+", str(text).strip()) if p]
+        if len(parts) != 2:
+            raise ValueError(f"{name} = {str(text).strip()!r} is not two numbers; allowed: low, high, e.g. "
+                             f"'{_number_text(slider.min)}, {_number_text(slider.max)}'")
+    values = [parse_number(p, name, kind) for p in parts]
+    for v in values:
+        if not slider.min <= v <= slider.max:
+            shown = f"{str(text).strip()!r}: {_number_text(v)}" if len(values) > 1 else _number_text(v)
+            raise ValueError(f"{name} = {shown} is outside the slider's range; allowed: {_number_text(slider.min)} "
+                             f"to {_number_text(slider.max)} (type a number within it, or move the slider)")
+    return tuple(values) if isinstance(slider, _RANGE_SLIDERS) else values[0]
+
+
 class Field:
     """An input control with a label and an error line (``.box`` is what is displayed).
 
@@ -100,6 +151,12 @@ class Field:
     are further names that route to this field (e.g. the SI name of an inch input). ``number`` (float or
     int) makes the field a number typed as text (:func:`number_box`): :attr:`value` parses it and refuses,
     naming the field, what is not a number of that kind.
+
+    A slider is shown without its own readout, which can be typed into and whose typed number the browser
+    clamps to the slider's range without a word; beside it is a number box (:attr:`readout`) that follows the
+    slider and can be typed into: :attr:`value` is that box's number, refused (:func:`parse_slider_text`) when
+    it is not a number or lies outside the slider's range, and a number typed within the range moves the slider.
+    Observe a field with :meth:`observe`, which ignores the slider and the box following each other.
 
     Parameters
     ----------
@@ -122,27 +179,79 @@ class Field:
         self.number = number
         self.aliases = tuple(aliases)
         self.widget = widget
+        self._following = False                 # a slider and its box following each other
+        self.readout = self._slider_box(widget, name) if isinstance(widget, _SLIDERS) else None
         self.error = w.HTML(value="", layout=w.Layout(margin="0 0 0 8px"))
         self.error.add_class("bitlab-error")
         self.error.add_class(f"bitlab-error-{name}")
         widget.add_class(f"bitlab-input-{name}")
         self.label = w.HTML(value=f"{html.escape(label)}", layout=w.Layout(width=LABEL_WIDTH))
-        parts = [self.label, widget]
+        parts = [self.label, widget] + ([self.readout] if self.readout is not None else [])
         if unit:
             parts.append(w.HTML(value=f"<small>{html.escape(unit)}</small>", layout=w.Layout(margin="0 0 0 4px")))
         self.box = w.HBox(parts + [self.error])
 
+    def _slider_box(self, slider, name: str) -> w.Text:
+        """The number box shown instead of ``slider``'s readout, the two kept in step."""
+        value = slider.value
+        slider.readout = False
+        box = number_box("", w.Layout(width="110px" if isinstance(slider, _RANGE_SLIDERS) else "70px"))
+        box.value = _range_text(value) if isinstance(slider, _RANGE_SLIDERS) else _number_text(value)
+        box.add_class(f"bitlab-readout-{name}")
+        slider.observe(self._slider_moved, names="value")
+        box.observe(self._box_typed, names="value")
+        return box
+
+    def _follow(self, widget, value) -> None:
+        self._following = True
+        try:
+            widget.value = value
+        finally:
+            self._following = False
+
+    def _slider_moved(self, change) -> None:
+        if not self._following:
+            v = change["new"]
+            self._follow(self.readout, _range_text(tuple(_snap(x, self.widget.step) for x in v))
+                         if isinstance(self.widget, _RANGE_SLIDERS) else _number_text(_snap(v, self.widget.step)))
+
+    def _box_typed(self, change) -> None:
+        if not self._following:
+            try:
+                v = parse_slider_text(change["new"], self.widget, self.name)
+            except ValueError:
+                return                          # refused by :attr:`value`, the slider left where it was
+            if not isinstance(v, tuple) or v[0] <= v[1]:
+                self._follow(self.widget, v)
+
+    def observe(self, fn) -> None:
+        """Call ``fn(change)`` when the field's value changes (ipywidgets' ``observe`` of ``value``); a slider and
+        its number box following each other call it once.
+
+        Parameters
+        ----------
+        fn : callable
+            Called with the change (a dict with ``owner``, ``old``, ``new``).
+        """
+        for widget in (self.widget,) + ((self.readout,) if self.readout is not None else ()):
+            widget.observe(lambda change: None if self._following else fn(change), names="value")
+
     @property
     def value(self):
-        """The widget's current value: parsed if a number field, on the slider's grid if a float slider."""
+        """The field's value: parsed if a number field; a slider's number box parsed and checked against the
+        slider's range (which the slider's value is on the slider's grid of)."""
         if self.number is not None:
             return parse_number(self.widget.value, self.name, self.number)
-        if isinstance(self.widget, w.FloatSlider):
-            return _snap(self.widget.value, self.widget.step)
+        if self.readout is not None:
+            return parse_slider_text(self.readout.value, self.widget, self.name)
         return self.widget.value
 
     @value.setter
     def value(self, v):
+        if self.readout is not None:         # through the box, as if typed: a number beyond the range is refused
+            self.readout.value = (v if isinstance(v, str) else _range_text(v) if isinstance(self.widget, _RANGE_SLIDERS)
+                                  else _number_text(v))
+            return
         self.widget.value = _number_text(v) if isinstance(self.widget, w.Text) and not isinstance(v, str) else v
 
     def show_error(self, message: str) -> None:

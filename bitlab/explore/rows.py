@@ -78,7 +78,7 @@ class RowExplorer:
     n_inserts : int, default 20
         Inserts in the row.
     rpm : float, default 150
-        Bit speed, rpm.
+        Bit speed, rpm, in the slider's range [10, 300] (beyond it the speed is refused beside the slider).
     damping_ratio : float, default 0.01
         Modal damping ratio.
     row : {"even", "thesis", "bitlab optimum", "typed"}, default "thesis"
@@ -90,7 +90,7 @@ class RowExplorer:
     min_gap_deg : float, default 9
         Smallest gap between neighbouring inserts, degrees.
     speed_range : tuple of float, default (30, 250)
-        Bit speeds of the speed map, rpm.
+        Bit speeds of the speed map, rpm, within the slider's range [5, 400].
     results_dir : str or pathlib.Path, optional
         Where *Save* writes (default ``results/explorer``).
     cone_to_bit_ratio : float, default 2
@@ -110,8 +110,8 @@ class RowExplorer:
         lay = w.Layout(width="220px")
         f = [Field("mode", "motion", w.Dropdown(options=MODES, value=motion, layout=lay)),
              Field("n_inserts", "inserts", number_box(n_inserts, lay), number=int),
-             Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, readout_format=".1f",
-                                                     continuous_update=False, layout=w.Layout(width="320px")), unit="rpm"),
+             Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, continuous_update=False,
+                                                     layout=w.Layout(width="250px")), unit="rpm"),
              Field("damping_ratio", "damping ratio", number_box(damping_ratio, lay), number=float),
              Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE] if self.pulse else [IMPULSE],
                                                           value=IMPULSE, layout=lay),
@@ -126,8 +126,10 @@ class RowExplorer:
              Field("min_gap_deg", "minimum gap", number_box(min_gap_deg, lay), unit="deg", number=float),
              Field("speed_range", "speed range", w.FloatRangeSlider(value=tuple(speed_range), min=5.0, max=400.0,
                                                                     step=5.0, continuous_update=False,
-                                                                    layout=w.Layout(width="320px")), unit="rpm")]
+                                                                    layout=w.Layout(width="210px")), unit="rpm")]
         self.fields = {x.name: x for x in f}
+        for name, value in (("rpm", rpm), ("speed_range", speed_range)):   # a slider would clamp what it is given
+            self.fields[name].value = value
         if not self.pulse:
             self.fields["pulse_ms"].box.layout.display = "none"
         self.summary = w.HTML()
@@ -151,7 +153,7 @@ class RowExplorer:
         self._lock = threading.RLock()
         self._syncing = False
         for x in f:
-            x.widget.observe(self._on_change, names="value")
+            x.observe(self._on_change)
         self.widget = w.VBox([w.HTML("<b>Insert-row explorer</b>"), w.HBox([w.VBox([x.box for x in f[:6]]),
                                                                              w.VBox([x.box for x in f[6:]])]),
                               self.summary, w.HBox([p.image for p in self.panels.values()], layout=w.Layout(flex_flow="row wrap")), self.search.widget, self.status])

@@ -414,10 +414,13 @@ def _warn_if_long(obj: RowObjective, method: str, budget) -> None:
     est = estimate_seconds(obj, method, budget if isinstance(budget, str) else "quick")
     if est is not None and est[0] > LONG_SEARCH_S:
         seconds, evaluations, per_row = est
+        faster = ["fewer inserts", "a larger min_gap_deg (less slack)", "a coarser mesh"] + (
+            ["budget='quick'"] if isinstance(budget, str) and budget != "quick" else [])
+        faster = ", ".join(faster[:-1]) + " or " + faster[-1]
         warnings.warn(f"optimise_row: method={method!r}, budget={budget!r} on {obj.n} inserts is estimated at up to "
                       f"about {seconds / 60:.0f} min ({evaluations:,} evaluations at {per_row * 1e3:.2g} ms each on "
-                      f"this machine); fewer inserts, a larger min_gap_deg (less slack) or budget='quick' is faster",
-                      UserWarning, stacklevel=3)
+                      f"this machine); {faster} is faster",
+                      UserWarning, stacklevel=3)       # the caller of optimise_row
 
 
 # ---------------------------------------------------------------------- public call

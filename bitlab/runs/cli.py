@@ -19,11 +19,13 @@ import json
 import re
 import sys
 import time
+import warnings
 
 from .. import paths
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..provenance import pin_blas_threads
 from ..thesis.converged import CONVERGED_ELEMENTS
+from ..vibration.damping import DAMPING_RATIO_RANGE
 from ..version import __version__
 
 __all__ = ["BitlabParser", "FLAG_HINTS", "build_parser", "main", "numbered_notebooks", "OPTIMISE_FLAGS", "in_flags", "refined_thesis_drillstring",
@@ -85,6 +87,7 @@ def cmd_reproduce(args, parser) -> int:
 
 
 def cmd_sweep(args, parser) -> int:
+    from .engine import RedoFailedWarning
     from .sweep import parse_grid, resolve_notebook, sweep_notebook
     from .warm_kernels import overhead_line
 
@@ -97,8 +100,10 @@ def cmd_sweep(args, parser) -> int:
     if args.workers < 1:
         parser.error(f"--workers {args.workers}: allowed >= 1")
     try:
-        summary = sweep_notebook(nb, grid, fixed, workers=args.workers, out=args.out, scheduler=args.scheduler,
-                                 progress=not args.no_progress, rerun=args.rerun, warm=not args.cold_kernels)
+        with warnings.catch_warnings():           # a failed redo is printed below, with the kept runs
+            warnings.simplefilter("ignore", RedoFailedWarning)
+            summary = sweep_notebook(nb, grid, fixed, workers=args.workers, out=args.out, scheduler=args.scheduler,
+                                     progress=not args.no_progress, rerun=args.rerun, warm=not args.cold_kernels)
     except ValueError as err:
         parser.error(str(err))
     print(f"sweep of {nb.name}: {summary.ok} ran, {summary.skipped} already done, {summary.failed} failed"
@@ -395,8 +400,9 @@ def _add_optimise(sub) -> None:
     op.add_argument("--min-gap", type=float, default=DEFAULT_MIN_GAP_DEG, metavar="DEG",
                     help=f"minimum gap between neighbouring inserts, degrees (default {DEFAULT_MIN_GAP_DEG:g})")
     op.add_argument("--damping", type=float, default=DEFAULT_DAMPING_RATIO, metavar="RATIO",
-                    help=f"modal damping ratio, a fraction of critical in (0, 1) (default {DEFAULT_DAMPING_RATIO:g}, "
-                         "i.e. 1 %%)")
+                    help=f"modal damping ratio, a fraction of critical in [{DAMPING_RATIO_RANGE[0]:g}, "
+                         f"{DAMPING_RATIO_RANGE[1]:g}], where the steady energy is accurate (default "
+                         f"{DEFAULT_DAMPING_RATIO:g}, i.e. 1 %%)")
     op.add_argument("--cone-ratio", type=float, default=DEFAULT_CONE_TO_BIT_RATIO, metavar="RATIO",
                     help=f"cone revolutions per bit revolution (default {DEFAULT_CONE_TO_BIT_RATIO:g})")
     op.add_argument("--elements", type=int, default=None,

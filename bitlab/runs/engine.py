@@ -8,7 +8,8 @@ writes the table of this grid's runs. SIGINT: the first stops new runs and waits
 flight, the second stops them; the table is written after either. A run writes into a staging
 folder that replaces its earlier folder only once its record is written: a redo stopped by an
 interrupt, a kill of its worker or of the sweep keeps the earlier record and files (``action``
-"kept" in the table).
+"kept" in the table), and so does a redo that ran to its end but failed where the earlier run had
+succeeded (the table's note and :attr:`SweepSummary.redo_failed` say so).
 """
 from __future__ import annotations
 
@@ -27,9 +28,30 @@ from .. import provenance
 from . import store
 from .executors import InlineExecutor, make_executor
 
-__all__ = ["SweepSummary", "run_grid"]
+__all__ = ["RedoFailedWarning", "SweepSummary", "run_grid", "warn_redo_failed"]
 
 _POLL_S = 0.2          # longest wait between two looks at the interrupt flags (s)
+
+
+class RedoFailedWarning(RuntimeWarning):
+    """A redo ran to its end but failed; the run's earlier good record was kept (:func:`warn_redo_failed`)."""
+
+
+def warn_redo_failed(summary, label: str) -> None:
+    """Warn of every redo of ``summary`` that failed, its earlier good record kept (a table row alone is silent).
+
+    Parameters
+    ----------
+    summary : SweepSummary
+        The sweep's summary (:attr:`SweepSummary.redo_failed`).
+    label : str
+        The sweep's name, for the message.
+    """
+    import warnings
+
+    for run, error in summary.redo_failed:
+        warnings.warn(f"sweep {label!r}: the redo of run {run} failed ({error}); its earlier record is kept",
+                      RedoFailedWarning, stacklevel=3)
 
 
 @dataclass
@@ -55,6 +77,9 @@ class SweepSummary:
     timings : list of dict
         The ``timing`` of every run that ran and reported one (notebook runs:
         :func:`bitlab.runs.warm_kernels.run_timing`), in grid order.
+    redo_failed : list of (str, str)
+        ``(run, error)`` of redos that ran to their end but failed where the earlier run had succeeded: the
+        earlier record, files and table row are kept (``action`` "kept"); counted in ``failed``.
     """
 
     out_dir: Path | None
@@ -66,6 +91,7 @@ class SweepSummary:
     redone: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
     timings: list = field(default_factory=list)
+    redo_failed: list = field(default_factory=list)
 
 
 class _Interrupts:
@@ -116,6 +142,14 @@ def _interrupted(value) -> bool:
     """Whether a worker's outcome is a notebook stopped by SIGINT (its kernel raised KeyboardInterrupt)."""
     error = value.get("error") if isinstance(value, dict) else None
     return isinstance(error, dict) and error.get("ename") == "KeyboardInterrupt"
+
+
+def _error_text(error) -> str:
+    """A run's ``error`` (a notebook's cell, ename and evalue, or a task's text) in one line."""
+    if isinstance(error, dict):
+        cell = f" in cell {error['cell']}" if error.get("cell") is not None else ""
+        return f"{error.get('ename')}: {error.get('evalue')}{cell}"
+    return str(error)
 
 
 def _cell(v):
@@ -209,6 +243,7 @@ class _Grid:
         self.stamp = provenance.stamp()
         self.records, self.notes, self.actions, self.results, self.redone = {}, {}, {}, {}, []
         self.kept = {}                    # index -> the earlier verified record of a run being redone
+        self.redo_failed = []             # (run, error) of redos that failed, their earlier good record kept
         self.interrupted = False
 
     def plan(self, rerun: str, make_arg) -> list:
@@ -233,20 +268,27 @@ class _Grid:
             todo.append((i, make_arg(name if self.dir is None else store.stage_name(name), params)))
         return todo
 
-    def _keep(self, i: int, why: str) -> None:
-        """A redo of run ``i`` that did not finish: its earlier record and files stay as they were."""
+    def _keep(self, i: int, why: str, failed: bool = False) -> None:
+        """A redo of run ``i`` that did not finish, or (``failed``) finished but failed: its earlier record
+        and files stay as they were."""
         name = self.runs[i][0]
         store.discard_stage(self.dir, name)
         self.redone = [(n, w) for n, w in self.redone if n != name]
         self.records[i], self.actions[i] = self.kept[i], "kept"
-        self.notes[i] = f"the redo did not finish ({why}); the earlier record is kept"
+        self.notes[i] = (f"the redo failed ({why}); the earlier record is kept" if failed else
+                         f"the redo did not finish ({why}); the earlier record is kept")
+        if failed:
+            self.redo_failed.append((name, why))
 
     def on_result(self, i: int, ok: bool, value) -> None:
         """Record run ``i``'s outcome (a worker's dict, or the reason it has none) in the parent; a run
-        stopped part-way (the reason, or a notebook interrupted by SIGINT) keeps its earlier record."""
+        stopped part-way (the reason, or a notebook interrupted by SIGINT), or a redo that failed where the
+        earlier run had succeeded, keeps its earlier record."""
         name, params = self.runs[i]
         if i in self.kept and (not ok or _interrupted(value)):
             return self._keep(i, value if not ok else "interrupted (KeyboardInterrupt)")
+        if i in self.kept and self.kept[i].get("status") == "ok" and value.get("status") != "ok":
+            return self._keep(i, _error_text(value.get("error")), failed=True)
         if not ok:
             value = {"status": "failed", "error": value if self.flat else
                      {"cell": None, "ename": value.split(":")[0], "evalue": value}}
@@ -282,7 +324,7 @@ class _Grid:
             warnings = store.foreign_problems(self.dir, {n for n, _ in self.runs})
             store.write_table(table, self.dir)
         ran = [i for i, a in self.actions.items() if a == "ran"]
-        ok = sum(self.records[i]["status"] == "ok" for i in ran)
+        ok, bad = sum(self.records[i]["status"] == "ok" for i in ran), len(self.redo_failed)
         timings = [self.records[i]["timing"] for i in sorted(ran) if isinstance(self.records[i].get("timing"), dict)]
-        return SweepSummary(self.dir, table, ok, len(ran) - ok, len(self.actions) - len(ran), self.interrupted,
-                            self.redone, warnings, timings)
+        return SweepSummary(self.dir, table, ok, len(ran) - ok + bad, len(self.actions) - len(ran) - bad,
+                            self.interrupted, self.redone, warnings, timings, list(self.redo_failed))

@@ -54,7 +54,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
     cone_to_bit_ratio : float
         Cone revolutions per bit revolution (in (0, 10]).
     damping_ratio : float
-        Modal damping ratio (in (0, 1); section 5.5).
+        Modal damping ratio (in [1e-6, 0.999], :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`; section 5.5).
     budget : {"normal", "quick"} or float
         A named budget (``method="vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
     pulse_s : float or "arc"

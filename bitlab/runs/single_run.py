@@ -29,7 +29,7 @@ from ..thesis import chapter6 as c6
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from ..vibration.figures_run import row_comparison_figure
-from ..checks import BadTypeError
+from ..checks import BadTypeError, type_phrase
 from .parameters import optimisation_parameters, optimisation_result_name
 from .store import check_out_dir
 
@@ -305,7 +305,7 @@ def check_result_dir(result_dir, params: dict) -> str:
     if isinstance(result_dir, str) and not result_dir:
         return ""
     if not isinstance(result_dir, (str, os.PathLike)):
-        raise BadTypeError(f"result_dir = {result_dir!r} is a {type(result_dir).__name__}; allowed: a folder path "
+        raise BadTypeError(f"result_dir = {result_dir!r} is {type_phrase(result_dir)}; allowed: a folder path "
                            "(str) or '' to write nothing")
     folder = check_out_dir(result_dir, "result_dir")
     probe = folder

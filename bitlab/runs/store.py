@@ -12,7 +12,8 @@ A sweep folder ``OUT/<name>/`` holds one folder per run and the sweep's table::
 A run is written into its staging folder and moved into place only once its record is complete and
 checksummed (:func:`commit_run`: two renames); until then the earlier folder, record and files stay as
 they were, so a redo that is interrupted or killed loses nothing (:func:`recover_staging` undoes a swap
-cut between its two renames and removes what an interrupted sweep left in ``.partial``).
+cut between its two renames and removes what an interrupted sweep left in ``.partial``), and a redo that
+fails where the earlier run succeeded is discarded (:mod:`bitlab.runs.engine` never commits it).
 
 ``provenance.json`` records the run's parameters, status, error, times, the bitlab version and git
 revision that made it, and the SHA-256 of every file the run produced (``files``). A finished run

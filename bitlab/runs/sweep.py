@@ -41,9 +41,9 @@ from pathlib import Path
 import pandas as pd
 
 from .. import paths, provenance
-from ..checks import BadTypeError, check_choice, check_int
+from ..checks import BadTypeError, check_choice, check_int, type_phrase
 from . import store, warm_kernels
-from .engine import SweepSummary, run_grid
+from .engine import SweepSummary, run_grid, warn_redo_failed
 from .execution import kernel_dir, kernel_manager, remove_stale_kernel_dirs, run_papermill
 from .parameters import optimisation_parameters, slug
 
@@ -125,13 +125,13 @@ def check_grid(grid, argument: str = "grid") -> dict:
     if grid is None:
         return {}
     if not isinstance(grid, dict):
-        raise BadTypeError(f"{argument} = {grid!r} is a {type(grid).__name__}; allowed: a dict "
+        raise BadTypeError(f"{argument} = {grid!r} is {type_phrase(grid)}; allowed: a dict "
                            "{name: [values]}, e.g. {'rpm': [90.0, 150.0]}")
     for name, values in grid.items():
         if not isinstance(name, str) or not name.isidentifier():
             raise BadTypeError(f"{argument} key {name!r} is not a parameter name (a str such as 'rpm')")
         if not isinstance(values, (list, tuple, range)):
-            raise BadTypeError(f"{argument}[{name!r}] = {values!r} is a {type(values).__name__}, not a list of "
+            raise BadTypeError(f"{argument}[{name!r}] = {values!r} is {type_phrase(values)}, not a list of "
                                f"values; write {{{name!r}: [{values!r}]}} for one run, or pass it in fixed=")
         if len(values) == 0:
             raise ValueError(f"{argument}[{name!r}] is empty: the grid has no runs; give at least one value")
@@ -141,7 +141,7 @@ def check_grid(grid, argument: str = "grid") -> dict:
 def _merge(grid: dict, fixed: dict | None) -> list:
     check_grid(grid)
     if fixed is not None and not isinstance(fixed, dict):
-        raise BadTypeError(f"fixed = {fixed!r} is a {type(fixed).__name__}; allowed: a dict {{name: value}}")
+        raise BadTypeError(f"fixed = {fixed!r} is {type_phrase(fixed)}; allowed: a dict {{name: value}}")
     both = sorted(set(grid or {}) & set(fixed or {}))
     if both:
         raise ValueError(f"parameter {both[0]!r} is given both as fixed (--param) and in grid (--grid); "
@@ -367,8 +367,10 @@ def sweep_notebook(notebook, grid: dict, fixed: dict | None = None, workers: int
         def make_arg(name, params):
             return RunSpec(str(nb), params, str(sweep_dir / name), pass_result_dir, imports, kernel_dir)
 
-        return run_grid([(slug(r), r) for r in runs], sweep_dir, run_notebook, make_arg, workers=workers,
-                        scheduler=scheduler, rerun=rerun, progress=progress, label=nb.stem, flat=False)
+        summary = run_grid([(slug(r), r) for r in runs], sweep_dir, run_notebook, make_arg, workers=workers,
+                           scheduler=scheduler, rerun=rerun, progress=progress, label=nb.stem, flat=False)
+    warn_redo_failed(summary, nb.stem)
+    return summary
 
 
 # ---------------------------------------------------------------------- pure-Python sweeps
@@ -513,7 +515,9 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
     Returns
     -------
     pandas.DataFrame
-        Parameters, results, ``status`` and ``error`` (and ``run``, ``action``, ``note`` with ``out``).
+        Parameters, results, ``status`` and ``error`` (and ``run``, ``action``, ``note`` with ``out``); its
+        ``attrs`` hold ``interrupted``, ``warnings`` and ``redo_failed`` (``(run, error)`` of redos that failed,
+        each also warned of, whose earlier good record is kept).
     """
     if isinstance(task, str) and task not in TASKS:
         raise ValueError(f"task = {task!r}; allowed: {sorted(TASKS)} or a callable")
@@ -531,5 +535,7 @@ def sweep(task, grid: dict, workers: int = 1, scheduler: str | None = None, prog
     sweep_dir = store.check_out_dir(out, "out") / label if out is not None else None
     summary = run_grid([(slug(r), r) for r in runs], sweep_dir, _call, lambda name, params: (task, params),
                        workers=workers, scheduler=scheduler, rerun=rerun, progress=progress, label=label, flat=True)
-    summary.table.attrs.update(interrupted=summary.interrupted, warnings=list(summary.warnings))
+    warn_redo_failed(summary, label)      # the table's row is the earlier run's: say so, not only in its note
+    summary.table.attrs.update(interrupted=summary.interrupted, warnings=list(summary.warnings),
+                               redo_failed=list(summary.redo_failed))
     return summary.table

@@ -49,7 +49,8 @@ def check_parameters(cases, band, rpm_range, damping_ratios) -> None:
     rpm_range : (float, float)
         Speed map's range, rpm, 0 < low < high.
     damping_ratios : sequence of float
-        Modal damping ratios of the damping study, each in (0, 1).
+        Modal damping ratios of the damping study, each in [1e-6, 0.999]
+        (:data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`).
     """
     for motion, n, rpm in cases:
         check_choice("mode", motion, MOTIONS)
@@ -361,7 +362,7 @@ def damping_models(drillstring, motion: str, n_inserts: int, rpm: float, ratios,
     rpm : float
         Bit speed, rpm.
     ratios : sequence of float
-        Modal damping ratios, each in (0, 1).
+        Modal damping ratios, each in [1e-6, 0.999] (:data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`).
     seed : int
         Seed of every search.
     other_inserts : int

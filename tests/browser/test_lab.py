@@ -94,10 +94,10 @@ def _drive_explorer(page, out, thesis):
     handle.focus()
     for _ in range(3):
         page.keyboard.press("ArrowRight")
-    readout = page.locator(".bitlab-input-rpm .widget-readout").last
+    readout = page.locator(".bitlab-readout-rpm input").last      # the number box beside the slider
     deadline = time.monotonic() + 30
     while True:                     # the summary follows the slider once the kernel has redrawn
-        rpm = float(readout.inner_text())
+        rpm = float(readout.input_value())
         if f", {rpm:g} rpm," in page.locator(".bitlab-row-summary").last.inner_text():
             break
         assert time.monotonic() < deadline, "the summary did not follow the slider"
@@ -105,6 +105,17 @@ def _drive_explorer(page, out, thesis):
     assert rpm != 150.0
     e, _ = _number(page, "energy")
     assert e == bitlab.energy_rms(thesis, "axial", row, rpm)
+
+    # a speed typed beyond the slider is refused beside it (a slider's own readout would clamp it to 300)
+    readout.fill("500")
+    readout.press("Enter")
+    err = page.locator(".bitlab-error-rpm").last.filter(has_text="outside the slider's range")
+    err.wait_for()
+    assert err.inner_text().strip().startswith("rpm = 500 is outside the slider's range; allowed: 10 to 300")
+    readout.fill(f"{rpm:g}")
+    readout.press("Enter")
+    page.locator(".bitlab-row-summary .bitlab-energy").last.wait_for()
+    assert _number(page, "energy")[0] == e
 
     # type a row of six inserts
     angles = [0.0, 30.0, 75.0, 130.0, 200.0, 290.0]
