@@ -239,3 +239,28 @@ def test_type_refusals_name_the_type_with_its_article(call, words):
         call()
     assert words in str(info.value)
 
+
+
+def test_a_search_announces_its_cost_unless_told_not_to(thesis, monkeypatch):
+    from bitlab.patterns import search
+    monkeypatch.setattr(search, "LONG_SEARCH_S", 0.0)       # every search is "long"
+    with pytest.warns(UserWarning, match="estimated at up to"):
+        loud = bitlab.optimise_row(thesis, "axial", 6, 150.0, budget="quick", method="de")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        quiet = bitlab.optimise_row(thesis, "axial", 6, 150.0, budget="quick", method="de", announce_cost=False)
+    assert quiet.reduction_pct == loud.reduction_pct        # the estimate's own evaluations change nothing
+
+
+def test_bitlabs_own_studies_never_announce_a_machine_dependent_cost():
+    # a warning that depends on this machine's speed would reach the stored outputs of the notebooks
+    import ast
+    calls = []
+    for path in sorted((Path(bitlab.__file__).parent / "thesis").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "optimise_row":
+                quiet = any(k.arg == "announce_cost" and isinstance(k.value, ast.Constant) and k.value.value is False
+                            for k in node.keywords)
+                calls.append((path.name, node.lineno, quiet))
+    assert len(calls) >= 16
+    assert [c for c in calls if not c[2]] == []

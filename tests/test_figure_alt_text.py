@@ -40,6 +40,18 @@ def _five():
                          "bitlab optimum, converged model (%)": [72.1, 85.4, 3e-6, 48.4, -1e-11]}, index=idx)
 
 
+def _cross():
+    from bitlab.thesis.chapter6_tables import CROSS_SPEED_SOURCES
+    keys = [("6-2", "lateral", 6, f"{o} rpm", a) for o in (60, 90, 150) for a in (60.0, 90.0, 150.0)]
+    keys += [("6-10", "axial", 6, "60/75/90 rpm", a) for a in (60.0, 75.0, 90.0)]
+    idx = pd.MultiIndex.from_tuples(keys, names=["table", "motion", "inserts", "optimised for", "applied at (rpm)"])
+    published = [np.nan, -10.0, -15.0, 10.0, np.nan, 69.0, 78.0, 14.0, np.nan, -5.0, -21.0, 11.0]
+    row = [-56.2, -9.7, -19.4, 12.1, -48.7, 70.7, 77.6, 11.6, -17.1, -8.1, 5.5, 23.6]
+    best = [-62.7, -7.5, 141.0, -32.3, -57.0, 143.3, -1.9, -35.7, -34.9, -13.6, -6.6, 0.4]
+    design = [k[3].startswith(f"{k[4]:g} ") or "/" in k[3] for k in keys]
+    return pd.DataFrame(dict(zip(CROSS_SPEED_SOURCES, (published, row, best))) | {"design speed": design}, index=idx)
+
+
 def _life_trade():
     return pd.DataFrame({"front life (h)": [1249.0, 1202.0, 957.0, np.nan], "back life (h)": [310.0, 224.0, 696.0, np.nan],
                          "best known front life (h)": [1249.0, 1202.0, 957.0, np.nan]},
@@ -85,7 +97,7 @@ def _energy_panels():
 def _figure(name):
     from bitlab.vibration.plots import energy_vs_time
     point, conv = _mesh()
-    make = {"converged": lambda: f6.converged_figure(_five()),
+    make = {"converged": lambda: f6.converged_figure(_five()), "cross": lambda: f6.cross_speed_figure(_cross()),
             "comparison": lambda: f6.method_comparison_figure(_comparison(), {"lateral, 6 inserts, 60 rpm": 62.7}),
             "rows": lambda: f6.optimum_rows_figure({c: c6.thesis_pattern(c) for c in c6.cases()[:4]}),
             "mesh": lambda: f11.mesh_models_figure(point, conv, "axial", 150.0),
@@ -104,7 +116,7 @@ def test_alt_numbers_reads_quantities_not_names():
     assert plotting.alt_numbers(text) == ["1249", "1", "-235.6", "16", "60", "75", "90"]
 
 
-@pytest.mark.parametrize("name", ["converged", "comparison", "rows", "mesh", "energy", "life"])
+@pytest.mark.parametrize("name", ["converged", "cross", "comparison", "rows", "mesh", "energy", "life"])
 def test_generated_alt_text_quotes_only_what_the_figure_shows(name):
     fig = _figure(name)
     alt = plotting.figure_alt_text(fig)
@@ -168,6 +180,17 @@ def test_converged_figure_marks_zero_bars_pairs_colours_and_clips_the_outlier():
     assert all(0.5 < hue(h) < 0.7 for h in blue) and all(hue(h) < 0.1 for h in orange)
     assert len(fig.legends) == 1 and all(ax.get_legend() is None for ax in fig.axes)
     assert "0 % in 2 cases" in fig.bitlab_alt and "-236 %" in fig.bitlab_alt
+
+
+def test_cross_speed_heat_map_frames_the_design_speed_and_states_the_sign():
+    data = _cross()
+    fig = f6.cross_speed_figure(data)
+    frames = [p for ax in fig.axes for p in ax.patches if isinstance(p, matplotlib.patches.Rectangle) and not p.get_fill()]
+    assert len(frames) == 3 * 3                               # 3 single-speed rows x 3 panels; none for the multi-speed
+    assert "negative meaning less energy (the thesis's sign)" in fig.bitlab_alt
+    assert "raise the energy at another speed of their table in 2 of 3" in fig.bitlab_alt   # 141 % and 143.3 %
+    assert "lower it at every speed in 0 of 1" in fig.bitlab_alt                           # +0.4 % at 90 rpm
+    assert "from -63 to 143 %" in fig.bitlab_alt and "141" in [t.get_text() for t in fig.axes[2].texts]
 
 
 def test_optimiser_comparison_draws_ga_over_best_in_words_with_the_starts():

@@ -165,3 +165,13 @@ def test_a_stored_map_point_re_evaluates_to_its_stored_reduction():
     assert len(live) == 1
     assert abs(live["difference (pp)"].iloc[0]) <= 2 * 100 * ps.MAP_TOLERANCE
     assert live["live (%)"].iloc[0] > ps.PAYOFF_PCT        # the stored optimum, not the even row
+
+
+def test_nominal_map_points_agree_with_the_independent_fourier_series():
+    # the deep-crater 20-insert lateral points, where the closed form's vibration part loses digits to cancellation
+    dmap = ps.read_duration_map()
+    deep = dmap[(dmap["motion"] == "lateral") & (dmap["inserts"] == 20) & (dmap["depth (mm)"] >= 2.0)]
+    ref = ps.map_reference_check(deep)
+    assert len(ref) == 2 and (ref["scatter (%)"] == 0.0).all()
+    assert (ref["difference (pp)"].abs() <= 2 * 100 * ps.MAP_TOLERANCE).all()
+    assert (ref["live (%)"].abs() < 0.01).all()            # even spacing is optimal there: the reduction is 0 %

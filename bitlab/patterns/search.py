@@ -389,8 +389,9 @@ def estimated_evaluations(n_inserts: int, method: str, budget: str):
 def estimate_seconds(obj: RowObjective, method: str, budget: str):
     """``(seconds, evaluations, seconds per row)`` a search is estimated to take on this machine, or None.
 
-    The objective is timed on 16 random feasible rows (not counted in its evaluations; a generator of its
-    own, so the search's result does not change) and multiplied by :func:`estimated_evaluations`.
+    The objective is timed on 16 random feasible rows, after one that builds its caches (none counted in its
+    evaluations; a generator of its own, so the search's result does not change), and multiplied by
+    :func:`estimated_evaluations`.
 
     Parameters
     ----------
@@ -402,10 +403,11 @@ def estimate_seconds(obj: RowObjective, method: str, budget: str):
     evaluations = estimated_evaluations(obj.n, method, budget)
     if evaluations is None or obj.slack <= 1e-12:
         return None
-    rows = obj.random_feasible(np.random.default_rng(20240601), 16)
+    rows = obj.random_feasible(np.random.default_rng(20240601), 17)
+    obj(rows[:1], count=False)             # the first evaluation builds the model's caches: not a search's cost
     t0 = time.perf_counter()
-    obj(rows, count=False)
-    per_row = (time.perf_counter() - t0) / len(rows)
+    obj(rows[1:], count=False)
+    per_row = (time.perf_counter() - t0) / (len(rows) - 1)
     return evaluations * per_row, evaluations, per_row
 
 
@@ -429,7 +431,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
                  cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget="normal",
                  callback=None, progress: bool = False, *, pulse_s=0.0,
                  tolerance=DEFAULT_TOLERANCE, excitation=None, impulse=1.0, pulse_shape="half-sine",
-                 part="total", robust=None, workers: int = 1) -> RowOptimum:
+                 part="total", robust=None, workers: int = 1, announce_cost: bool = True) -> RowOptimum:
     """Find the insert angles of one cone row that minimise the steady-state RMS of total energy
     (sections 5.2-5.4); returns a :class:`RowOptimum`.
 
@@ -483,6 +485,10 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         Processes for the independent restarts (the polish starts of "best" and "polish", the quick searches
         of a time budget); the result is the serial run's to the last bit. With a ``callback`` the search
         runs in this process.
+    announce_cost : bool, default True
+        Warn before a search estimated above :data:`LONG_SEARCH_S`. bitlab's own studies pass False: their
+        cost is stated with them, and a warning that depends on the machine's speed must not reach a
+        notebook's stored output.
 
     Returns
     -------
@@ -492,7 +498,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     Warns
     -----
     UserWarning
-        Before the search, when :func:`estimate_seconds` puts it above :data:`LONG_SEARCH_S` (e.g. 400
+        Before the search, with ``announce_cost``, when :func:`estimate_seconds` puts it above :data:`LONG_SEARCH_S` (e.g. 400
         inserts 0.5 degrees apart: about 195,000 evaluations of a few ms each).
 
     Examples
@@ -509,7 +515,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     obj = RowObjective(drillstring, motion, n_inserts, rpm, damping_ratio, cone_to_bit_ratio, min_gap_deg,
                        pulse_s=pulse_s, tolerance=tolerance, excitation=excitation, impulse=impulse,
                        pulse_shape=pulse_shape, part=part, robust=robust)
-    _warn_if_long(obj, method, budget)
+    if announce_cost:
+        _warn_if_long(obj, method, budget)
     track = Tracker(obj, callback)
     t0 = time.perf_counter()
     finals = _search(obj, track, method, seed, budget, progress, workers)

@@ -126,8 +126,8 @@ def speed_band_study(drillstring, motion: str, n_inserts: int, band, band_points
     """
     lo, hi = float(band[0]), float(band[1])
     mid = 0.5 * (lo + hi)
-    single = optimise_row(drillstring, motion, n_inserts, single_rpm, seed=seed)
-    three = optimise_row(drillstring, motion, n_inserts, [lo, mid, hi], seed=seed)
+    single = optimise_row(drillstring, motion, n_inserts, single_rpm, seed=seed, announce_cost=False)
+    three = optimise_row(drillstring, motion, n_inserts, [lo, mid, hi], seed=seed, announce_cost=False)
     obj = st.band_objective(drillstring, motion, n_inserts, lo, hi, band_points)
     banded = optimise_composite(obj, [three.angles_deg], random_starts=4, seed=seed)
     rows = {"even": even_row(n_inserts), f"optimum at {single_rpm:g} rpm": single.angles_deg,
@@ -187,7 +187,7 @@ def tolerance_study(drillstring, motion: str, n_inserts: int, rpm: float, tolera
     (pandas.DataFrame, dict)
         The table (%, rounded to 0.1) with one row per design; {design: the reductions (%) under the fresh draws}.
     """
-    nominal = optimise_row(drillstring, motion, n_inserts, rpm, seed=seed)
+    nominal = optimise_row(drillstring, motion, n_inserts, rpm, seed=seed, announce_cost=False)
     robust = st.robust_optimum(drillstring, motion, n_inserts, rpm, tolerance_deg, samples, seed=seed,
                                starts=[nominal.angles_deg])
     draws = st.angle_errors(n_inserts, tolerance_deg, test_draws, seed=seed + 1000)
@@ -337,7 +337,8 @@ def multi_mode_study(drillstring, n_inserts: int, rpm: float, seed: int = 0) -> 
     seed : int
         Seed of every search.
     """
-    single = {m: optimise_row(drillstring, m, n_inserts, rpm, seed=seed) for m in ("lateral", "torsional", "axial")}
+    single = {m: optimise_row(drillstring, m, n_inserts, rpm, seed=seed, announce_cost=False)
+              for m in ("lateral", "torsional", "axial")}
     obj = st.multi_mode_objective(drillstring, n_inserts, rpm)
     both = optimise_composite(obj, [r.angles_deg for r in single.values()], random_starts=4, seed=seed)
     rows = {f"optimum for {m}": r.angles_deg for m, r in single.items()} | {"three-mode optimum": both.angles_deg}
@@ -375,7 +376,7 @@ def damping_models(drillstring, motion: str, n_inserts: int, rpm: float, ratios,
     """
     both, point = {}, None
     for n in (n_inserts, other_inserts):
-        opt = optimise_row(drillstring, motion, n, rpm, seed=seed)
+        opt = optimise_row(drillstring, motion, n, rpm, seed=seed, announce_cost=False)
         if point is None:
             point = st.damping_study(drillstring, motion, n, rpm, opt.angles_deg, ratios, reoptimise=True, seed=seed)
         both[f"{n} inserts"] = damping_convergence(motion, n, rpm, ratios, opt.angles_deg, seed=seed)

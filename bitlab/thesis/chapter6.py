@@ -276,7 +276,7 @@ def cross_table(table_id: str, speeds, optima: dict, drillstring=None, case_list
 def _run(args):
     case, method, seed, budget, elements, pulse_s, tolerance = args
     res = optimise_row(thesis_drillstring(elements), case.motion, case.n_inserts, list(case.rpms), method=method,
-                       seed=seed, budget=budget, pulse_s=pulse_s, tolerance=tolerance)
+                       seed=seed, budget=budget, pulse_s=pulse_s, tolerance=tolerance, announce_cost=False)
     return case, res
 
 

@@ -64,7 +64,7 @@ def optimiser_histories(case: Case, methods=("ga", "de", "polish"), seeds=(0, 1,
     for method in methods:
         for seed in seeds:
             r = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
-                             seed=seed, budget=budget)
+                             seed=seed, budget=budget, announce_cost=False)
             ev = np.array([h[0] for h in r.history], dtype=float)
             best = np.array([h[1] for h in r.history])
             out[(method, seed)] = (ev, reduction_pct(best, r.even_energy_j))

@@ -1,10 +1,12 @@
-"""The figures of notebook 06 (thesis chapter 6): build-ups, optimum rows, optimiser comparison, converged model.
+"""The figures of notebooks 06, 06a and 06b (thesis chapter 6): build-ups, optimum rows, the cross-speed heat
+map, optimiser comparison, converged model.
 
-Every function returns a :class:`matplotlib.figure.Figure`; notebook 06 saves it with
+Every function returns a :class:`matplotlib.figure.Figure`; the notebooks save it with
 :func:`bitlab.plotting.save_figure`.
 """
 from __future__ import annotations
 
+import matplotlib.colors
 import matplotlib.lines
 import matplotlib.patches
 import matplotlib.pyplot as plt
@@ -17,9 +19,11 @@ from ..vibration.energy import energy_model
 from ..vibration.excitation import cone_period_s, even_row
 from ..vibration.plots import energy_vs_time
 from . import chapter6 as c6
+from .chapter6_tables import CROSS_SPEED_SOURCES
 
-__all__ = ["CONVERGED_CLIP_PCT", "CONVERGED_COLORS", "METHOD_COLORS", "METHOD_NAMES", "METHOD_STYLES",
-           "converged_alt_text", "converged_figure", "method_comparison_alt_text", "optimum_rows_alt_text",
+__all__ = ["CONVERGED_CLIP_PCT", "CONVERGED_COLORS", "CROSS_SPEED_CLIP_PCT", "CROSS_SPEED_TITLES", "METHOD_COLORS",
+           "METHOD_NAMES", "METHOD_STYLES", "converged_alt_text", "converged_figure", "cross_speed_alt_text",
+           "cross_speed_counts", "cross_speed_figure", "method_comparison_alt_text", "optimum_rows_alt_text",
            "ZERO_BAR_PCT", "energy_vs_time_figure", "method_comparison_figure",
            "optimum_rows_figure"]
 
@@ -284,4 +288,121 @@ def converged_alt_text(table: pd.DataFrame, clip_pct: float = CONVERGED_CLIP_PCT
     if low.any():
         parts.append(f"{int(low.sum())} bars below the axis end at {clip_pct:.0f} % are hatched and carry their "
                      f"values, down to {fmt_pct(np.nanmin(values))} %")
+    return "; ".join(parts) + "."
+
+
+#: Colour limit of :func:`cross_speed_figure` (%): a larger change is drawn in the end colour and printed.
+CROSS_SPEED_CLIP_PCT = 100.0
+#: Panel titles of :func:`cross_speed_figure`, one per column of :func:`bitlab.thesis.chapter6_tables.cross_speed_data`.
+CROSS_SPEED_TITLES = dict(zip(CROSS_SPEED_SOURCES, ("thesis, as published", "thesis row in bitlab's model",
+                                                    "bitlab's optimum")))
+
+
+def _cross_groups(data: pd.DataFrame) -> list:
+    """(group title, sub-table) of the single-speed and the multi-speed optima of ``data``."""
+    multi = data.index.get_level_values("optimised for").str.contains("/")
+    return [(t, data[m]) for t, m in (("single-speed optima", ~multi), ("multi-speed optima", multi)) if m.any()]
+
+
+def _cross_panel(ax, sub: pd.DataFrame, column: str, norm, cmap):
+    """One heat map: a row per optimum, a column per speed applied, every cell printed; design cells framed."""
+    speeds = list(dict.fromkeys(sub.index.get_level_values("applied at (rpm)")))
+    keys = list(dict.fromkeys(k[:4] for k in sub.index))
+    values = sub[column].to_numpy(dtype=float).reshape(len(keys), len(speeds))
+    design = sub["design speed"].to_numpy(dtype=bool).reshape(len(keys), len(speeds))
+    image = ax.imshow(np.ma.masked_invalid(values), cmap=cmap, norm=norm, aspect="auto", interpolation="nearest")
+    for (i, j), v in np.ndenumerate(values):
+        dark = np.isfinite(v) and abs(v) > 0.6 * CROSS_SPEED_CLIP_PCT
+        ax.text(j, i, "—" if np.isnan(v) else fmt_pct(v), ha="center", va="center", fontsize=7,
+                color="white" if dark else "black")
+        if design[i, j] and not design.all():
+            ax.add_patch(matplotlib.patches.Rectangle((j - 0.42, i - 0.36), 0.84, 0.72, fill=False, ec="k", lw=1.6))
+    for i in range(3, len(keys), 3):                    # a line between the thesis's tables (three optima each)
+        ax.axhline(i - 0.5, color="k", lw=0.8)
+    ax.set_xticks(range(len(speeds)), [f"{s:g}" for s in speeds], fontsize=8)
+    ax.set_yticks(range(len(keys)), [f"{t} {m} {n}, for {o}" for t, m, n, o in keys], fontsize=7)
+    return image
+
+
+def cross_speed_figure(data: pd.DataFrame):
+    """Each optimum applied at every speed of its table, as heat maps of the change in RMS energy (%).
+
+    The eight cross-speed tables of thesis chapter 6 in one figure: a column of panels per reading of
+    :func:`bitlab.thesis.chapter6_tables.cross_speed_data` (published, the thesis's row in bitlab's model,
+    bitlab's optimum), a row of panels for the single-speed and for the multi-speed optima; rows of a panel are
+    the optima (table, motion, inserts, speed optimised for), columns the speed applied. The thesis's sign
+    convention: negative (blue) is less energy than the even row at that speed. The colour is clipped at
+    :data:`CROSS_SPEED_CLIP_PCT`; every cell prints its value; a framed cell is the speed the row was optimised for.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        :func:`bitlab.thesis.chapter6_tables.cross_speed_data`.
+    """
+    groups = _cross_groups(data)
+    heights = [len(sub) // len(set(sub.index.get_level_values("applied at (rpm)"))) for _, sub in groups]
+    fig, axes = plt.subplots(len(groups), len(CROSS_SPEED_SOURCES), figsize=(11, 1.3 + 0.27 * sum(heights)),
+                             squeeze=False, gridspec_kw={"height_ratios": heights})
+    norm = matplotlib.colors.Normalize(-CROSS_SPEED_CLIP_PCT, CROSS_SPEED_CLIP_PCT)
+    cmap = plt.get_cmap("RdBu_r").with_extremes(bad="0.92")
+    for row, (title, sub) in zip(axes, groups):
+        for k, (ax, column) in enumerate(zip(row, CROSS_SPEED_SOURCES)):
+            image = _cross_panel(ax, sub, column, norm, cmap)
+            ax.set_title(f"{CROSS_SPEED_TITLES[column]}\n{title}", fontsize=8)
+            if k:
+                ax.set_yticklabels([])
+    for ax in axes[-1]:
+        ax.set_xlabel("applied at (rpm)", fontsize=8)
+    fig.tight_layout(rect=(0, 0, 0.9, 1))
+    bar = fig.colorbar(image, ax=axes.ravel().tolist(), extend="both", fraction=0.03, pad=0.02)
+    bar.set_label("change in RMS energy against the even row (%); negative: less energy", fontsize=8)
+    fig.text(0.01, 0.005, "framed: the speed the row was optimised for; —: not printed in the thesis", fontsize=7)
+    counts = cross_speed_counts(data)
+    return describe_figure(fig, cross_speed_alt_text(data), values=[len(groups) * len(CROSS_SPEED_SOURCES),
+                                                                     *counts.values()])
+
+
+def cross_speed_counts(data: pd.DataFrame) -> dict:
+    """What :func:`cross_speed_figure` shows of bitlab's optima, counted from its data.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        :func:`bitlab.thesis.chapter6_tables.cross_speed_data`.
+
+    Returns
+    -------
+    dict
+        "optima", "single-speed", "multi-speed", "speeds" (per optimum), "single-speed worse elsewhere" (optima
+        that raise the energy at one of their table's other speeds), "multi-speed lower everywhere".
+    """
+    bl = data[CROSS_SPEED_SOURCES[2]]
+    per = bl.groupby(level=[0, 1, 2, 3], sort=False)
+    multi = pd.Series({k: "/" in k[3] for k in per.groups})
+    raises = per.apply(lambda s: bool((s > 0).any()))
+    return {"optima": int(len(multi)), "single-speed": int((~multi).sum()), "multi-speed": int(multi.sum()),
+            "speeds": int(per.size().max()), "single-speed worse elsewhere": int(raises[~multi].sum()),
+            "multi-speed lower everywhere": int((~raises[multi]).sum())}
+
+
+def cross_speed_alt_text(data: pd.DataFrame) -> str:
+    """Alt text of :func:`cross_speed_figure`, generated from its data (changes in %).
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        :func:`bitlab.thesis.chapter6_tables.cross_speed_data`.
+    """
+    n = cross_speed_counts(data)
+    parts = [f"{len(_cross_groups(data)) * len(CROSS_SPEED_SOURCES)} heat maps of the change in RMS energy against "
+             "the even row at the speed applied, in per cent, negative meaning less energy (the thesis's sign): "
+             f"{n['optima']} optima ({n['single-speed']} single-speed and {n['multi-speed']} multi-speed) as rows, "
+             f"each applied at the {n['speeds']} speeds of its table as columns, blue for less and red for more "
+             f"energy, the colour clipped at {CROSS_SPEED_CLIP_PCT:.0f} %"]
+    for column in CROSS_SPEED_SOURCES:
+        v = data[column].to_numpy(dtype=float)
+        parts.append(f"{CROSS_SPEED_TITLES[column]}: from {fmt_pct(np.nanmin(v))} to {fmt_pct(np.nanmax(v))} %")
+    parts.append(f"bitlab's single-speed optima raise the energy at another speed of their table in "
+                 f"{n['single-speed worse elsewhere']} of {n['single-speed']}, its multi-speed optima lower it at "
+                 f"every speed in {n['multi-speed lower everywhere']} of {n['multi-speed']}")
     return "; ".join(parts) + "."

@@ -1,10 +1,10 @@
-"""Notebook 06's paragraphs that quote results, generated from the tables the notebook shows beside them.
+"""The paragraphs of notebooks 06, 06a and 06b that quote results, generated from the tables shown beside them.
 
 Each function takes the table its paragraph discusses (the one the notebook has just shown) and returns
 Markdown, so the text and the table cannot disagree: the time-stepped readings of the published rows
-(:func:`time_step_markdown`), the seed study of the thesis model (:func:`seed_study_markdown`), the
-optimiser comparison (:func:`optimiser_comparison_markdown`) and the converged model's conclusion
-(:func:`converged_conclusion_markdown`).
+(:func:`time_step_markdown`), the cross-speed heat map (:func:`cross_speed_markdown`), the seed study of the
+thesis model (:func:`seed_study_markdown`), the optimiser comparison (:func:`optimiser_comparison_markdown`)
+and the converged model's conclusion (:func:`converged_conclusion_markdown`).
 """
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ import pandas as pd
 
 from .search_evidence import TOLERANCE_PP
 
-__all__ = ["METHOD_NAMES", "case_label", "converged_conclusion_markdown", "optimiser_comparison_markdown",
+__all__ = ["METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
+           "optimiser_comparison_markdown",
            "seed_study_markdown", "time_step_markdown"]
 
 #: How the prose names the search methods of :mod:`bitlab.thesis.method_comparison`.
@@ -172,7 +173,8 @@ def optimiser_comparison_markdown(final: pd.DataFrame, agreement: pd.DataFrame,
             f"{' and '.join(f'{s:.1f}' for s in v['spread (pp)'])} points over its seeds on these cases at "
             f"{min(secs):.0f}-{max(secs):.0f} s a run, and by up to "
             f"{agreement.loc['vnd']['spread (pp)'].max():.2f} points on the {len(agreement.loc['vnd'])} cases (table "
-            "above). On the search branch, tripling vnd's screened descents cut the spread of the lateral 6-insert "
+            "above). In an earlier exploratory run (not stored), tripling vnd's screened descents cut the spread "
+            "of the lateral 6-insert "
             f"row at 60 rpm by a little over half, so on that evidence {tolerance_pp:g} points needs several times more "
             "descents again: minutes a case on one core, an order of magnitude over the budget. A search that uses "
             "the objective's structure is the open candidate (the mean energy over a revolution is a sum of pair "
@@ -252,3 +254,42 @@ def converged_conclusion_markdown(five: pd.DataFrame, verdicts: pd.DataFrame, sp
             "the likely costs are the larger modal basis the reduced evaluation keeps for the converged mesh and the "
             "superposition of overlapping pulses; a search on a coarser mesh under the same pulse with a final "
             "re-evaluation on the converged mesh is the first thing to try.")
+
+
+def _optimum_words(key) -> str:
+    """A key of :func:`bitlab.thesis.chapter6_tables.cross_speed_data` without its speed applied, as prose."""
+    table, motion, inserts, optimised = key[:4]
+    return f"the {motion} {int(inserts)}-insert optimum for {optimised} (Table {table})"
+
+
+def cross_speed_markdown(data: pd.DataFrame, much_pct: float = 50.0) -> str:
+    """What the cross-speed heat map shows of bitlab's optima, as Markdown (the thesis's sign: + is more energy).
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        :func:`bitlab.thesis.chapter6_tables.cross_speed_data`.
+    much_pct : float, default 50
+        A rise (%) counted as large.
+    """
+    col = "bitlab optimum (%)"
+    if col not in data:
+        raise ValueError(f"data has no column {col!r}: pass bitlab.thesis.chapter6_tables.cross_speed_data(...)")
+    worst = data[col].groupby(level=[0, 1, 2, 3], sort=False).agg(["max", "idxmax"])
+    multi = worst.index.get_level_values("optimised for").str.contains("/")
+    single, several = worst[~multi], worst[multi]
+    up, big = single[single["max"] > 0], single[single["max"] > much_pct]
+    top = single["max"].idxmax()
+    calm = "; ".join(_optimum_words(k) for k in single[single["max"] <= 0].index) or "none"
+    rises = several[several["max"] > 0]
+    tail = ("" if rises.empty else "; the others raise it at one speed, by at most "
+            f"{rises['max'].max():.1f} % (" + "; ".join(f"{_optimum_words(k)} at {r['idxmax'][4]:g} rpm"
+                                                        for k, r in rises.iterrows()) + ")")
+    verdict = ("so where a bit runs over a range of speeds the multi-speed objective is the one to use"
+               if len(several) - len(rises) > len(several) / 2 else "so neither objective holds across speeds")
+    return (f"**Across speeds** (bitlab's optima, from the heat map's data, in its sign): "
+            f"{len(up)} of the {len(single)} single-speed optima raise the energy at one of their table's other "
+            f"speeds, {len(big)} of them by more than {much_pct:g} % (the most: {_optimum_words(top)}, "
+            f"{single.loc[top, 'max']:+.1f} % at {single.loc[top, 'idxmax'][4]:g} rpm); lower at every speed: {calm}. "
+            f"The single-speed optima are speed-specific, as the thesis found. Of the {len(several)} multi-speed "
+            f"optima, {len(several) - len(rises)} lower the energy at every speed{tail}: {verdict}.")

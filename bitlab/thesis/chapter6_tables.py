@@ -1,7 +1,8 @@
-"""The tables notebook 06 shows (thesis chapter 6): baseline, cone speed, discrepancies, the stored optima.
+"""The tables notebooks 06 and 06b show (thesis chapter 6): baseline, cone speed, discrepancies, the stored optima,
+the cross-speed rows, the seed study.
 
 Each function returns a DataFrame (or a dict of checks) computed from the thesis's published tables
-(``data/thesis/``, through :mod:`bitlab.thesis.chapter6`) and bitlab's model; notebook 06 only calls,
+(``data/thesis/``, through :mod:`bitlab.thesis.chapter6`) and bitlab's model; the notebooks only call,
 shows and explains them.
 """
 from __future__ import annotations
@@ -17,7 +18,7 @@ from . import chapter6 as c6
 from .search_evidence import TOLERANCE_PP, best_known_rows, case_key
 
 __all__ = ["KNIFE_EDGE_CASES", "RECORD_DECIMALS_PP", "RECORD_SIGNIFICANT_DIGITS", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table",
-           "best_known_check", "cone_ratio_summary", "cross_speed_summary", "decimal_columns", "discrepancy_table",
+           "best_known_check", "cone_ratio_summary", "CROSS_SPEED_SOURCES", "cross_speed_data", "cross_speed_summary", "decimal_columns", "discrepancy_table",
            "optima_records", "original_column_facts", "printed_column_table", "time_step_table"]
 
 #: the cases whose time-stepped "matches" are tested for the step (motion, inserts, speeds): the three the
@@ -26,6 +27,8 @@ KNIFE_EDGE_CASES = (("torsional", 20, "90"), ("axial", 6, "150"), ("axial", 6, "
                     ("lateral", 6, "150"))
 #: time steps of the knife-edge test, s
 TIME_STEPS_S = (0.95e-3, 1e-3, 1.05e-3)
+#: the three readings of :func:`cross_speed_data` (its columns), in the order the heat map draws them
+CROSS_SPEED_SOURCES = ("thesis, published (%)", "thesis row, bitlab model (%)", "bitlab optimum (%)")
 
 
 def _case(motion: str, n: int, pattern: str):
@@ -149,6 +152,51 @@ def time_step_table(case_keys=KNIFE_EDGE_CASES, steps_s=TIME_STEPS_S) -> pd.Data
         rows.append({"case": c.label, "claim (%)": c6.thesis_reduction(c), "exact (%)": c6.evaluate_pattern(c, p)}
                     | {f"dt = {dt * 1e3:g} ms (%)": c6.time_stepped_reduction(c, p, dt) for dt in steps_s})
     return pd.DataFrame(rows).set_index("case")
+
+
+def cross_speed_data(optima: dict, drillstring=None, case_list=None) -> pd.DataFrame:
+    """The cross-speed rows of Tables 6-2, 6-3, 6-5, 6-6 and 6-8 to 6-11 in one long table (the heat map's data).
+
+    Each case's row applied at every speed of its table (60, 90 and 150 rpm; 60, 75 and 90 rpm for Tables
+    6-10 and 6-11): the change in RMS energy against the even row at that speed (%) in the thesis's sign
+    convention (negative: less energy than the even row), three ways: as the thesis printed it, its published
+    row in bitlab's thesis model, and bitlab's optimum (:func:`bitlab.thesis.chapter6.cross_speed_changes`).
+
+    Parameters
+    ----------
+    optima : dict
+        {Case: RowOptimum or angles (degrees)} of bitlab's optima on the thesis model.
+    drillstring : Drillstring, optional
+        The model (default :func:`bitlab.thesis_drillstring`).
+    case_list : list of Case, optional
+        The cases (default :func:`bitlab.thesis.chapter6.cases`, the thesis's order).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ("table", "motion", "inserts", "optimised for", "applied at (rpm)"); columns
+        :data:`CROSS_SPEED_SOURCES`, changes in %; the published value is NaN where the thesis prints "-"
+        (the speed the row was optimised for); column "design speed" is True at the optimisation's own speed(s).
+    """
+    string = drillstring or thesis_drillstring()
+    chosen = list(case_list or c6.cases())
+    missing = [c.label for c in chosen if c not in optima]
+    if missing:
+        raise ValueError(f"optima has no row for {missing}; it must hold every case of case_list")
+    rows = []
+    for c in chosen:
+        speeds = c6.RANGE_SPEEDS if c.pattern == "60-75-90" else c6.SINGLE_SPEEDS
+        pub = c6.thesis_cross_speed(c)
+        th = c6.cross_speed_changes(c, c6.thesis_pattern(c), speeds, string)
+        bl = c6.cross_speed_changes(c, c6.optimum_angles(optima[c]), speeds, string)
+        for s in speeds:
+            published = pub.get(s)
+            rows.append({"table": c.table, "motion": c.motion, "inserts": c.n_inserts,
+                         "optimised for": c.pattern.replace("-", "/") + " rpm", "applied at (rpm)": float(s),
+                         CROSS_SPEED_SOURCES[0]: np.nan if published is None else published,
+                         CROSS_SPEED_SOURCES[1]: th[s], CROSS_SPEED_SOURCES[2]: bl[s],
+                         "design speed": s in c.rpms})
+    return pd.DataFrame(rows).set_index(["table", "motion", "inserts", "optimised for", "applied at (rpm)"])
 
 
 def cross_speed_summary(optima: dict) -> pd.DataFrame:

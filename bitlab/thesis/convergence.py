@@ -70,12 +70,13 @@ def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_
         rec["even_pulse_j"] = energy_rms(s, motion, even_row(n), rpm, damping_ratio, pulse_s=pulse_s,
                                          tolerance=tolerance)
         opt = optimise_row(s, motion, n, rpm, method=method, seed=seed, budget=budget, damping_ratio=damping_ratio,
-                           pulse_s=pulse_s, tolerance=tolerance)
+                           pulse_s=pulse_s, tolerance=tolerance, announce_cost=False)
         rec["reduction_pulse_pct"] = opt.reduction_pct
         rec["even_point_j"] = energy_rms(s, motion, even_row(n), rpm, damping_ratio)
         if point_optimum:
             rec["reduction_point_pct"] = optimise_row(s, motion, n, rpm, method=method, seed=seed, budget=budget,
-                                                      damping_ratio=damping_ratio).reduction_pct
+                                                      damping_ratio=damping_ratio,
+                                                      announce_cost=False).reduction_pct
         rows.append(rec)
     return pd.DataFrame(rows)
 
@@ -152,7 +153,7 @@ def pulse_sensitivity(drillstring, motion: str, n_inserts: int, rpm, durations_s
     rows = []
     for d in durations_s:
         res = optimise_row(drillstring, motion, n_inserts, rpm, method=method, seed=seed, budget=budget,
-                           damping_ratio=damping_ratio, pulse_s=float(d), tolerance=tolerance)
+                           damping_ratio=damping_ratio, pulse_s=float(d), tolerance=tolerance, announce_cost=False)
         r0 = res.rpms[0]
         rows.append({"pulse_s": float(d), "even_energy_j": res.even_energy_j,
                      "even_energy_at_first_rpm_j": energy_rms(drillstring, motion, even_row(n_inserts), r0,
@@ -208,6 +209,6 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
                                                           tolerance=tolerance)
         rec[f"{elements} el., pulse: re-optimised (%)"] = optimise_row(
             conv, motion, n_inserts, rpm, method="polish", seed=seed, budget="quick", damping_ratio=z, pulse_s=pulse_s,
-            tolerance=tolerance).reduction_pct
+            tolerance=tolerance, announce_cost=False).reduction_pct
         rows.append(rec)
     return pd.DataFrame(rows).set_index("damping ratio")

@@ -4,8 +4,9 @@ Every number in these blocks comes from a package call made when the notebook ru
 sentences and the tables below them cannot disagree. Notebooks whose chapter makes claims the thesis
 states (4, 5, 8, 9) open with those claims' verdicts from :func:`bitlab.thesis.claims.claims_table`;
 the chapters that set up methods (2, 3, 7, 10) open with the checks their notebooks show. Notebook 06
-opens with :func:`bitlab.thesis.summary.chapter6_findings_markdown`, notebook 00 with
-:func:`bitlab.thesis.summary.lede_markdown`.
+opens with :func:`bitlab.thesis.summary.chapter6_findings_markdown`, 06a with
+:func:`bitlab.thesis.summary.chapter6_verdicts_markdown`, 06b with
+:func:`bitlab.thesis.chapter6_prose.seed_study_markdown`, notebook 00 with :func:`bitlab.thesis.summary.lede_markdown`.
 """
 from __future__ import annotations
 

@@ -52,7 +52,7 @@ def comparison_runs(case_list, methods=("ga", "de", "polish", "best", "vnd"), se
             for seed in seeds:
                 t0 = time.perf_counter()
                 r = optimise_row(thesis_drillstring(), case.motion, case.n_inserts, list(case.rpms), method=method,
-                                 seed=int(seed), budget=budget)
+                                 seed=int(seed), budget=budget, announce_cost=False)
                 ev = np.array([h[0] for h in r.history], dtype=float)
                 red = 100.0 * (1.0 - np.array([h[1] for h in r.history]) / r.even_energy_j)
                 hist.append((method, int(seed), ev, red, time.perf_counter() - t0, r.reduction_pct))

@@ -23,6 +23,7 @@ from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
 from ..vibration.energy import reduction_pct
 from ..vibration.excitation import even_row
+from ..vibration.fourier_reference import steady_rms_fourier
 from ..vibration.physical import PHYSICAL_TOLERANCE, physical_model
 from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.steady import SteadyEnergy
@@ -31,7 +32,7 @@ from .search_evidence import KEY, TOLERANCE_PP, agreement_summary, append_row, c
 
 __all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS", "STORED_DECIMALS",
            "arc_duration_table", "at_stored_precision", "duration_map", "map_live_check", "map_point_values",
-           "map_recheck", "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
+           "map_recheck", "map_reference_check", "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
            "physical_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
            "read_duration_map", "seed_agreement_markdown", "stored_physical_runs", "verdict_markdown"]
 
@@ -89,7 +90,7 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) 
     pm = model or physical_model()
     t0 = time.perf_counter()
     r = optimise_row(motion=case.motion, n_inserts=case.n_inserts, rpm=list(case.rpms), seed=seed, budget=budget,
-                     **pm.optimise_kwargs(case.motion))
+                     **pm.optimise_kwargs(case.motion), announce_cost=False)
     return at_stored_precision(dict(zip(KEY, case_key(case))) | {
         "method": r.method, "budget": budget, "seed": int(seed), "elements": pm.mesh(case.motion),
         "reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
@@ -240,7 +241,7 @@ def arc_duration_table(case_list=None) -> pd.DataFrame:
 
 def _map_point(pm, motion, n, rpm, budget, seed, levels, samples, tolerance=MAP_TOLERANCE):
     r = optimise_row(motion=motion, n_inserts=n, rpm=rpm, seed=seed, budget=budget,
-                     **pm.optimise_kwargs(motion, tolerance))
+                     **pm.optimise_kwargs(motion, tolerance), announce_cost=False)
     return r, map_point_values(pm, motion, r.angles_deg, rpm, levels, samples, seed, tolerance)
 
 
@@ -448,7 +449,7 @@ def physical_choices_table(case: Case | None = None, seed: int = 0, budget: str 
     for name, kw in variants:
         pm = physical_model(**kw)
         r = optimise_row(motion=c.motion, n_inserts=c.n_inserts, rpm=list(c.rpms), seed=seed, budget=budget,
-                         **pm.optimise_kwargs(c.motion))
+                         **pm.optimise_kwargs(c.motion), announce_cost=False)
         out.append({"model": name, "even row (J)": r.even_energy_j, "optimum's reduction (%)": r.reduction_pct})
     return pd.DataFrame(out)
 
@@ -458,9 +459,42 @@ def _pct(x: float) -> str:
     return f"{round(float(x), 1) + 0.0:.1f}"
 
 
+def map_reference_check(table: pd.DataFrame | None = None, rpm: float = REFERENCE_RPM) -> pd.DataFrame:
+    """The stored map's nominal points against the independent Fourier series (:func:`map_recheck` columns, the
+    reference in "live (%)").
+
+    The Fourier series (:func:`bitlab.vibration.fourier_reference.steady_rms_fourier`, every mode, harmonics
+    to 200 times the highest pulse frequency) is the same to about 1e-12 on any BLAS kernel. The closed-form
+    engine is not everywhere: on the 20-insert lateral rows of the deeper craters (2 and 4 mm) the vibration
+    part (about 1/50,000 of the total energy there) loses digits to cancellation, and the even row's energy
+    moves by 1e-3 to 2e-3 between kernels. A live re-evaluation of those points checks the kernel, not the map.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        Default ``results/physical_duration_map.csv``.
+    rpm : float, default the reference speed (110 rpm)
+        The map's bit speed.
+    """
+    table = read_duration_map() if table is None else table
+    nominal = table[np.round(table["scatter (%)"], 9) == 0.0]
+    out = []
+    for stored in nominal.itertuples(index=False):
+        row = dict(zip(nominal.columns, stored))
+        pm = physical_model(penetration_m=row["depth (mm)"] * 1e-3)
+        motion, n = row["motion"], int(row["inserts"])
+        modal, exc = pm.drillstring(motion).modal(motion), pm.excitation(motion)
+        opt, even = (steady_rms_fourier(modal, a, rpm, exc, 0.01) for a in (parse_row(row["angles_deg"]), even_row(n)))
+        ref = reduction_pct(opt, even)
+        out.append({"motion": motion, "inserts": n, "depth (mm)": row["depth (mm)"], "scatter (%)": 0.0,
+                    "stored (%)": row["reduction (%)"], "live (%)": ref, "difference (pp)": ref - row["reduction (%)"]})
+    return pd.DataFrame(out)
+
+
 def map_live_check(table: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The stored map re-evaluated where a notebook can afford it: every nominal point, and every scatter level at
-    the physical model's default crater depth (:func:`map_recheck` columns).
+    """The stored map checked where a notebook can afford it (:func:`map_recheck` columns): every nominal point
+    against the independent Fourier series (:func:`map_reference_check`), and every scatter level at the
+    physical model's default crater depth re-evaluated live.
 
     Parameters
     ----------
@@ -470,7 +504,7 @@ def map_live_check(table: pd.DataFrame | None = None) -> pd.DataFrame:
     table = read_duration_map() if table is None else table
     depth = 1e3 * physical_model().penetration_m
     scattered = [lvl / 100.0 for lvl in sorted(set(table["scatter (%)"])) if lvl > 0.0]
-    return pd.concat([map_recheck(table, levels=(0.0,)),
+    return pd.concat([map_reference_check(table),
                       map_recheck(table, levels=scattered, depths_mm=(depth,))], ignore_index=True)
 
 
@@ -480,7 +514,7 @@ def read_duration_map() -> pd.DataFrame:
 
 
 def physical_summary_markdown(table: pd.DataFrame, threshold_pct: float = PAYOFF_PCT) -> str:
-    """Notebook 06's conclusion on the physical model, generated from :func:`physical_table`.
+    """Notebook 06a's conclusion on the physical model, generated from :func:`physical_table`.
 
     Parameters
     ----------

@@ -165,7 +165,7 @@ def one_run(case: Case, method: str = "best", seed: int = 0, budget: str = "norm
     string = thesis_drillstring() if elements == 16 else thesis_drillstring(int(elements))
     t0 = time.perf_counter()
     r = optimise_row(string, case.motion, case.n_inserts, list(case.rpms), method=method, seed=seed, budget=budget,
-                     pulse_s=pulse_s)
+                     pulse_s=pulse_s, announce_cost=False)
     return dict(zip(KEY, case_key(case))) | {
         "method": method, "budget": budget, "seed": int(seed), "elements": int(elements), "pulse_s": float(pulse_s),
         "reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,

@@ -9,7 +9,7 @@ import pandas as pd
 
 from .. import paths
 
-__all__ = ["HEADLINE_CLAIMS", "CLAIM_MODELS", "chapter6_findings_markdown", "chapter6_table", "converged_verdicts", "headline_claims",
+__all__ = ["HEADLINE_CLAIMS", "CLAIM_MODELS", "chapter6_findings_markdown", "chapter6_table", "chapter6_verdicts_markdown", "converged_verdicts", "headline_claims",
            "lede_markdown", "physical_verdicts", "verdict_counts", "reduction_overview"]
 
 #: The model each headline claim is checked on, by the claim's prefix (Table 0.1's "checked on" column).
@@ -89,7 +89,7 @@ def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def converged_verdicts(pays_off_pct: float = 5.0) -> pd.DataFrame:
-    """Per motion: whether uneven spacing still pays off on the converged model (notebook 06's verdict table).
+    """Per motion: whether uneven spacing still pays off on the converged model (notebook 06a's verdict table).
 
     bitlab's best-known rows on the thesis model (``results/best_known_rows.csv``) and its stored optima on the
     converged model (``results/chapter6_converged_optima.csv``: a half-sine contact pulse on a mesh-converged
@@ -187,7 +187,7 @@ def lede_markdown(claims: pd.DataFrame, verdicts: pd.DataFrame) -> str:
 def chapter6_findings_markdown(table: pd.DataFrame | None = None, best: pd.DataFrame | None = None,
                                agreement: pd.DataFrame | None = None, tolerance_pp: float = 0.5,
                                pays_off_pct: float = 5.0, row_match_pp: float = 2.0) -> str:
-    """Notebook 06's answer, first: generated from its stored results (the evidence follows in the notebook).
+    """Notebook 06's answer, first: generated from its stored results (the evidence follows in notebooks 06 to 06b).
 
     Parameters
     ----------
@@ -226,6 +226,45 @@ def chapter6_findings_markdown(table: pd.DataFrame | None = None, best: pd.DataF
             f"search give the "
             f"same verdict in {same} of {len(agreement)} cases, though their reductions differ by more than "
             f"{tolerance_pp:g} points in {int((~agreement[f'seeds agree within {tolerance_pp:g} pp']).sum())}. "
-            "The evidence follows: the baseline of the published reductions, the 24 cases on the thesis model, "
-            "why some claims do not reproduce, the seeds and the optimisers, then the converged and the physical "
-            "models.")
+            "This notebook shows the evidence on the thesis model (the baseline of the published reductions, the "
+            "24 cases, why some claims do not reproduce, each optimum at its table's other speeds); notebook 06a "
+            "gives the verdicts on the converged and the physical models, notebook 06b the seeds and the optimisers "
+            "behind the optima.")
+
+
+def chapter6_verdicts_markdown(verdicts: pd.DataFrame, physical: pd.DataFrame, agreement: pd.DataFrame,
+                               pays_off_pct: float = 5.0, tolerance_pp: float = 0.5) -> str:
+    """Notebook 06a's answer, first: whether uneven spacing pays off on the converged and on the physical model.
+
+    Parameters
+    ----------
+    verdicts : pandas.DataFrame
+        :func:`bitlab.thesis.converged.motion_verdicts` (one row per motion; "cases at or above the threshold",
+        "cases", "pays off").
+    physical : pandas.DataFrame
+        :func:`bitlab.thesis.physical_study.physical_table` ("motion", "reduction (%)").
+    agreement : pandas.DataFrame
+        :func:`bitlab.thesis.physical_study.physical_seed_agreement`.
+    pays_off_pct : float, default 5
+        The reduction that counts as paying off on the physical model (%).
+    tolerance_pp : float, default 0.5
+        How close (percentage points) the seeds must agree.
+    """
+    if "reduction (%)" not in physical or "motion" not in physical:
+        raise ValueError("physical needs columns 'motion' and 'reduction (%)' (bitlab.thesis.physical_study.physical_table)")
+    conv = "; ".join(f"{m} **{'yes' if r['pays off'] else 'no'}** ({int(r['cases at or above the threshold'])} of "
+                     f"{int(r['cases'])} cases gain {float(r['threshold (%)']):g} % or more)"
+                     for m, r in verdicts.iterrows())
+    phys = [f"{int((g['reduction (%)'] >= pays_off_pct).sum())} of {len(g)} {motion}"
+            for motion, g in physical.groupby("motion", sort=False)]
+    same = int(agreement["same verdict for every seed"].sum())
+    apart = int((~agreement[f"seeds agree within {tolerance_pp:g} pp"]).sum())
+    return ("**What this notebook finds** (computed when it runs; the evidence follows):\n\n"
+            f"- *Converged model* (a mesh-converged string under a finite contact pulse): does uneven spacing pay "
+            f"off, per motion? {conv}.\n"
+            f"- *Physical model* (notebook 05): uneven spacing cuts the vibration by at least {pays_off_pct:g} % in "
+            f"{', '.join(phys[:-1])} and {phys[-1]} cases; {int(agreement['seeds'].min())} seeds of the search give "
+            f"the same verdict in {same} of {len(agreement)} cases, their reductions more than {tolerance_pp:g} points "
+            f"apart in {apart}.\n"
+            "- The thesis model's reproduction, case by case, is notebook 06; the seeds and optimisers behind its "
+            "optima, notebook 06b.")
