@@ -3,7 +3,7 @@
 #   make test        install the pinned environment, run pytest on tests/ and nbval on notebooks/, on two cores
 #                    (the JupyterLab browser test runs too when a Chromium is installed; else it is skipped)
 #   make test-browser  only the browser test (tests/browser), verbose
-#   make test-portability  nbval of every notebook under 2 OpenBLAS threads, and under the SandyBridge and Nehalem kernels
+#   make test-portability  nbval of every notebook under 2 OpenBLAS threads with the SandyBridge kernel, and under Nehalem
 #   make html        build the compendium as a static web site in build/html (offline, nbconvert)
 #   make lab         JupyterLab at the repository root, opened on notebooks/00-summary.ipynb
 PYTHON ?= python3
@@ -58,9 +58,11 @@ test-fast: $(STAMP)
 # ones every x86-64 machine can run (AVX, SSE4.2); Haswell is not among them because it is the kernel
 # OpenBLAS picks on the machines bitlab is developed on (AVX2), so it would repeat the default run.
 PORTABLE_NOTEBOOKS := notebooks
-PORTABLE_VARIANTS  := OPENBLAS_NUM_THREADS=2 OPENBLAS_CORETYPE=SandyBridge OPENBLAS_CORETYPE=Nehalem
+# one variant per word, its settings joined by commas: with make test (1 thread, the native kernel) this covers
+# 1 and 2 threads and two other kernels, in two runs instead of three
+PORTABLE_VARIANTS  := OPENBLAS_NUM_THREADS=2,OPENBLAS_CORETYPE=SandyBridge OPENBLAS_CORETYPE=Nehalem
 test-portability: $(STAMP)
-	@for v in $(PORTABLE_VARIANTS); do BIN=$(BIN) .ci/nbval-variant $$v -- $(PORTABLE_NOTEBOOKS) || exit 1; done
+	@for v in $(PORTABLE_VARIANTS); do BIN=$(BIN) .ci/nbval-variant $$(echo $$v | tr , ' ') -- $(PORTABLE_NOTEBOOKS) || exit 1; done
 
 test-browser: $(STAMP)
 	$(BIN)/python -m pytest tests/browser -p no:cacheprovider -v -rs

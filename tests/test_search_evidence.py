@@ -119,6 +119,20 @@ def test_one_run_matches_optimise_row(thesis):
     assert r["elements"] == 16 and r["evaluations"] == direct.evaluations and r["seconds"] > 0
 
 
+def test_two_processes_give_the_serial_chapter6_runs_to_the_last_bit():
+    """optimise_cases and seed_runs in bitlab.pool's processes: the serial rows, objectives and histories."""
+    cases = [c for c in c6.cases() if c.n_inserts == 6][:2]
+    serial, parallel = (c6.optimise_cases(cases, budget="quick", workers=w) for w in (1, 2))
+    assert list(parallel) == cases
+    for c in cases:
+        a, b = serial[c], parallel[c]
+        assert np.array_equal(a.angles_deg, b.angles_deg) and a.energy_j == b.energy_j
+        assert a.evaluations == b.evaluations > 0 and a.history == b.history
+    runs = [se.seed_runs(cases, [0], budget="quick", workers=w).drop(columns="seconds") for w in (1, 2)]
+    pd.testing.assert_frame_equal(runs[0], runs[1])
+    assert list(runs[1]["reduction_pct"]) == [serial[c].reduction_pct for c in cases]
+
+
 def test_best_known_check_polishes_a_row_that_is_not_optimal():
     case = c6.cases()[14]
     pat = c6.thesis_pattern(case)

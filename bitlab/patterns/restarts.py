@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import math
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass, field
 from numbers import Real
 
 import numpy as np
 
 from ..checks import check_int
+from ..pool import map_in_processes, process_pool
 from ..vibration.energy import reduction_pct
 from .objective import Tracker
 
@@ -185,10 +186,6 @@ def _in_worker(arg) -> Restart:
     return run_restart(_WORKER["obj"], _WORKER["fn"], arg)
 
 
-def _pool(obj, fn, workers: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(obj, fn))
-
-
 def run_restarts(track: Tracker, fn, args, workers: int = 1, bar=None) -> list:
     """Run ``fn(tracker, arg)`` for every ``arg`` as independent restarts and merge them into ``track`` in the
     order of ``args``; in ``workers`` processes when ``workers`` > 1 (and no callback), with the same result.
@@ -219,8 +216,7 @@ def run_restarts(track: Tracker, fn, args, workers: int = 1, bar=None) -> list:
             out.append(run_restart(track.obj, fn, a, _forward(track)))
             merge(track, out[-1])
         return out
-    with _pool(track.obj, fn, min(workers, len(args))) as pool:
-        out = list(bar(pool.map(_in_worker, args), len(args)))
+    out = map_in_processes(_in_worker, args, workers, _init_worker, (track.obj, fn), bar)
     for r in out:
         merge(track, r)
     return out
@@ -256,10 +252,10 @@ def anytime(track: Tracker, fn, seed: int, seconds: float, workers: int = 1) -> 
             merge(track, out[-1])
         return out
     done, running, k = {}, {}, 0
-    with _pool(track.obj, fn, workers) as pool:
+    with process_pool(workers, _init_worker, (track.obj, fn)) as pool:
         while running or k == 0:
             while len(running) < workers and (k < workers or _fits(start, done, seconds)):
-                running[pool.submit(_in_worker, restart_seed(seed, k))] = k
+                running[pool.schedule(_in_worker, args=(restart_seed(seed, k),))] = k
                 k += 1
             finished, _ = wait(running, return_when=FIRST_COMPLETED)
             for f in finished:

@@ -1,107 +1,52 @@
 """Executors for sweeps: isolated worker processes that die with their parent, an in-process one, and dask.
 
-Every executor has the same small interface, driven by one loop in :mod:`bitlab.runs.sweep`:
+Every executor has the same small interface, driven by one loop in :mod:`bitlab.runs.engine`:
 ``submit(key, arg)`` while ``free`` > 0, ``poll(timeout)`` returning finished ``(key, ok, value)``
 triples, ``terminate()`` for the runs in flight, and ``shutdown()``.
 
-:class:`ProcessExecutor` runs each run in one of ``workers`` long-lived worker processes that it
-tracks one by one, so that
-
-* a worker that dies (SIGKILL, out-of-memory killer, segfault) costs only the run it was doing: that
-  run comes back as ``ok=False`` with the reason (signal name and worker PID), a fresh worker takes
-  its place and the other runs go on;
-* workers die with their parent: on Linux each worker asks the kernel for SIGKILL when its parent
-  thread dies (``prctl(PR_SET_PDEATHSIG)`` through :mod:`ctypes`), and on every platform a watchdog
-  thread in the worker polls :func:`os.getppid` and exits within :data:`WATCHDOG_PERIOD_S` once it
-  changes. Jupyter kernels started by a worker (papermill) poll their own parent the same way
-  (``JPY_PARENT_PID``), so they follow within about a second;
-* workers ignore SIGINT (a terminal's Ctrl-C reaches the whole process group); the parent decides.
-  SIGTERM (the parent stopping a run) raises ``SystemExit`` in the worker, so the run's own clean-up
-  (its kernel, its temporary folder) runs before the worker exits; SIGKILL follows after a grace time.
-
-Worker processes are forked on Linux (start-up in milliseconds) and spawned elsewhere. The death
-signal is tied to the thread that starts the workers, so drive an executor from one thread.
+:class:`ProcessExecutor` runs each run as a task of bitlab's one process pool (:func:`bitlab.pool.process_pool`,
+pebble workers that die with the sweep, ignore SIGINT and clean up on SIGTERM). A worker that dies (SIGKILL,
+out-of-memory killer, segfault) costs only its run, which comes back as ``ok=False`` with the reason (signal
+name and worker PID); pebble replaces the worker and the other runs go on. Runs that no worker had taken when
+pebble gave up on a pool whose idle workers all died are given once more to a new pool.
 """
 from __future__ import annotations
 
-import ctypes
-import multiprocessing as mp
-import os
+import pickle
 import signal
-import sys
-import threading
-import time
-from multiprocessing.connection import wait as _wait_any
+from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from pebble import ProcessExpired
+
+from ..pool import WATCHDOG_PERIOD_S, die_with_parent, process_pool
 
 __all__ = ["WATCHDOG_PERIOD_S", "SCHEDULER_TIMEOUT_S", "ProcessExecutor", "InlineExecutor", "DaskExecutor",
            "make_executor", "die_with_parent"]
 
-#: Seconds between two checks of the worker's parent PID by the watchdog thread (s).
-WATCHDOG_PERIOD_S = 0.25
 #: Seconds to wait for a dask scheduler to answer before refusing ``--scheduler`` (s).
 SCHEDULER_TIMEOUT_S = 10.0
-_PR_SET_PDEATHSIG = 1          # from <linux/prctl.h>
 _INTERRUPTED = "interrupted: the run was stopped by a second interrupt (SIGINT) to the sweep"
+_WORKER = {}                     # in a worker: the run function, set once by the pool's initializer
 
 
-def die_with_parent(parent_pid: int) -> None:
-    """Make the calling process exit when the process ``parent_pid`` (its parent) dies.
-
-    Parameters
-    ----------
-    parent_pid : int
-        PID of the parent at the time the caller was started. If the parent is already gone
-        (the caller has been re-parented), the caller exits at once with status 70.
-
-    Notes
-    -----
-    Linux: ``prctl(PR_SET_PDEATHSIG, SIGKILL)``; the kernel kills the caller when the parent
-    thread that created it exits. Everywhere: a daemon thread compares :func:`os.getppid` with
-    ``parent_pid`` every :data:`WATCHDOG_PERIOD_S` seconds and calls :func:`os._exit` on a change.
-    """
-    if sys.platform.startswith("linux"):
-        try:
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
-        except (OSError, AttributeError):   # pragma: no cover - no libc prctl: the watchdog remains
-            pass
-    if os.getppid() != parent_pid:
-        os._exit(70)
-
-    def watch():
-        while True:
-            time.sleep(WATCHDOG_PERIOD_S)
-            if os.getppid() != parent_pid:
-                os._exit(70)
-
-    threading.Thread(target=watch, name="bitlab-parent-watchdog", daemon=True).start()
+def _remember(fn) -> None:
+    _WORKER["fn"] = fn
 
 
-def _exit_on_sigterm(signum, frame):
-    raise SystemExit(128 + signum)        # the run's finally blocks clean up (its kernel, its temporary folder)
-
-
-def _worker_main(conn, parent_pid: int, fn) -> None:
-    die_with_parent(parent_pid)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, _exit_on_sigterm)
-    while True:
-        try:
-            arg = conn.recv()
-        except (EOFError, OSError):
-            return
-        if arg is None:
-            return
-        try:
-            out = (True, fn(arg))
-        except SystemExit:                # SIGTERM from the parent: the run is stopped, the worker ends
-            raise
-        except BaseException as exc:  # noqa: BLE001 - a run's failure is data, never the worker's end
-            out = (False, f"{type(exc).__name__}: {exc}")
-        try:
-            conn.send(out)
-        except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
-            conn.send((False, f"the run's result could not be sent back: {type(exc).__name__}: {exc}"))
+def _call(arg) -> tuple:
+    """One run in a worker: ``(True, fn(arg))``, or ``(False, reason)`` when it raised or cannot be sent back."""
+    try:
+        out = (True, _WORKER["fn"](arg))
+    except SystemExit:                # SIGTERM from the parent: the run is stopped, the worker ends
+        raise
+    except BaseException as exc:  # noqa: BLE001 - a run's failure is data, never the worker's end
+        return False, f"{type(exc).__name__}: {exc}"
+    try:
+        pickle.dumps(out)
+    except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
+        return False, f"the run's result could not be sent back: {type(exc).__name__}: {exc}"
+    return out
 
 
 def _death_reason(pid: int, exitcode) -> str:
@@ -115,27 +60,17 @@ def _death_reason(pid: int, exitcode) -> str:
     return f"WorkerDied: worker process {pid} exited with status {exitcode} during this run"
 
 
-class _Worker:
-    def __init__(self, ctx, fn):
-        self.conn, child = ctx.Pipe()
-        self.proc = ctx.Process(target=_worker_main, args=(child, os.getpid(), fn), daemon=True,
-                                name="bitlab-sweep-worker")
-        self.proc.start()
-        child.close()
-        self.key = None
-
-    def stop(self, grace_s: float) -> None:
-        if self.proc.is_alive():
-            self.proc.terminate()
-            self.proc.join(grace_s)
-        if self.proc.is_alive():
-            self.proc.kill()
-            self.proc.join(grace_s)
-        self.conn.close()
+def _outcome(future) -> tuple:
+    try:
+        return future.result()
+    except ProcessExpired as exc:
+        return False, _death_reason(exc.pid, exc.exitcode)
+    except Exception as exc:  # noqa: BLE001 - the pool's own failure (a broken pool, a cancelled task)
+        return False, f"{type(exc).__name__}: {exc}"
 
 
 class ProcessExecutor:
-    """``workers`` tracked worker processes running ``fn(arg)`` one run at a time each.
+    """``workers`` runs at once in a :func:`bitlab.pool.process_pool`, each ``fn(arg)`` one task.
 
     Parameters
     ----------
@@ -146,28 +81,21 @@ class ProcessExecutor:
     """
 
     def __init__(self, workers: int, fn):
-        method = "fork" if sys.platform.startswith("linux") else "spawn"
-        self._ctx = mp.get_context(method)
-        self._fn = fn
-        self._workers = [_Worker(self._ctx, fn) for _ in range(workers)]
-
-    @property
-    def pids(self) -> list:
-        """PIDs of the current worker processes."""
-        return [w.proc.pid for w in self._workers]
+        self._workers, self._fn, self._futures, self._redone = workers, fn, {}, set()
+        self._pool = process_pool(workers, _remember, (fn,))
 
     @property
     def busy(self) -> int:
         """Runs in flight."""
-        return sum(w.key is not None for w in self._workers)
+        return len(self._futures)
 
     @property
     def free(self) -> int:
         """Idle workers."""
-        return len(self._workers) - self.busy
+        return self._workers - len(self._futures)
 
     def submit(self, key, arg) -> None:
-        """Send ``arg`` to an idle worker; ``key`` comes back with its outcome.
+        """Give ``arg`` to the pool; ``key`` comes back with its outcome.
 
         Parameters
         ----------
@@ -176,15 +104,12 @@ class ProcessExecutor:
         arg : object
             Argument of the task function (picklable).
         """
-        i, w = next((i, w) for i, w in enumerate(self._workers) if w.key is None)
-        if not w.proc.is_alive():           # died while idle: replace it before it takes a run
-            w.stop(1.0)
-            w = self._workers[i] = _Worker(self._ctx, self._fn)
-        w.key = key
         try:
-            w.conn.send(arg)
-        except (BrokenPipeError, OSError):
-            pass                        # the worker is already dead: poll() reports it
+            future = self._pool.schedule(_call, args=(arg,))
+        except RuntimeError:          # pebble broke the pool (every worker died while none had a task)
+            self._restart()
+            future = self._pool.schedule(_call, args=(arg,))
+        self._futures[future] = (key, arg)
 
     def poll(self, timeout: float) -> list:
         """Wait up to ``timeout`` s; return ``(key, ok, value)`` of every run that ended.
@@ -194,52 +119,35 @@ class ProcessExecutor:
         timeout : float
             Longest wait, s.
         """
-        busy = [w for w in self._workers if w.key is not None]
-        if not busy:
+        if not self._futures:
             return []
-        ready = set(_wait_any([w.conn for w in busy] + [w.proc.sentinel for w in busy], timeout))
-        done = []
-        for i, w in enumerate(self._workers):
-            if w.key is None or (w.conn not in ready and w.proc.sentinel not in ready):
-                continue
-            outcome = None
-            try:
-                if w.conn.poll():
-                    outcome = w.conn.recv()
-            except (EOFError, OSError):
-                outcome = None
-            key = w.key
-            if outcome is None:            # no answer: the worker died
-                w.proc.join(5.0)
-                outcome = (False, _death_reason(w.proc.pid, w.proc.exitcode))
-                w.stop(1.0)
-                self._workers[i] = _Worker(self._ctx, self._fn)
+        done, _ = wait(self._futures, timeout=timeout, return_when=FIRST_COMPLETED)
+        out = []
+        for f in [f for f in self._futures if f in done]:          # in the order the runs were given
+            key, arg = self._futures.pop(f)
+            if isinstance(f.exception(), BrokenProcessPool) and key not in self._redone:
+                self._redone.add(key)     # pebble gave up on a run no worker had taken (its idle workers died)
+                self.submit(key, arg)
             else:
-                w.key = None
-            done.append((key, *outcome))
-        return done
+                out.append((key, *_outcome(f)))
+        return out
+
+    def _restart(self) -> None:
+        self._pool.stop()
+        self._pool.join()
+        self._pool = process_pool(self._workers, _remember, (self._fn,))
 
     def terminate(self) -> list:
-        """Stop the runs in flight (SIGTERM, then SIGKILL) and drop their workers; return the runs as interrupted."""
-        busy = [w for w in self._workers if w.key is not None]
-        for w in busy:
-            w.stop(3.0)
-        self._workers = [w for w in self._workers if w.key is None]
-        return [(w.key, False, _INTERRUPTED) for w in busy]
+        """Stop the runs in flight (SIGTERM, then SIGKILL) with every worker; return the runs as interrupted."""
+        keys, self._futures = [key for key, _ in self._futures.values()], {}
+        self._restart()               # the new pool starts its workers only when it is given a run
+        return [(key, False, _INTERRUPTED) for key in keys]
 
     def shutdown(self) -> None:
-        """Stop every worker (idle ones are asked to exit, busy ones terminated)."""
-        for w in self._workers:
-            if w.key is None:
-                try:
-                    w.conn.send(None)
-                except (BrokenPipeError, OSError):
-                    pass
-        deadline = time.monotonic() + 3.0
-        for w in self._workers:
-            w.proc.join(max(0.0, deadline - time.monotonic()))
-            w.stop(1.0)
-        self._workers = []
+        """Stop every worker (SIGTERM: an idle worker exits at once, a busy one after its run's clean-up)."""
+        self._futures = {}
+        self._pool.stop()
+        self._pool.join()
 
 
 class InlineExecutor:
@@ -254,7 +162,6 @@ class InlineExecutor:
     def __init__(self, fn):
         self._fn = fn
         self._job = None
-        self.pids = [os.getpid()]
 
     @property
     def busy(self) -> int:
@@ -346,7 +253,7 @@ class DaskExecutor:
             raise ValueError(f"--scheduler {scheduler!r}: no dask scheduler answered there "
                              f"({type(exc).__name__}: {exc}); give 'local' or a running scheduler's "
                              "address such as tcp://host:8786") from None
-        self.pids, self._closed = [], False
+        self._closed = False
 
     @property
     def busy(self) -> int:

@@ -13,7 +13,6 @@ tables; notebook 06 shows the published reductions fit the even baseline better.
 """
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +26,7 @@ from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 from ..checks import check_int
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
+from ..pool import map_in_processes
 from .chapter6_checks import optimiser_histories, time_stepped_reduction  # re-exported (notebook 06's diagnostics)
 
 __all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles",
@@ -315,9 +315,8 @@ def optimise_cases(case_list=None, method: str = "best", seed: int = 0, workers:
     if workers <= 1:
         results = [_run(j) for j in progress(jobs, desc="chapter-6 optimisations", unit="case")]
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(progress(pool.map(_run, jobs), total=len(jobs), desc="chapter-6 optimisations",
-                                    unit="case"))
+        results = map_in_processes(_run, jobs, workers, bar=lambda it, total: progress(
+            it, total=total, desc="chapter-6 optimisations", unit="case"))
     return dict(results)
 
 

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -30,6 +29,7 @@ from ..checks import check_int, check_real
 from ..data import read_csv
 from ..fe.models import thesis_drillstring
 from ..patterns.search import optimise_row
+from ..pool import map_in_processes
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
@@ -228,8 +228,7 @@ def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str
             if checkpoint is not None:
                 append_row(checkpoint, rows[-1])
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            rows = list(pool.map(_run_job, jobs))
+        rows = map_in_processes(_run_job, jobs, workers)
     return pd.DataFrame(rows)
 
 
