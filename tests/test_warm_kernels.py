@@ -1,5 +1,7 @@
 """Warm kernels for notebook sweeps: the same notebooks as cold kernels, the overhead reported, no kernel left."""
 import json
+import subprocess
+import sys
 import os
 import signal
 import tempfile
@@ -190,3 +192,21 @@ def test_imports_that_warn_get_a_cold_kernel_and_the_warning_stays_in_the_notebo
     out = json.loads((tmp_path / "o" / "probe" / "x=2" / "probe.ipynb").read_text())["cells"][-1]["outputs"]
     assert any("warnme: imported" in "".join(o.get("text", "")) for o in out if o.get("name") == "stderr")
     assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
+
+
+def test_reaping_finds_a_kernel_whose_pid_file_was_never_written(own_tmp):
+    """A worker killed while its kernel started leaves a kernel with no PID file: the reaper finds it in /proc."""
+    root = own_tmp / "sweep-kernels"
+    (root / "k-1").mkdir(parents=True)
+    conn = root / "k-1" / "kernel.json"
+    proc = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)", "-f", str(conn)])
+    try:
+        deadline = time.monotonic() + 10
+        while proc.pid not in kernels_under(root) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert warm_kernels.reap_kernels(root) == [proc.pid]
+        assert proc.wait(timeout=10) == -signal.SIGKILL
+        assert not root.exists() and kernels_under(root) == []
+    finally:
+        if proc.poll() is None:
+            proc.kill()

@@ -1,8 +1,9 @@
 """The *Optimise* panel of the row explorer: :func:`bitlab.optimise_row` in a background thread.
 
-The search runs with the explorer's current motion, inserts, speed, damping, gap and excitation. A
-progress bar follows the evaluation count (against a rough expected count; it stays below 100 % until
-the search ends). *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
+The search runs with the explorer's current motion, inserts, speed, damping, gap and excitation. The
+budget is a name ("quick", "normal") or a time (:data:`BUDGET_OPTIONS`: "30 s" is ``budget=30.0``, quick
+searches restarted until the time is spent). A progress bar follows the evaluation count against a rough
+expected count, or the elapsed time against a budget in seconds; it stays below 100 % until the search ends. *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
 :class:`OptimisationCancelled` at the next objective evaluation. A finished result becomes the
 explorer's "bitlab optimum" row and can be saved as notebook 05's JSON record (:mod:`.record`).
 """
@@ -17,11 +18,13 @@ import ipywidgets as w
 
 from .. import paths
 from ..checks import check_choice, check_int
+from ..patterns.restarts import check_budget
 from ..patterns.search import METHODS, optimise_row
 from .common import accepts
 from .record import optimisation_record, write_record
 
-__all__ = ["EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations", "pulse_kw"]
+__all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
+           "progress_fraction", "pulse_kw"]
 
 #: evaluation counts of a search, for the progress bar only: (fixed, per free angle) for (quick, normal),
 #: so that a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm,
@@ -45,6 +48,30 @@ def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
     """
     fixed, per = EXPECTED_EVALUATIONS[method][budget == "normal"]
     return int(fixed + per * (n_inserts - 1))
+
+
+#: The budget dropdown, (label, value): the named budgets, and seconds of an anytime search (restarted
+#: ``budget="quick"`` searches until the time is spent; :func:`bitlab.optimise_row`'s ``budget`` in s).
+BUDGET_OPTIONS = (("quick", "quick"), ("normal", "normal"), ("10 s", 10.0), ("30 s", 30.0), ("2 min", 120.0))
+
+
+def progress_fraction(evaluations: int, elapsed_s: float, budget, expected: int | None) -> float:
+    """What the progress bar shows while a search runs, in [0, 0.99] (1 only when it has ended).
+
+    Parameters
+    ----------
+    evaluations : int
+        Objective evaluations so far.
+    elapsed_s : float
+        Time since the search started, s.
+    budget : str or float
+        The search's budget: a name, or seconds (then the fraction is ``elapsed_s / budget``).
+    expected : int or None
+        The usual evaluation count of a named budget (:func:`expected_evaluations`); None: not known (0).
+    """
+    if not isinstance(budget, str):
+        return min(0.99, max(0.0, elapsed_s / budget))
+    return min(0.99, evaluations / expected) if expected else 0.0
 
 
 
@@ -101,7 +128,7 @@ class OptimisePanel:
     def __init__(self, explorer, results_dir=None):
         self.explorer = explorer
         self.method = w.Dropdown(options=METHODS, value="best", description="method", layout=w.Layout(width="180px"))
-        self.budget = w.Dropdown(options=("quick", "normal"), value="quick", description="budget",
+        self.budget = w.Dropdown(options=BUDGET_OPTIONS, value="quick", description="budget",
                                  layout=w.Layout(width="180px"))
         self.seed = w.IntText(value=0, description="seed", layout=w.Layout(width="140px"))
         self.optimise_button = w.Button(description="Optimise", button_style="primary", icon="play")
@@ -142,28 +169,16 @@ class OptimisePanel:
             v = self.explorer.inputs()
             method = check_choice("method", self.method.value, METHODS)
             seed = check_int("seed", self.seed.value, lo=0)
-            budget = check_choice("budget", self.budget.value, ("quick", "normal"))
+            budget = check_budget(self.budget.value, method)
             kw = pulse_kw(optimise_row, v["pulse_s"])
         except (ValueError, TypeError) as exc:
             self.status.value = _red(str(exc))
             return None
-        expected = expected_evaluations(method, budget, v["n_inserts"])
         self._cancel.clear()
         self.progress.value, self.progress.bar_style = 0.0, ""
         self.status.value = "running ..."
         self.optimise_button.disabled, self.cancel_button.disabled = True, False
-        last = [0.0]
-
-        def callback(evaluations, best):
-            if self._cancel.is_set():
-                raise OptimisationCancelled(f"cancelled after {evaluations} evaluations")
-            now = time.perf_counter()
-            if now - last[0] > 0.1:          # at most 10 progress messages a second
-                last[0] = now
-                self.progress.value = min(0.99, evaluations / expected)
-                more = "" if evaluations <= expected else f", more than the usual {expected}; still searching"
-                self.status.value = f"running: {evaluations} evaluations{more} ..."
-
+        callback = self._callback(method, budget, v["n_inserts"])
         params = {"mode": v["mode"], "n_inserts": v["n_inserts"], "rpm": [v["rpm"]], "method": method, "seed": seed,
                   "min_gap_deg": v["min_gap_deg"], "cone_to_bit_ratio": self.explorer.ratio,
                   "damping_ratio": v["damping_ratio"], "budget": budget, **kw}
@@ -174,6 +189,27 @@ class OptimisePanel:
         if wait:
             self._thread.join()
         return self._thread
+
+    def _callback(self, method: str, budget, n_inserts: int):
+        """The search's callback: raises at *Cancel*, moves the progress bar at most 10 times a second."""
+        expected = (expected_evaluations(method, budget, n_inserts)
+                    if isinstance(budget, str) and method in EXPECTED_EVALUATIONS else None)
+        t0, last = time.perf_counter(), [0.0]
+
+        def callback(evaluations, best):
+            if self._cancel.is_set():
+                raise OptimisationCancelled(f"cancelled after {evaluations} evaluations")
+            now = time.perf_counter()
+            if now - last[0] > 0.1:
+                last[0] = now
+                self.progress.value = progress_fraction(evaluations, now - t0, budget, expected)
+                if not isinstance(budget, str):
+                    more = f", {now - t0:.0f} of {budget:g} s"
+                else:
+                    more = "" if not expected or evaluations <= expected else \
+                        f", more than the usual {expected}; still searching"
+                self.status.value = f"running: {evaluations} evaluations{more} ..."
+        return callback
 
     def _run(self, v, params, callback):
         """The search itself (in the worker thread): result, cancellation or error go to the panel, never raise."""

@@ -468,7 +468,8 @@ def reap_kernels(root) -> list:
     """Kill every kernel still listed in the kernel folder ``root`` (SIGKILL) and remove the folder.
 
     A kernel is killed only when its command line names its own connection file in ``root`` (a PID
-    reused by another process is left alone). Returns the PIDs killed.
+    reused by another process is left alone); so is a kernel not listed, whose starter was killed before it
+    wrote the PID file (found by its command line in ``/proc``). Returns the PIDs killed.
 
     Parameters
     ----------
@@ -485,8 +486,29 @@ def reap_kernels(root) -> list:
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGKILL)
                 killed.append(pid)
+    for pid in _unlisted_kernels(root, set(killed)):   # started by a worker killed before it wrote the PID file
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
     shutil.rmtree(root, ignore_errors=True)
     return killed
+
+
+def _unlisted_kernels(root: Path, known: set) -> list:
+    """PIDs of live processes (Linux ``/proc``) whose command line names a connection file under ``root``."""
+    proc, found, marker = Path("/proc"), [], f"{root}{os.sep}"
+    if not proc.is_dir():
+        return found
+    for entry in proc.iterdir():
+        if not entry.name.isdigit() or int(entry.name) in known or int(entry.name) == os.getpid():
+            continue
+        try:
+            cmdline = (entry / "cmdline").read_bytes().decode(errors="replace")
+        except OSError:
+            continue
+        if marker in cmdline and _CONNECTION_FILE in cmdline:
+            found.append(int(entry.name))
+    return found
 
 
 @contextlib.contextmanager

@@ -174,31 +174,35 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
     rel_tol : float
         The settling band drawn around 1 (default 1 %).
     min_revolutions : int
-        Each panel's time axis runs to 1.5 times the slowest settling time, and at least this many
-        revolutions of the fastest speed, so no curve is a flat line on a long axis.
+        The panels of one mode share a time axis running to 1.5 times their slowest settling time, and at
+        least this many revolutions of the fastest speed, so no curve is a flat line on a long axis.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The exact steady state is the line at 1, drawn on top of the curves.
+        The exact steady state is the line at 1, drawn on top of the curves. Panels of the same mode have
+        the same x-limits (a torsional or axial row settles within seconds, a lateral one in about a minute,
+        so each mode keeps its own axis).
     """
     keys = list(build_ups)
     ncol = 2
     nrow = int(np.ceil(len(keys) / ncol))
     fig, axes = plt.subplots(nrow, ncol, figsize=(10.5, 2.9 * nrow), squeeze=False)
+    t_max = {}
+    for mode, n in keys:
+        items = build_ups[(mode, n)].values()
+        t = max(max(1.5 * _settle_time(b, rel_tol) for b in items), min_revolutions * min(b.period_s for b in items))
+        t_max[mode] = max(t_max.get(mode, 0.0), t)
     for ax, key in zip(axes.ravel(), keys):
         mode, n = key
-        items = list(build_ups[key].items())
-        t_max = max(max(1.5 * _settle_time(b, rel_tol) for _, b in items),
-                    min_revolutions * min(b.period_s for _, b in items))
-        for i, (r, b) in enumerate(items):
-            few = t_max / b.period_s < 60
+        for i, (r, b) in enumerate(build_ups[key].items()):
+            few = t_max[mode] / b.period_s < 60
             ax.plot(b.t_end, b.rms / b.steady_rms, color=_rpm_colour(r, i), lw=1.0 if few else 0.7, alpha=0.9,
                     marker="o" if few else None, ms=2.5,
                     label=rf"{r:g} rpm: $E_\infty$ = {b.steady_rms:.3g} J, 1 % in {_settle_time(b, rel_tol):.2g} s")
         ax.axhspan(1 - rel_tol, 1 + rel_tol, color="0.85", lw=0, zorder=0)
         ax.axhline(1.0, color="black", ls=(0, (4, 2)), lw=1.0, zorder=5, label="exact steady state")
-        ax.set_xlim(0, t_max)
+        ax.set_xlim(0, t_max[mode])
         ax.set_title(f"{MODE_TEX.get(mode, mode)}, {n} inserts (even row)")
         ax.set_xlabel(r"time from rest $t$ (s)")
         ax.set_ylabel(r"$E_{\mathrm{rms}}(t)\,/\,E_{\mathrm{rms},\infty}$ (–)")

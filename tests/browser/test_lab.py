@@ -96,13 +96,12 @@ def _drive_explorer(page, out, thesis):
         page.keyboard.press("ArrowRight")
     readout = page.locator(".bitlab-readout-rpm input").last      # the number box beside the slider
     deadline = time.monotonic() + 30
-    while True:                     # the summary follows the slider once the kernel has redrawn
+    while True:                     # the box and then the summary follow the slider once the kernel has redrawn
         rpm = float(readout.input_value())
-        if f", {rpm:g} rpm," in page.locator(".bitlab-row-summary").last.inner_text():
+        if rpm != 150.0 and f", {rpm:g} rpm," in page.locator(".bitlab-row-summary").last.inner_text():
             break
-        assert time.monotonic() < deadline, "the summary did not follow the slider"
+        assert time.monotonic() < deadline, f"the box ({rpm:g} rpm) or the summary did not follow the slider"
         time.sleep(0.2)
-    assert rpm != 150.0
     e, _ = _number(page, "energy")
     assert e == bitlab.energy_rms(thesis, "axial", row, rpm)
 
