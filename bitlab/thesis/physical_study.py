@@ -479,8 +479,7 @@ def map_reference_check(table: pd.DataFrame | None = None, rpm: float = REFERENC
     table = read_duration_map() if table is None else table
     nominal = table[np.round(table["scatter (%)"], 9) == 0.0]
     out = []
-    for stored in nominal.itertuples(index=False):
-        row = dict(zip(nominal.columns, stored))
+    for _, row in nominal.iterrows():
         pm = physical_model(penetration_m=row["depth (mm)"] * 1e-3)
         motion, n = row["motion"], int(row["inserts"])
         modal, exc = pm.drillstring(motion).modal(motion), pm.excitation(motion)
