@@ -8,14 +8,13 @@ from __future__ import annotations
 
 __all__ = ["celsius_to_fahrenheit", "fahrenheit_to_celsius", "FOOT_M", "FT_LBF_NM", "ftlbf_to_nm", "INCH_M",
            "inch_to_m", "LBF_N", "lbf_to_n", "m_to_inch", "n_to_lbf", "nm_to_ftlbf", "pa_to_psi", "PSI_PA",
-           "psi_to_pa", "RPM_HZ"]
+           "psi_to_pa"]
 
 INCH_M = 0.0254                     #: 1 inch in metres (exact)
 FOOT_M = 0.3048                     #: 1 foot in metres (exact)
 LBF_N = 4.4482216152605             #: 1 pound-force in newtons (exact)
 FT_LBF_NM = LBF_N * FOOT_M          #: 1 foot pound-force in newton metres
 PSI_PA = LBF_N / INCH_M**2          #: 1 psi in pascals
-RPM_HZ = 1.0 / 60.0                 #: 1 rev/min in rev/s
 
 
 def inch_to_m(x):

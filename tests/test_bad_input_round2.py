@@ -15,6 +15,7 @@ import bitlab as b
 from bitlab.bearings import contact, formulas
 from bitlab.fe.drillstring import MAX_ELEMENTS
 from bitlab.rig import records as rs
+from bitlab.rig.spectra import order_spectrum
 from bitlab.vibration.damping import DAMPING_RATIO_RANGE, RayleighDamping
 from bitlab.vibration.steady import SteadyEnergy
 from bitlab.vibration.time_domain import steady_rms_state_space
@@ -217,7 +218,7 @@ def test_non_numeric_cone_rpm_is_refused_at_read(tmp_path):
 
 def test_order_spectrum_names_a_missing_cone_rpm(tmp_path):
     r = rs.read_record(_write(tmp_path, "# units: time=s, acceleration=m/s^2\ntime,acceleration\n" + _body()))
-    _raises(lambda: rs.order_spectrum(r), ValueError, "cone_rpm = None", "allowed: a speed in rev/min > 0")
+    _raises(lambda: order_spectrum(r), ValueError, "cone_rpm = None", "allowed: a speed in rev/min > 0")
 
 
 def test_virtual_record_too_short_is_refused():

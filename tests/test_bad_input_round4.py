@@ -262,5 +262,5 @@ def test_bitlabs_own_studies_never_announce_a_machine_dependent_cost():
                 quiet = any(k.arg == "announce_cost" and isinstance(k.value, ast.Constant) and k.value.value is False
                             for k in node.keywords)
                 calls.append((path.name, node.lineno, quiet))
-    assert len(calls) >= 16
+    assert len(calls) >= 15
     assert [c for c in calls if not c[2]] == []

@@ -14,10 +14,10 @@ from bitlab.bearings.rating import RatingAssumptions, TaperedRollerBearing
 from bitlab.thesis import chapter6
 from bitlab.vibration.energy import energy_model
 from bitlab.vibration.excitation import validate_row
-from bitlab.explore import BearingCalculator, RowExplorer, TYPED, pulse_available, stored_optimum
+from bitlab.explore import BearingCalculator, RowExplorer, TYPED, stored_optimum
 from bitlab.explore import rows as rows_mod
 from bitlab.explore import search as search_mod
-from bitlab.explore.common import accepts, nice_ceil, parse_angles
+from bitlab.explore.common import nice_ceil, parse_angles
 from bitlab.units import inch_to_m, lbf_to_n
 
 
@@ -148,7 +148,6 @@ def test_optimise_row_callback_sees_every_evaluation_and_can_stop(thesis):
 
 def test_contact_pulse_reaches_the_energy(thesis):
     """With the contact pulse selected, the shown energy is bitlab.energy_rms under that pulse."""
-    assert pulse_available()
     ex = RowExplorer(thesis, motion="axial", n_inserts=6, rpm=90.0, row="even")
     point = shown(ex.summary.value, "energy")[0]
     ex.fields["excitation"].value = "contact pulse"

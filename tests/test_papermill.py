@@ -1,4 +1,9 @@
-"""The chapter-5 notebook as a papermill-parameterised run."""
+"""Notebooks 05 and 05a as papermill-parameterised runs.
+
+Notebook 05 walks through chapter 5 and ends with one optimisation; notebook 05a is that optimisation alone, the
+notebook sweeps run. Both declare the same parameters and write the same record, so a full run with other
+parameters is made of 05a (seconds), and notebook 05's parameters are checked through its validation cell, which
+stops a bad run before any study (its full default run is nbval's)."""
 import json
 import time
 
@@ -10,15 +15,27 @@ import bitlab
 from bitlab import paths
 
 NB = paths.NOTEBOOKS / "05-excitation-objective-and-optimisation.ipynb"
+NB_05A = paths.NOTEBOOKS / "05a-one-optimisation.ipynb"
 # the runs' figures go to the test's temporary folder, not to build/outputs where nbval writes notebook 05's
 pytestmark = pytest.mark.usefixtures("own_output_dir")
+
+
+def test_notebooks_05_and_05a_declare_the_same_parameters():
+    """What a papermill run of 05a checks holds for 05: each of 05's parameters, with its type and default, is one
+    of 05a's (05a adds the excitation's ``part`` and ``pulse_shape``)."""
+    def declared(nb):
+        return {k: (v["inferred_type_name"], v["default"]) for k, v in papermill.inspect_notebook(str(nb)).items()}
+    d05, d05a = declared(NB), declared(NB_05A)
+    assert {k: d05a.get(k) for k in d05} == d05
+    assert set(d05a) - set(d05) == {"part", "pulse_shape"}
+    assert {"mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "result_dir"} <= set(d05)
 
 
 def test_papermill_run_with_other_parameters_writes_a_checked_result(tmp_path):
     params = dict(mode="torsional", n_inserts=6, rpm=[60.0, 90.0], method="polish", seed=4, budget="quick",
                   min_gap_deg=12.0, result_dir=str(tmp_path))
-    papermill.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, cwd=str(paths.NOTEBOOKS),
-                               kernel_name="python3", progress_bar=False)
+    papermill.execute_notebook(str(NB_05A), str(tmp_path / "out.ipynb"), parameters=params,
+                               cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
     files = list(tmp_path.glob("*.json"))
     assert len(files) == 1
     rec = json.loads(files[0].read_text())

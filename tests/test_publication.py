@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from bitlab import paths, plotting, provenance, tables
-from bitlab.runs import book, execution, single_run
+from bitlab.runs import book, execution, links, single_run
 from bitlab.runs.parameters import optimisation_parameters
 
 
@@ -136,7 +136,7 @@ def test_revision_fixed_by_the_caller(monkeypatch):
 # ------------------------------------------------------------------------------------------- book
 def test_notebook_mentions_become_links():
     numbers = {"06": "06-optimisation-results.ipynb", "05a": "05a-one-optimisation.ipynb"}
-    out = book.link_notebook_mentions("see notebook 06 and notebook 05a, not `notebook 06` or [notebook 06](x)",
+    out = links.link_notebook_mentions("see notebook 06 and notebook 05a, not `notebook 06` or [notebook 06](x)",
                                       ".html", numbers)
     assert "[notebook 06](06-optimisation-results.html)" in out
     assert "[notebook 05a](05a-one-optimisation.html)" in out

@@ -5,6 +5,7 @@ import pytest
 from bitlab.rig import plan as rig
 
 from bitlab.rig import records as rs
+from bitlab.rig.spectra import order_spectrum, welch_psd
 from bitlab.vibration.excitation import even_row
 
 
@@ -81,10 +82,10 @@ def test_virtual_record_is_seeded_and_matches_the_sdof_response():
 
 def test_order_spectrum_peaks_at_the_insert_order(tmp_path):
     r = rs.read_record(_record(tmp_path))
-    o, a = rs.order_spectrum(r, max_order=40)
+    o, a = order_spectrum(r, max_order=40)
     peak = o[np.argmax(a[1:]) + 1]
     assert peak % 6 == pytest.approx(0.0, abs=1e-9)      # an even 6-insert row excites multiples of order 6
-    f, p = rs.welch_psd(r, 0.5)
+    f, p = welch_psd(r, 0.5)
     assert np.trapezoid(p, f) == pytest.approx(np.var(r.x), rel=0.1)   # Parseval, within Welch's window loss
 
 

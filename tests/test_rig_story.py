@@ -9,6 +9,7 @@ matplotlib.use("Agg")
 from bitlab import data                                       # noqa: E402
 from bitlab.bearings.cone_loads import wob_split, combine     # noqa: E402
 from bitlab.rig import figures, plan as rig, records as rs, report, virtual  # noqa: E402
+from bitlab.rig.spectra import order_spectrum, welch_psd  # noqa: E402
 from bitlab.units import lbf_to_n, n_to_lbf                   # noqa: E402
 from bitlab.vibration.excitation import even_row              # noqa: E402
 
@@ -98,12 +99,12 @@ def test_records_written_read_and_compared(tmp_path):
     lines = virtual.refusals_summary(files["even"]).splitlines()
     assert len(lines) == 6 and lines[0].startswith("no units          : broken.csv: metadata 'units'")
     amps = report.order_amplitudes(recs["even"], recs["optimised"], 6, harmonics=3, max_order=40)
-    o, a = rs.order_spectrum(recs["even"], max_order=40)
+    o, a = order_spectrum(recs["even"], max_order=40)
     assert amps.index.tolist() == [6, 12, 18]
     assert amps["even row (m/s^2)"].tolist() == [float(a[np.argmin(np.abs(o - k))]) for k in (6, 12, 18)]
     fig = figures.virtual_rig_figure(recs["even"], recs["optimised"], structure.natural_frequencies("axial"), 6,
                                      max_order=40)
-    f, p = rs.welch_psd(recs["even"], 1.0)
+    f, p = welch_psd(recs["even"], 1.0)
     assert np.allclose(fig.axes[2].lines[0].get_ydata(), p) and "Hz" in fig.axes[2].get_xlabel()
     matplotlib.pyplot.close(fig)
 

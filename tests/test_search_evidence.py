@@ -8,6 +8,7 @@ import pytest
 import bitlab
 from bitlab import data
 from bitlab.thesis import chapter6 as c6
+from bitlab.thesis.chapter6_checks import time_stepped_reduction
 from bitlab.thesis import chapter6_tables as t6
 from bitlab.thesis import method_comparison as mc
 from bitlab.thesis import search_evidence as se
@@ -193,7 +194,7 @@ def test_baseline_cone_ratio_and_original_column():
 def test_time_step_table_one_case():
     t = t6.time_step_table([("axial", 6, "150")], (1e-3,))
     case = next(c for c in c6.cases() if (c.motion, c.n_inserts, c.pattern) == ("axial", 6, "150"))
-    assert t.iloc[0]["dt = 1 ms (%)"] == pytest.approx(c6.time_stepped_reduction(case, c6.thesis_pattern(case), 1e-3))
+    assert t.iloc[0]["dt = 1 ms (%)"] == pytest.approx(time_stepped_reduction(case, c6.thesis_pattern(case), 1e-3))
     assert round(t.iloc[0]["dt = 1 ms (%)"], 1) == 22.0 and t.iloc[0]["claim (%)"] == 23.0
 
 

@@ -6,14 +6,11 @@ import pytest
 import bitlab
 from bitlab import paths
 from bitlab.bearings import formulas, rating
-from bitlab.rig import records, spectra
-from bitlab.runs import book, links
+from bitlab.runs import links
 
 MOVED = [(rating, formulas, ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
                              "equivalent_static_load_n", "fc_factor", "fc_table", "ISO76_STRESS_PA", "life_mrev",
-                             "life_ratio", "M_TO_MM", "static_rating_n", "stribeck_radial_roller_load_n"]),
-         (records, spectra, ["order_spectrum", "welch_psd"]),
-         (book, links, ["link_notebook_mentions"])]
+                             "life_ratio", "M_TO_MM", "static_rating_n", "stribeck_radial_roller_load_n"])]
 
 
 @pytest.mark.parametrize("old, new, names", MOVED, ids=lambda x: getattr(x, "__name__", ""))

@@ -68,9 +68,10 @@ def test_claims_table_verdicts():
     import pandas as pd
     from bitlab import paths
     from bitlab.thesis import claims as conclusions
+    from bitlab.thesis.verdicts import NOT, PARTLY, REPRODUCED
     t = pd.read_csv(paths.RESULTS / "chapter6_reductions.csv", dtype={"table": str, "speeds": str})
     c = conclusions.claims_table(t)
-    assert set(c["verdict"]) <= {conclusions.REPRODUCED, conclusions.PARTLY, conclusions.NOT}
+    assert set(c["verdict"]) <= {REPRODUCED, PARTLY, NOT}
     row = c[c["claim"].str.startswith("Section 8.2")].iloc[0]
-    assert row["verdict"] == conclusions.NOT
-    assert c[c["claim"].str.startswith("Table 6-1: lateral")].iloc[0]["verdict"] == conclusions.REPRODUCED
+    assert row["verdict"] == NOT
+    assert c[c["claim"].str.startswith("Table 6-1: lateral")].iloc[0]["verdict"] == REPRODUCED

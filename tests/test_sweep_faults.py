@@ -177,7 +177,7 @@ def test_killed_parent_takes_its_workers_along(tmp_path, fault_dir):
 
 
 def test_die_with_parent_exits_a_reparented_process():
-    code = ("import os, sys, time\nfrom bitlab.runs.executors import die_with_parent\n"
+    code = ("import os, sys, time\nfrom bitlab.pool import die_with_parent\n"
             "die_with_parent(os.getpid() + 10**7)\ntime.sleep(30)\n")
     t0 = time.monotonic()
     rc = subprocess.run([sys.executable, "-c", code], timeout=30).returncode

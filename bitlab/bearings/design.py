@@ -115,8 +115,7 @@ def _with_max_rollers(b: TaperedRollerBearing, web_m: float) -> TaperedRollerBea
     z = max_rollers_with_web(b, web_m)
     if z < 2:
         raise ValueError("no room for two rollers and the cage")
-    return TaperedRollerBearing(b.mean_diameter_m, b.cone_angle_deg, b.cup_angle_deg, b.roller_length_m,
-                                b.roller_min_diameter_m, z, b.rows, b.assumptions, b.name)
+    return b.with_rollers(z)
 
 
 @dataclass(frozen=True)

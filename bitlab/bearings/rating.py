@@ -38,6 +38,19 @@ __all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent
            "TaperedRollerBearing", "THESIS_READING"]   # the ISO formulas re-exported from .formulas
 
 
+class _computed_once:
+    """A property computed on first use and kept in the instance (functools.cached_property without its lock)."""
+
+    def __init__(self, method):
+        self.method, self.name, self.__doc__ = method, method.__name__, method.__doc__
+
+    def __get__(self, instance, owner=None):
+        if instance is None:
+            return self
+        value = instance.__dict__[self.name] = self.method(instance)
+        return value
+
+
 @dataclass(frozen=True)
 class RatingAssumptions(Record):
     """The choices a rating needs that the thesis does not state.
@@ -99,6 +112,10 @@ class TaperedRollerBearing(Record):
         :class:`RatingAssumptions` (default ISO 281 / ISO 76)
     name : str, default ""
         Label, e.g. ``"front"``.
+
+    Notes
+    -----
+    The appendix-A geometry (R_max, D_max, gamma, ...) is computed once per bearing, on first use, and kept.
     """
 
     mean_diameter_m: float
@@ -140,86 +157,106 @@ class TaperedRollerBearing(Record):
                              "(change the roller diameter or the mean diameter)")
 
     # ---- appendix A geometry
-    @property
+    @_computed_once
     def half_sum_rad(self) -> float:
         """(alpha_o + alpha_i) / 2, radians (appendix A)."""
         return np.deg2rad(0.5 * (self.cup_angle_deg + self.cone_angle_deg))
 
-    @property
+    @_computed_once
     def roller_angle_deg(self) -> float:
         """alpha_R = alpha_o - alpha_i."""
         return self.cup_angle_deg - self.cone_angle_deg
 
-    @property
+    @_computed_once
     def apex_distance_m(self) -> float:
         """w_1 of tan((alpha_o + alpha_i)/2) = 0.5 d_m / w_1: distance from the bearing plane to the common apex."""
         return 0.5 * self.mean_diameter_m / np.tan(self.half_sum_rad)
 
-    @property
+    @_computed_once
     def d_max_roller_m(self) -> float:
         """D_max = 2 l_t tan(alpha_R / 2) + D_min."""
         return 2 * self.roller_length_m * np.tan(np.deg2rad(self.roller_angle_deg / 2)) + self.roller_min_diameter_m
 
-    @property
+    @_computed_once
     def d_mean_roller_m(self) -> float:
         """D_m = (D_max + D_min) / 2 (Table 7-3)."""
         return 0.5 * (self.d_max_roller_m + self.roller_min_diameter_m)
 
-    @property
+    @_computed_once
     def r_max_m(self) -> float:
         """R_max = (0.5 d_m + l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
         return (0.5 * self.mean_diameter_m + self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
             / np.cos(self.half_sum_rad)
 
-    @property
+    @_computed_once
     def r_min_m(self) -> float:
         """R_min = (0.5 d_m - l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
         return (0.5 * self.mean_diameter_m - self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
             / np.cos(self.half_sum_rad)
 
-    @property
+    @_computed_once
     def outer_r_max_m(self) -> float:
         """R'_max = R_max + D_max / 2."""
         return self.r_max_m + self.d_max_roller_m / 2
 
-    @property
+    @_computed_once
     def outer_r_min_m(self) -> float:
         """R'_min = R_min + D_min / 2."""
         return self.r_min_m + self.roller_min_diameter_m / 2
 
-    @property
+    @_computed_once
     def envelope_radius_max_m(self) -> float:
         """d'_max = R'_max cos((alpha_o + alpha_i)/2): the bearing's largest radius, what the cone cavity must hold."""
         return self.outer_r_max_m * np.cos(self.half_sum_rad)
 
-    @property
+    @_computed_once
     def envelope_radius_min_m(self) -> float:
         """d'_min = R'_min cos((alpha_o + alpha_i)/2)."""
         return self.outer_r_min_m * np.cos(self.half_sum_rad)
 
-    @property
+    @_computed_once
     def max_rollers(self) -> int:
         """Largest roller count that fits, floor(2 pi R_max / D_max) (appendix A)."""
         return int(np.floor(2 * np.pi * self.r_max_m / self.d_max_roller_m + 1e-9))
 
     # ---- rating inputs under the assumptions
-    @property
+    @_computed_once
     def contact_angle_deg(self) -> float:
         """The rating's contact angle, degrees: the cup's alpha_o (ISO), the cone's or their mean, per ``assumptions``."""
         c = self.assumptions.contact_angle
         return {"cup": self.cup_angle_deg, "cone": self.cone_angle_deg,
                 "mean": 0.5 * (self.cup_angle_deg + self.cone_angle_deg)}[c]
 
-    @property
+    @_computed_once
     def rating_diameter_m(self) -> float:
         """The rating's roller diameter D_we, m: D_m (Table 7-3), D_max or D_min, per ``assumptions``."""
         r = self.assumptions.roller_diameter
         return {"mean": self.d_mean_roller_m, "max": self.d_max_roller_m, "min": self.roller_min_diameter_m}[r]
 
-    @property
+    @_computed_once
     def gamma(self) -> float:
         """gamma = D cos(alpha) / d_m (eqs. 8-7, 8-11 with the cup angle)."""
         return self.rating_diameter_m * np.cos(np.deg2rad(self.contact_angle_deg)) / self.mean_diameter_m
+
+    def with_rollers(self, rollers: int) -> "TaperedRollerBearing":
+        """The same geometry with another roller count Z, 1 <= Z <= :attr:`max_rollers`.
+
+        Only the count is checked: the geometry, already validated, and its derived quantities (which do not
+        depend on Z) are carried over, so a design search that sets the count of every candidate it builds
+        validates each geometry once.
+
+        Parameters
+        ----------
+        rollers : int
+            Roller count Z per row, in [1, :attr:`max_rollers`].
+        """
+        z = check_int("rollers", rollers, lo=1)
+        if z > self.max_rollers:
+            raise ValueError(f"rollers = {rollers!r} do not fit: allowed at most {self.max_rollers} (appendix A)")
+        copy = object.__new__(type(self))
+        copy.__dict__.update(self.__dict__)     # the fields and the cached geometry, none of which depends on Z
+        object.__setattr__(copy, "rollers", z)
+        return copy
 
     def with_assumptions(self, assumptions: RatingAssumptions) -> "TaperedRollerBearing":
         """The same bearing rated under other :class:`RatingAssumptions`.

@@ -10,12 +10,8 @@ ipywidgets stays out of the numerical core). In a notebook::
 Every shown number is a bitlab call on the widgets' values (:func:`bitlab.energy_rms`,
 :class:`bitlab.TaperedRollerBearing`); the tests drive the widgets from Python and check them.
 """
-from .bearings import FROM_WOB, TYPED, BearingCalculator, bearing_numbers
-from .record import optimisation_record, write_record
-from .rows import CASES, IMPULSE, PULSE, ROWS, RowExplorer
-from .search import OptimisationCancelled, OptimisePanel
-from .sources import pulse_available, stored_optimum, thesis_case
+from .bearings import TYPED, BearingCalculator
+from .rows import RowExplorer
+from .sources import stored_optimum
 
-__all__ = ["BearingCalculator", "RowExplorer", "OptimisePanel", "OptimisationCancelled", "bearing_numbers",
-           "optimisation_record", "write_record", "pulse_available", "stored_optimum", "thesis_case", "CASES", "IMPULSE", "PULSE",
-           "ROWS", "FROM_WOB", "TYPED"]
+__all__ = ["BearingCalculator", "RowExplorer", "stored_optimum", "TYPED"]

@@ -8,7 +8,6 @@ and shown as PNG bytes in an :class:`ipywidgets.Image`, which a saved notebook k
 from __future__ import annotations
 
 import html
-import inspect
 import io
 import math
 import re
@@ -18,7 +17,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-__all__ = ["Field", "Panel", "accepts", "error_argument", "nice_ceil", "number_box", "number_span", "parse_angles",
+__all__ = ["Field", "Panel", "error_argument", "nice_ceil", "number_box", "number_span", "parse_angles",
            "parse_number", "parse_slider_text", "png_bytes"]
 
 LABEL_WIDTH = "150px"
@@ -288,23 +287,6 @@ def error_argument(message: str, names) -> str | None:
         if re.match(rf"{re.escape(name)}\b", message):
             return name
     return None
-
-
-def accepts(fn, keyword: str) -> bool:
-    """True if callable ``fn`` takes ``keyword`` (by name or through ``**kwargs``).
-
-    Parameters
-    ----------
-    fn : callable
-        The function asked.
-    keyword : str
-        Keyword argument name.
-    """
-    try:
-        params = inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        return False
-    return keyword in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
 def parse_angles(text: str, name: str = "angles_deg"):

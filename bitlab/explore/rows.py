@@ -25,19 +25,20 @@ import numpy as np
 from matplotlib.ticker import NullLocator
 
 from ..checks import check_choice, check_int, check_positive, check_real
-from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
+from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..fe.models import thesis_drillstring
 from ..vibration.damping import check_damping_ratio
 from ..thesis import chapter6
-from ..vibration.energy import MODES, energy_model, energy_rms, energy_rms_batch, reduction_pct
+from ..vibration.energy import energy_model, energy_rms, energy_rms_batch
+from ..vibration.reduction import reduction_pct
 from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
                                    validate_row)
 from ..plotting import polar_row
 from ..vibration.plots import plot_build_up
 from ..vibration.contact import contact_duration_s
-from .common import Field, Panel, accepts, error_argument, nice_ceil, number_box, number_span, parse_angles, parse_number
-from .search import OptimisePanel, pulse_kw
-from .sources import (PrecomputedBuildUps, check_n_inserts, check_speed_range, pulse_available, stored_optimum,
+from .common import Field, Panel, error_argument, nice_ceil, number_box, number_span, parse_angles, parse_number
+from .search import OptimisePanel
+from .sources import (PrecomputedBuildUps, check_n_inserts, check_speed_range, stored_optimum,
                       thesis_case)
 
 __all__ = ["RowExplorer", "IMPULSE", "PULSE", "ROWS", "CASES"]
@@ -106,16 +107,14 @@ class RowExplorer:
         self.string = drillstring if drillstring is not None else thesis_drillstring()
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.n_speeds = check_int("speeds", speeds, lo=10, hi=2000)
-        self.pulse = pulse_available()
         lay = w.Layout(width="220px")
-        f = [Field("mode", "motion", w.Dropdown(options=MODES, value=motion, layout=lay)),
+        f = [Field("mode", "motion", w.Dropdown(options=MOTIONS, value=motion, layout=lay)),
              Field("n_inserts", "inserts", number_box(n_inserts, lay), number=int),
              Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, continuous_update=False,
                                                      layout=w.Layout(width="250px")), unit="rpm"),
              Field("damping_ratio", "damping ratio", number_box(damping_ratio, lay), number=float),
-             Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE] if self.pulse else [IMPULSE],
-                                                          value=IMPULSE, layout=lay),
-                   unit="" if self.pulse else "(contact pulse: not in this bitlab yet)"),
+             Field("excitation", "excitation", w.Dropdown(options=[IMPULSE, PULSE], value=IMPULSE,
+                                                          layout=lay)),
              Field("pulse_ms", "contact pulse", w.Text(value="arc", continuous_update=False, layout=lay),
                    aliases=("pulse_s",), unit="ms, or arc: the contact arc's duration at the speed"),
              Field("row", "row", w.Dropdown(options=ROWS, value=row, layout=lay)),
@@ -130,8 +129,6 @@ class RowExplorer:
         self.fields = {x.name: x for x in f}
         for name, value in (("rpm", rpm), ("speed_range", speed_range)):   # a slider would clamp what it is given
             self.fields[name].value = value
-        if not self.pulse:
-            self.fields["pulse_ms"].box.layout.display = "none"
         self.summary = w.HTML()
         self.summary.add_class("bitlab-row-summary")
         self.status = w.HTML()
@@ -227,7 +224,7 @@ class RowExplorer:
         if errors:
             self._show_errors(errors)
             raise ValueError("; ".join(errors.values()))
-        take("mode", lambda: check_choice("mode", fv["mode"], MODES))
+        take("mode", lambda: check_choice("mode", fv["mode"], MOTIONS))
         take("min_gap_deg", lambda: check_real("min_gap_deg", fv["min_gap_deg"], lo=0.0, hi=180.0))
         take("rpm", lambda: check_positive("rpm", fv["rpm"]))
         take("damping_ratio", lambda: check_damping_ratio("damping_ratio", fv["damping_ratio"]))
@@ -266,7 +263,7 @@ class RowExplorer:
             The explorer's checked inputs (:meth:`inputs`): mode, angles_deg, n_inserts, rpm, damping_ratio,
             min_gap_deg and pulse_s.
         """
-        kw = pulse_kw(energy_rms, v["pulse_s"])
+        kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
         args = (v["rpm"], v["damping_ratio"], self.ratio)
         e = energy_rms(self.string, v["mode"], v["angles_deg"], *args, min_gap_deg=v["min_gap_deg"] - 1e-7, **kw)
         e0 = energy_rms(self.string, v["mode"], even_row(v["n_inserts"]), *args, **kw)
@@ -287,12 +284,8 @@ class RowExplorer:
         key = (v["mode"], tuple(angles), v["damping_ratio"], v["pulse_s"], v["speed_range"], speeds.size)
         if key not in self._curves:
             args = (v["damping_ratio"], self.ratio)
-            if v["pulse_s"] is None or accepts(energy_rms_batch, "pulse_s"):
-                kw = pulse_kw(energy_rms_batch, v["pulse_s"])
-                e = [energy_rms_batch(self.string, v["mode"], angles[None, :], r, *args, **kw)[0] for r in speeds]
-            else:                  # a bitlab whose energy_rms alone takes the pulse
-                kw = pulse_kw(energy_rms, v["pulse_s"])
-                e = [energy_rms(self.string, v["mode"], angles, r, *args, **kw) for r in speeds]
+            kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
+            e = [energy_rms_batch(self.string, v["mode"], angles[None, :], r, *args, **kw)[0] for r in speeds]
             if len(self._curves) > 64:
                 self._curves.clear()
             self._curves[key] = np.array(e)

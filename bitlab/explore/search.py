@@ -20,11 +20,10 @@ from .. import paths
 from ..checks import check_choice, check_int
 from ..patterns.restarts import check_budget
 from ..patterns.search import METHODS, optimise_row
-from .common import accepts
 from .record import optimisation_record, write_record
 
 __all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
-           "progress_fraction", "pulse_kw"]
+           "progress_fraction"]
 
 #: evaluation counts of a search, for the progress bar only: (fixed, per free angle) for (quick, normal),
 #: so that a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm,
@@ -77,26 +76,6 @@ def progress_fraction(evaluations: int, elapsed_s: float, budget, expected: int 
 
 class OptimisationCancelled(Exception):
     """Raised from the optimisation callback when *Cancel* was pressed."""
-
-
-def pulse_kw(fn, pulse_s, label: str = "contact pulse"):
-    """``{"pulse_s": pulse_s}`` if ``fn`` takes it, ``{}`` for a point impulse (``pulse_s`` None); else ValueError.
-
-    Parameters
-    ----------
-    fn : callable
-        The energy call to be given the keyword.
-    pulse_s : float or None
-        Contact-pulse duration (s); None for a point impulse.
-    label : str, default "contact pulse"
-        Excitation name used in the error message.
-    """
-    if pulse_s is None:
-        return {}
-    if not accepts(fn, "pulse_s"):
-        raise ValueError(f"excitation = {label!r}: {fn.__name__} takes no pulse_s in this bitlab; "
-                         "allowed: 'point impulse'")
-    return {"pulse_s": pulse_s}
 
 
 def _red(text: str) -> str:
@@ -170,7 +149,7 @@ class OptimisePanel:
             method = check_choice("method", self.method.value, METHODS)
             seed = check_int("seed", self.seed.value, lo=0)
             budget = check_budget(self.budget.value, method)
-            kw = pulse_kw(optimise_row, v["pulse_s"])
+            kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
         except (ValueError, TypeError) as exc:
             self.status.value = _red(str(exc))
             return None

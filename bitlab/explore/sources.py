@@ -1,5 +1,4 @@
-"""Where the explorer's rows come from: the thesis's chapter-6 cases, bitlab's stored optima, and what this
-bitlab's energy calls accept (the point impulse always; a contact pulse once ``energy_rms`` takes ``pulse_s``)."""
+"""Where the explorer's rows come from: the thesis's chapter-6 cases and bitlab's stored optima."""
 from __future__ import annotations
 
 import json
@@ -7,19 +6,11 @@ import json
 import numpy as np
 
 from .. import paths
-from ..patterns.search import optimise_row
 from ..thesis import chapter6
-from ..vibration.energy import energy_rms
 from ..checks import check_int, check_positive
-from .common import accepts
 
-__all__ = ["PrecomputedBuildUps", "check_n_inserts", "check_speed_range", "pulse_available", "stored_optimum",
+__all__ = ["PrecomputedBuildUps", "check_n_inserts", "check_speed_range", "stored_optimum",
            "thesis_case"]
-
-
-def pulse_available() -> bool:
-    """True if this bitlab's :func:`bitlab.energy_rms` and :func:`bitlab.optimise_row` take ``pulse_s``."""
-    return accepts(energy_rms, "pulse_s") and accepts(optimise_row, "pulse_s")
 
 
 def thesis_case(mode: str, n: int, pattern: str):

@@ -15,7 +15,7 @@ supports by *eliminating* the constrained degrees of freedom (no penalty springs
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -28,14 +28,13 @@ from ..checks import (BadTypeError, check_choice, check_int, check_nonnegative, 
 from ..plausibility import (check_axial_force_n, check_moduli_consistent, check_mud_density_kgm3,
                             check_segment_length_m, check_tube_diameter_m, check_tube_material)
 
-MODES = MOTIONS  #: alias of :data:`bitlab.defaults.MOTIONS`
 TOP_CONDITIONS = ("clamped", "pinned")
 #: Most finite elements a drillstring may have (all segments together). The matrices are dense: the
 #: lateral model of 4096 elements has 8194 DOFs, 2 x 537 MB for K and M and an eigen-solve of minutes;
 #: 10**6 elements would need 7.28 TiB per matrix. The converged models of notebook 11 use 512.
 MAX_ELEMENTS = 4096
 
-__all__ = ["AssembledModel", "Drillstring", "MAX_ELEMENTS", "MODES", "Material", "RigidBody", "STEEL", "Segment",
+__all__ = ["AssembledModel", "Drillstring", "MAX_ELEMENTS", "Material", "RigidBody", "STEEL", "Segment",
            "TOP_CONDITIONS"]
 
 
@@ -412,7 +411,7 @@ class Drillstring:
         motion : {"lateral", "torsional", "axial"}
             The motion to assemble.
         """
-        check_choice("motion", motion, MODES)
+        check_choice("motion", motion, MOTIONS)
         cache = self._cache
         if ("asm", motion) not in cache:
             cache[("asm", motion)] = self._assemble(motion)

@@ -16,7 +16,8 @@ import numpy as np
 from ..checks import check_int, check_positive, check_seed
 from ..records import Record
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
-from ..vibration.energy import energy_model, reduction_pct
+from ..vibration.energy import energy_model
+from ..vibration.reduction import reduction_pct
 from ..vibration.excitation import even_row
 from .local import polish_from
 from .objective import GapConstrainedRows, Tracker

@@ -19,12 +19,12 @@ from ..checks import check_choice, check_int
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..vibration.energy import damping_key, energy_model, excitation_of
 from ..vibration.robust import RobustEnergy, Scatter
-from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, check_min_gap, cone_period_s,
+from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, check_min_gap,
                                    cyclic_gaps_deg, even_row)
 from ..vibration.excitation import check_rpms as check_speeds
 from ..vibration.reduced import DEFAULT_TOLERANCE, check_tolerance
 
-__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "repair_row"]
+__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms"]
 
 
 def check_rpms(rpm):
@@ -264,15 +264,3 @@ class Tracker:
         self.record()
         return v
 
-
-def repair_row(obj: GapConstrainedRows, angles: np.ndarray) -> np.ndarray:
-    """Nearest-in-spirit feasible row of ``obj`` (see :meth:`GapConstrainedRows.repair`).
-
-    Parameters
-    ----------
-    obj : GapConstrainedRows
-        The feasible set (inserts and minimum gap).
-    angles : numpy.ndarray (N,)
-        A row, degrees, possibly violating a gap.
-    """
-    return obj.repair(angles)

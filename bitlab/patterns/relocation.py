@@ -169,7 +169,6 @@ def canonical_row(angles_deg) -> np.ndarray:
     """
     a = np.sort(np.mod(np.asarray(angles_deg, dtype=float), 360.0))
     gaps = cyclic_gaps_deg(a)                      # gaps[k]: from a[k] to a[k+1]
-    n = a.size
     before = np.roll(gaps, 1)                      # before[k]: gap ending at a[k]
     cands = np.flatnonzero(before >= before.max() - 1e-6)
     if cands.size > 1:

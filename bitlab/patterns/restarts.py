@@ -26,7 +26,7 @@ import numpy as np
 
 from ..checks import check_int
 from ..pool import map_in_processes, process_pool
-from ..vibration.energy import reduction_pct
+from ..vibration.reduction import reduction_pct
 from .objective import Tracker
 
 __all__ = ["BUDGET_NAMES", "Restart", "anytime", "check_budget", "check_workers", "merge", "restart_seed",

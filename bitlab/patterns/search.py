@@ -55,10 +55,11 @@ from functools import partial
 import numpy as np
 import scipy.optimize
 
-from ..checks import check_choice, check_int, check_seed
+from ..checks import check_choice, check_seed
 from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..records import Record
-from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
+from ..vibration.energy import energy_model
+from ..vibration.reduction import cross_speed_changes_pct, reduction_pct
 from ..vibration.robust import Scatter
 from ..vibration.strikes import Excitation
 from ..vibration.excitation import even_row, validate_row

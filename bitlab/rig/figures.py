@@ -11,7 +11,8 @@ from ..defaults import REQUIRED_LIFE_H
 from ..plotting import panel_letters
 from .plan import TestPlan, success_run_hours, test_plan
 from .plots import rig_spectra
-from .records import Record, order_spectrum, welch_psd
+from .records import Record
+from .spectra import order_spectrum, welch_psd
 
 __all__ = ["duration_curves", "test_duration_figure", "virtual_rig_figure"]
 

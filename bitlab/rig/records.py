@@ -1,5 +1,5 @@
-"""Vibration records of the rig: reading and checking them (the spectra that compare rows, :func:`welch_psd` and
-:func:`order_spectrum`, are in :mod:`bitlab.rig.spectra`, re-exported here).
+"""Vibration records of the rig: reading and checking them (the spectra that compare rows, ``welch_psd`` and
+``order_spectrum``, are in :mod:`bitlab.rig.spectra`).
 
 A record is a CSV with a header of ``# key: value`` metadata lines (``units`` for each column,
 ``cone_rpm``, ``source``) followed by a ``time,<signal>`` header row and the samples. The file
@@ -28,18 +28,15 @@ from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_if_changed
 from ..checks import BadTypeError, check_positive, check_real, check_seed
-from .spectra import order_spectrum, welch_psd
 
 __all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "MIN_SAMPLES", "Record",
-           "RECORD_SIGNAL_DIGITS", "UNIFORM_REL_TOL", "UNIFORM_TOL", "acceleration_factor", "broken_copies",
-           "order_spectrum", "read_record", "refusals", "rms", "signal_resolution", "virtual_record", "welch_psd",
-           "write_record"]   # order_spectrum, welch_psd re-exported from .spectra
+           "RECORD_SIGNAL_DIGITS", "UNIFORM_REL_TOL", "acceleration_factor", "broken_copies",
+           "read_record", "refusals", "rms", "signal_resolution", "virtual_record", "write_record"]
 
 #: Relative tolerance on the sampling interval: every step between stamps must equal the mean step within
 #: this fraction (plus the stamps' own printing resolution, see :func:`read_record`). A data-acquisition
 #: clock is uniform to a few ppm; a dropped or repeated sample changes one step by 100 %.
 UNIFORM_REL_TOL = 1e-3
-UNIFORM_TOL = UNIFORM_REL_TOL          # former name
 #: Signal units read as acceleration, and the factor to m/s^2 (the standard gravity for g, exact).
 ACCELERATION_UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "m/s**2": 1.0, "mm/s^2": 1e-3, "g": 9.80665, "g0": 9.80665,
                       "ft/s^2": 0.3048, "in/s^2": 0.0254}

@@ -13,7 +13,8 @@ from ..checks import check_int, check_real
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
 from ..units import n_to_lbf
 from .plan import TORQUE_RANGE_FTLBF, WOB_PER_CONE_RANGE_LBF, PressEquivalence, TestPlan, demonstrated_confidence
-from .records import Record, order_spectrum
+from .records import Record
+from .spectra import order_spectrum
 
 __all__ = ["check_parameters", "field_conditions", "parts_table", "subsystems_table", "press_summary", "press_table", "plan_table",
            "order_amplitudes"]

@@ -10,7 +10,7 @@ The site is self-contained: MathJax 2 is copied into ``_static/mathjax`` from th
 package (only what TeX input with the HTML-CSS output and its STIX-Web fonts needs, see
 :func:`copy_mathjax`), and the lab template's CDN scripts (require.js, mermaid, the widget renderer) are left
 out, since no stored output uses them: the pages load nothing from the network. The link rewriting
-(:func:`link_notebook_mentions`, re-exported here) lives in :mod:`bitlab.runs.links`.
+(:func:`bitlab.runs.links.link_notebook_mentions`) lives in :mod:`bitlab.runs.links`.
 
 The figure list is also written to ``figures/README.md`` (``python -m bitlab.runs.book figures``), from
 the caption cells under each figure: a markdown cell whose paragraphs start with ``**Figure N.M**``
@@ -33,7 +33,7 @@ from ..plotting import stored_alt_text
 from .links import link_notebook_mentions, notebook_files, number_to_file, site_links
 
 __all__ = ["BOOK_SOURCES", "REMOVE_INPUT_TAGS", "front_door_lede", "MATHJAX_DIR", "MATHJAX_URL", "reading_order", "notebook_title", "figure_index",
-           "figures_readme", "write_figures_readme", "link_notebook_mentions", "mathjax_source", "copy_mathjax",
+           "figures_readme", "write_figures_readme", "mathjax_source", "copy_mathjax",
            "exporter", "build", "check_site", "main"]   # link_... from .links
 
 #: Cell tags whose cells the book shows without their code (nbconvert's TagRemovePreprocessor).

@@ -166,16 +166,9 @@ def refined_thesis_drillstring(elements=None):
         raise ValueError(str(err).replace("n_elements", "--elements")) from None
 
 
-def _budget_arg(text: str):
-    """``--budget``: a number (seconds of an anytime search), else the name itself (checked by the library)."""
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
-def _pulse_s_arg(text: str):
-    """``--pulse-s``: a number (s), else the text itself (``arc``; anything else is refused by name later)."""
+def _number_or_text(text: str):
+    """A number, else the text itself: ``--budget`` (seconds of an anytime search, or a budget's name) and
+    ``--pulse-s`` (s, or ``arc``); a name the library does not know is refused by name later."""
     try:
         return float(text)
     except ValueError:
@@ -408,7 +401,7 @@ def _add_optimise(sub) -> None:
     op.add_argument("--elements", type=int, default=None,
                     help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
-    op.add_argument("--budget", default="normal", type=_budget_arg, metavar="NAME|SECONDS",
+    op.add_argument("--budget", default="normal", type=_number_or_text, metavar="NAME|SECONDS",
                     help="search effort: normal (default), quick (a few seconds, for trying things out), long "
                          "(--method vnd only), or a time in seconds, e.g. 20: quick searches restarted with "
                          "fixed seeds until the time is spent, the best kept (at least one; the same seed gives "
@@ -416,7 +409,7 @@ def _add_optimise(sub) -> None:
     op.add_argument("--workers", type=int, default=1,
                     help="processes for the search's independent restarts (the polish starts; the quick searches "
                          "of a budget in seconds), an integer in [1, 64] (default 1); the row is the same as with 1")
-    op.add_argument("--pulse-s", type=_pulse_s_arg, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
+    op.add_argument("--pulse-s", type=_number_or_text, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
                     help="contact duration of each insert's pulse (s, >= 0, at most one cone revolution at every "
                          "speed); 0 = the thesis's point impulse (default); arc = the contact arc's duration at "
                          "each speed (about 11 ms at 150 rpm)")

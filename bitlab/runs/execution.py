@@ -36,7 +36,7 @@ from .. import paths
 from ..plotting import same_figure
 from ..provenance import BLAS_THREAD_VARIABLES, write_text_atomic
 
-__all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "WIDGET_VIEW_MIME", "BLAS_THREAD_VARIABLES", "strip_volatile",
+__all__ = ["VOLATILE_NOTEBOOK_KEYS", "VOLATILE_CELL_KEYS", "WIDGET_VIEW_MIME", "strip_volatile",
            "strip_file", "keep_unchanged_images", "pinned_environment", "kernel_manager", "execute_notebook",
            "KERNEL_DIR_PREFIX", "kernel_dir", "remove_stale_kernel_dirs", "running_name", "run_papermill",
            "RUNTIMES_FILE", "read_runtimes", "update_runtimes"]

@@ -19,10 +19,9 @@ from concurrent.futures.process import BrokenProcessPool
 
 from pebble import ProcessExpired
 
-from ..pool import WATCHDOG_PERIOD_S, die_with_parent, process_pool
+from ..pool import process_pool
 
-__all__ = ["WATCHDOG_PERIOD_S", "SCHEDULER_TIMEOUT_S", "ProcessExecutor", "InlineExecutor", "DaskExecutor",
-           "make_executor", "die_with_parent"]
+__all__ = ["SCHEDULER_TIMEOUT_S", "ProcessExecutor", "InlineExecutor", "DaskExecutor", "make_executor"]
 
 #: Seconds to wait for a dask scheduler to answer before refusing ``--scheduler`` (s).
 SCHEDULER_TIMEOUT_S = 10.0

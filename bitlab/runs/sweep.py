@@ -48,7 +48,7 @@ from .execution import kernel_dir, kernel_manager, remove_stale_kernel_dirs, run
 from .parameters import optimisation_parameters, slug
 
 __all__ = ["PROVENANCE_FILE", "TASKS", "TASK_CHECKS", "check_grid", "check_task_runs", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
-           "validate_runs", "RunSpec", "run_notebook", "SweepSummary", "sweep_notebook", "sweep"]
+           "validate_runs", "RunSpec", "run_notebook", "sweep_notebook", "sweep"]
 
 PROVENANCE_FILE = store.PROVENANCE_FILE
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..checks import check_choice, check_int, check_real
+from ..checks import check_choice, check_int
 from ..defaults import MOTIONS
 from ..fe.models import thesis_drillstring
 from ..patterns.composite import optimise_composite

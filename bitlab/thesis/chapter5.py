@@ -119,7 +119,7 @@ def even_row_build_ups(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, secon
     Returns
     -------
     dict
-        (motion, n_inserts) -> {rpm: :class:`bitlab.vibration.energy.BuildUp`}, the input of
+        (motion, n_inserts) -> {rpm: :class:`bitlab.vibration.curves.BuildUp`}, the input of
         :func:`bitlab.vibration.plots.build_up_grid`.
     """
     out = {}

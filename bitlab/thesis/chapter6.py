@@ -20,18 +20,18 @@ import pandas as pd
 
 from ..data import load_table
 from ..fe.models import thesis_drillstring
-from ..vibration.energy import cross_speed_changes_pct, energy_model, reduction_pct
+from ..vibration.energy import energy_model
+from ..vibration.reduction import cross_speed_changes_pct, reduction_pct
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, even_row
 from ..checks import check_int
 from ..patterns.objective import check_rpms
 from ..patterns.search import optimise_row
 from ..pool import map_in_processes
-from .chapter6_checks import optimiser_histories, time_stepped_reduction  # re-exported (notebook 06's diagnostics)
 
 __all__ = ["Case", "cases", "cross_speed_changes", "cross_table", "evaluate_pattern", "optimise_cases", "optimum_angles",
-           "optimiser_histories", "reduction_of", "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS",
-           "thesis_cross_speed", "thesis_pattern", "thesis_reduction", "time_stepped_reduction"]
+           "reduction_of", "RANGE_SPEEDS", "results_table", "rounding_spread", "SINGLE_SPEEDS",
+           "thesis_cross_speed", "thesis_pattern", "thesis_reduction"]
 
 SINGLE_SPEEDS = (60.0, 90.0, 150.0)
 RANGE_SPEEDS = (60.0, 75.0, 90.0)

@@ -15,6 +15,7 @@ from ..patterns.local import polish_from
 from ..patterns.objective import RowObjective, Tracker
 from ..vibration.excitation import even_row
 from . import chapter6 as c6
+from .chapter6_checks import time_stepped_reduction
 from .search_evidence import TOLERANCE_PP, best_known_rows, case_key
 
 __all__ = ["KNIFE_EDGE_CASES", "RECORD_DECIMALS_PP", "RECORD_SIGNIFICANT_DIGITS", "TIME_STEPS_S", "agreement_counts", "agreement_table", "baseline_table",
@@ -128,8 +129,8 @@ def discrepancy_table(results: pd.DataFrame, worst: int = 6, samples: int = 200)
         rows.append({"case": c.label, "claim (%)": c6.thesis_reduction(c), "exact (%)": c6.evaluate_pattern(c, pat),
                      "rounding 5 % point (%)": np.percentile(spread, 5),
                      "rounding 95 % point (%)": np.percentile(spread, 95),
-                     "time-stepped, dt = 1 ms (%)": c6.time_stepped_reduction(c, pat, 1e-3),
-                     "time-stepped, dt = 0.5 ms (%)": c6.time_stepped_reduction(c, pat, 5e-4)})
+                     "time-stepped, dt = 1 ms (%)": time_stepped_reduction(c, pat, 1e-3),
+                     "time-stepped, dt = 0.5 ms (%)": time_stepped_reduction(c, pat, 5e-4)})
     return pd.DataFrame(rows).set_index("case")
 
 
@@ -150,7 +151,7 @@ def time_step_table(case_keys=KNIFE_EDGE_CASES, steps_s=TIME_STEPS_S) -> pd.Data
         c = _case(*key)
         p = c6.thesis_pattern(c)
         rows.append({"case": c.label, "claim (%)": c6.thesis_reduction(c), "exact (%)": c6.evaluate_pattern(c, p)}
-                    | {f"dt = {dt * 1e3:g} ms (%)": c6.time_stepped_reduction(c, p, dt) for dt in steps_s})
+                    | {f"dt = {dt * 1e3:g} ms (%)": time_stepped_reduction(c, p, dt) for dt in steps_s})
     return pd.DataFrame(rows).set_index("case")
 
 

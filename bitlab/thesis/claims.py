@@ -23,7 +23,7 @@ from . import compare
 from .bearing_claims import BEARING_CLAIMS
 from .verdicts import NOT, PARTLY, REPRODUCED, Claim, assess, first_that_holds, within
 
-__all__ = ["CLAIMS", "Evidence", "NOT", "PARTLY", "REPRODUCED", "claims_table"]
+__all__ = ["CLAIMS", "Evidence", "claims_table"]
 
 
 @dataclass

@@ -152,7 +152,8 @@ def five_way_table(thesis_optima: dict, converged: dict, elements: int = CONVERG
         Index KEY; columns "claim (%)", "thesis row, thesis model (%)", "bitlab optimum, thesis model (%)",
         "thesis row, converged model (%)", "bitlab optimum, converged model (%)".
     """
-    from ..vibration.energy import energy_model, reduction_pct
+    from ..vibration.energy import energy_model
+    from ..vibration.reduction import reduction_pct
     from ..vibration.excitation import even_row
 
     string = converged_drillstring(elements)

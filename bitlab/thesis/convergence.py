@@ -19,12 +19,7 @@ from ..vibration.excitation import even_row
 from ..patterns.search import optimise_row
 from ..checks import check_int
 
-__all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "damping_convergence",
-           "CONVERGENCE_CASE"]
-
-#: The case of the convergence study: chapter 11's 20 inserts at 150 rpm.
-CONVERGENCE_CASE = {"n_inserts": 20, "rpm": 150.0}
-
+__all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "damping_convergence"]
 
 def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
                      rpm: float = 150.0, damping_ratio=0.01, seed: int = 0, tolerance: float = 1e-6,

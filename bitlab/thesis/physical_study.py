@@ -21,10 +21,10 @@ import pandas as pd
 from ..defaults import MOTIONS
 from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
-from ..vibration.energy import reduction_pct
+from ..vibration.reduction import reduction_pct
 from ..vibration.excitation import even_row
 from ..vibration.fourier_reference import steady_rms_fourier
-from ..vibration.physical import PHYSICAL_TOLERANCE, physical_model
+from ..vibration.physical import physical_model
 from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases

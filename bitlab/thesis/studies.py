@@ -17,16 +17,15 @@ calls these through :mod:`bitlab.thesis.chapter11`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from ..fe.models import thesis_drillstring
 from ..vibration.energy import energy_model
-from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, cyclic_gaps_deg, even_row, resonance_rpm
+from ..vibration.excitation import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, even_row, resonance_rpm
 from ..patterns.composite import CompositeObjective, CompositeOptimum, Term, optimise_composite
-from ..vibration.energy import reduction_pct
+from ..vibration.reduction import reduction_pct
 from ..checks import check_int, check_positive, check_real, check_seed
 
 __all__ = ["angle_errors", "band_objective", "damping_study", "mesh_study", "multi_mode_objective",

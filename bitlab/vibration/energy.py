@@ -14,20 +14,14 @@ import numpy as np
 
 from ..defaults import DEFAULT_DAMPING_RATIO, MOTIONS
 from .damping import as_damping, check_damping_ratio
-from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, check_operating_point, validate_row,
+from .excitation import (DEFAULT_CONE_TO_BIT_RATIO, check_operating_point, validate_row,
                          validate_rows)
 from ..checks import check_choice
-from .curves import BuildUp, EnergyCurve
-from .reduction import change_pct, cross_speed_changes_pct, reduction_pct
 from .reduced import DEFAULT_TOLERANCE, check_tolerance
 from .steady import SteadyEnergy
 from .strikes import POINT_IMPULSE, Excitation
 
-__all__ = ["BuildUp", "EnergyCurve", "Excitation", "MODES", "SteadyEnergy", "change_pct", "cross_speed_changes_pct",
-           "damping_key", "energy_model", "energy_rms", "energy_rms_batch", "excitation_of", "reduction_pct", "BATCH_ROWS"]
-
-MODES = MOTIONS  #: the motions an energy model is built for (alias of :data:`bitlab.defaults.MOTIONS`)
-
+__all__ = ["damping_key", "energy_model", "energy_rms", "energy_rms_batch", "excitation_of", "BATCH_ROWS"]
 
 def excitation_of(excitation=None, *, impulse=1.0, pulse_s=0.0, pulse_shape="half-sine", part="total") -> Excitation:
     """The :class:`Excitation` of the public calls: ``excitation`` itself, or one made of the four keywords.
@@ -96,7 +90,7 @@ def energy_model(drillstring, motion: str, damping=DEFAULT_DAMPING_RATIO, impuls
 @lru_cache(maxsize=128)
 def _cached_energy_model(drillstring, motion, damping, excitation, tolerance):
     """:func:`energy_model` on positional arguments (one cache key per model)."""
-    check_choice("motion", motion, MODES)
+    check_choice("motion", motion, MOTIONS)
     if tolerance is not None:
         check_tolerance(tolerance)
     return SteadyEnergy(drillstring.modal(motion), damping, excitation, tolerance)

@@ -18,7 +18,7 @@ from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_MIN_GAP_DEG, MOTIONS
 from ..fe.drillstring import Drillstring, Segment
 from ..plausibility import MAX_CONE_TO_BIT_RATIO, MAX_RPM, warn_if_radians
 
-__all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "MAX_RPM", "MAX_CONE_TO_BIT_RATIO", "check_rpm",
+__all__ = ["DEFAULT_CONE_TO_BIT_RATIO", "DEFAULT_MIN_GAP_DEG", "MAX_RPM", "check_rpm",
            "check_rpms", "check_cone_to_bit_ratio", "check_operating_point", "check_min_gap", "check_drillstring", "cone_period_s",
            "even_spacing_s", "insert_passing_frequency_hz", "even_row", "cyclic_gaps_deg", "validate_row",
            "validate_rows", "impulse_times_s", "resonance_rpm"]

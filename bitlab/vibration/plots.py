@@ -1,7 +1,7 @@
 """Figures of the vibration half: build-up, resonance map, mesh convergence, impulse energy, rows compared.
 
 Each composite function takes results the notebooks compute with bitlab (natural frequencies,
-:class:`bitlab.vibration.energy.BuildUp` objects, convergence tables, impulse responses) and draws one
+:class:`bitlab.vibration.curves.BuildUp` objects, convergence tables, impulse responses) and draws one
 journal-style figure: mathtext labels with units, panel letters, no hidden curves. The notebooks compute,
 call one of these and save with :func:`bitlab.plotting.save_figure`.
 """
@@ -169,7 +169,7 @@ def build_up_grid(build_ups: dict, rel_tol: float = 0.01, min_revolutions: int =
     Parameters
     ----------
     build_ups : dict
-        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.vibration.energy.BuildUp`}; panels in rows of two
+        ``(mode, n_inserts)`` -> {rpm: :class:`bitlab.vibration.curves.BuildUp`}; panels in rows of two
         (one row per mode).
     rel_tol : float
         The settling band drawn around 1 (default 1 %).
@@ -394,7 +394,7 @@ def energy_vs_time(panels, rel_tol: float = 0.01, min_revolutions: int = 10, nco
     Parameters
     ----------
     panels : list of (title, dict)
-        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.vibration.energy.BuildUp`;
+        Each dict maps a row label (keys of :data:`ROW_STYLES`) to its :class:`bitlab.vibration.curves.BuildUp`;
         the even row's steady state normalises the panel, so the right-hand levels read as
         1 - reduction.
     rel_tol, min_revolutions

@@ -18,6 +18,7 @@ import scipy.linalg
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, validate_row
 from .pulse_shape import check_pulse_s
 from .response import state_space
+from .time_domain import segment_energy_sums
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_positive
 
@@ -69,7 +70,7 @@ def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, 
     period = cone_period_s(rpm, cone_to_bit_ratio)
     d = check_pulse_s(pulse_s, period)
     if d == 0.0:
-        raise ValueError("pulse_s = 0: use bitlab.reference.steady_rms_state_space; allowed here: > 0")
+        raise ValueError("pulse_s = 0: use bitlab.vibration.time_domain.steady_rms_state_space; allowed here: > 0")
     ss = state_space(modal, damping)
     n2 = ss.A.shape[0]
     big = np.pi / d
@@ -100,18 +101,9 @@ def steady_rms_pulse_state_space(modal, angles_deg, rpm: float, pulse_s: float, 
     gx, gw = np.polynomial.legendre.leggauss(nodes)
     w_max = max(modal.omega.max(), big)
     i1 = i2 = 0.0
+    energies = lambda states: ss.energies(states[:, :n2])               # noqa: E731 (the string's part)
     for L, Ek, y in zip(seg_len, maps, y0):
-        panels = max(1, int(np.ceil(panels_per_oscillation * L * 2 * w_max / (2 * np.pi))))
-        h = L / panels
-        step = scipy.linalg.expm(Aa * h)
-        node_maps = [scipy.linalg.expm(Aa * (0.5 * h * (g + 1.0))) for g in gx]
         X = np.concatenate([x, [y.real, y.imag]])
-        for _ in range(panels):
-            pts = np.array([Mj @ X for Mj in node_maps])[:, :n2]
-            ke, pe = ss.energies(pts)
-            e = ke + pe
-            i1 += 0.5 * h * np.dot(gw, e)
-            i2 += 0.5 * h * np.dot(gw, e * e)
-            X = step @ X
-        x = (Ek @ np.concatenate([x, [y.real, y.imag]]))[:n2]
+        i1, i2 = segment_energy_sums(Aa, X, L, w_max, panels_per_oscillation, (gx, gw), energies, (i1, i2))
+        x = (Ek @ X)[:n2]
     return float(np.sqrt(i2 / period)), float(i1 / period)

@@ -40,11 +40,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .excitation import cone_period_s, even_row
-from .pulse_shape import check_pulse_s
+from .excitation import even_row
 from ..checks import check_real
 
-__all__ = ["choose_mode_count", "check_tolerance", "check_pulse_and_tolerance", "DEFAULT_TOLERANCE", "SMALL_MODEL_MODES",
+__all__ = ["choose_mode_count", "check_tolerance", "DEFAULT_TOLERANCE", "SMALL_MODEL_MODES",
            "PROBE_ROWS"]
 
 #: Default relative error of the RMS energy for the reduced evaluation.
@@ -64,28 +63,6 @@ def check_tolerance(tolerance) -> float:
         The relative RMS error to check.
     """
     return check_real("tolerance", tolerance, lo=0.0, hi=0.1, lo_open=True, hi_open=True)
-
-
-def check_pulse_and_tolerance(pulse_s, tolerance, rpm: float, cone_to_bit_ratio: float) -> float:
-    """Validate ``pulse_s`` (at most one cone revolution at ``rpm``) and ``tolerance`` (or None); returns pulse_s.
-
-    Parameters
-    ----------
-    pulse_s : float
-        Contact-pulse duration (s), >= 0.
-    tolerance : float or None
-        Relative tolerance of the reduced model.
-    rpm : float
-        Bit speed (rpm = rev/min).
-    cone_to_bit_ratio : float
-        Cone revolutions per bit revolution.
-    """
-    d = check_pulse_s(pulse_s)
-    if tolerance is not None:
-        check_tolerance(tolerance)
-    if d > 0.0:
-        check_pulse_s(d, cone_period_s(rpm, cone_to_bit_ratio))
-    return d
 
 
 def choose_mode_count(engine, strikes, n_inserts: int, key) -> int:

@@ -20,7 +20,7 @@ from ..checks import check_int, check_real, check_seed
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO
 from .strikes import Excitation
 
-__all__ = ["Scatter", "RobustEnergy", "NO_SCATTER"]
+__all__ = ["Scatter", "RobustEnergy"]
 
 
 @dataclass(frozen=True)
@@ -86,10 +86,6 @@ class Scatter:
         rng = np.random.default_rng([self.seed, n])
         z = np.clip(rng.standard_normal((3, self.samples, n)), -3.0, 3.0)
         return self.duration * z[0], self.impulse * z[1], self.angle_deg * z[2]
-
-
-#: No scatter: the nominal row.
-NO_SCATTER = Scatter()
 
 
 class RobustEnergy:

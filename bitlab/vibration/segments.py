@@ -38,7 +38,6 @@ the Wirtinger derivatives of the integral with respect to x_i and S_c for the ad
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse
 
 __all__ = ["SegmentForms", "real_quadratic_form"]
 
@@ -77,6 +76,28 @@ def _forms(nu, rho, kernel):
     Hc = np.concatenate([0.5 * kernel(nu[:, None] + nu[None, :]), 0.5 * kernel(nu[:, None] + np.conj(nu)[None, :]),
                          kernel(nu[:, None] + rho[None, :].astype(complex))], axis=1)
     return real_quadratic_form(Hc, kernel((rho[:, None] + rho[None, :]).astype(complex)).real)
+
+
+class _FewEntriesForm:
+    """A quadratic form with few nonzero entries (the zero-sum pairs'), kept as its nonzero rows and columns.
+
+    Parameters
+    ----------
+    dense : numpy.ndarray, shape (M, M)
+        The form.
+    """
+
+    def __init__(self, dense: np.ndarray):
+        self.rows, self.cols = np.flatnonzero(dense.any(axis=1)), np.flatnonzero(dense.any(axis=0))
+        self.block = dense[np.ix_(self.rows, self.cols)]
+        self.size = dense.shape[1]
+        self.nnz = int(np.count_nonzero(self.block))
+
+    def right_multiply(self, X: np.ndarray) -> np.ndarray:
+        """X Q for X (K, M)."""
+        Y = np.zeros((X.shape[0], self.size))
+        Y[:, self.cols] = X[:, self.rows] @ self.block
+        return Y
 
 
 class SegmentForms:
@@ -134,7 +155,7 @@ class SegmentForms:
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.where(zero(s), 0.0, 1.0 / np.where(zero(s), 1.0, s))
         Q = _forms(self.nu, self.rho, inverse)
-        Q0 = scipy.sparse.csr_matrix(_forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex)))
+        Q0 = _FewEntriesForm(_forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex)))
         keep = np.concatenate([np.arange(n), self.Mc + np.arange(n), 2 * self.Mc + np.arange(n)])
 
         def exact(L):
@@ -220,7 +241,7 @@ class SegmentForms:
         """Psi(g, r) = x^T Q x, x = [Re g, Im g, r]; with ``grad`` the Wirtinger dPsi/dg and dPsi/dr."""
         Mc = g.shape[1]
         X = np.concatenate([g.real, g.imag, r], axis=1)
-        Y = np.asarray(Q.T @ X.T).T if scipy.sparse.issparse(Q) else X @ Q
+        Y = Q.right_multiply(X) if isinstance(Q, _FewEntriesForm) else X @ Q
         val = np.einsum("ij,ij->i", X, Y)
         if not grad:
             return val, None, None

@@ -24,7 +24,7 @@ from .response import state_space
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..checks import check_int, check_positive
 
-__all__ = ["lsim_steady_state_cost", "method_comparison", "rms_lsim", "steady_rms_state_space",
+__all__ = ["lsim_steady_state_cost", "method_comparison", "rms_lsim", "segment_energy_sums", "steady_rms_state_space",
            "steady_state_initial"]
 
 
@@ -110,20 +110,51 @@ def steady_rms_state_space(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPIN
     i1 = i2 = 0.0
     for tk, Ek in zip(tau, props):
         x = x + b
-        panels = max(1, int(np.ceil(panels_per_oscillation * tk * 2 * w_max / (2 * np.pi))))
-        h = tk / panels
-        step = scipy.linalg.expm(ss.A * h)
-        node_maps = [scipy.linalg.expm(ss.A * (0.5 * h * (g + 1.0))) for g in gx]
-        xs = x.copy()
-        for _ in range(panels):
-            pts = np.array([Mj @ xs for Mj in node_maps])
-            ke, pe = ss.energies(pts)
-            e = ke + pe
-            i1 += 0.5 * h * np.dot(gw, e)
-            i2 += 0.5 * h * np.dot(gw, e * e)
-            xs = step @ xs
+        i1, i2 = segment_energy_sums(ss.A, x, tk, w_max, panels_per_oscillation, (gx, gw), ss.energies, (i1, i2))
         x = Ek @ x
     return float(np.sqrt(i2 / period)), float(i1 / period)
+
+
+def segment_energy_sums(a_matrix, x, length: float, w_max: float, panels_per_oscillation: float, gauss, energies,
+                        sums) -> tuple:
+    """``sums`` (int E dt, int E^2 dt so far) plus E and E^2 integrated over one segment of the motion x' = A x.
+
+    The segment is split into equal panels, at least ``panels_per_oscillation`` per period of the fastest energy
+    oscillation (2 ``w_max``), each integrated with the Gauss-Legendre rule ``gauss``; the state at a node is the
+    exact matrix exponential of the segment's start state.
+
+    Parameters
+    ----------
+    a_matrix : numpy.ndarray, shape (n, n)
+        State matrix A of the motion on the segment.
+    x : numpy.ndarray, shape (n,)
+        State at the segment's start.
+    length : float
+        Segment duration (s), > 0.
+    w_max : float
+        Fastest angular frequency of the motion (rad/s).
+    panels_per_oscillation : float
+        Panels per period of the fastest energy oscillation, > 0.
+    gauss : tuple of numpy.ndarray
+        Gauss-Legendre nodes and weights on [-1, 1].
+    energies : callable
+        ``energies(states)`` with states as rows: (kinetic, potential) energy of each (J).
+    sums : tuple of float
+        int E dt (J s) and int E^2 dt (J^2 s) accumulated so far.
+    """
+    gx, gw = gauss
+    i1, i2 = sums
+    panels = max(1, int(np.ceil(panels_per_oscillation * length * 2 * w_max / (2 * np.pi))))
+    h = length / panels
+    step = scipy.linalg.expm(a_matrix * h)
+    node_maps = [scipy.linalg.expm(a_matrix * (0.5 * h * (g + 1.0))) for g in gx]
+    for _ in range(panels):
+        ke, pe = energies(np.array([Mj @ x for Mj in node_maps]))
+        e = ke + pe
+        i1 += 0.5 * h * np.dot(gw, e)
+        i2 += 0.5 * h * np.dot(gw, e * e)
+        x = step @ x
+    return i1, i2
 
 
 def rms_lsim(modal, angles_deg, rpm: float, damping=DEFAULT_DAMPING_RATIO, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
