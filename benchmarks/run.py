@@ -117,7 +117,7 @@ def bench_sweep():
 
     from bitlab.runs import sweep
 
-    grid = {"mode": ["lateral", "axial", "torsional", "lateral"][:2], "n_inserts": [6, 20], "rpm": [60, 90, 120, 150]}
+    grid = {"motion": ["lateral", "axial", "torsional", "lateral"][:2], "n_inserts": [6, 20], "rpm": [60, 90, 120, 150]}
     fixed = {"method": "ga", "budget": "quick"}
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
@@ -181,8 +181,8 @@ def bench_explore():
     }
     ex.fields["row"].value = "even"
     results["inserts (even row)"] = timed("n_inserts", [6, 10, 14, 20, 12, 8])
-    results["motion (lateral / torsional / axial)"] = timed("mode", ["lateral", "torsional", "axial"] * 3)
-    ex.fields["mode"].value = "lateral"
+    results["motion (lateral / torsional / axial)"] = timed("motion", ["lateral", "torsional", "axial"] * 3)
+    ex.fields["motion"].value = "lateral"
     results["bit speed slider, lateral (30 modes)"] = timed("rpm", list(np.arange(100.5, 110.5, 0.5)))
     calc = BearingCalculator("front")
     results["bearing: roller length"] = timed("roller_length_in", list(np.linspace(1.0, 1.3, 12)), calc)

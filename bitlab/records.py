@@ -5,6 +5,7 @@ their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``).
 gives JSON-ready values (NumPy arrays and tuples as lists, NumPy scalars as Python numbers, nested records
 as dicts); :meth:`Record.from_dict` rebuilds the record from the field types. Field metadata tunes a field:
 ``{"key": "rpm"}`` writes it under another key, ``{"record": False}`` leaves it out (e.g. a long history).
+:func:`at_stored_precision` rounds a stored row or record to the precision its numbers have (:data:`STORED_DECIMALS`).
 """
 from __future__ import annotations
 
@@ -13,7 +14,18 @@ import typing
 
 import numpy as np
 
-__all__ = ["Record", "plain"]
+__all__ = ["ENERGY_DIGITS", "Record", "STORED_DECIMALS", "at_stored_precision", "plain"]
+
+#: Decimals each stored number keeps, by key: a reduction to 1e-4 pp (the reduced evaluation at the physical
+#: model's tolerance moves it by up to about 2e-3 pp; a rerun of the same seed by 3e-4 pp) and so a restart's
+#: reduction and a cross-speed change, a map's reduction to 1e-3 pp (its tolerance allows 0.2 pp), a search's
+#: wall time and a run's duration to 0.01 s, a study's times to 0.1 s. Energies (keys ending in ``energy_j``)
+#: keep 7 significant digits.
+STORED_DECIMALS = {"reduction_pct": 4, "restart_best_pct": 4, "restart_median_pct": 4, "restart_worst_pct": 4,
+                   "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1,
+                   "wall_time_s": 2, "duration_s": 2}
+#: Significant digits a stored energy keeps (J).
+ENERGY_DIGITS = 7
 
 
 def plain(value):
@@ -40,6 +52,30 @@ def plain(value):
     if isinstance(value, dict):
         return {k: plain(v) for k, v in value.items()}
     return value
+
+
+def at_stored_precision(record: dict) -> dict:
+    """A stored row or record at the precision its numbers have: each key of :data:`STORED_DECIMALS` rounded to
+    its decimals, ``energy_j`` and ``even_energy_j`` (J) to 7 significant digits; other keys as given.
+
+    Parameters
+    ----------
+    record : dict
+        One row of a study, or the ``result`` of an optimisation record; None values are kept.
+
+    Returns
+    -------
+    dict
+        A copy, rounded (never ``-0.0``).
+    """
+    out = dict(record)
+    for key, decimals in STORED_DECIMALS.items():
+        if out.get(key) is not None:
+            out[key] = round(float(out[key]), decimals) + 0.0           # + 0.0: no "-0.0" in the files
+    for key in ("energy_j", "even_energy_j"):
+        if out.get(key) is not None:
+            out[key] = float(f"{float(out[key]):.{ENERGY_DIGITS}g}")
+    return out
 
 
 def _restore(hint, value):

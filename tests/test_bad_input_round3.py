@@ -32,7 +32,7 @@ def no_task_runs(monkeypatch):
     ("energy", {"rpm": 150.0}, TypeError, ["grid['rpm'] = 150.0 is a float", "{'rpm': [150.0]}"]),
     ("energy", {"rpm": [150.0, -5.0]}, ValueError, ["run {'rpm': -5.0}", "rpm = -5.0", "(0, 1000]"]),
     ("energy", {"rpm": [150.0], "n_elements": [20]}, ValueError, ["n_elements = 20", "multiple of 16"]),
-    ("energy", {"rpm": [150.0], "mode": ["sideways"]}, ValueError, ["mode = 'sideways'", "lateral"]),
+    ("energy", {"rpm": [150.0], "motion": ["sideways"]}, ValueError, ["motion = 'sideways'", "lateral"]),
     ("energy", {"n_inserts": [20]}, ValueError, ["needs 'rpm'"]),
     ("energy", [150.0], TypeError, ["grid = [150.0] is a list", "dict"]),
 ])
@@ -44,7 +44,7 @@ def test_sweep_refuses_bad_grids_before_any_folder_or_run(tmp_path, no_task_runs
 
 
 def test_sweep_accepts_good_energy_runs(tmp_path):
-    df = sw.sweep("energy", {"rpm": [150.0], "n_inserts": [4, 20]}, fixed={"mode": "axial"})
+    df = sw.sweep("energy", {"rpm": [150.0], "n_inserts": [4, 20]}, fixed={"motion": "axial"})
     assert list(df["status"]) == ["ok", "ok"]
     assert df["energy_rms_j"][1] == pytest.approx(0.02126, abs=5e-6)   # the docstring's even row of 20
 

@@ -17,7 +17,7 @@ from bitlab.vibration.excitation import even_row             # noqa: E402
 
 def test_check_parameters_refuses_with_the_name():
     ch11.check_parameters([("axial", 20, 150.0)], (60.0, 90.0), (30.0, 200.0), (0.01, 0.65))
-    with pytest.raises(ValueError, match="mode = 'vertical'"):
+    with pytest.raises(ValueError, match="motion = 'vertical'"):
         ch11.check_parameters([("vertical", 20, 150.0)], (60.0, 90.0), (30.0, 200.0), (0.01,))
     with pytest.raises(ValueError, match="rpm_min = 200.0, rpm_max = 30.0"):
         ch11.check_parameters([("axial", 20, 150.0)], (60.0, 90.0), (200.0, 30.0), (0.01,))

@@ -1,6 +1,7 @@
 """Notebooks 05 and 05a: bitlab.thesis.chapter5, vibration.plots.thesis_resonance_map, vibration.figures_run and
 the run steps of runs.single_run assert numbers."""
 import json
+import time
 
 import matplotlib
 
@@ -10,7 +11,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from bitlab import data  # noqa: E402
-from bitlab.runs import single_run  # noqa: E402
+from bitlab.runs import records, single_run  # noqa: E402
 from bitlab.runs.parameters import optimisation_parameters  # noqa: E402
 from bitlab.thesis import chapter5, chapter6, compare  # noqa: E402
 from bitlab.vibration import plots  # noqa: E402
@@ -50,7 +51,7 @@ def test_build_ups_and_settling_table(thesis):
 
 
 def test_pulse_tables_format_the_convergence_results(thesis):
-    p = optimisation_parameters(mode="axial", n_inserts=6, rpm=150.0, budget="quick")
+    p = optimisation_parameters(motion="axial", n_inserts=6, rpm=150.0, budget="quick")
     sens = chapter5.pulse_sensitivity_table(thesis, p, durations_s=(0.0,))
     assert sens.loc[0, "pulse (ms)"] == 0.0
     assert float(sens.loc[0, "even energy (J)"]) == pytest.approx(energy_rms(thesis, "axial", even_row(6), 150.0), rel=1e-3)
@@ -81,7 +82,7 @@ def test_thesis_resonance_map_stars_chapter_11s_example(thesis):
 
 @pytest.fixture(scope="module")
 def quick_run(thesis):
-    p = optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, budget="quick", method="polish")
+    p = optimisation_parameters(motion="axial", n_inserts=20, rpm=150.0, budget="quick", method="polish")
     return p, single_run.optimise(thesis, p)
 
 
@@ -94,22 +95,25 @@ def test_run_steps_of_notebook_05a(thesis, quick_run, tmp_path):
     table = single_run.optimum_table(p, opt)
     assert table.loc["even row", "smallest gap (deg)"] == 18.0
     assert table.loc["bitlab optimum", "smallest gap (deg)"] == pytest.approx(cyclic_gaps_deg(opt.angles_deg).min())
-    case = single_run.thesis_case(p)
+    case = records.thesis_case(p)
     assert table.loc[f"thesis claim (Table {case.table})", "reduction (%)"] == chapter6.thesis_reduction(case) == 84.0
     cross = single_run.cross_speed_change(thesis, p, opt)
     assert list(cross) == list(single_run.CROSS_SPEEDS) and cross[150.0] == pytest.approx(-opt.reduction_pct)
     ct = single_run.cross_speed_table(p, cross)
     assert ct.loc[60.0, "thesis, published (%)"] == 43.0
-    record = single_run.result_record(p, opt, cross, 0.0)
-    assert single_run.write_result("", p, record).startswith("no result_dir given")
-    msg = single_run.write_result(tmp_path, p, record)
-    written = json.loads((tmp_path / single_run.result_name(p)).read_text())
-    assert single_run.result_name(p) in msg and written["result"]["energy_j"] == pytest.approx(opt.energy_j)
-    shown = single_run.run_table(p, record)
+    path = records.write_optimisation_record(tmp_path, p, opt, cross, start=time.time() - 2.0)
+    written = json.loads(path.read_text())
+    assert path.name == single_run.result_name(p)
+    assert written["result"]["energy_j"] == pytest.approx(opt.energy_j, rel=5e-7)     # 7 significant digits
+    assert written["thesis_case"] == {"table": case.table, "label": case.label, "claimed_reduction_pct": 84.0}
+    assert 2.0 <= written["run"]["duration_s"] < 60.0 and written["run"]["duration_s"] == round(written["run"]["duration_s"], 2)
+    assert records.result_fields(path)["evaluations"] == opt.evaluations == written["result"]["evaluations"]
+    shown = single_run.run_table(p)
     assert shown.loc["result file name", "value"] == single_run.result_name(p)
     # nothing that changes from one machine to another is shown (it is in the record)
-    assert record["run"]["python"] not in shown.to_string() and "evaluations" not in table.columns
-    assert written["result"]["evaluations"] == opt.evaluations
+    assert written["run"]["python"] not in shown.to_string() and "evaluations" not in table.columns
+    with pytest.raises(ValueError, match="out_dir = '' is empty"):
+        records.write_optimisation_record("", p, opt, cross)
 
 
 def test_run_figure_plots_the_build_up_of_both_rows(thesis, quick_run):

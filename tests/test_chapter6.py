@@ -24,7 +24,7 @@ def test_reduction_of_is_the_mean_energy_ratio(thesis):
 
 
 def _as_optimum(case, angles):
-    return RowOptimum(mode=case.motion, n_inserts=case.n_inserts, rpms=case.rpms, method="given", seed=0, min_gap_deg=9.0,
+    return RowOptimum(motion=case.motion, n_inserts=case.n_inserts, rpms=case.rpms, method="given", seed=0, min_gap_deg=9.0,
                       cone_to_bit_ratio=2.0, damping_ratio=0.01, angles_deg=np.asarray(angles, float), energy_j=0.0,
                       even_energy_j=0.0, reduction_pct=0.0, evaluations=0)
 

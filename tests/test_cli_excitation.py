@@ -116,9 +116,9 @@ def test_parameters_take_arc_part_and_pulse_shape():
     q = optimisation_parameters(part="vibration", pulse_shape="loading", pulse_s=0.004)
     assert (q["part"], q["pulse_shape"], q["pulse_s"]) == ("vibration", "loading", 0.004)
     # the defaults keep the old file names; other values name themselves
-    assert optimisation_result_name(optimisation_parameters()) == "mode=axial_n_inserts=20_rpm=150_method=best_seed=0.json"
+    assert optimisation_result_name(optimisation_parameters()) == "motion=axial_n_inserts=20_rpm=150_method=best_seed=0.json"
     assert optimisation_result_name(optimisation_parameters(pulse_s="arc", part="vibration")) == \
-        "mode=axial_n_inserts=20_rpm=150_method=best_seed=0_pulse_s=arc_part=vibration.json"
+        "motion=axial_n_inserts=20_rpm=150_method=best_seed=0_pulse_s=arc_part=vibration.json"
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -161,7 +161,7 @@ def test_papermill_05a_vibration_part_with_arc_pulses(thesis, tmp_path):
     papermill.execute_notebook(str(NB_05A), str(tmp_path / "out.ipynb"), parameters=params, cwd=str(paths.NOTEBOOKS),
                                kernel_name="python3", progress_bar=False)
     files = [f.name for f in tmp_path.glob("*.json")]
-    assert files == ["mode=axial_n_inserts=4_rpm=150_method=polish_seed=0_budget=quick_pulse_s=arc_part=vibration.json"]
+    assert files == ["motion=axial_n_inserts=4_rpm=150_method=polish_seed=0_budget=quick_pulse_s=arc_part=vibration.json"]
     rec = json.loads((tmp_path / files[0]).read_text())
     assert rec["parameters"]["part"] == "vibration" and rec["parameters"]["pulse_s"] == "arc"
     assert rec["parameters"]["pulse_shape"] == "half-sine"
@@ -169,9 +169,10 @@ def test_papermill_05a_vibration_part_with_arc_pulses(thesis, tmp_path):
     assert res["part"] == "vibration" and res["pulse_s"] == "arc"
     e = energy(thesis, res["angles_deg"], 150.0, pulse_s="arc", part="vibration")
     e0 = energy(thesis, bitlab.even_row(4), 150.0, pulse_s="arc", part="vibration")
-    assert res["energy_j"] == pytest.approx(e, rel=1e-9)
-    assert res["even_energy_j"] == pytest.approx(e0, rel=1e-9)
-    assert res["reduction_pct"] == pytest.approx(100.0 * (1.0 - e / e0), rel=1e-9)
+    # stored at the precision they have: energies to 7 significant digits, the reduction to 1e-4 pp
+    assert res["energy_j"] == pytest.approx(e, rel=5e-7) and res["energy_j"] == float(f"{e:.7g}")
+    assert res["even_energy_j"] == pytest.approx(e0, rel=5e-7)
+    assert res["reduction_pct"] == pytest.approx(100.0 * (1.0 - e / e0), abs=5e-5)
 
 
 def test_sweep_of_05a_validates_the_excitation_before_any_kernel():
@@ -185,7 +186,7 @@ def test_sweep_of_05a_validates_the_excitation_before_any_kernel():
 
 
 def test_pure_python_sweep_passes_part_and_arc(thesis):
-    t = sweep.sweep("optimise", {"mode": ["torsional"], "n_inserts": [3], "rpm": [150.0], "method": ["polish"],
+    t = sweep.sweep("optimise", {"motion": ["torsional"], "n_inserts": [3], "rpm": [150.0], "method": ["polish"],
                                  "budget": ["quick"], "pulse_s": ["arc"], "part": ["total", "vibration"]})
     assert list(t["status"]) == ["ok", "ok"]
     for part, e0 in zip(t["part"], t["even_energy_j"]):

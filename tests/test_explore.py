@@ -100,7 +100,7 @@ def test_bad_values_show_bitlabs_message_beside_the_widget(thesis):
 def test_bitlab_optimum_row_is_the_stored_chapter6_optimum(thesis):
     ex = RowExplorer(thesis, motion="lateral", n_inserts=6, rpm=60.0, row="bitlab optimum", case="60 rpm")
     rec = next(r for r in json.loads((paths.RESULTS / "chapter6_optima.json").read_text())
-               if (r["mode"], r["n_inserts"], r["rpm"]) == ("lateral", 6, [60.0]))
+               if (r["motion"], r["n_inserts"], r["rpm"]) == ("lateral", 6, [60.0]))
     assert np.array_equal(stored_optimum("lateral", 6, "60"), rec["angles_deg"])
     assert shown(ex.summary.value, "reduction")[0] == pytest.approx(rec["reduction_pct"], rel=1e-9)
 
@@ -116,12 +116,13 @@ def test_optimise_in_background_then_save_the_sweep_record(thesis, tmp_path):
     assert shown(ex.summary.value, "energy")[0] == bitlab.energy_rms(thesis, "torsional", opt.angles_deg, 60.0)
     path = ex.save()
     assert path.parent == tmp_path
-    assert path.name == "mode=torsional_n_inserts=6_rpm=60_method=polish_seed=3_budget=quick.json"
+    assert path.name == "motion=torsional_n_inserts=6_rpm=60_method=polish_seed=3_budget=quick.json"
     rec = json.loads(path.read_text())
     back = run_records.read_optimisation_record(path)          # the one run-record schema of sweeps and notebook 05
-    assert back.result.reduction_pct == direct.reduction_pct and back.parameters["budget"] == "quick"
+    assert back.result.reduction_pct == round(direct.reduction_pct, 4) and back.parameters["budget"] == "quick"
     assert rec["result"]["angles_deg"] == [float(x) for x in direct.angles_deg]
-    assert rec["cross_speed_change_pct"]["60"] == pytest.approx(-direct.reduction_pct, rel=1e-9)
+    assert rec["cross_speed_change_pct"]["60"] == round(-direct.reduction_pct, 4)        # 1e-4 pp, as stored
+    assert back.thesis_case["table"] == "6-5" and back.run is None and back.to_dict() == rec   # Table 6-5's case
 
 
 def test_cancel_stops_the_search(thesis):
@@ -218,7 +219,7 @@ def test_bearing_calculator_bad_values():
 
 def test_explorer_motion_keyword_sets_the_mode_field(thesis):
     ex = RowExplorer(thesis, motion="torsional", n_inserts=6, row="even")
-    assert ex.fields["mode"].widget.value == "torsional"
+    assert ex.fields["motion"].widget.value == "torsional"
 
 
 def test_number_boxes_refuse_what_a_browser_box_would_mangle(thesis):

@@ -28,18 +28,18 @@ def test_notebooks_05_and_05a_declare_the_same_parameters():
     d05, d05a = declared(NB), declared(NB_05A)
     assert {k: d05a.get(k) for k in d05} == d05
     assert set(d05a) - set(d05) == {"part", "pulse_shape"}
-    assert {"mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "result_dir"} <= set(d05)
+    assert {"motion", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "result_dir"} <= set(d05)
 
 
 def test_papermill_run_with_other_parameters_writes_a_checked_result(tmp_path):
-    params = dict(mode="torsional", n_inserts=6, rpm=[60.0, 90.0], method="polish", seed=4, budget="quick",
+    params = dict(motion="torsional", n_inserts=6, rpm=[60.0, 90.0], method="polish", seed=4, budget="quick",
                   min_gap_deg=12.0, result_dir=str(tmp_path))
     papermill.execute_notebook(str(NB_05A), str(tmp_path / "out.ipynb"), parameters=params,
                                cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
     files = list(tmp_path.glob("*.json"))
     assert len(files) == 1
     rec = json.loads(files[0].read_text())
-    assert rec["parameters"]["mode"] == "torsional" and rec["parameters"]["rpm"] == [60.0, 90.0]
+    assert rec["parameters"]["motion"] == "torsional" and rec["parameters"]["rpm"] == [60.0, 90.0]
     assert rec["parameters"]["min_gap_deg"] == 12.0
     assert rec["provenance"]["bitlab_version"] == bitlab.__version__
     assert len(rec["provenance"]["git_revision"]) >= 7
@@ -50,7 +50,7 @@ def test_papermill_run_with_other_parameters_writes_a_checked_result(tmp_path):
     s = bitlab.thesis_drillstring()
     e = np.mean([bitlab.energy_rms(s, "torsional", angles, r) for r in (60.0, 90.0)])
     e0 = np.mean([bitlab.energy_rms(s, "torsional", bitlab.even_row(6), r) for r in (60.0, 90.0)])
-    assert res["reduction_pct"] == pytest.approx(100 * (1 - e / e0), rel=1e-9)
+    assert res["reduction_pct"] == pytest.approx(100 * (1 - e / e0), abs=5e-5)   # stored to 1e-4 pp
     assert res["reduction_pct"] > 0
 
 
@@ -60,11 +60,13 @@ def test_papermill_bad_parameter_is_a_clear_error(tmp_path):
                                    cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
 
 
-def test_papermill_parameter_the_notebook_does_not_declare_is_refused(tmp_path):
-    """papermill only warns about ``-p speed 90``; the notebook refuses it before any long work."""
+@pytest.mark.parametrize("name, value, meant", [("speed", 90.0, "seed"), ("mode", "lateral", "motion")])
+def test_papermill_parameter_the_notebook_does_not_declare_is_refused(tmp_path, name, value, meant):
+    """papermill only warns about ``-p speed 90`` (or the old ``-p mode lateral``); the notebook refuses it before
+    any long work, naming the parameter meant."""
     t0 = time.perf_counter()
-    with pytest.raises(papermill.PapermillExecutionError, match=r"'speed' is not declared.*did you mean 'seed'"):
-        papermill.execute_notebook(str(NB), str(tmp_path / "typo.ipynb"), parameters=dict(speed=90.0),
+    with pytest.raises(papermill.PapermillExecutionError, match=rf"'{name}' is not declared.*did you mean '{meant}'"):
+        papermill.execute_notebook(str(NB), str(tmp_path / "typo.ipynb"), parameters={name: value},
                                    cwd=str(paths.NOTEBOOKS), kernel_name="python3", progress_bar=False)
     assert time.perf_counter() - t0 < 30          # stopped in the validation cell, not after the optimisation
     assert not list(tmp_path.glob("*.json"))

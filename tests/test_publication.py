@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from bitlab import paths, plotting, provenance, tables
-from bitlab.runs import book, execution, links, single_run
+from bitlab.runs import book, execution, links, records, single_run
 from bitlab.runs.parameters import optimisation_parameters
 
 
@@ -178,15 +178,15 @@ def test_book_builds_and_every_internal_link_resolves(tmp_path):
 
 # ---------------------------------------------------------------------------------- one-run record
 def test_one_run_names_cases_and_records():
-    p = optimisation_parameters(mode="torsional", n_inserts=12, rpm=100)
-    assert single_run.thesis_case(p) is None
-    assert single_run.result_name(p) == "mode=torsional_n_inserts=12_rpm=100_method=best_seed=0.json"
+    p = optimisation_parameters(motion="torsional", n_inserts=12, rpm=100)
+    assert records.thesis_case(p) is None
+    assert single_run.result_name(p) == "motion=torsional_n_inserts=12_rpm=100_method=best_seed=0.json"
     assert single_run.result_name(optimisation_parameters(damping_ratio=0.02)).endswith("_damping_ratio=0.02.json")
-    q = optimisation_parameters(mode="torsional", n_inserts=12, rpm=100, seed=3)
+    q = optimisation_parameters(motion="torsional", n_inserts=12, rpm=100, seed=3)
     assert single_run.result_name(q) != single_run.result_name(p)
-    case = single_run.thesis_case(optimisation_parameters(mode="lateral", n_inserts=6, rpm=[60, 75, 90]))
+    case = records.thesis_case(optimisation_parameters(motion="lateral", n_inserts=6, rpm=[60, 75, 90]))
     assert case is not None and case.table == "6-10"
-    assert single_run.thesis_case(optimisation_parameters(mode="lateral", n_inserts=6, rpm=60,
+    assert records.thesis_case(optimisation_parameters(motion="lateral", n_inserts=6, rpm=60,
                                                           damping_ratio=0.02)) is None
     info = provenance.run_info(start=0.0)
     assert {"start_time", "duration_s", "host", "python", "blas"} <= set(info)

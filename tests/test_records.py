@@ -18,7 +18,7 @@ def _through_json(record):
 
 
 def _optimum(**kw):
-    base = dict(mode="axial", n_inserts=3, rpms=(60.0, 90.0), method="de", seed=1, min_gap_deg=9.0,
+    base = dict(motion="axial", n_inserts=3, rpms=(60.0, 90.0), method="de", seed=1, min_gap_deg=9.0,
                 cone_to_bit_ratio=2.0, damping_ratio=0.01, angles_deg=np.array([0.0, 100.0, 250.0]), energy_j=0.5,
                 even_energy_j=1.0, reduction_pct=50.0, evaluations=12, history=[(1, 0.7), (12, 0.5)])
     return RowOptimum(**(base | kw))
@@ -42,7 +42,7 @@ def test_row_optimum_round_trip_keeps_the_json_schema():
     r = _optimum()
     d = r.to_dict()
     # the schema of today's result files: rpm (not rpms), no history, units in the names
-    assert list(d) == ["mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio", "damping_ratio",
+    assert list(d) == ["motion", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio", "damping_ratio",
                        "angles_deg", "energy_j", "even_energy_j", "reduction_pct", "evaluations"]
     back = _through_json(r)
     assert back.to_dict() == d and back.rpms == (60.0, 90.0) and isinstance(back.angles_deg, np.ndarray)
@@ -64,13 +64,14 @@ def test_bearing_design_result_and_test_plan_round_trip():
 
 
 def test_optimisation_record_written_and_read(tmp_path):
-    params = {"mode": "axial", "n_inserts": 3, "rpm": [60.0, 90.0], "method": "de", "seed": 1, "min_gap_deg": 9.0,
+    params = {"motion": "axial", "n_inserts": 3, "rpm": [60.0, 90.0], "method": "de", "seed": 1, "min_gap_deg": 9.0,
               "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01, "budget": "quick"}
     path = rr.write_optimisation_record(tmp_path, params, _optimum(), {60.0: -50.0, 75.0: np.float64(12.5)})
-    assert path.name == "mode=axial_n_inserts=3_rpm=60-90_method=de_seed=1_budget=quick.json"  # every non-default parameter named
+    assert path.name == "motion=axial_n_inserts=3_rpm=60-90_method=de_seed=1_budget=quick.json"  # every non-default parameter named
     raw = json.loads(path.read_text())
-    assert list(raw) == ["parameters", "result", "cross_speed_change_pct", "provenance"]
+    assert list(raw) == ["parameters", "result", "cross_speed_change_pct", "thesis_case", "run", "provenance"]
     assert raw["cross_speed_change_pct"] == {"60": -50.0, "75": 12.5}
+    assert raw["thesis_case"] is None and raw["run"] is None           # not a chapter-6 case; not timed
     rec = rr.read_optimisation_record(path)
     assert rec.result.to_dict() == _optimum().to_dict() and rec.parameters == params and "git_revision" in rec.provenance
     assert rr.result_fields(path)["reduction_pct"] == 50.0
@@ -79,7 +80,43 @@ def test_optimisation_record_written_and_read(tmp_path):
     with pytest.raises(ValueError, match="not an optimisation record"):
         rr.read_optimisation_record(tmp_path / "other.json")
     with pytest.raises(ValueError, match="params lacks"):
-        rr.optimisation_record({"mode": "axial"}, _optimum(), {})
+        rr.optimisation_record({"motion": "axial"}, _optimum(), {})
+
+
+def test_optimisation_record_keeps_the_precision_numbers_have_and_its_case(tmp_path):
+    thesis = {"motion": "axial", "n_inserts": 20, "rpm": [150.0], "method": "best", "seed": 0, "min_gap_deg": 9.0,
+              "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01, "budget": "normal"}
+    opt = _optimum(motion="axial", n_inserts=20, rpms=(150.0,), energy_j=0.00244112004641979,
+                   even_energy_j=0.02125686651827751, reduction_pct=88.51608705205531, wall_time_s=3.7359245999978157,
+                   restarts=24, restart_best_pct=88.51608705205531, restart_median_pct=86.6892519076713,
+                   restart_worst_pct=84.38925851176894)
+    path = rr.write_optimisation_record(tmp_path, thesis, opt, {60.0: 38.713762570367805, 150.0: -88.51608705205531},
+                                        start=0.0)
+    raw = json.loads(path.read_text())
+    res = raw["result"]
+    assert (res["energy_j"], res["even_energy_j"]) == (0.002441120, 0.02125687)            # 7 significant digits
+    assert (res["reduction_pct"], res["restart_best_pct"], res["restart_median_pct"], res["restart_worst_pct"]) == \
+        (88.5161, 88.5161, 86.6893, 84.3893)                                               # 1e-4 pp
+    assert res["wall_time_s"] == 3.74 and res["angles_deg"] == [0.0, 100.0, 250.0]       # 0.01 s; angles as found
+    assert raw["cross_speed_change_pct"] == {"60": 38.7138, "150": -88.5161}
+    assert raw["thesis_case"] == {"table": "6-9", "label": "axial, 20 inserts, 150 rpm", "claimed_reduction_pct": 84.0}
+    assert raw["run"]["duration_s"] == round(raw["run"]["duration_s"], 2) > 1e9            # timed from the epoch
+    # a record with a case and a run (notebook 05a's) reads back, also as a sweep's result fields
+    assert rr.read_optimisation_record(path).thesis_case["table"] == "6-9"
+    assert rr.result_fields(path)["wall_time_s"] == 3.74
+
+
+def test_a_run_saved_only_where_it_is_told(tmp_path):
+    """Notebook 05a's last cell: no ``result_dir``, nothing written and said so; a folder, one record in it."""
+    from bitlab.runs import single_run
+    params = {"motion": "axial", "n_inserts": 3, "rpm": [60.0], "method": "de", "seed": 1, "min_gap_deg": 9.0,
+              "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01, "budget": "quick"}
+    assert single_run.save_run("", params, _optimum(), {}) == "no result_dir given: nothing written (a sweep passes one)"
+    assert not list(tmp_path.iterdir())
+    said = single_run.save_run(str(tmp_path), params, _optimum(), {60.0: -50.0})
+    [path] = tmp_path.glob("*.json")
+    assert said == f"result written to {path.name} in result_dir"
+    assert rr.read_optimisation_record(path).parameters == params
 
 
 def test_composite_optimum_round_trips_as_a_record():

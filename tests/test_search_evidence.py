@@ -206,7 +206,7 @@ def test_optima_records_match_energy_rms(thesis):
     assert rec["energy_j"] == pytest.approx(bitlab.energy_rms(thesis, "lateral", a, 60.0),
                                             rel=0.5 * 10.0 ** (1 - t6.RECORD_SIGNIFICANT_DIGITS))
     assert rec["reduction_pct"] == pytest.approx(c6.evaluate_pattern(case, a), abs=0.5 * 10.0 ** -t6.RECORD_DECIMALS_PP)
-    assert (rec["mode"], rec["rpm"], rec["table"]) == ("lateral", [60.0], "6-2")
+    assert (rec["motion"], rec["rpm"], rec["table"]) == ("lateral", [60.0], "6-2")
 
 
 def test_cross_speed_summary(thesis):

@@ -32,8 +32,8 @@ def nb(tmp_path):
 
 
 def test_parse_grid_and_product():
-    g = sweep.parse_grid(["rpm=60,75.5", "mode=lateral,axial", "n=6"])
-    assert g == {"rpm": [60, 75.5], "mode": ["lateral", "axial"], "n": [6]}
+    g = sweep.parse_grid(["rpm=60,75.5", "motion=lateral,axial", "n=6"])
+    assert g == {"rpm": [60, 75.5], "motion": ["lateral", "axial"], "n": [6]}
     assert len(sweep.grid_product(g)) == 4
     for bad in (["rpm"], ["rpm="], ["1x=3"], ["a=1", "a=2"]):
         with pytest.raises(ValueError, match="--grid"):
@@ -114,11 +114,11 @@ def test_cli_optimise_json(capsys):
 
 
 def test_pure_python_sweep_energy_matches_direct_calls_and_dask():
-    grid = {"mode": ["axial", "lateral"], "rpm": [60.0, 150.0], "n_inserts": [6]}
+    grid = {"motion": ["axial", "lateral"], "rpm": [60.0, 150.0], "n_inserts": [6]}
     local = sweep.sweep("energy", grid)
     s = bitlab.thesis_drillstring()
     for _, r in local.iterrows():
-        assert r["energy_rms_j"] == pytest.approx(bitlab.energy_rms(s, r["mode"], bitlab.even_row(6), r["rpm"]), rel=1e-12)
+        assert r["energy_rms_j"] == pytest.approx(bitlab.energy_rms(s, r["motion"], bitlab.even_row(6), r["rpm"]), rel=1e-12)
     pytest.importorskip("dask.distributed")
     remote = sweep.sweep("energy", grid, workers=2, scheduler="local")
     pd.testing.assert_frame_equal(local, remote)
@@ -128,7 +128,7 @@ def test_pure_python_sweep_refuses_a_bad_row_before_any_run(monkeypatch):
     calls = []
     monkeypatch.setitem(sweep.TASKS, "optimise", lambda params: calls.append(params) or {})
     with pytest.raises(ValueError, match=r"run \{.*'n_inserts': 50.*\}: n_inserts \* min_gap_deg = 50 \* 9 exceeds 360"):
-        sweep.sweep("optimise", {"mode": ["axial"], "n_inserts": [6, 50], "rpm": [60.0], "method": ["ga"]})
+        sweep.sweep("optimise", {"motion": ["axial"], "n_inserts": [6, 50], "rpm": [60.0], "method": ["ga"]})
     assert calls == []                                  # not even the good row ran
 
 

@@ -289,18 +289,21 @@ def test_result_names_include_every_non_default_parameter():
              ({}, {"damping_ratio": 0.02}, {"min_gap_deg": 12.0}, {"cone_to_bit_ratio": 0.5}, {"budget": "quick"},
               {"damping_ratio": 0.0100001})}
     assert len(names) == 6
-    assert optimisation_result_name(base) == "mode=axial_n_inserts=20_rpm=150_method=best_seed=0.json"
+    assert optimisation_result_name(base) == "motion=axial_n_inserts=20_rpm=150_method=best_seed=0.json"
     assert slug({"d": 0.01}) != slug({"d": 0.01000001}) and slug({"s": "a b"}) != slug({"s": "a_b"})
     assert len(slug({f"p{i}": "v" * 20 for i in range(20)})) <= 150
 
 
 # ---------------------------------------------------------------------- undeclared papermill parameters
 def test_undeclared_papermill_parameter_is_refused():
-    history = ["", "import numpy", "mode = 'axial'\nrpm = 150.0\nrpm_min, rpm_max = 30.0, 200.0",
+    history = ["", "import numpy", "motion = 'axial'\nrpm = 150.0\nrpm_min, rpm_max = 30.0, 200.0",
                "# Parameters\nspeed = 90\n", "refuse()"]
-    assert declared_and_injected(history) == (["mode", "rpm", "rpm_min", "rpm_max"], ["speed"])
-    with pytest.raises(ValueError, match=r"parameter 'speed' is not declared.*declared: \['mode', 'rpm'"):
+    assert declared_and_injected(history) == (["motion", "rpm", "rpm_min", "rpm_max"], ["speed"])
+    with pytest.raises(ValueError, match=r"parameter 'speed' is not declared.*declared: \['motion', 'rpm'"):
         refuse_undeclared_parameters(history)
+    # the old name of a renamed parameter names the new one (its spelling is too far for difflib)
+    with pytest.raises(ValueError, match=r"parameter 'mode' is not declared .*\(did you mean 'motion'\?\)"):
+        refuse_undeclared_parameters(history[:3] + ["# Parameters\nmode = 'lateral'\n"])
     refuse_undeclared_parameters(history[:3] + ["# Parameters\nrpm = 90\nrpm_max = 1.0\n"])   # declared: fine
     refuse_undeclared_parameters(history[:3])                                              # nothing injected
 
@@ -313,6 +316,7 @@ def test_undeclared_papermill_parameter_is_refused():
     (["sweep", "05", "--grid", "rpm=60", "-p", "rpm=90"], ["'rpm' is given both", "--param", "--grid"]),
     (["sweep", "05", "-p", "result_dir=/tmp/elsewhere"], ["'result_dir' is set by the sweep", "--out"]),
     (["sweep", "05", "-p", "speed=90"], ["'speed' is not in", "did you mean 'seed'"]),
+    (["sweep", "05", "-p", "mode=lateral"], ["'mode' is not in", "did you mean 'motion'"]),
     (["sweep", "05", "-p", "speed", "90"], ["--param item 'speed' is not NAME="]),
     (["sweep", "05", "--grid", "rpm=60,60"], ["two runs of the grid map to the same folder"]),
 ])

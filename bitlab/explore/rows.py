@@ -108,7 +108,7 @@ class RowExplorer:
         self.ratio = check_positive("cone_to_bit_ratio", cone_to_bit_ratio)
         self.n_speeds = check_int("speeds", speeds, lo=10, hi=2000)
         lay = w.Layout(width="220px")
-        f = [Field("mode", "motion", w.Dropdown(options=MOTIONS, value=motion, layout=lay)),
+        f = [Field("motion", "motion", w.Dropdown(options=MOTIONS, value=motion, layout=lay)),
              Field("n_inserts", "inserts", number_box(n_inserts, lay), number=int),
              Field("rpm", "bit speed", w.FloatSlider(value=rpm, min=10.0, max=300.0, step=0.5, continuous_update=False,
                                                      layout=w.Layout(width="250px")), unit="rpm"),
@@ -174,24 +174,24 @@ class RowExplorer:
         finally:
             self._syncing = False
 
-    def _row(self, mode, n, gap):
+    def _row(self, motion, n, gap):
         """(sorted angles, label) of the chosen row; ValueError naming the field otherwise."""
         choice = check_choice("row", self.fields["row"].value, ROWS)
         pattern = CASES[self.fields["case"].value]
         if choice == "even":
             return even_row(n), f"even, {n} inserts"
         if choice == "thesis":
-            case = thesis_case(mode, n, pattern)
+            case = thesis_case(motion, n, pattern)
             # a refused thesis row is the row's (and the gap's) matter, not the typed-angles box's
             return (validate_row(chapter6.thesis_pattern(case), gap, name=f"row = 'thesis' (Table {case.table})"),
                     f"thesis, Table {case.table}")
         if choice == "bitlab optimum":
-            if self.optimum is not None and (self.optimum[0].mode, self.optimum[0].n_inserts) == (mode, n):
+            if self.optimum is not None and (self.optimum[0].motion, self.optimum[0].n_inserts) == (motion, n):
                 opt = self.optimum[0]
                 return opt.angles_deg, f"bitlab optimum ({opt.method}, {', '.join(f'{r:g}' for r in opt.rpms)} rpm)"
-            a = stored_optimum(mode, n, pattern)
+            a = stored_optimum(motion, n, pattern)
             if a is None:
-                raise ValueError(f"row = 'bitlab optimum': none for {mode}, {n} inserts, {pattern} rpm yet; "
+                raise ValueError(f"row = 'bitlab optimum': none for {motion}, {n} inserts, {pattern} rpm yet; "
                                  "allowed: press Optimise, or a chapter-6 case (6 or 20 inserts)")
             return (validate_row(a, gap - 1e-7, name="row = 'bitlab optimum'"),
                     f"bitlab optimum (notebook 06, {pattern} rpm)")
@@ -206,7 +206,7 @@ class RowExplorer:
         return a, f"typed, {a.size} inserts"
 
     def inputs(self) -> dict:
-        """The checked inputs: mode, n_inserts, rpm, damping_ratio, pulse_s (None: point impulse), angles_deg,
+        """The checked inputs: motion, n_inserts, rpm, damping_ratio, pulse_s (None: point impulse), angles_deg,
         row_label, min_gap_deg, speed_range. Raises ValueError (all field messages joined) if any is refused."""
         errors, v = {}, {}
 
@@ -224,16 +224,16 @@ class RowExplorer:
         if errors:
             self._show_errors(errors)
             raise ValueError("; ".join(errors.values()))
-        take("mode", lambda: check_choice("mode", fv["mode"], MOTIONS))
+        take("motion", lambda: check_choice("motion", fv["motion"], MOTIONS))
         take("min_gap_deg", lambda: check_real("min_gap_deg", fv["min_gap_deg"], lo=0.0, hi=180.0))
         take("rpm", lambda: check_positive("rpm", fv["rpm"]))
         take("damping_ratio", lambda: check_damping_ratio("damping_ratio", fv["damping_ratio"]))
         take("pulse_s", lambda: None if fv["excitation"] == IMPULSE else _pulse_s(fv["pulse_ms"]))
         take("speed_range", lambda: check_speed_range(fv["speed_range"]))
-        if "min_gap_deg" in v and "mode" in v:
+        if "min_gap_deg" in v and "motion" in v:
             take("n_inserts", lambda: check_n_inserts(fv["n_inserts"], v["min_gap_deg"]))
             if "n_inserts" in v:
-                take("row", lambda: self._row(v["mode"], v["n_inserts"], v["min_gap_deg"]))
+                take("row", lambda: self._row(v["motion"], v["n_inserts"], v["min_gap_deg"]))
         if errors:
             self._show_errors(errors)
             raise ValueError("; ".join(errors.values()))
@@ -260,13 +260,13 @@ class RowExplorer:
         Parameters
         ----------
         v : dict
-            The explorer's checked inputs (:meth:`inputs`): mode, angles_deg, n_inserts, rpm, damping_ratio,
+            The explorer's checked inputs (:meth:`inputs`): motion, angles_deg, n_inserts, rpm, damping_ratio,
             min_gap_deg and pulse_s.
         """
         kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
         args = (v["rpm"], v["damping_ratio"], self.ratio)
-        e = energy_rms(self.string, v["mode"], v["angles_deg"], *args, min_gap_deg=v["min_gap_deg"] - 1e-7, **kw)
-        e0 = energy_rms(self.string, v["mode"], even_row(v["n_inserts"]), *args, **kw)
+        e = energy_rms(self.string, v["motion"], v["angles_deg"], *args, min_gap_deg=v["min_gap_deg"] - 1e-7, **kw)
+        e0 = energy_rms(self.string, v["motion"], even_row(v["n_inserts"]), *args, **kw)
         return {"energy_j": e, "even_energy_j": e0, "reduction_pct": reduction_pct(e, e0)}
 
     def speed_curve(self, v: dict):
@@ -281,11 +281,11 @@ class RowExplorer:
         return (speeds, self._curve(v, speeds, v["angles_deg"]), self._curve(v, speeds, even_row(v["n_inserts"])))
 
     def _curve(self, v, speeds, angles):
-        key = (v["mode"], tuple(angles), v["damping_ratio"], v["pulse_s"], v["speed_range"], speeds.size)
+        key = (v["motion"], tuple(angles), v["damping_ratio"], v["pulse_s"], v["speed_range"], speeds.size)
         if key not in self._curves:
             args = (v["damping_ratio"], self.ratio)
             kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
-            e = [energy_rms_batch(self.string, v["mode"], angles[None, :], r, *args, **kw)[0] for r in speeds]
+            e = [energy_rms_batch(self.string, v["motion"], angles[None, :], r, *args, **kw)[0] for r in speeds]
             if len(self._curves) > 64:
                 self._curves.clear()
             self._curves[key] = np.array(e)
@@ -324,7 +324,7 @@ class RowExplorer:
 
     def _draw_speed(self, v, nums):
         """Steady energy of the row and the even row over the speed range, resonances and the chosen speed."""
-        n, mode, rpm = v["n_inserts"], v["mode"], v["rpm"]
+        n, motion, rpm = v["n_inserts"], v["motion"], v["rpm"]
         speeds, e_row, e_even = self.speed_curve(v)
         both = np.r_[e_row, e_even]
         decades = (np.floor(np.log10(both.min())), np.ceil(np.log10(both.max())))
@@ -332,7 +332,7 @@ class RowExplorer:
         def speed_frame(ax):
             even, = ax.plot(speeds, e_even, color="0.55", lw=1, label="even row")
             line, = ax.plot(speeds, e_row, color="tab:red", lw=1.2, label="this row")
-            fn = self.string.natural_frequencies(mode)
+            fn = self.string.natural_frequencies(motion)
             top = ax.get_xaxis_transform()
             for h, ls in ((1, ":"), (2, (0, (1, 4)))):
                 r = resonance_rpm(n, fn, self.ratio, harmonic=h)
@@ -352,12 +352,12 @@ class RowExplorer:
             artists[2].set_xdata([rpm, rpm])
             artists[3].set_data([rpm], [nums["energy_j"]])
 
-        self.panels["speed"].show((mode, n, v["speed_range"], decades), speed_frame, speed_update)
+        self.panels["speed"].show((motion, n, v["speed_range"], decades), speed_frame, speed_update)
 
     def _draw_build(self, v):
         """Per-revolution RMS energy from rest (plot_build_up) over about five decay times of the slowest mode."""
-        a, n, mode, rpm = v["angles_deg"], v["n_inserts"], v["mode"], v["rpm"]
-        model = energy_model(self.string, mode, v["damping_ratio"], **self._model_kw(v["pulse_s"]))
+        a, n, motion, rpm = v["angles_deg"], v["n_inserts"], v["motion"], v["rpm"]
+        model = energy_model(self.string, motion, v["damping_ratio"], **self._model_kw(v["pulse_s"]))
         period = cone_period_s(rpm, self.ratio)
         seconds = max(min(5.0 / float(model.sigma.min()), 300 * period), 5 * period)
         revs = max(2, int(seconds / period))                       # as plot_build_up counts them
@@ -426,13 +426,13 @@ class RowExplorer:
                 return
             self.shown = dict(nums, inputs=v)
             f_exc = float(insert_passing_frequency_hz(v["n_inserts"], v["rpm"], self.ratio))
-            fn = self.string.natural_frequencies(v["mode"])
+            fn = self.string.natural_frequencies(v["motion"])
             k = int(np.argmin(np.abs(fn - f_exc)))
             exc_text = IMPULSE if v["pulse_s"] is None else f"{PULSE} of {_pulse_ms_text(v['pulse_s'], v['rpm'])}"
             self.last_update_s = time.perf_counter() - t0
             e, e0, red = nums["energy_j"], nums["even_energy_j"], nums["reduction_pct"]
             self.summary.value = (
-                f"<b>{html.escape(v['mode'])}, {v['n_inserts']} inserts, {v['rpm']:g} rpm, {exc_text}:</b> "
+                f"<b>{html.escape(v['motion'])}, {v['n_inserts']} inserts, {v['rpm']:g} rpm, {exc_text}:</b> "
                 f"steady RMS energy {number_span('energy', e, f'{e:.6g}')} J, even row "
                 f"{number_span('even-energy', e0, f'{e0:.6g}')} J, reduction {number_span('reduction', red, f'{red:.2f}')} %"
                 f"<br><small>even-row passing frequency {f_exc:.2f} Hz, nearest natural frequency f{k + 1} = "

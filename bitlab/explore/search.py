@@ -5,7 +5,8 @@ budget is a name ("quick", "normal") or a time (:data:`BUDGET_OPTIONS`: "30 s" i
 searches restarted until the time is spent). A progress bar follows the evaluation count against a rough
 expected count, or the elapsed time against a budget in seconds; it stays below 100 % until the search ends. *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
 :class:`OptimisationCancelled` at the next objective evaluation. A finished result becomes the
-explorer's "bitlab optimum" row and can be saved as notebook 05's JSON record (:mod:`.record`).
+explorer's "bitlab optimum" row and can be saved as notebook 05's run record
+(:func:`bitlab.runs.records.write_optimisation_record`).
 """
 from __future__ import annotations
 
@@ -20,7 +21,9 @@ from .. import paths
 from ..checks import check_choice, check_int
 from ..patterns.restarts import check_budget
 from ..patterns.search import METHODS, optimise_row
-from .record import optimisation_record, write_record
+from ..runs.parameters import optimisation_parameters
+from ..runs.records import OptimisationRecord, optimisation_record, write_optimisation_record
+from ..runs.single_run import cross_speed_change
 
 __all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
            "progress_fraction"]
@@ -158,7 +161,7 @@ class OptimisePanel:
         self.status.value = "running ..."
         self.optimise_button.disabled, self.cancel_button.disabled = True, False
         callback = self._callback(method, budget, v["n_inserts"])
-        params = {"mode": v["mode"], "n_inserts": v["n_inserts"], "rpm": [v["rpm"]], "method": method, "seed": seed,
+        params = {"motion": v["motion"], "n_inserts": v["n_inserts"], "rpm": [v["rpm"]], "method": method, "seed": seed,
                   "min_gap_deg": v["min_gap_deg"], "cone_to_bit_ratio": self.explorer.ratio,
                   "damping_ratio": v["damping_ratio"], "budget": budget, **kw}
 
@@ -195,7 +198,7 @@ class OptimisePanel:
         t0 = time.perf_counter()
         kw = {"pulse_s": params["pulse_s"]} if "pulse_s" in params else {}
         try:
-            opt = optimise_row(self.explorer.string, v["mode"], v["n_inserts"], v["rpm"], method=params["method"],
+            opt = optimise_row(self.explorer.string, v["motion"], v["n_inserts"], v["rpm"], method=params["method"],
                                seed=params["seed"], min_gap_deg=v["min_gap_deg"], damping_ratio=v["damping_ratio"],
                                cone_to_bit_ratio=self.explorer.ratio, budget=params["budget"], callback=callback, **kw)
         except OptimisationCancelled as exc:
@@ -232,12 +235,17 @@ class OptimisePanel:
         if self._thread is not None:
             self._thread.join(timeout)
 
-    def record(self) -> dict:
-        """The last search as notebook 05's JSON record (parameters, result, cross-speed changes, provenance)."""
+    def _run_record(self):
+        """(parameters, optimum, cross-speed changes) of the last search; ValueError before one has finished."""
         if self.result is None:
             raise ValueError("result = None: no optimisation has finished; press Optimise first")
         opt, params = self.result
-        return optimisation_record(self.explorer.string, params, opt)
+        p = optimisation_parameters(**params)
+        return p, opt, cross_speed_change(self.explorer.string, p, opt)
+
+    def record(self) -> OptimisationRecord:
+        """The last search as notebook 05's run record (:func:`bitlab.runs.records.optimisation_record`)."""
+        return optimisation_record(*self._run_record())
 
     def save(self, folder=None) -> Path:
         """Write :meth:`record` into ``folder`` (default: the folder field); returns the file.
@@ -251,7 +259,7 @@ class OptimisePanel:
         if not str(folder).strip():         # Path("") is ".", which would put the file at the repository root
             raise ValueError("folder = '' is empty; allowed: a folder path for the result file")
         folder = Path(folder)
-        return write_record(self.record(), folder if folder.is_absolute() else paths.ROOT / folder)
+        return write_optimisation_record(folder if folder.is_absolute() else paths.ROOT / folder, *self._run_record())
 
     def _save_clicked(self):
         try:

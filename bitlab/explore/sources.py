@@ -13,12 +13,12 @@ __all__ = ["PrecomputedBuildUps", "check_n_inserts", "check_speed_range", "store
            "thesis_case"]
 
 
-def thesis_case(mode: str, n: int, pattern: str):
-    """The chapter-6 case of ``mode``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90").
+def thesis_case(motion: str, n: int, pattern: str):
+    """The chapter-6 case of ``motion``, ``n`` inserts and speed ``pattern`` ("60", "90", "150", "60-75-90").
 
     Parameters
     ----------
-    mode : str
+    motion : str
         Motion: "axial", "torsional" or "lateral".
     n : int
         Number of inserts (the thesis publishes 6 and 20).
@@ -26,18 +26,18 @@ def thesis_case(mode: str, n: int, pattern: str):
         Speed pattern: "60", "90", "150" (rpm) or "60-75-90".
     """
     for c in chapter6.cases():
-        if (c.motion, c.n_inserts, c.pattern) == (mode, n, pattern):
+        if (c.motion, c.n_inserts, c.pattern) == (motion, n, pattern):
             return c
     raise ValueError(f"row = 'thesis' with n_inserts = {n}: the thesis (Tables 6-2..6-11) publishes rows of 6 and "
                      "20 inserts only; allowed: n_inserts 6 or 20")
 
 
-def stored_optimum(mode: str, n_inserts: int, pattern: str):
+def stored_optimum(motion: str, n_inserts: int, pattern: str):
     """bitlab's stored chapter-6 optimum (notebook 06, ``results/chapter6_optima.json``) or None.
 
     Parameters
     ----------
-    mode : str
+    motion : str
         Motion: "axial", "torsional" or "lateral".
     n_inserts : int
         Number of inserts in the row.
@@ -51,7 +51,7 @@ def stored_optimum(mode: str, n_inserts: int, pattern: str):
         return None
     rpms = list(chapter6.RANGE_SPEEDS) if pattern == "60-75-90" else [float(pattern)]
     for r in records:
-        if r.get("mode") == mode and r.get("n_inserts") == n_inserts and r.get("rpm") == rpms:
+        if r.get("motion") == motion and r.get("n_inserts") == n_inserts and r.get("rpm") == rpms:
             return np.asarray(r["angles_deg"], dtype=float)
     return None
 

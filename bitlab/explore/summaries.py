@@ -26,9 +26,9 @@ def row_summary(explorer) -> str:
         raise ValueError("explorer.shown is empty: the explorer's current inputs were refused; fix them first")
     v = s["inputs"]
     kw = {} if v["pulse_s"] is None else {"pulse_s": v["pulse_s"]}
-    check = energy_rms(explorer.string, v["mode"], v["angles_deg"], v["rpm"], v["damping_ratio"], explorer.ratio,
+    check = energy_rms(explorer.string, v["motion"], v["angles_deg"], v["rpm"], v["damping_ratio"], explorer.ratio,
                        min_gap_deg=v["min_gap_deg"] - 1e-7, **kw)
-    return "\n".join([f"{v['row_label']}: {v['mode']}, {v['n_inserts']} inserts, {v['rpm']:g} rpm, damping "
+    return "\n".join([f"{v['row_label']}: {v['motion']}, {v['n_inserts']} inserts, {v['rpm']:g} rpm, damping "
                       f"{100 * v['damping_ratio']:g} %",
                       f"  steady RMS energy  {s['energy_j']:.6g} J",
                       f"  even row           {s['even_energy_j']:.6g} J",

@@ -159,7 +159,7 @@ class RowObjective(GapConstrainedRows):
                  pulse_s=0.0, tolerance=DEFAULT_TOLERANCE, *, excitation=None, impulse=1.0,
                  pulse_shape="half-sine", part="total", robust=None):
         string = check_drillstring(drillstring, "drillstring")
-        mode = self.motion = check_choice("motion", motion, MOTIONS)
+        motion = self.motion = check_choice("motion", motion, MOTIONS)
         super().__init__(n_inserts, min_gap_deg)
         self.rpms = check_rpms(rpms)
         self.ratio = check_cone_to_bit_ratio(cone_to_bit_ratio)
@@ -174,7 +174,7 @@ class RowObjective(GapConstrainedRows):
             self.excitation.at_speed(r, self.n, self.ratio)
 
         def engine(exc):
-            return energy_model(string, mode, self.damping, excitation=exc, tolerance=self.tolerance)
+            return energy_model(string, motion, self.damping, excitation=exc, tolerance=self.tolerance)
         self.model = engine(self.excitation) if self.robust is None else \
             RobustEnergy(engine, self.excitation, self.robust, self.n)
         self.even_value = float(self(even_row(self.n)[None, :], count=False)[0])

@@ -37,7 +37,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.stats.qmc as qmc
 
 from ..checks import check_int, check_positive
 from ..vibration.excitation import cyclic_gaps_deg, even_row
@@ -346,6 +345,7 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
         row = even_row(n)
         return row, float(track(row[None, :])[0]), track
     m = int(2 ** np.ceil(np.log2(max(budget.screen, 2))))
+    from scipy.stats import qmc    # here, not at import: scipy.stats costs 0.5 s of every kernel's `import bitlab`
     u = qmc.Sobol(n - 1, scramble=True, seed=seed).random(m)
     rows = obj.angles_from_unit(u)
     values = track(rows)

@@ -85,8 +85,8 @@ class RowOptimum(Record):
 
     Attributes
     ----------
-    mode : str
-        The motion, "lateral", "torsional" or "axial" (the stored records' key; read it as :attr:`motion`).
+    motion : str
+        The motion optimised, "lateral", "torsional" or "axial".
     n_inserts : int
         Inserts of the row.
     rpms : tuple of float
@@ -129,7 +129,7 @@ class RowOptimum(Record):
     :meth:`to_dict` (the schema of the stored records is kept).
     """
 
-    mode: str
+    motion: str
     n_inserts: int
     rpms: tuple = field(metadata={"key": "rpm"})
     method: str
@@ -157,11 +157,6 @@ class RowOptimum(Record):
     restart_worst_pct: float = None
     restart_energies_j: tuple = field(default=(), repr=False, compare=False, metadata={"record": False})
 
-    @property
-    def motion(self) -> str:
-        """The motion optimised: "lateral", "torsional" or "axial" (stored under the record key ``mode``)."""
-        return self.mode
-
     def cross_speed(self, drillstring, rpms) -> dict:
         """% change of the RMS energy against the even row at each speed (the thesis's "Change in Total
         Absorbed Energy" rows of Tables 6-2 ... 6-11), under the optimum's own excitation.
@@ -178,7 +173,7 @@ class RowOptimum(Record):
         dict
             {rpm: change in %}, positive for more energy than the even row.
         """
-        model = energy_model(drillstring, self.mode, self.damping_ratio, excitation=self.excitation,
+        model = energy_model(drillstring, self.motion, self.damping_ratio, excitation=self.excitation,
                              tolerance=None if self.excitation.point_impulse else self.tolerance)
         return cross_speed_changes_pct(model, self.angles_deg, check_rpms(rpms), self.cone_to_bit_ratio)
 
@@ -528,7 +523,7 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     validate_row(best, max(obj.gap - 1e-7, 0.0))
     spread = spread_pct(finals, obj.even_value)
     return RowOptimum(angles_deg=best, energy_j=value, even_energy_j=obj.even_value,
-                      reduction_pct=reduction_pct(value, obj.even_value), mode=obj.motion, n_inserts=obj.n,
+                      reduction_pct=reduction_pct(value, obj.even_value), motion=obj.motion, n_inserts=obj.n,
                       rpms=obj.rpms, method=method, seed=seed, min_gap_deg=obj.gap,
                       cone_to_bit_ratio=obj.ratio, damping_ratio=obj.damping, evaluations=obj.evaluations,
                       history=track.history, pulse_s=obj.excitation.pulse_s, tolerance=obj.tolerance,

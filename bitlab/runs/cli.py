@@ -125,7 +125,7 @@ def cmd_sweep(args, parser) -> int:
 
 
 #: ``bitlab optimise`` flags by the library keyword they set, for messages in the user's words.
-OPTIMISE_FLAGS = {"mode": "--motion", "motion": "--motion", "n_inserts": "--inserts", "rpm": "--rpm",
+OPTIMISE_FLAGS = {"motion": "--motion", "n_inserts": "--inserts", "rpm": "--rpm",
                   "method": "--method", "seed": "--seed", "min_gap_deg": "--min-gap", "damping_ratio": "--damping",
                   "cone_to_bit_ratio": "--cone-ratio", "budget": "--budget", "pulse_s": "--pulse-s", "part": "--part",
                   "pulse_shape": "--pulse-shape", "workers": "--workers"}
@@ -212,7 +212,7 @@ def _check_optimise_args(args, rpm, kwargs) -> tuple:
     from ..vibration.pulse_shape import check_pulse_s
     from .parameters import optimisation_parameters, run_pulse_s
 
-    params = optimisation_parameters(mode=args.motion, n_inserts=args.inserts, rpm=rpm, **kwargs)
+    params = optimisation_parameters(motion=args.motion, n_inserts=args.inserts, rpm=rpm, **kwargs)
     for v in args.cross or []:
         check_real("--cross", v, lo=0.0, lo_open=True)
     speeds = sorted(set(args.cross or [60.0, 90.0, 150.0]) | set(params["rpm"]))
@@ -270,7 +270,7 @@ def cmd_optimise(args, parser) -> int:
         print(json.dumps(res.to_dict() | {"elements": string.n_elements,
                                           "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()}}, indent=1))
         return 0
-    print(f"{res.mode}, {res.n_inserts} inserts, {', '.join(f'{r:g}' for r in res.rpms)} rpm "
+    print(f"{res.motion}, {res.n_inserts} inserts, {', '.join(f'{r:g}' for r in res.rpms)} rpm "
           f"(method {res.method}, seed {res.seed}, {res.evaluations} evaluations, {string.n_elements} elements)")
     for line in excitation_lines(params):
         print(line)

@@ -26,14 +26,19 @@ from ..vibration.excitation import check_cone_to_bit_ratio, cone_period_s
 from ..vibration.pulse_shape import PULSE_SHAPES, check_pulse_s
 from ..vibration.strikes import ENERGY_PARTS
 
-__all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "run_pulse_s", "slug", "optimisation_result_name",
+__all__ = ["optimisation_parameters", "OPTIMISATION_DEFAULTS", "RENAMED", "SLUG_KEYS", "closest_name", "run_pulse_s", "slug", "optimisation_result_name",
            "declared_and_injected", "refuse_undeclared_parameters"]
+
+#: The parameters that always name an optimisation run's result file (:func:`optimisation_result_name`).
+SLUG_KEYS = ("motion", "n_inserts", "rpm", "method", "seed")
+#: Parameter names that were renamed: old name -> the name to use (named in the error for the old one).
+RENAMED = {"mode": "motion"}
 
 #: Longest file name :func:`slug` returns; longer labels end in a hash of the whole label (characters).
 MAX_NAME = 150
 
 
-def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
+def optimisation_parameters(motion="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
                             damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal", pulse_s=0.0, part="total",
                             pulse_shape="half-sine") -> dict:
@@ -41,7 +46,8 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
 
     Parameters
     ----------
-    mode : {"lateral", "axial", "torsional"}
+    motion : {"lateral", "axial", "torsional"}
+        The motion optimised.
     n_inserts : int
         Inserts in the row (>= 2).
     rpm : float or list of float
@@ -72,7 +78,7 @@ def optimisation_parameters(mode="axial", n_inserts=20, rpm=150.0, method="best"
     ValueError
         Naming the parameter, its value and the allowed range.
     """
-    p = {"mode": check_choice("mode", mode, MOTIONS),
+    p = {"motion": check_choice("motion", motion, MOTIONS),
          "n_inserts": check_int("n_inserts", n_inserts, lo=2),
          "rpm": list(check_rpms(rpm)),
          "method": check_choice("method", method, METHODS),
@@ -132,7 +138,7 @@ def _text(v) -> str:
 
 
 def slug(params: dict) -> str:
-    """A file-name-safe label of a parameter set, e.g. ``mode=axial_n_inserts=20_rpm=150``.
+    """A file-name-safe label of a parameter set, e.g. ``motion=axial_n_inserts=20_rpm=150``.
 
     Floats are written as short as they round-trip (``150``, ``0.0100001``), so different values
     give different labels; a label that needed other characters replaced by ``_``, or is longer than
@@ -151,18 +157,17 @@ def slug(params: dict) -> str:
 
 
 def optimisation_result_name(params: dict) -> str:
-    """The result file name of an optimisation run: mode, inserts, speeds, method and seed, then every
+    """The result file name of an optimisation run: motion, inserts, speeds, method and seed, then every
     other parameter that differs from :data:`OPTIMISATION_DEFAULTS`, e.g.
-    ``mode=axial_n_inserts=20_rpm=150_method=best_seed=0_damping_ratio=0.02.json``.
+    ``motion=axial_n_inserts=20_rpm=150_method=best_seed=0_damping_ratio=0.02.json``.
 
     Parameters
     ----------
     params : dict
         Normalised parameters (from :func:`optimisation_parameters`).
     """
-    always = ("mode", "n_inserts", "rpm", "method", "seed")
-    named = {k: params[k] for k in always}
-    named |= {k: v for k, v in params.items() if k not in always and OPTIMISATION_DEFAULTS.get(k) != v}
+    named = {k: params[k] for k in SLUG_KEYS}
+    named |= {k: v for k, v in params.items() if k not in SLUG_KEYS and OPTIMISATION_DEFAULTS.get(k) != v}
     return slug(named) + ".json"
 
 
@@ -198,6 +203,24 @@ def declared_and_injected(history) -> tuple:
     return None, None
 
 
+def closest_name(name: str, allowed) -> str | None:
+    """The allowed parameter a caller most likely meant by ``name``: its new name if it was renamed
+    (:data:`RENAMED`, e.g. ``mode`` -> ``motion``), else the closest spelling, else None.
+
+    Parameters
+    ----------
+    name : str
+        The unknown parameter as the caller wrote it.
+    allowed : sequence of str
+        The parameters that exist.
+    """
+    allowed = list(allowed)
+    if RENAMED.get(name) in allowed:
+        return RENAMED[name]
+    near = difflib.get_close_matches(name, allowed, n=1)
+    return near[0] if near else None
+
+
 def refuse_undeclared_parameters(history=None) -> None:
     """Refuse, in a notebook run by papermill, a parameter its ``parameters`` cell does not declare.
 
@@ -224,6 +247,6 @@ def refuse_undeclared_parameters(history=None) -> None:
         return
     unknown = [n for n in injected if n not in declared]
     if unknown:
-        near = difflib.get_close_matches(unknown[0], declared, n=1)
+        near = closest_name(unknown[0], declared)
         raise ValueError(f"parameter {unknown[0]!r} is not declared in this notebook's parameters cell"
-                         + (f" (did you mean {near[0]!r}?)" if near else "") + f"; declared: {sorted(declared)}")
+                         + (f" (did you mean {near!r}?)" if near else "") + f"; declared: {sorted(declared)}")

@@ -1,41 +1,36 @@
 """One parameterised optimisation run (notebook ``05a-one-optimisation``): its case, name and record.
 
-* :func:`thesis_case` finds the chapter-6 case a parameter set is, if it is one of the 24;
 * :func:`case_table` is the table the notebook opens with: each parameter, this run's value, the
   default, and for one of the 24 cases the thesis's claim;
 * :func:`result_name` names the result file after every parameter that differs from the default, so
   two runs never overwrite each other;
-* :func:`result_record` is the JSON record: parameters, result, cross-speed changes, provenance and
-  the run's start time, duration, host, Python and BLAS settings;
 * :func:`check_result_dir` refuses, in the notebook's first cell, a ``result_dir`` the result could not be
   written to (a file, a folder that cannot be written), before the optimisation;
 * :func:`optimise`, :func:`optimum_text`, :func:`optimum_table`, :func:`cross_speed_change`,
-  :func:`cross_speed_table`, :func:`run_figure`, :func:`write_result` and :func:`run_table`: the run's
-  steps as notebooks 05 and 05a show them.
+  :func:`cross_speed_table`, :func:`run_figure` and :func:`run_table`: the run's steps as notebooks 05 and
+  05a show them; :func:`bitlab.runs.records.write_optimisation_record` writes the run's record (with its
+  thesis case, :func:`bitlab.runs.records.thesis_case`).
 """
 from __future__ import annotations
 
 import os
 import tempfile
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..defaults import DEFAULT_CONE_TO_BIT_RATIO, DEFAULT_DAMPING_RATIO, DEFAULT_MIN_GAP_DEG
 from ..patterns.search import optimise_row
-from ..provenance import run_info, stamp, write_json_atomic
 from ..thesis import chapter6 as c6
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from ..vibration.figures_run import row_comparison_figure
 from ..checks import BadTypeError, type_phrase
 from .parameters import optimisation_parameters, optimisation_result_name
+from .records import thesis_case, write_optimisation_record
 from .store import check_out_dir
 
 __all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "check_result_dir", "cross_speed_change", "cross_speed_table", "optimise",
-           "optimum_table", "optimum_text", "result_name", "result_record", "run_figure", "run_table",
-           "thesis_case", "write_result"]
+           "optimum_table", "optimum_text", "result_name", "run_figure", "run_table", "save_run"]
 
 #: Speeds (rpm) at which a run's optimum is compared with the even row: the thesis's 60, 75, 90 and
 #: 150 rpm (Tables 6-2..6-11) and 120 rpm between them; a run's own speeds are added.
@@ -43,28 +38,6 @@ CROSS_SPEEDS = (60.0, 75.0, 90.0, 120.0, 150.0)
 
 #: The defaults of :func:`bitlab.runs.parameters.optimisation_parameters`, normalised (rpm as a list).
 DEFAULTS = optimisation_parameters()
-
-_THESIS_SETTINGS = {"min_gap_deg": DEFAULT_MIN_GAP_DEG, "cone_to_bit_ratio": DEFAULT_CONE_TO_BIT_RATIO,
-                    "damping_ratio": DEFAULT_DAMPING_RATIO}
-
-
-def thesis_case(params: dict):
-    """The :class:`bitlab.thesis.chapter6.Case` with these mode, inserts and speeds under the thesis's settings
-    (9 degree gap, ratio 2, 1 % damping), or None.
-
-    Parameters
-    ----------
-    params : dict
-        The run's parameters: ``mode``, ``n_inserts`` and ``rpm`` are matched against the chapter-6 cases.
-    """
-    if any(abs(float(params[k]) - v) > 1e-12 for k, v in _THESIS_SETTINGS.items()):
-        return None
-    speeds = tuple(float(r) for r in params["rpm"])
-    for case in c6.cases():
-        if case.motion == params["mode"] and case.n_inserts == params["n_inserts"] and case.rpms == speeds:
-            return case
-    return None
-
 
 def _fmt(v):
     if isinstance(v, (list, tuple)):
@@ -93,7 +66,7 @@ def case_table(params: dict) -> pd.DataFrame:
 
 
 def result_name(params: dict) -> str:
-    """The run's file name: :func:`bitlab.runs.parameters.optimisation_result_name` (mode, inserts, speeds,
+    """The run's file name: :func:`bitlab.runs.parameters.optimisation_result_name` (motion, inserts, speeds,
     method and seed, then every other parameter that differs from its default), the same as notebook 05's
     and a sweep's, so two runs never share a file.
 
@@ -105,28 +78,6 @@ def result_name(params: dict) -> str:
     return optimisation_result_name(params)
 
 
-def result_record(params: dict, optimum, cross: dict, start: float) -> dict:
-    """The run's JSON record (``start``: :func:`time.time` at the start of the run).
-
-    Parameters
-    ----------
-    params : dict
-        The run's checked parameters (rpm in rev/min, angles in degrees, SI otherwise).
-    optimum : RowOptimum
-        The run's optimum.
-    cross : dict
-        Speed (rpm) -> change of the energy at that speed (%).
-    start : float
-        :func:`time.time` at the start of the run (s since the epoch).
-    """
-    case = thesis_case(params)
-    return {"parameters": params, "result": optimum.to_dict(),
-            "cross_speed_change_pct": {f"{k:g}": v for k, v in cross.items()},
-            "thesis_case": ({"table": case.table, "label": case.label,
-                             "claimed_reduction_pct": c6.thesis_reduction(case)} if case else None),
-            "run": run_info(start), "provenance": stamp()}
-
-
 def optimise(drillstring, params: dict, **kwargs):
     """:func:`bitlab.optimise_row` with a run's parameters.
 
@@ -135,7 +86,7 @@ def optimise(drillstring, params: dict, **kwargs):
     drillstring : bitlab.Drillstring
         The FE model.
     params : dict
-        :func:`bitlab.runs.parameters.optimisation_parameters` (mode, n_inserts, rpm, method, seed,
+        :func:`bitlab.runs.parameters.optimisation_parameters` (motion, n_inserts, rpm, method, seed,
         min_gap_deg, damping_ratio, cone_to_bit_ratio, budget, pulse_s, part, pulse_shape).
     **kwargs
         Passed on (e.g. ``progress=True``).
@@ -145,7 +96,7 @@ def optimise(drillstring, params: dict, **kwargs):
     bitlab.RowOptimum
         The optimum row and its energies.
     """
-    return optimise_row(drillstring, params["mode"], params["n_inserts"], params["rpm"], method=params["method"],
+    return optimise_row(drillstring, params["motion"], params["n_inserts"], params["rpm"], method=params["method"],
                         seed=params["seed"], min_gap_deg=params["min_gap_deg"], damping_ratio=params["damping_ratio"],
                         cone_to_bit_ratio=params["cone_to_bit_ratio"], budget=params["budget"],
                         pulse_s=params.get("pulse_s", 0.0), part=params.get("part", "total"),
@@ -164,7 +115,7 @@ def optimum_text(params: dict, optimum) -> str:
         The optimisation result.
     """
     return "\n".join([
-        f"{params['mode']}, {params['n_inserts']} inserts at {params['rpm']} rpm, method {params['method']!r}, "
+        f"{params['motion']}, {params['n_inserts']} inserts at {params['rpm']} rpm, method {params['method']!r}, "
         f"seed {params['seed']}:",
         f"  reduction against the even row: {optimum.reduction_pct:.1f} %  "
         f"({optimum.even_energy_j:.4g} J -> {optimum.energy_j:.4g} J)",
@@ -254,40 +205,23 @@ def run_figure(drillstring, params: dict, optimum, labels=("even row", "bitlab o
     labels : tuple of str
         Legend labels of the even row and the optimum.
     """
-    model = energy_model(drillstring, params["mode"], params["damping_ratio"])
+    model = energy_model(drillstring, params["motion"], params["damping_ratio"])
     rpm = params["rpm"][0]
     return row_comparison_figure(model, {labels[0]: even_row(params["n_inserts"]), labels[1]: optimum.angles_deg},
-                                 rpm, seconds=60.0 if params["mode"] == "lateral" else 5.0,
+                                 rpm, seconds=60.0 if params["motion"] == "lateral" else 5.0,
                                  cone_to_bit_ratio=params["cone_to_bit_ratio"],
-                                 title=f"{params['mode']}, {params['n_inserts']} inserts, {rpm:g} rpm",
+                                 title=f"{params['motion']}, {params['n_inserts']} inserts, {rpm:g} rpm",
                                  point_impulse=params.get("pulse_s", 0.0) == 0)
 
 
-def write_result(result_dir, params: dict, record: dict) -> str:
-    """Write ``record`` to ``result_dir`` / :func:`result_name` if ``result_dir`` is given; return what happened.
-
-    Parameters
-    ----------
-    result_dir : str or Path
-        Folder of the result; empty: nothing is written (a sweep passes one).
-    params : dict
-        The run's parameters.
-    record : dict
-        :func:`result_record`.
-    """
-    if not result_dir:
-        return "no result_dir given: nothing written (a sweep passes one)"
-    out = write_json_atomic(Path(result_dir) / result_name(params), record)
-    return f"result written to {out.name} in result_dir"
-
-
 def check_result_dir(result_dir, params: dict) -> str:
-    """Refuse, before any work, a ``result_dir`` that :func:`write_result` could not write the result into.
+    """Refuse, before any work, a ``result_dir`` that the run's record could not be written into.
 
     Parameters
     ----------
     result_dir : str or Path
-        Folder of the result (created by :func:`write_result` if missing); empty: nothing will be written.
+        Folder of the result (created by :func:`bitlab.runs.records.write_optimisation_record` if missing);
+        empty: nothing will be written.
     params : dict
         The run's checked parameters (the result's file name, :func:`result_name`, comes from them).
 
@@ -324,19 +258,44 @@ def check_result_dir(result_dir, params: dict) -> str:
     return str(folder)
 
 
-def run_table(params: dict, record: dict) -> pd.DataFrame:
+def save_run(result_dir, params: dict, optimum, cross: dict, start: float | None = None) -> str:
+    """Write the run's record into ``result_dir`` (:func:`bitlab.runs.records.write_optimisation_record`) when one
+    is given, and say what happened (a sweep passes one; an interactive run may leave it empty).
+
+    Parameters
+    ----------
+    result_dir : str or Path
+        Folder of the record; empty: nothing is written.
+    params : dict
+        The run's checked parameters (:func:`bitlab.runs.parameters.optimisation_parameters`).
+    optimum : RowOptimum
+        The run's result (:func:`optimise`).
+    cross : dict
+        :func:`cross_speed_change`.
+    start : float, optional
+        The run's start, seconds since the epoch (``time.time()``), for its duration.
+
+    Returns
+    -------
+    str
+        One line: the file written, or that nothing was.
+    """
+    if not result_dir:
+        return "no result_dir given: nothing written (a sweep passes one)"
+    return f"result written to {write_optimisation_record(result_dir, params, optimum, cross, start).name} in result_dir"
+
+
+def run_table(params: dict) -> pd.DataFrame:
     """Where the run's record goes and what it carries beyond the tables above.
 
     The Python version, the BLAS settings, the start time, the duration and the host are written to the
-    record (:func:`result_record`) but not shown: they change from one machine to another, and a notebook's
-    committed output must not.
+    record (:func:`bitlab.runs.records.write_optimisation_record`) but not shown: they change from one machine
+    to another, and a notebook's committed output must not.
 
     Parameters
     ----------
     params : dict
         The run's parameters.
-    record : dict
-        :func:`result_record`.
     """
     return pd.Series({"result file name": result_name(params),
                       "also in the record": "the search's evaluations; the run's Python version, BLAS settings, "

@@ -34,6 +34,7 @@ from pathlib import Path
 import pandas as pd
 
 from .. import provenance
+from .records import result_fields
 
 __all__ = ["PROVENANCE_FILE", "LOCK_FILE", "RERUN_POLICIES", "FolderLocked", "sha256_file", "check_out_dir",
            "lock_folder", "read_record", "write_record", "assess", "read_results", "clean_temporaries",
@@ -361,7 +362,8 @@ def recover_staging(sweep_dir) -> None:
 
 
 def read_results(run_dir, record: dict) -> dict:
-    """The flat result fields of a run: ``result`` of every JSON result file (checksummed) merged.
+    """The flat result fields of a run: :func:`bitlab.runs.records.result_fields` of every JSON result file
+    (checksummed) merged; a file that cannot be read as one is left out.
 
     Parameters
     ----------
@@ -372,13 +374,11 @@ def read_results(run_dir, record: dict) -> dict:
     """
     out = {}
     for name in (record or {}).get("files", {}):
-        if not name.endswith(".json"):
-            continue
-        try:
-            res = json.loads((Path(run_dir) / name).read_text())
-        except (OSError, json.JSONDecodeError):
-            continue
-        out.update(res.get("result", res) if isinstance(res, dict) else {})
+        if name.endswith(".json"):
+            try:
+                out.update(result_fields(Path(run_dir) / name))
+            except (OSError, ValueError):               # json.JSONDecodeError is a ValueError
+                continue
     return out
 
 

@@ -28,7 +28,6 @@ Parameters are validated before any folder or kernel is made.
 from __future__ import annotations
 
 import datetime as _dt
-import difflib
 import itertools
 import json
 import os
@@ -45,7 +44,7 @@ from ..checks import BadTypeError, check_choice, check_int, type_phrase
 from . import store, warm_kernels
 from .engine import SweepSummary, run_grid, warn_redo_failed
 from .execution import kernel_dir, kernel_manager, remove_stale_kernel_dirs, run_papermill
-from .parameters import optimisation_parameters, slug
+from .parameters import closest_name, optimisation_parameters, slug
 
 __all__ = ["PROVENANCE_FILE", "TASKS", "TASK_CHECKS", "check_grid", "check_task_runs", "parse_grid", "grid_product", "resolve_notebook", "notebook_parameters",
            "validate_runs", "RunSpec", "run_notebook", "sweep_notebook", "sweep"]
@@ -67,7 +66,7 @@ def _typed(text: str):
 
 
 def parse_grid(items, argument: str = "--grid") -> dict:
-    """``["rpm=60,75,90", "mode=lateral,axial"]`` -> ``{"rpm": [60, 75, 90], "mode": ["lateral", "axial"]}``.
+    """``["rpm=60,75,90", "motion=lateral,axial"]`` -> ``{"rpm": [60, 75, 90], "motion": ["lateral", "axial"]}``.
 
     Parameters
     ----------
@@ -185,7 +184,7 @@ def notebook_parameters(notebook: Path) -> dict:
 def _validator(notebook: Path):
     if notebook.name.startswith(("05-", "05a-")):          # the optimisation notebooks
         def check(params, defaults):
-            keys = ("mode", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio",
+            keys = ("motion", "n_inserts", "rpm", "method", "seed", "min_gap_deg", "cone_to_bit_ratio",
                     "damping_ratio", "budget", "pulse_s", "part", "pulse_shape")
             optimisation_parameters(**{k: params.get(k, _typed(str(defaults[k]).strip("'\""))) for k in keys
                                        if k in params or k in defaults})
@@ -216,9 +215,9 @@ def validate_runs(notebook: Path, runs: list) -> None:
     for params in runs:
         unknown = sorted(set(params) - set(defaults))
         if unknown:
-            near = difflib.get_close_matches(unknown[0], list(defaults), n=1)
+            near = closest_name(unknown[0], defaults)
             raise ValueError(f"parameter {unknown[0]!r} is not in {notebook.name}'s parameters cell"
-                             + (f" (did you mean {near[0]!r}?)" if near else "")
+                             + (f" (did you mean {near!r}?)" if near else "")
                              + f"; allowed: {sorted(set(defaults) - {'result_dir'})}")
         if "result_dir" in params:
             raise ValueError("parameter 'result_dir' is set by the sweep to each run's folder; "
@@ -379,7 +378,7 @@ def _task_optimise(params: dict) -> dict:
     from ..patterns.search import optimise_row
 
     p = optimisation_parameters(**{k: v for k, v in params.items() if k != "string"})
-    r = optimise_row(thesis_drillstring(), p["mode"], p["n_inserts"], p["rpm"], method=p["method"], seed=p["seed"],
+    r = optimise_row(thesis_drillstring(), p["motion"], p["n_inserts"], p["rpm"], method=p["method"], seed=p["seed"],
                      min_gap_deg=p["min_gap_deg"], damping_ratio=p["damping_ratio"],
                      cone_to_bit_ratio=p["cone_to_bit_ratio"], budget=p["budget"], pulse_s=p["pulse_s"],
                      part=p["part"], pulse_shape=p["pulse_shape"])
@@ -401,23 +400,23 @@ def _task_energy(params: dict) -> dict:
     if isinstance(angles, str):
         angles = json.loads(angles)
     n_el = int(p.pop("n_elements", 16))
-    return {"energy_rms_j": energy_rms(thesis_drillstring(n_el), p.pop("mode", "lateral"), angles, float(p.pop("rpm")),
+    return {"energy_rms_j": energy_rms(thesis_drillstring(n_el), p.pop("motion", "lateral"), angles, float(p.pop("rpm")),
                                        **p)}
 
 
 #: Registered pure-Python tasks: name -> ``fn(params) -> dict of results``.
 TASKS = {"optimise": _task_optimise, "energy": _task_energy}
 
-_ENERGY_KEYS = ("rpm", "angles_deg", "n_inserts", "n_elements", "mode", "damping_ratio", "cone_to_bit_ratio",
+_ENERGY_KEYS = ("rpm", "angles_deg", "n_inserts", "n_elements", "motion", "damping_ratio", "cone_to_bit_ratio",
                 "min_gap_deg", "pulse_s", "tolerance", "impulse", "pulse_shape", "part", "excitation")
 
 
 def _unknown(task: str, params: dict, allowed) -> None:
     unknown = sorted(set(params) - set(allowed))
     if unknown:
-        near = difflib.get_close_matches(unknown[0], list(allowed), n=1)
+        near = closest_name(unknown[0], allowed)
         raise ValueError(f"parameter {unknown[0]!r} is not a parameter of task {task!r}"
-                         + (f" (did you mean {near[0]!r}?)" if near else "") + f"; allowed: {sorted(allowed)}")
+                         + (f" (did you mean {near!r}?)" if near else "") + f"; allowed: {sorted(allowed)}")
 
 
 def _check_optimise(params: dict) -> None:
@@ -437,7 +436,7 @@ def _check_energy(params: dict) -> None:
     if "rpm" not in params:
         raise ValueError("task 'energy' needs 'rpm' (the bit speed, rev/min) in the grid or in fixed")
     check_rpm(params["rpm"])
-    check_choice("mode", params.get("mode", "lateral"), MOTIONS)
+    check_choice("motion", params.get("motion", "lateral"), MOTIONS)
     n_el = check_int("n_elements", params.get("n_elements", 16), lo=16)
     if n_el % 16:
         raise ValueError(f"n_elements = {n_el}; allowed: a multiple of 16 (the thesis string's stabilisers sit on nodes)")

@@ -53,7 +53,7 @@ def check_parameters(cases, band, rpm_range, damping_ratios) -> None:
         (:data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`).
     """
     for motion, n, rpm in cases:
-        check_choice("mode", motion, MOTIONS)
+        check_choice("motion", motion, MOTIONS)
         check_int("n_inserts", n, lo=2)
         check_rpm(rpm)
     check_rpms(list(band), "band")

@@ -81,7 +81,7 @@ def resonance_table(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, motions=
     Returns
     -------
     pandas.DataFrame
-        Indexed by (mode, inserts, rpm): excitation (Hz, eq. 4-1), nearest mode number, its frequency (Hz)
+        Indexed by (motion, inserts, rpm): excitation (Hz, eq. 4-1), nearest mode number, its frequency (Hz)
         and the detuning 100 (f_exc / f_k - 1) (%).
     """
     rows = []
@@ -91,10 +91,10 @@ def resonance_table(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, motions=
             for r in rpms:
                 fexc = float(ex.insert_passing_frequency_hz(n, r))
                 k = int(np.argmin(np.abs(fn - fexc)))
-                rows.append({"mode": motion, "inserts": n, "rpm": _speed(r), "excitation (Hz)": fexc,
+                rows.append({"motion": motion, "inserts": n, "rpm": _speed(r), "excitation (Hz)": fexc,
                              "nearest mode": k + 1, "its frequency (Hz)": round(float(fn[k]), 2),
                              "detuning (%)": round(100 * (fexc / fn[k] - 1), 1)})
-    return pd.DataFrame(rows).set_index(["mode", "inserts", "rpm"])
+    return pd.DataFrame(rows).set_index(["motion", "inserts", "rpm"])
 
 
 def even_row_build_ups(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, seconds: float = 90.0,
@@ -144,16 +144,16 @@ def settling_table(build_ups: dict, rel_tol: float = 0.01) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Indexed by (mode, inserts, rpm).
+        Indexed by (motion, inserts, rpm).
     """
     pct = f"{100 * rel_tol:g} %"
     rows = []
     for (motion, n), by_rpm in build_ups.items():
         for r, b in by_rpm.items():
             revs = b.revolutions_to_within(rel_tol)
-            rows.append({"mode": motion, "inserts": n, "rpm": r, "steady RMS (J)": b.steady_rms,
+            rows.append({"motion": motion, "inserts": n, "rpm": r, "steady RMS (J)": b.steady_rms,
                          f"revolutions to within {pct}": revs, f"seconds to within {pct}": revs * b.period_s})
-    return pd.DataFrame(rows).set_index(["mode", "inserts", "rpm"])
+    return pd.DataFrame(rows).set_index(["motion", "inserts", "rpm"])
 
 
 def pulse_sensitivity_table(drillstring, params: dict, durations_s=PULSE_DURATIONS_S) -> pd.DataFrame:
@@ -165,7 +165,7 @@ def pulse_sensitivity_table(drillstring, params: dict, durations_s=PULSE_DURATIO
     drillstring : bitlab.Drillstring
         The FE model.
     params : dict
-        The run's parameters (:func:`bitlab.runs.parameters.optimisation_parameters`): mode, n_inserts,
+        The run's parameters (:func:`bitlab.runs.parameters.optimisation_parameters`): motion, n_inserts,
         rpm, seed and damping_ratio are used.
     durations_s : tuple of float
         Pulse durations (s); 0 is the point impulse.
@@ -175,7 +175,7 @@ def pulse_sensitivity_table(drillstring, params: dict, durations_s=PULSE_DURATIO
     pandas.DataFrame
         Columns ``pulse (ms)``, ``even energy (J)`` (4 significant digits, text), ``optimum's reduction (%)``.
     """
-    sens = pulse_sensitivity(drillstring, params["mode"], params["n_inserts"], params["rpm"], list(durations_s),
+    sens = pulse_sensitivity(drillstring, params["motion"], params["n_inserts"], params["rpm"], list(durations_s),
                              seed=params["seed"], damping_ratio=params["damping_ratio"])
     return pd.DataFrame({"pulse (ms)": (1e3 * sens["pulse_s"]).round(2),
                          "even energy (J)": sens["even_energy_j"].map(lambda v: f"{v:.4g}"),

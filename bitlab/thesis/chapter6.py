@@ -363,8 +363,8 @@ def results_table(optima: dict) -> pd.DataFrame:
 
     ``optima`` is {Case: RowOptimum or angles (degrees)}; every row is evaluated on the thesis model with
     :func:`evaluate_pattern`, so a stored row gives the same number on any machine (to round-off).
-    Columns: table, mode, inserts, speeds, thesis claim (%), thesis pattern in bitlab (%), bitlab optimum (%),
-    optimum - thesis pattern, optimum - claim (rounded to 0.1; the column "mode" holds the motion).
+    Columns: table, motion, inserts, speeds, thesis claim (%), thesis pattern in bitlab (%), bitlab optimum (%),
+    optimum - thesis pattern, optimum - claim (rounded to 0.1).
 
     Parameters
     ----------
@@ -376,7 +376,7 @@ def results_table(optima: dict) -> pd.DataFrame:
         th = evaluate_pattern(case, thesis_pattern(case))
         opt = evaluate_pattern(case, optimum_angles(res))
         claim = thesis_reduction(case)
-        rows.append({"table": case.table, "mode": case.motion, "inserts": case.n_inserts, "speeds": case.pattern,
+        rows.append({"table": case.table, "motion": case.motion, "inserts": case.n_inserts, "speeds": case.pattern,
                      "thesis claim (%)": claim, "thesis pattern in bitlab (%)": round(th, 1),
                      "bitlab optimum (%)": round(opt, 1),
                      "optimum - thesis pattern": round(opt - th, 1),

@@ -121,7 +121,7 @@ def discrepancy_table(results: pd.DataFrame, worst: int = 6, samples: int = 200)
     """
     gap = (results["thesis claim (%)"] - results["thesis pattern in bitlab (%)"]).abs()
     keys = {tuple(r) for r in results.loc[gap.sort_values(ascending=False).index[:worst],
-                                          ["table", "mode", "speeds"]].itertuples(index=False)}
+                                          ["table", "motion", "speeds"]].itertuples(index=False)}
     rows = []
     for c in (c for c in c6.cases() if (c.table, c.motion, c.pattern) in keys):
         pat = c6.thesis_pattern(c)
@@ -321,7 +321,7 @@ def optima_records(rows: dict, method: str = "best known", seed: int = 0) -> lis
     for c, a in rows.items():
         obj = RowObjective(thesis_drillstring(), c.motion, c.n_inserts, list(c.rpms))
         e = float(obj(np.asarray(a, dtype=float)[None, :], count=False)[0])
-        out.append({"mode": c.motion, "n_inserts": c.n_inserts, "rpm": list(c.rpms), "method": method, "seed": seed,
+        out.append({"motion": c.motion, "n_inserts": c.n_inserts, "rpm": list(c.rpms), "method": method, "seed": seed,
                     "min_gap_deg": obj.gap, "cone_to_bit_ratio": obj.ratio, "damping_ratio": obj.damping,
                     "angles_deg": [float(x) for x in a], "energy_j": _sig(e), "even_energy_j": _sig(obj.even_value),
                     "reduction_pct": round(100.0 * (1.0 - e / obj.even_value), RECORD_DECIMALS_PP),

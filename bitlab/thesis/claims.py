@@ -157,13 +157,13 @@ def _judge_published(th, bl, tol):
     return first_that_holds(bl["n_close"] == n, max(bl["n_close"], bl["n_reach"]) >= n / 2)
 
 
-def _one_case(table, mode, pattern):
+def _one_case(table, motion, pattern):
     def published():
-        case = c6.Case(table, mode, 20, pattern)
+        case = c6.Case(table, motion, 20, pattern)
         return {"claim_pct": c6.thesis_reduction(case), "cross": {round(r): v for r, v in c6.thesis_cross_speed(case).items()}}
 
     def bitlab(ev):
-        r = ev.case_row(table, mode=mode, speeds=pattern)
+        r = ev.case_row(table, motion=motion, speeds=pattern)
         return {"row_pct": float(r["thesis pattern in bitlab (%)"]), "opt_pct": float(r["bitlab optimum (%)"])}
     return published, bitlab
 

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from ..defaults import MOTIONS
+from ..records import at_stored_precision
 from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
 from ..vibration.reduction import reduction_pct
@@ -30,8 +31,8 @@ from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases
 from .search_evidence import KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row, read_result
 
-__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS", "STORED_DECIMALS",
-           "arc_duration_table", "at_stored_precision", "duration_map", "map_live_check", "map_point_values",
+__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS",
+           "arc_duration_table", "duration_map", "map_live_check", "map_point_values",
            "map_recheck", "map_reference_check", "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
            "physical_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
            "read_duration_map", "seed_agreement_markdown", "stored_physical_runs", "verdict_markdown"]
@@ -48,29 +49,6 @@ PAYOFF_PCT = 5.0
 MAP_TOLERANCE = 1e-3
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
-#: Decimals each stored column keeps: a reduction to 1e-4 pp (the reduced evaluation at ``PHYSICAL_TOLERANCE``
-#: moves it by up to about 2e-3 pp; a rerun of the same seed by 3e-4 pp), a map's reduction to 1e-3 pp (its
-#: tolerance allows 0.2 pp), times to 0.1 s; energies keep 7 significant digits.
-STORED_DECIMALS = {"reduction_pct": 4, "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1}
-
-
-def at_stored_precision(record: dict) -> dict:
-    """A stored row (a run of :func:`physical_runs` or a point of :func:`duration_map`) at the precision it has
-    (:data:`STORED_DECIMALS`; energies in J to 7 significant digits).
-
-    Parameters
-    ----------
-    record : dict
-        One row of a run or of the duration map.
-    """
-    out = dict(record)
-    for key, decimals in STORED_DECIMALS.items():
-        if key in out:
-            out[key] = round(float(out[key]), decimals) + 0.0           # + 0.0: no "-0.0" in the files
-    for key in ("energy_j", "even_energy_j"):
-        if key in out:
-            out[key] = float(f"{float(out[key]):.7g}")
-    return out
 
 
 def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) -> dict:

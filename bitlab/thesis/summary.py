@@ -68,8 +68,8 @@ def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
 
 
 def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
-    """Per mode: the thesis's claimed reductions, its rows evaluated by bitlab, and bitlab's optima
-    (median and range over the mode's 8 cases, %).
+    """Per motion: the thesis's claimed reductions, its rows evaluated by bitlab, and bitlab's optima
+    (median and range over the motion's 8 cases, %).
 
     Parameters
     ----------
@@ -77,14 +77,14 @@ def reduction_overview(table: pd.DataFrame) -> pd.DataFrame:
         The results table of :func:`bitlab.thesis.chapter6.results_table`.
     """
     out = {}
-    for mode, g in table.groupby("mode", sort=False):
-        out[mode] = {}
+    for motion, g in table.groupby("motion", sort=False):
+        out[motion] = {}
         for col, name in (("thesis claim (%)", "thesis claim"), ("thesis pattern in bitlab (%)", "thesis row in bitlab"),
                           ("bitlab optimum (%)", "bitlab optimum")):
-            out[mode][f"{name}: median (%)"] = float(g[col].median())
-            out[mode][f"{name}: range (%)"] = f"{g[col].min():.1f} to {g[col].max():.1f}"
+            out[motion][f"{name}: median (%)"] = float(g[col].median())
+            out[motion][f"{name}: range (%)"] = f"{g[col].min():.1f} to {g[col].max():.1f}"
     df = pd.DataFrame(out).T
-    df.index.name = "mode"
+    df.index.name = "motion"
     return df
 
 

@@ -1,6 +1,6 @@
 """A row-MultiIndex table in the book, in a real browser: every group label sits at the top of its rows.
 
-``bitlab.tables.show`` of a (mode, inserts, rpm) table, the shape of notebook 05's settling table, is put
+``bitlab.tables.show`` of a (motion, inserts, rpm) table, the shape of notebook 05's settling table, is put
 into a one-cell notebook and exported with the book's own exporter (:func:`bitlab.runs.book.exporter`, the
 page ``make html`` writes, with its CSS), opened from a temporary file in headless Chromium at 1400 px. From
 the elements' bounding boxes: each row-spanning ``th``'s text starts within 3 px of the text of the first row
@@ -42,7 +42,7 @@ _BOXES = """() => {
 
 def _table():
     idx = pd.MultiIndex.from_product([["lateral", "torsional", "axial"], [6, 20], [60, 90, 150]],
-                                     names=["mode", "inserts", "rpm"])
+                                     names=["motion", "inserts", "rpm"])
     df = pd.DataFrame({"steady RMS (J)": [0.01 * (k + 1) for k in range(len(idx))],
                        "note": ["a longer note that wraps onto a second line in a narrow column " * (k % 2)
                                 for k in range(len(idx))]}, index=idx)
@@ -76,10 +76,10 @@ def test_group_labels_sit_at_the_top_of_their_rows_with_a_rule_above_each_group(
         context.close()
     spans = boxes["spans"]
     assert [s["label"] for s in spans if s["n"] == 6] == ["lateral", "torsional", "axial"]
-    assert sum(s["n"] == 3 for s in spans) == 6                  # inserts 6 and 20 within each mode
+    assert sum(s["n"] == 3 for s in spans) == 6                  # inserts 6 and 20 within each motion
     for s in spans:
         assert s["height"] > 1.5 * s["row"], f"{s['label']}: the th does not span its rows"
         assert abs(s["th"] - s["first"]) <= 3, f"{s['label']}: text {s['th'] - s['first']:.1f} px below its first row"
         assert s["last"] - s["th"] > 10, f"{s['label']}: not above its last row"
     rules = boxes["rules"]
-    assert [i for i, w in enumerate(rules) if w >= 1] == [6, 12]   # a rule where the mode changes, nowhere else
+    assert [i for i, w in enumerate(rules) if w >= 1] == [6, 12]   # a rule where the motion changes, nowhere else
