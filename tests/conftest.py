@@ -35,13 +35,13 @@ def own_output_dir(tmp_path, monkeypatch):
 # never a result. A serial run keeps the collection order.
 LONGEST_FILES = {
     "notebooks/11-conclusions-and-future-work.ipynb": 315,
-    "notebooks/08-bit-dynamics-and-bearing-design.ipynb": 263,
+    "notebooks/08-bit-dynamics-and-bearing-design.ipynb": 180,
     "notebooks/10-experimental-set-up.ipynb": 72,
     "notebooks/05-excitation-objective-and-optimisation.ipynb": 71,
     "notebooks/06-optimisation-results.ipynb": 45,
     "notebooks/06a-converged-and-physical-models.ipynb": 22,
     "tests/test_interruptions.py": 60,
-    "tests/test_papermill.py": 48,
+    "tests/test_papermill.py": 20,
     "tests/test_steady_engine.py": 47,
     "tests/test_sweep.py": 35,
     "tests/test_sweep_faults.py": 30,

@@ -185,7 +185,7 @@ def test_cli_converged_model_option(capsys):
     assert main(["optimise", "--motion", "axial", "--inserts", "4", "--rpm", "150", "--elements", "64",
                  "--pulse-s", "0.004", "--method", "polish", "--budget", "quick", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["elements"] == 64 and out["mode"] == "axial"
+    assert out["elements"] == 64 and out["motion"] == "axial"
     refined = bitlab.thesis_drillstring(64)
     assert out["even_energy_j"] == pytest.approx(energy_rms(refined, "axial", even_row(4), 150.0, pulse_s=0.004),
                                                  rel=1e-9)
@@ -294,7 +294,7 @@ def test_sweep_validates_pulse_s_for_notebook_05():
 
 def test_sweep_task_passes_pulse_s():
     from bitlab.runs.sweep import sweep
-    t = sweep("optimise", {"mode": ["torsional"], "n_inserts": [3], "rpm": [150.0], "method": ["polish"],
+    t = sweep("optimise", {"motion": ["torsional"], "n_inserts": [3], "rpm": [150.0], "method": ["polish"],
                            "budget": ["quick"], "pulse_s": [0.0, 0.004]})
     assert len(t) == 2
     r0, r1 = t.sort_values("pulse_s")["even_energy_j"].to_numpy()
