@@ -50,7 +50,7 @@ test: $(STAMP)
 	$(PYTEST_RUN) tests notebooks bitlab --nbval --doctest-modules
 
 test-fast: $(STAMP)
-	$(PYTEST_RUN) tests bitlab --doctest-modules
+	$(PYTEST_RUN) tests bitlab --doctest-modules -m "not slow and not integration"
 
 # the stored outputs must not depend on the BLAS thread count or kernel (issue 10): each variant gets its own
 # kernel spec (the pinned python3 kernel's spec would override the environment)

@@ -55,7 +55,37 @@ LONGEST_FILES = {
 }
 
 
+#: Files whose tests start kernels, worker processes or signals, or drive a browser: marker ``integration``
+#: (with every notebook and everything in tests/browser). ``pytest -m "not integration"`` runs the package alone.
+INTEGRATION_FILES = {"tests/test_interruptions.py", "tests/test_papermill.py", "tests/test_sweep.py",
+                     "tests/test_sweep_faults.py", "tests/test_warm_kernels.py", "tests/test_publication.py",
+                     "tests/test_book_offline.py", "tests/test_packaging.py", "tests/test_notebook_metadata.py"}
+#: Tests of other files that take more than about 5 s on the project's 2-core machine, or start a kernel or
+#: processes: marker ``slow`` (``make test-fast`` leaves out both markers; ``make test`` runs everything).
+SLOW_TESTS = {"tests/test_relocation.py::test_seeds_agree_on_a_representative_case",
+              "tests/test_steady_engine.py::test_engine_matches_fourier_series_256_elements",
+              "tests/test_bad_input_round3.py::test_a_very_long_search_warns_before_it_starts",
+              "tests/test_bad_input_round3.py::test_notebook_05a_refuses_a_file_as_result_dir_in_its_first_cell",
+              "tests/test_search_evidence.py::test_summary_converged_verdicts_follow_the_stored_runs",
+              "tests/test_search_evidence.py::test_two_processes_give_the_serial_chapter6_runs_to_the_last_bit",
+              "tests/test_cli_excitation.py::test_papermill_05a_vibration_part_with_arc_pulses",
+              "tests/test_energy.py::test_lsim_reference_converges_to_closed_form"}
+
+
+def _add_markers(items):
+    for item in items:
+        path, _, name = item.nodeid.partition("::")
+        if path.endswith(".ipynb"):
+            item.add_marker(pytest.mark.integration)
+            item.add_marker(pytest.mark.slow)
+        elif path in INTEGRATION_FILES or path.startswith("tests/browser/"):
+            item.add_marker(pytest.mark.integration)
+        if f"{path}::{name.split('[', 1)[0]}" in SLOW_TESTS:
+            item.add_marker(pytest.mark.slow)
+
+
 def pytest_collection_modifyitems(config, items):
+    _add_markers(items)
     if not hasattr(config, "workerinput"):          # not a pytest-xdist worker
         return
     # a stable sort: each file's tests stay together and in their order; every worker sorts the same way

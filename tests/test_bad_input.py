@@ -13,6 +13,7 @@ import pytest
 
 import bitlab
 from bitlab.bearings import rating as br
+from bitlab.bearings import contact as bc
 from bitlab.checks import SEED_MAX
 from bitlab.data import read_csv
 from bitlab.fe.drillstring import Drillstring, Material, Segment
@@ -100,7 +101,7 @@ CASES = [
      ["density_kgm3 = 7.833", "g/cm\\^3 = 7833 kg/m\\^3"]),
     ("collar diameter in mm", lambda: Segment(38.4, 203.0, 0.071), ValueError,
      ["outer_diameter_m = 203.0 m", r"\[0.01, 1\] m", "203 millimetres = 0.203 m"]),
-    ("contact modulus in GPa", lambda: br.hertz_line_contact(1e3, 0.01, 0.005, e1_pa=207.0), ValueError,
+    ("contact modulus in GPa", lambda: bc.hertz_line_contact(1e3, 0.01, 0.005, e1_pa=207.0), ValueError,
      ["e1_pa = 207.0 Pa", "GPa"]),
 ]
 

@@ -221,10 +221,14 @@ def stop(evaluations, best):
 @pytest.mark.parametrize("budget, hint", [("quick", "fewer inserts, a larger min_gap_deg (less slack) or a coarser mesh"
                                                     " is faster"),
                                           ("normal", "a coarser mesh or budget='quick' is faster")])
-def test_the_long_search_warning_points_at_the_caller_and_suggests_what_helps(thesis, budget, hint):
+def test_the_long_search_warning_points_at_the_caller_and_suggests_what_helps(thesis, budget, hint, monkeypatch):
+    # the warning's text and where it points do not depend on how long the search is: every search is "long" here
+    # (the 400-insert search that crosses the real threshold is test_bad_input_round3's)
+    from bitlab.patterns import search
+    monkeypatch.setattr(search, "LONG_SEARCH_S", 0.0)
     with pytest.warns(UserWarning, match="estimated at up to") as caught:
         with pytest.raises(Stop):
-            bitlab.optimise_row(thesis, "axial", 400, 150.0, budget=budget, min_gap_deg=0.5, method="de", callback=stop)
+            bitlab.optimise_row(thesis, "axial", 6, 150.0, budget=budget, method="de", callback=stop)
     assert len(caught) == 1 and str(caught[0].message).endswith(hint)
     assert caught[0].filename == __file__                 # the line that called optimise_row, not bitlab's wrapper
 

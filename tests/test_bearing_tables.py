@@ -1,4 +1,4 @@
-"""The tables and figures of notebooks 07-09 (bitlab.bearings.chapter7, figures, design_tables, parts, plots, seals;
+"""The tables and figures of notebooks 07-09 (bitlab.bearings.chapter7, figures, design_tables, parts, seals;
 bitlab.thesis.chapter8, chapter9) against closed forms, independent computations and data/thesis/."""
 import ast
 
@@ -10,10 +10,11 @@ import pytest
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from bitlab.bearings import chapter7, design_tables, figures, parts, plots, seals  # noqa: E402
+from bitlab.bearings import chapter7, design_tables, figures, parts, seals  # noqa: E402
 from bitlab.bearings import rating as br  # noqa: E402
+from bitlab.bearings import contact as bc, formulas as bf  # noqa: E402
 from bitlab.bearings.design import DesignResult, thesis_bearings, thesis_loads  # noqa: E402
-from bitlab.bearings.rating import fc_factor, fc_table  # noqa: E402
+from bitlab.bearings.formulas import fc_factor, fc_table  # noqa: E402
 from bitlab.data import bearing_load_equations, bit_specification, load_table  # noqa: E402
 from bitlab.defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H  # noqa: E402
 from bitlab.thesis import chapter8, chapter9  # noqa: E402
@@ -74,7 +75,7 @@ def test_equivalent_load_curves_refuse_a_bad_angle():
 def test_hertz_table_matches_the_closed_form():
     t = chapter7.hertz_check_table(loads_n=(1e3, 4e4), length_m=0.015, radius_m=0.0075)
     assert (t["sigma_max (MPa)"] == t["sqrt(Q E*/(pi l R)) (MPa)"]).all()
-    e_star = br.STEEL_E_PA / (2 * (1 - br.STEEL_NU ** 2))
+    e_star = bc.STEEL_E_PA / (2 * (1 - bc.STEEL_NU ** 2))
     b = np.sqrt(4 * 4e4 * 0.0075 / (np.pi * 0.015 * e_star))
     assert t.loc[4e4, "b (mm)"] == pytest.approx(b * 1e3, abs=1e-4)
     assert t.loc[4e4, "sigma_max (MPa)"] / t.loc[1e3, "sigma_max (MPa)"] == pytest.approx(np.sqrt(40), rel=1e-3)
@@ -99,7 +100,7 @@ def test_rating_forms_summary_numbers():
     assert lines[0].endswith(f"{2 ** (10 / 3):.3f}")
     iso, ansi = [float(s.split()[0]) for s in lines[1].split(") ")[1:]]
     assert iso == ansi
-    assert float(lines[2].split(": ")[1].split()[0]) == pytest.approx(iso * br.B_M_TAPERED, abs=0.1)
+    assert float(lines[2].split(": ")[1].split()[0]) == pytest.approx(iso * bf.B_M_TAPERED, abs=0.1)
 
 
 def test_thesis_load_ratios_read_the_printed_loads():
@@ -232,7 +233,7 @@ def test_life_vs_safety_plots_the_tradeoff():
     trade = pd.DataFrame({"front life (h)": [1200.0, 1000.0], "back life (h)": [300.0, 250.0],
                           "best known front life (h)": [1200.0, 1000.0]},
                          index=pd.Index([1.0, 2.0], name="required S0"))
-    fig = plots.life_vs_safety(trade)
+    fig = figures.life_vs_safety(trade)
     ax = fig.axes[0]
     front, best, back, thesis, mark, required = ax.get_lines()
     assert np.array_equal(front.get_ydata(), trade["front life (h)"]) and np.array_equal(back.get_xdata(), [1.0, 2.0])
@@ -285,8 +286,8 @@ def test_seal_tables():
 def test_life_exponent_is_table_8_2s_fraction():
     from bitlab.data import operating_point
     from bitlab.defaults import LIFE_EXPONENT_ROLLER
-    assert LIFE_EXPONENT_ROLLER == 10 / 3 == operating_point()["life_exponent_roller"] == br.LIFE_EXPONENT_ROLLER
-    assert br.life_ratio(1.0, 2.0) == pytest.approx(2 ** (10 / 3), rel=1e-15)
+    assert LIFE_EXPONENT_ROLLER == 10 / 3 == operating_point()["life_exponent_roller"] == bf.LIFE_EXPONENT_ROLLER
+    assert bf.life_ratio(1.0, 2.0) == pytest.approx(2 ** (10 / 3), rel=1e-15)
 
 
 def test_cone_load_defaults_come_from_table_8_1_and_8_4():

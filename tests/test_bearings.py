@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from bitlab.bearings import rating as br
+from bitlab.bearings import contact as bc, formulas as bf
 from bitlab.bearings import cone_loads as cl
 from bitlab.bearings import seals
 from bitlab.bearings.design import design_search, thesis_bearings, thesis_loads
@@ -73,45 +74,45 @@ def test_iso76_rating_corresponds_to_4000_mpa():
     """Independent check: Stribeck's roller load at P = C_0 and Hertz give ~4000 MPa on the inner race."""
     for b in thesis_bearings().values():
         q = b.max_roller_load_n(b.static_capacity_n())
-        assert b.contact_stress(q, "inner").sigma_max_pa == pytest.approx(br.ISO76_STRESS_PA, rel=0.01)
+        assert b.contact_stress(q, "inner").sigma_max_pa == pytest.approx(bf.ISO76_STRESS_PA, rel=0.01)
 
 
 def test_hertz_line_contact_closed_forms():
-    c = br.hertz_line_contact(1000.0, 0.01, 0.01, 0.01)
+    c = bc.hertz_line_contact(1000.0, 0.01, 0.01, 0.01)
     e_star = 1 / (2 * (1 - 0.3**2) / 207e9)
     assert c.equivalent_radius_m == pytest.approx(0.005)
     # sigma_max = sqrt(Q E* / (pi l R)) for a line contact
     assert c.sigma_max_pa == pytest.approx(np.sqrt(1000 * e_star / (np.pi * 0.01 * 0.005)), rel=1e-12)
     # doubling the load: b and sigma grow as sqrt(2)
-    c2 = br.hertz_line_contact(2000.0, 0.01, 0.01, 0.01)
+    c2 = bc.hertz_line_contact(2000.0, 0.01, 0.01, 0.01)
     assert c2.b_m / c.b_m == pytest.approx(np.sqrt(2))
     # a roller in a concave ring has a larger equivalent radius than on a flat
-    assert br.hertz_line_contact(1000.0, 0.01, 0.01, -0.05).equivalent_radius_m > 0.01
+    assert bc.hertz_line_contact(1000.0, 0.01, 0.01, -0.05).equivalent_radius_m > 0.01
 
 
 def test_fc_interpolation_and_range():
-    assert br.fc_factor(0.10) == pytest.approx(84.2)
-    assert br.fc_factor(0.105) == pytest.approx(0.5 * (84.2 + 85.4))
+    assert bf.fc_factor(0.10) == pytest.approx(84.2)
+    assert bf.fc_factor(0.105) == pytest.approx(0.5 * (84.2 + 85.4))
     for bad in (0.005, 0.31, float("nan")):
         with pytest.raises(ValueError, match="gamma"):
-            br.fc_factor(bad)
+            bf.fc_factor(bad)
 
 
 def test_equivalent_loads_tables_7_1_7_2():
     a = 25.0
     e = 1.5 * np.tan(np.deg2rad(a))
-    assert br.equivalent_dynamic_load_n(1000.0, 0.9 * e * 1000.0, a) == 1000.0
-    p = br.equivalent_dynamic_load_n(1000.0, 2 * e * 1000.0, a)
+    assert bf.equivalent_dynamic_load_n(1000.0, 0.9 * e * 1000.0, a) == 1000.0
+    p = bf.equivalent_dynamic_load_n(1000.0, 2 * e * 1000.0, a)
     assert p == pytest.approx(0.4 * 1000 + 0.4 / np.tan(np.deg2rad(a)) * 2 * e * 1000)
-    assert br.equivalent_static_load_n(1000.0, 0.0, a) == 1000.0
-    assert br.equivalent_static_load_n(100.0, 1000.0, a) == pytest.approx(50 + 0.22 / np.tan(np.deg2rad(a)) * 1000)
+    assert bf.equivalent_static_load_n(1000.0, 0.0, a) == 1000.0
+    assert bf.equivalent_static_load_n(100.0, 1000.0, a) == pytest.approx(50 + 0.22 / np.tan(np.deg2rad(a)) * 1000)
 
 
 def test_life_relation_eq_8_5():
-    assert br.life_mrev(2000.0, 1000.0) == pytest.approx(2 ** (10 / 3))
-    assert br.life_ratio(1000.0, 2000.0) == pytest.approx(2 ** (10 / 3))
-    assert br.stribeck_radial_roller_load_n(1000.0, 10, 0.0 + 1e-9) == pytest.approx(500.0)
-    assert br.axial_roller_load_n(1000.0, 10, 30.0) == pytest.approx(200.0)
+    assert bf.life_mrev(2000.0, 1000.0) == pytest.approx(2 ** (10 / 3))
+    assert bf.life_ratio(1000.0, 2000.0) == pytest.approx(2 ** (10 / 3))
+    assert bf.stribeck_radial_roller_load_n(1000.0, 10, 0.0 + 1e-9) == pytest.approx(500.0)
+    assert bf.axial_roller_load_n(1000.0, 10, 30.0) == pytest.approx(200.0)
 
 
 def test_ansi_fcm_conversion_matches_iso_without_bm():
@@ -125,7 +126,7 @@ def test_ansi_fcm_conversion_matches_iso_without_bm():
     # closed form of eq. 8-6 for one row at a vanishing contact angle
     g = 0.1
     c = ansi.ansi_dynamic_rating_lbf(1, 2.0, 1e-9, 16, 0.5, g)
-    assert c == pytest.approx(89.817 * br.fc_factor(g) * 2.0 ** (7 / 9) * 16 ** 0.75 * 0.5 ** (29 / 27), rel=1e-12)
+    assert c == pytest.approx(89.817 * bf.fc_factor(g) * 2.0 ** (7 / 9) * 16 ** 0.75 * 0.5 ** (29 / 27), rel=1e-12)
     with pytest.raises(ValueError, match="length_in"):
         ansi.ansi_dynamic_rating_lbf(1, -1.0, 25.0, 16, 0.5, g)
 

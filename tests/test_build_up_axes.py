@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from bitlab.vibration.curves import BuildUp  # noqa: E402
-from bitlab.vibration.plots import build_up_grid  # noqa: E402
+from bitlab.vibration.figures import build_up_grid  # noqa: E402
 
 
 def _build(revolutions_to_settle, period_s, total=None):

@@ -1,4 +1,4 @@
-"""Notebook 02's computations and figures (bitlab.vibration.chapter2, figures_chapter2) assert numbers."""
+"""Notebook 02's computations and figures (bitlab.vibration.chapter2, figures) assert numbers."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from bitlab.vibration import chapter2, figures_chapter2  # noqa: E402
+from bitlab.vibration import chapter2, figures  # noqa: E402
 from bitlab.vibration.energy import energy_rms  # noqa: E402
 from bitlab.vibration.excitation import even_row  # noqa: E402
 
@@ -42,7 +42,7 @@ def test_zv_demo_cancels_its_mode(thesis):
     assert demo.residual < 1e-12
     late = demo.t_s > demo.times_s[1]
     assert np.abs(demo.shaped[late]).max() < 1e-10 * np.abs(demo.single).max()
-    fig = figures_chapter2.input_shaping_figure(demo)
+    fig = figures.input_shaping_figure(demo)
     a, b = fig.axes
     np.testing.assert_allclose(a.lines[1].get_ydata(), demo.shaped / demo.single.max())
     np.testing.assert_allclose(b.lines[0].get_xdata(), demo.frequency_ratio)
@@ -59,7 +59,7 @@ def test_two_insert_sweep_matches_notebook_numbers(thesis):
     assert summary.loc["axial", "reduction vs 180 deg (%)"] == 13.3
     e180 = energy_rms(thesis, "axial", [0.0, 180.0], 90.0)
     assert sweep.even_j["axial"] == pytest.approx(e180, rel=1e-12)
-    fig = figures_chapter2.two_insert_figure(sweep)
+    fig = figures.two_insert_figure(sweep)
     ax = fig.axes[0]
     np.testing.assert_allclose(ax.lines[2].get_ydata(), sweep.energy_j["axial"] / e180, rtol=1e-12)
     assert "(deg)" in ax.get_xlabel()
@@ -68,7 +68,7 @@ def test_two_insert_sweep_matches_notebook_numbers(thesis):
 
 def test_damping_ratio_figure_plots_percent(lateral):
     models = chapter2.damping_models(lateral.frequencies_hz)
-    fig = figures_chapter2.damping_ratio_figure(lateral, models)
+    fig = figures.damping_ratio_figure(lateral, models)
     ax = fig.axes[0]
     np.testing.assert_allclose(ax.lines[0].get_ydata(), np.full(lateral.n_modes, 1.0))
     np.testing.assert_allclose(ax.lines[0].get_xdata(), lateral.frequencies_hz)

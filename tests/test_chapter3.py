@@ -10,7 +10,7 @@ from bitlab.fe import analytic, element_checks as checks, elements as el  # noqa
 from bitlab.fe.drillstring import STEEL  # noqa: E402
 from bitlab.fe.models import LENGTH_M, WOB_COMPRESSION_N  # noqa: E402
 from bitlab.thesis import compare  # noqa: E402
-from bitlab.vibration import figures_response, impulse_checks, plots  # noqa: E402
+from bitlab.vibration import figures, impulse_checks  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +65,7 @@ def test_sdof_check_and_its_figure(seg):
     assert sdof.rel_error < 1e-12
     assert sdof.frequency_hz == pytest.approx(np.sqrt(sdof.stiffness_npm / sdof.mass_kg) / (2 * np.pi), rel=1e-12)
     assert sdof.mass_kg == pytest.approx(178.005, rel=1e-5)
-    fig = figures_response.sdof_figure(sdof)
+    fig = figures.sdof_figure(sdof)
     ax = fig.axes[0]
     np.testing.assert_allclose(ax.lines[0].get_ydata(), sdof.x_sdof * 1e9)
     np.testing.assert_allclose(ax.lines[1].get_xdata(), sdof.t_s[::25] * 1e3)
@@ -90,7 +90,7 @@ def test_compare_tables_of_notebook_03(thesis):
     table = compare.impulse_method_table(thesis)
     assert list(table.index) == ["lateral", "torsional", "axial"] and table["agree to 1e-9"].all()
     assert table.loc["axial", "modes kept"] == 16 and table.loc["axial", "E(0+) (J)"] == "3.243448e-03"
-    fig = plots.mesh_convergence({**conv, "lateral": conv["axial"]})
+    fig = figures.mesh_convergence({**conv, "lateral": conv["axial"]})
     h = LENGTH_M / conv["axial"].index.to_numpy()
     np.testing.assert_allclose(fig.axes[0].lines[0].get_xdata(), h)
     plt.close(fig)

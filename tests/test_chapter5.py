@@ -1,4 +1,4 @@
-"""Notebooks 05 and 05a: bitlab.thesis.chapter5, vibration.plots.thesis_resonance_map, vibration.figures_run and
+"""Notebooks 05 and 05a: bitlab.thesis.chapter5, vibration.figures (thesis_resonance_map, row_comparison_figure) and
 the run steps of runs.single_run assert numbers."""
 import json
 import time
@@ -14,10 +14,10 @@ from bitlab import data  # noqa: E402
 from bitlab.runs import records, single_run  # noqa: E402
 from bitlab.runs.parameters import optimisation_parameters  # noqa: E402
 from bitlab.thesis import chapter5, chapter6, compare  # noqa: E402
-from bitlab.vibration import plots  # noqa: E402
+from bitlab.vibration import figures  # noqa: E402
 from bitlab.vibration.energy import energy_model, energy_rms  # noqa: E402
 from bitlab.vibration.excitation import cyclic_gaps_deg, even_row, insert_passing_frequency_hz  # noqa: E402
-from bitlab.vibration.figures_run import row_comparison_figure  # noqa: E402
+from bitlab.vibration.figures import row_comparison_figure  # noqa: E402
 
 
 def test_cone_speed_readings_reproduce_chapter_11_and_table_8_5():
@@ -68,7 +68,7 @@ def test_time_domain_table_agrees(thesis):
 
 
 def test_thesis_resonance_map_stars_chapter_11s_example(thesis):
-    fig = plots.thesis_resonance_map(thesis)
+    fig = figures.thesis_resonance_map(thesis)
     axial = fig.axes[2]
     star = [ln for ln in axial.lines if ln.get_marker() == "*"][0]
     assert star.get_xdata()[0] == 150.0 and star.get_ydata()[0] == 100.0
@@ -76,7 +76,7 @@ def test_thesis_resonance_map_stars_chapter_11s_example(thesis):
     assert axial.lines[0].get_ydata()[0] == pytest.approx(thesis.natural_frequencies("axial")[0])
     n6 = [ln for ln in axial.lines if ln.get_label() == "$N = 6$"][0]
     np.testing.assert_allclose(n6.get_ydata(), insert_passing_frequency_hz(6, n6.get_xdata()))
-    assert axial.get_ylim()[1] == plots.RESONANCE_TOPS_HZ["axial"] and "(rpm)" in axial.get_xlabel()
+    assert axial.get_ylim()[1] == figures.RESONANCE_TOPS_HZ["axial"] and "(rpm)" in axial.get_xlabel()
     plt.close(fig)
 
 

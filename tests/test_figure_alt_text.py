@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from bitlab import paths, plotting  # noqa: E402
-from bitlab.bearings import plots as bearing_plots  # noqa: E402
+from bitlab.bearings import figures as bearing_figures  # noqa: E402
 from bitlab.thesis import chapter6 as c6  # noqa: E402
 from bitlab.thesis import chapter6_figures as f6  # noqa: E402
 from bitlab.thesis import chapter11_figures as f11  # noqa: E402
@@ -95,13 +95,13 @@ def _energy_panels():
 
 
 def _figure(name):
-    from bitlab.vibration.plots import energy_vs_time
+    from bitlab.vibration.figures import energy_vs_time
     point, conv = _mesh()
     make = {"converged": lambda: f6.converged_figure(_five()), "cross": lambda: f6.cross_speed_figure(_cross()),
             "comparison": lambda: f6.method_comparison_figure(_comparison(), {"lateral, 6 inserts, 60 rpm": 62.7}),
             "rows": lambda: f6.optimum_rows_figure({c: c6.thesis_pattern(c) for c in c6.cases()[:4]}),
             "mesh": lambda: f11.mesh_models_figure(point, conv, "axial", 150.0),
-            "energy": lambda: energy_vs_time(_energy_panels()), "life": lambda: bearing_plots.life_vs_safety(_life_trade())}
+            "energy": lambda: energy_vs_time(_energy_panels()), "life": lambda: bearing_figures.life_vs_safety(_life_trade())}
     return make[name]()
 
 
@@ -125,7 +125,7 @@ def test_generated_alt_text_quotes_only_what_the_figure_shows(name):
 
 
 def test_an_alt_text_of_another_figure_fails_the_check():
-    fig = bearing_plots.life_vs_safety(_life_trade())
+    fig = bearing_figures.life_vs_safety(_life_trade())
     former = ("Log-scale plot of life in hours against required static safety factor from 1 to 3; the front-bearing "
               "curve stays near 2000 hours and falls to about 1500 at 3; the back-bearing curve lies between about "
               "220 and 530 hours, above the dotted 200-hour line; a short black segment at 181 hours runs from 1 to 1.23.")
@@ -220,7 +220,7 @@ def test_mesh_figure_ticks_in_elements_one_colour_per_row_and_says_what_coincide
 
 
 def test_energy_vs_time_shares_the_time_axis_bands_dense_transients_and_prints_no_minus_zero():
-    from bitlab.vibration.plots import DENSE_POINTS, energy_vs_time
+    from bitlab.vibration.figures import DENSE_POINTS, energy_vs_time
     fig = energy_vs_time(_energy_panels())
     a, b = fig.axes[:2]
     assert a.get_xlim() == b.get_xlim()

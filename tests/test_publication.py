@@ -70,7 +70,7 @@ def test_save_figure_is_deterministic_svg_and_300_dpi_png(tmp_path, monkeypatch)
 
 
 def test_time_grid_resolves_the_highest_mode():
-    from bitlab.vibration.plots import resolved_time_grid
+    from bitlab.vibration.figures import resolved_time_grid
     t = resolved_time_grid(1200.0, 0.05)
     assert t[0] == 0 and t[-1] >= 0.05 - 1e-12
     assert np.isclose(t[1] - t[0], 1 / (20 * 1200.0))

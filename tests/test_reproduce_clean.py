@@ -5,7 +5,7 @@
 * :func:`bitlab.runs.execution.keep_unchanged_images` does the same for a notebook's embedded PNG images;
 * :func:`bitlab.rig.records.write_record` writes the signal at its stated precision and keeps a stored
   record whose samples agree to that precision;
-* :func:`bitlab.vibration.plots.mesh_convergence` draws errors below the round-off floor on the floor.
+* :func:`bitlab.vibration.figures.mesh_convergence` draws errors below the round-off floor on the floor.
 """
 import base64
 import io
@@ -199,16 +199,16 @@ def test_write_if_changed(tmp_path):
 
 def test_mesh_convergence_figure_draws_round_off_on_the_floor():
     import pandas as pd
-    from bitlab.vibration import plots
+    from bitlab.vibration import figures
 
     idx = pd.Index([16, 32, 64, 128], name="elements")
     rods = pd.DataFrame({"rel. error f1": [4e-4, 1e-4, 2.5e-5, 6e-6], "rel. error f3": [1e-2, 2.5e-3, 6e-4, 1.6e-4]},
                         index=idx)
     lateral = pd.DataFrame({"rel. error f1": [2.4e-5, 1.5e-6, 6.6e-8, -2.5e-8],
                             "rel. error f3": [1.9e-4, 1.2e-5, 7.4e-7, 4.6e-8]}, index=idx)
-    fig = plots.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral})
+    fig = figures.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral})
     try:
-        floor = plots.MESH_ERROR_FLOOR
+        floor = figures.MESH_ERROR_FLOOR
         data = [ln for ln in fig.axes[1].get_lines() if ln.get_label().startswith("lateral")]
         assert all(np.min(ln.get_ydata()) >= floor for ln in data)
         assert np.sum(np.concatenate([ln.get_ydata() for ln in data]) == floor) == 5
@@ -217,4 +217,4 @@ def test_mesh_convergence_figure_draws_round_off_on_the_floor():
     finally:
         plt.close(fig)
     with pytest.raises(ValueError, match="floor"):
-        plots.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral}, floor=0.0)
+        figures.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral}, floor=0.0)

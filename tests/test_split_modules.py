@@ -1,23 +1,12 @@
-"""The modules split off near the 400-line limit: the old import paths still give the same objects and the new
-public helpers compute what they say."""
+"""The public helpers of the modules split off by job (the ISO formulas, the notebook links) compute what they
+say."""
 import numpy as np
 import pytest
 
 import bitlab
 from bitlab import paths
-from bitlab.bearings import formulas, rating
+from bitlab.bearings import formulas
 from bitlab.runs import links
-
-MOVED = [(rating, formulas, ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
-                             "equivalent_static_load_n", "fc_factor", "fc_table", "ISO76_STRESS_PA", "life_mrev",
-                             "life_ratio", "M_TO_MM", "static_rating_n", "stribeck_radial_roller_load_n"])]
-
-
-@pytest.mark.parametrize("old, new, names", MOVED, ids=lambda x: getattr(x, "__name__", ""))
-def test_old_paths_re_export_the_moved_names(old, new, names):
-    for name in names:
-        assert name in old.__all__ and name in new.__all__, name
-        assert getattr(old, name) is getattr(new, name), name
 
 
 def test_check_contact_angle_deg_accepts_the_open_interval_only():
@@ -29,7 +18,7 @@ def test_check_contact_angle_deg_accepts_the_open_interval_only():
 
 def test_rating_formulas_against_closed_forms():
     # eq. 8-5 and eq. 8-3 by hand
-    assert rating.life_mrev(2.0e5, 1.0e5) == pytest.approx(2.0 ** (10 / 3), rel=1e-15)
+    assert formulas.life_mrev(2.0e5, 1.0e5) == pytest.approx(2.0 ** (10 / 3), rel=1e-15)
     assert formulas.stribeck_radial_roller_load_n(1000.0, 20, 60.0) == pytest.approx(5 * 1000.0 / (20 * 0.5))
 
 

@@ -1,6 +1,6 @@
 """The ANSI form of the dynamic rating (eq. 8-6, lbf and inch) and the raceway factors of eqs. 8-10, 8-11.
 
-ISO 281 (:func:`bitlab.bearings.rating.dynamic_rating_n`) writes the rating in newtons and millimetres with a
+ISO 281 (:func:`bitlab.bearings.formulas.dynamic_rating_n`) writes the rating in newtons and millimetres with a
 factor f_c; ANSI/ABMA Standard 11-1990, the form the thesis prints as eq. (8-6), writes the same expression
 in pounds-force and inches with f_cm. The two factors differ by the unit change alone,
 f_cm = 25.4^(50/27) / 4.44822 f_c = 89.817 f_c, so without ISO's b_m the two ratings agree
@@ -12,7 +12,7 @@ import numpy as np
 
 from ..checks import check_choice, check_int, check_positive, check_real
 from ..units import m_to_inch
-from .rating import fc_factor
+from .formulas import fc_factor
 
 __all__ = ["FCM_PER_FC", "ansi_dynamic_capacity_lbf", "ansi_dynamic_rating_lbf", "raceway_gamma"]
 

@@ -16,7 +16,8 @@ from ..units import m_to_inch, n_to_lbf
 from .ansi import ansi_dynamic_capacity_lbf, raceway_gamma
 from .contact import STEEL_E_PA, STEEL_NU, hertz_line_contact
 from .design import thesis_bearings
-from .rating import B_M_TAPERED, ISO76_STRESS_PA, RatingAssumptions, life_ratio
+from .formulas import B_M_TAPERED, ISO76_STRESS_PA, life_ratio
+from .rating import RatingAssumptions
 
 __all__ = ["hertz_check_table", "load_ratio_summary", "raceway_gamma_table", "rating_forms_summary",
            "static_rating_check_table", "thesis_load_ratios"]

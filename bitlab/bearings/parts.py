@@ -9,7 +9,7 @@ import pandas as pd
 from ..data import load_table
 from ..units import inch_to_m, n_to_lbf
 from .design import thesis_bearings, thesis_loads
-from .rating import ISO76_STRESS_PA
+from .formulas import ISO76_STRESS_PA
 
 __all__ = ["cage_table", "contact_stress_table"]
 

@@ -3,7 +3,7 @@
 Two levels:
 
 * standard-level functions taking the ISO inputs directly, SI in (m, N), newtons out, defined in
-  :mod:`bitlab.bearings.formulas` and re-exported here: :func:`fc_factor`, :func:`dynamic_rating_n` (eq. 8-6),
+  :mod:`bitlab.bearings.formulas`: :func:`fc_factor`, :func:`dynamic_rating_n` (eq. 8-6),
   :func:`static_rating_n` (eq. 8-8), :func:`equivalent_dynamic_load_n` (eq. 8-9, Table 7-1),
   :func:`equivalent_static_load_n` (Table 7-2), :func:`life_mrev` (Table 8-2, eq. 8-5),
   :func:`stribeck_radial_roller_load_n` (eq. 8-3), :func:`axial_roller_load_n` (eq. 8-4), and
@@ -26,16 +26,12 @@ from ..defaults import DEFAULT_CONE_TO_BIT_RATIO
 from ..checks import check_choice, check_instance, check_int, check_positive
 from ..plausibility import check_bearing_angle_deg, check_bearing_length_m
 from ..records import Record
-from .contact import STEEL_E_PA, STEEL_NU, LineContact, hertz_line_contact
-from .formulas import (B_M_TAPERED, ISO76_STRESS_PA, LIFE_EXPONENT_ROLLER, M_TO_MM, axial_roller_load_n,
-                       check_contact_angle_deg, dynamic_rating_n, equivalent_dynamic_load_n, equivalent_static_load_n,
-                       fc_factor, fc_table, life_mrev, life_ratio, static_rating_n, stribeck_radial_roller_load_n)
+from .contact import LineContact, hertz_line_contact
+from .formulas import (B_M_TAPERED, axial_roller_load_n, check_contact_angle_deg, dynamic_rating_n,
+                       equivalent_dynamic_load_n, equivalent_static_load_n, fc_factor, fc_table, life_mrev,
+                       static_rating_n, stribeck_radial_roller_load_n)
 
-__all__ = ["axial_roller_load_n", "B_M_TAPERED", "dynamic_rating_n", "equivalent_dynamic_load_n",
-           "equivalent_static_load_n", "fc_factor", "fc_table", "hertz_line_contact", "ISO", "ISO76_STRESS_PA",
-           "LIFE_EXPONENT_ROLLER", "life_mrev", "life_ratio", "LineContact", "M_TO_MM", "RatingAssumptions",
-           "static_rating_n", "STEEL_E_PA", "STEEL_NU", "stribeck_radial_roller_load_n",
-           "TaperedRollerBearing", "THESIS_READING"]   # the ISO formulas re-exported from .formulas
+__all__ = ["ISO", "RatingAssumptions", "TaperedRollerBearing", "THESIS_READING"]
 
 
 class _computed_once:

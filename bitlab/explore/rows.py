@@ -34,7 +34,7 @@ from ..vibration.reduction import reduction_pct
 from ..vibration.excitation import (cone_period_s, cyclic_gaps_deg, even_row, insert_passing_frequency_hz, resonance_rpm,
                                    validate_row)
 from ..plotting import polar_row
-from ..vibration.plots import plot_build_up
+from ..vibration.figures import plot_build_up
 from ..vibration.contact import contact_duration_s
 from .common import Field, Panel, error_argument, nice_ceil, number_box, number_span, parse_angles, parse_number
 from .search import OptimisePanel

@@ -57,7 +57,7 @@ def stored_optimum(motion: str, n_inserts: int, pattern: str):
 
 
 class PrecomputedBuildUps:
-    """Stands in for the energy model in :func:`bitlab.vibration.plots.plot_build_up`: hands back build-ups
+    """Stands in for the energy model in :func:`bitlab.vibration.figures.plot_build_up`: hands back build-ups
     already computed.
 
     Parameters

@@ -42,7 +42,7 @@ import numpy as np
 
 from ..bearings import cone_loads
 from ..bearings.design import thesis_bearings, thesis_loads
-from ..bearings.rating import equivalent_dynamic_load_n
+from ..bearings.formulas import equivalent_dynamic_load_n
 from .. import data
 from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, LIFE_EXPONENT_ROLLER, REQUIRED_LIFE_H
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL

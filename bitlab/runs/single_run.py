@@ -23,7 +23,7 @@ from ..patterns.search import optimise_row
 from ..thesis import chapter6 as c6
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cyclic_gaps_deg, even_row
-from ..vibration.figures_run import row_comparison_figure
+from ..vibration.figures import row_comparison_figure
 from ..checks import BadTypeError, type_phrase
 from .parameters import optimisation_parameters, optimisation_result_name
 from .records import thesis_case, write_optimisation_record
@@ -191,7 +191,7 @@ def cross_speed_table(params: dict, cross: dict) -> pd.DataFrame:
 
 
 def run_figure(drillstring, params: dict, optimum, labels=("even row", "bitlab optimum")):
-    """:func:`bitlab.vibration.figures_run.row_comparison_figure` of a run at its first speed: the even row
+    """:func:`bitlab.vibration.figures.row_comparison_figure` of a run at its first speed: the even row
     and the optimum, 60 s of build-up for lateral motion (first mode 1.4 Hz), 5 s otherwise.
 
     Parameters

@@ -120,7 +120,7 @@ def even_row_build_ups(drillstring, inserts=ROW_SIZES, rpms=SINGLE_SPEEDS, secon
     -------
     dict
         (motion, n_inserts) -> {rpm: :class:`bitlab.vibration.curves.BuildUp`}, the input of
-        :func:`bitlab.vibration.plots.build_up_grid`.
+        :func:`bitlab.vibration.figures.build_up_grid`.
     """
     out = {}
     for motion in motions:

@@ -17,7 +17,7 @@ from ..fe.models import thesis_drillstring
 from ..plotting import describe_figure, fmt_pct, panel_letters, polar_row
 from ..vibration.energy import energy_model
 from ..vibration.excitation import cone_period_s, even_row
-from ..vibration.plots import energy_vs_time
+from ..vibration.figures import energy_vs_time
 from . import chapter6 as c6
 from .chapter6_tables import CROSS_SPEED_SOURCES
 
@@ -42,7 +42,7 @@ METHOD_STYLES = {"best": dict(lw=3.2, alpha=0.55, zorder=2), "ga": dict(lw=1.2, 
 
 def energy_vs_time_figure(motion: str, optima: dict, drillstring=None):
     """Build-up from rest of the even row, the thesis's row and bitlab's optimum for the six single-speed
-    cases of ``motion`` (the equivalents of thesis Figs. 6-1 to 6-6; :func:`bitlab.vibration.plots.energy_vs_time`).
+    cases of ``motion`` (the equivalents of thesis Figs. 6-1 to 6-6; :func:`bitlab.vibration.figures.energy_vs_time`).
 
     Parameters
     ----------

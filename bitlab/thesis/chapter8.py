@@ -12,6 +12,7 @@ import pandas as pd
 
 from .. import data
 from ..bearings import cone_loads
+from ..bearings import formulas as bf
 from ..bearings import rating as br
 from ..bearings.design import thesis_bearings, thesis_loads, thesis_torque_geometry
 from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, REQUIRED_LIFE_H, operating_loads
@@ -221,7 +222,7 @@ def cos_alpha_summary(readings: pd.DataFrame) -> str:
             f"{nocos.loc['back', 'life (Mrev)']:.1f} and {nocos.loc['front', 'life (Mrev)']:.2f}; "
             f"Table 8-5: {ref.loc['back', 'life_mrev']:g} and {ref.loc['front', 'life_mrev']:g}.\n"
             f"Leaving out cos({np.rad2deg(alpha):g} deg) raises C by {1 / np.cos(alpha) ** (7 / 9):.3f} and the life by "
-            f"{100 * (np.cos(alpha) ** (-7 / 9 * br.LIFE_EXPONENT_ROLLER) - 1):.0f} %.")
+            f"{100 * (np.cos(alpha) ** (-7 / 9 * bf.LIFE_EXPONENT_ROLLER) - 1):.0f} %.")
 
 
 def _cone_rpm() -> float:

@@ -15,7 +15,8 @@ import numpy as np
 from ..bearings import chapter7
 from ..bearings.ansi import ansi_dynamic_capacity_lbf
 from ..bearings.design import thesis_bearings
-from ..bearings.rating import B_M_TAPERED, RatingAssumptions
+from ..bearings.formulas import B_M_TAPERED
+from ..bearings.rating import RatingAssumptions
 from ..fe import element_checks
 from ..fe.models import thesis_drillstring
 from ..rig import plan as rig_plan

@@ -6,6 +6,5 @@ Damping models (:mod:`.damping`), the impulse-train excitation (:mod:`.excitatio
 :mod:`.phasors`, its segment integrals :mod:`.segments` and the mode truncation :mod:`.reduced`; the expected
 energy under insert scatter :mod:`.robust`), independent references (:mod:`.time_domain`,
 :mod:`.pulse_reference`, :mod:`.fourier_reference`) and input shaping (:mod:`.shaping`); the computations and figures notebooks 02, 03 and 05
-show (:mod:`.chapter2`, :mod:`.figures_chapter2`, :mod:`.impulse_checks`, :mod:`.figures_response`,
-:mod:`.figures_run`, :mod:`.plots`).
+show (:mod:`.chapter2`, :mod:`.impulse_checks`, :mod:`.figures`).
 """

@@ -5,7 +5,7 @@
 * :func:`zv_demo`: a zero-vibration input shaper (section 2.2.6) on one mode, with its response;
 * :func:`two_insert_sweep`: variable pitch (section 2.2.7) for a row of two inserts.
 
-The figures are in :mod:`bitlab.vibration.figures_chapter2`.
+The figures are in :mod:`bitlab.vibration.figures`.
 """
 from __future__ import annotations
 

@@ -3,7 +3,7 @@
 * :func:`sdof_check`: a one-element axial rod is an SDOF system, so modal superposition must give
   eq. 3-10 exactly;
 * :func:`resolved_impulse_energies`: the energies of the thesis model after a unit impulse at the bit,
-  sampled finely enough for every mode (:func:`bitlab.vibration.plots.resolved_time_grid`).
+  sampled finely enough for every mode (:func:`bitlab.vibration.figures.resolved_time_grid`).
 
 The table of modal superposition against state space is :func:`bitlab.thesis.compare.impulse_method_table`.
 """
@@ -16,7 +16,7 @@ import numpy as np
 from ..checks import check_int, check_positive
 from ..defaults import DEFAULT_DAMPING_RATIO
 from ..fe.drillstring import Drillstring, Segment
-from .plots import resolved_time_grid
+from .figures import resolved_time_grid
 from .response import impulse_response_modal, sdof_impulse_response
 
 __all__ = ["SDOFCheck", "resolved_impulse_energies", "sdof_check"]

@@ -33,11 +33,19 @@ def periodic_phasors(jumps: np.ndarray, w: np.ndarray):
     """
     jumps = np.broadcast_to(jumps, w.shape)
     back = np.cumprod(w[:, ::-1], axis=1)[:, ::-1]
-    z = np.empty(w.shape, dtype=complex)
-    z[:, 0] = (jumps[:, 0] + (jumps[:, 1:] * back[:, 1:]).sum(axis=1)) / (1.0 - back[:, 0])
-    for k in range(1, w.shape[1]):
-        z[:, k] = z[:, k - 1] * w[:, k - 1] + jumps[:, k]
-    return z, back
+    # the recursion runs over events: event-major copies make each step two in-place ufuncs on contiguous rows
+    zt = np.empty((w.shape[1],) + w.shape[:1] + w.shape[2:], dtype=complex)
+    zt[0] = (jumps[:, 0] + (jumps[:, 1:] * back[:, 1:]).sum(axis=1)) / (1.0 - back[:, 0])
+    _forward_steps(list(zt), list(np.ascontiguousarray(w.transpose(1, 0, 2))),
+                   list(np.ascontiguousarray(jumps.transpose(1, 0, 2))))
+    return zt.transpose(1, 0, 2), back
+
+
+def _forward_steps(z, w, jumps):
+    """z[k] = z[k - 1] w[k - 1] + jumps[k] in place, k = 1 ... (lists of per-event rows)."""
+    for k in range(1, len(z)):
+        np.multiply(z[k - 1], w[k - 1], out=z[k])
+        np.add(z[k], jumps[k], out=z[k])
 
 
 def adjoint_tau(direct: np.ndarray, z: np.ndarray, w: np.ndarray, back: np.ndarray, jumps: np.ndarray,
@@ -57,10 +65,13 @@ def adjoint_tau(direct: np.ndarray, z: np.ndarray, w: np.ndarray, back: np.ndarr
     """
     B, M, n = w.shape
     jumps = np.broadcast_to(jumps, w.shape)
-    gbar = np.empty_like(direct)
-    gbar[:, M - 1] = direct[:, M - 1]
-    for k in range(M - 2, -1, -1):
-        gbar[:, k] = direct[:, k] + gbar[:, k + 1] * w[:, k]
+    gt = np.ascontiguousarray(direct.transpose(1, 0, 2))          # event-major, as in periodic_phasors
+    rows, wr = list(gt), list(np.ascontiguousarray(w.transpose(1, 0, 2)))
+    tmp = np.empty_like(rows[0])
+    for k in range(M - 2, -1, -1):                                   # gbar_k = direct_k + gbar_{k+1} w_k
+        np.multiply(rows[k + 1], wr[k], out=tmp)
+        np.add(rows[k], tmp, out=rows[k])
+    gbar = gt.transpose(1, 0, 2)
     out = np.zeros((B, M))
     # recursion z_{k+1} = z_k w_k + J_{k+1}: dz_{k+1}/dtau_k = z_k lambda w_k
     out[:, :M - 1] += 2.0 * (gbar[:, 1:] * z[:, :M - 1] * lam * w[:, :M - 1]).real.sum(axis=2)

@@ -1,9 +1,12 @@
-"""Figures of the vibration half: build-up, resonance map, mesh convergence, impulse energy, rows compared.
+"""Figures of the vibration half (notebooks 02, 03, 05 and the runs of 05a): damping models, input shaping
+and variable pitch (chapter 2), the SDOF response and mesh convergence (chapter 3), build-up, resonance map,
+impulse energy, and the rows of one optimisation compared.
 
-Each composite function takes results the notebooks compute with bitlab (natural frequencies,
-:class:`bitlab.vibration.curves.BuildUp` objects, convergence tables, impulse responses) and draws one
-journal-style figure: mathtext labels with units, panel letters, no hidden curves. The notebooks compute,
-call one of these and save with :func:`bitlab.plotting.save_figure`.
+Each function takes results the notebooks compute with bitlab (natural frequencies,
+:class:`bitlab.vibration.curves.BuildUp` objects, convergence tables, impulse responses, what
+:mod:`bitlab.vibration.chapter2` computes) and draws one journal-style figure: mathtext labels with units,
+panel letters, no hidden curves. The notebooks compute, call one of these and save with
+:func:`bitlab.plotting.save_figure`.
 """
 from __future__ import annotations
 
@@ -12,12 +15,13 @@ import numpy as np
 
 from .. import data
 from ..fe.models import LENGTH_M
-from ..plotting import describe_figure, fmt_pct, panel_letters
+from ..plotting import describe_figure, fmt_pct, panel_letters, polar_row
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, insert_passing_frequency_hz
 
-__all__ = ["build_up_grid", "DENSE_POINTS", "energy_vs_time", "energy_vs_time_alt_text", "impulse_energy", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
-           "plot_build_up",
-           "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "ROW_STYLES", "thesis_resonance_map"]
+__all__ = ["build_up_grid", "damping_ratio_figure", "DENSE_POINTS", "energy_vs_time", "energy_vs_time_alt_text",
+           "impulse_energy", "input_shaping_figure", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
+           "plot_build_up", "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "row_comparison_figure",
+           "ROW_STYLES", "sdof_figure", "thesis_resonance_map", "two_insert_figure"]
 
 
 def plot_build_up(ax, energy_model, rows: dict, rpm: float, seconds: float = 60.0, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO):
@@ -446,3 +450,156 @@ def energy_vs_time_alt_text(panels, t_max: float) -> str:
     return (f"{len(panels)} panels of the RMS energy per revolution, normalised by the even row's steady state, "
             f"against time from rest from 0 to {t_max:.3g} s in every panel; the even row levels off at 1 and the "
             "other rows at 1 minus their reduction. " + "; ".join(parts) + ".")
+
+
+def damping_ratio_figure(modal, models: dict):
+    """Modal damping ratio (%) against natural frequency (Hz) under each damping model (eqs. 2-1, 2-2).
+
+    Parameters
+    ----------
+    modal : bitlab.fe.modal.ModalModel
+        The modes (here the lateral modes of the thesis model).
+    models : dict
+        Label -> damping model (:func:`bitlab.vibration.chapter2.damping_models`), one line each.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Log-log axes; line ``i`` holds (f_k in Hz, 100 zeta_k in %).
+    """
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for name, d in models.items():
+        ax.plot(modal.frequencies_hz, 100 * d.ratios(modal.omega), "o-", ms=3, label=name)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"natural frequency $f_k$ (Hz), lateral modes of the thesis model")
+    ax.set_ylabel(r"damping ratio $\zeta_k$ (%)")
+    ax.legend(fontsize=7)
+    ax.set_title(r"modal damping ratio $\zeta_k$ against $f_k$")
+    return fig
+
+
+def input_shaping_figure(demo):
+    """(a) One mode's response to one impulse and to the ZV pair; (b) residual vibration against f/f1.
+
+    Parameters
+    ----------
+    demo : bitlab.vibration.chapter2.ZVDemo
+        The demonstration to draw.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Panel (a): time (ms) against x / max x of the single impulse (-); panel (b): f/f1 (-) against the
+        residual vibration ratio (-). Cf. thesis Figs. 2-10, 2-11.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3))
+    peak = demo.single.max()
+    axes[0].plot(demo.t_s * 1e3, demo.single / peak, label="one unit impulse")
+    axes[0].plot(demo.t_s * 1e3, demo.shaped / peak, label="ZV-shaped pair")
+    axes[0].set_xlabel(r"time $t$ (ms)")
+    axes[0].set_ylabel(r"modal displacement $x/x_{\max}$ (–)")
+    axes[0].legend(fontsize=7)
+    axes[0].set_title(f"first axial mode, $f_1$ = {demo.frequency_hz:.2f} Hz, $\\zeta$ = {100 * demo.damping_ratio:g} %")
+    axes[1].plot(demo.frequency_ratio, demo.sensitivity)
+    axes[1].set_xlabel(r"mode frequency / design frequency $f/f_1$ (–)")
+    axes[1].set_ylabel("residual vibration ratio (–)")
+    axes[1].set_title("the shaper cancels its own mode, and odd multiples")
+    panel_letters(axes)
+    fig.tight_layout()
+    return fig
+
+
+def two_insert_figure(sweep):
+    """E_rms(theta2) / E_rms(180 deg) of each motion for a two-insert row (cf. thesis Figs. 2-13, 5-1).
+
+    Parameters
+    ----------
+    sweep : bitlab.vibration.chapter2.TwoInsertSweep
+        The sweep to draw.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One line per motion: (theta2 in deg, relative energy, -); a dotted line at 180 deg.
+    """
+    fig, ax = plt.subplots(figsize=(6.5, 3.5))
+    for motion in sweep.energy_j:
+        ax.plot(sweep.theta2_deg, sweep.relative(motion), label=motion)
+    ax.axvline(180, color="0.5", ls=":")
+    ax.set_xlabel(r"angle of the second insert $\theta_2$ (deg)")
+    ax.set_ylabel(r"$E_{\mathrm{rms}}(\theta_2)\,/\,E_{\mathrm{rms}}(180°)$ (–)")
+    ax.legend(fontsize=7)
+    ax.set_title(f"two inserts at {sweep.rpm:g} rpm")
+    return fig
+
+
+def sdof_figure(check):
+    """Impulse response of an SDOF system by eq. 3-10 (line) and by modal superposition (circles).
+
+    Parameters
+    ----------
+    check : bitlab.vibration.impulse_checks.SDOFCheck
+        The check to draw.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Time in ms against displacement in nm per N s; every 25th modal sample is marked
+        (cf. thesis Fig. 3-2).
+    """
+    fig, ax = plt.subplots(figsize=(6, 2.8))
+    ax.plot(check.t_s * 1e3, check.x_sdof * 1e9, label="eq. 3-10")
+    ax.plot(check.t_s[::25] * 1e3, check.x_modal[::25] * 1e9, "o", ms=3, label="bitlab modal")
+    ax.set_xlabel(r"time $t$ (ms)")
+    ax.set_ylabel(r"displacement $x$ (nm per N s)")
+    ax.legend()
+    ax.set_title(rf"SDOF impulse response, $\zeta$ = {100 * check.damping_ratio:g} %")
+    return fig
+
+
+def row_comparison_figure(energy_model, rows: dict, rpm: float, seconds: float = 5.0,
+                          cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, title: str = "",
+                          point_impulse: bool = True):
+    """(a) RMS of the total energy per cone revolution from rest for each row; (b) the rows around the cone.
+
+    Parameters
+    ----------
+    energy_model : bitlab.vibration.steady.SteadyEnergy
+        The closed-form model of one motion (:func:`bitlab.vibration.energy.energy_model`).
+    rows : dict
+        Label -> insert angles (deg); the first row is drawn grey inside the others on the polar axis.
+    rpm : float
+        Bit speed (rpm) of the build-up.
+    seconds : float
+        Time from rest (s).
+    cone_to_bit_ratio : float
+        Cone revolutions per bit revolution.
+    title : str
+        Title of panel (a).
+    point_impulse : bool
+        False for a contact-pulse model: the build-up from rest is computed for point impulses only, so
+        panel (a) says so instead.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Panel (a): time (s) against E_rms (J), legends with the steady values (cf. thesis Figs. 5-4 to 5-9,
+        6-1 to 6-6); panel (b): polar axis of the insert angles.
+    """
+    fig = plt.figure(figsize=(10, 3.6))
+    ax1 = fig.add_subplot(1, 2, 1)
+    if point_impulse:
+        plot_build_up(ax1, energy_model, rows, rpm, seconds=seconds, cone_to_bit_ratio=cone_to_bit_ratio)
+    else:
+        ax1.text(0.5, 0.5, "build-up from rest: point impulses only", ha="center", transform=ax1.transAxes)
+    ax1.set_title(title)
+    ax2 = fig.add_subplot(1, 2, 2, projection="polar")
+    for i, (label, angles) in enumerate(rows.items()):
+        if i == 0:
+            polar_row(ax2, angles, label, color="0.6", radius=0.8)
+        else:
+            polar_row(ax2, angles, label, color="tab:red" if i == 1 else f"C{i}")
+    ax2.legend(fontsize=7, loc="lower right")
+    panel_letters([ax1, ax2])
+    return fig
