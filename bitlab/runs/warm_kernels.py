@@ -173,8 +173,9 @@ del _bitlab_prewarm
 """
 
 #: Modules imported lazily, inside functions, by the packages of the first element: imported too when that
-#: package was (pandas's ``Styler``, which :func:`bitlab.tables.show` returns, imports jinja2).
-LAZY_IMPORTS = (("pandas", "pandas.io.formats.style"), ("PIL", "PIL.PngImagePlugin"))
+#: package was (pandas's ``Styler``, which :func:`bitlab.tables.show` returns, imports jinja2; bitlab's searches
+#: import ``scipy.stats`` for their Sobol starts, about 1.4 s, which ``import bitlab`` leaves out).
+LAZY_IMPORTS = (("pandas", "pandas.io.formats.style"), ("PIL", "PIL.PngImagePlugin"), ("bitlab", "scipy.stats"))
 
 #: The user expression that takes the prewarm's result out of the kernel's namespace (JSON text).
 _TAKE_RESULT = "__import__('json').dumps(globals().pop('_bitlab_prewarm_result', None))"
