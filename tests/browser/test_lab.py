@@ -95,14 +95,21 @@ def _drive_explorer(page, out, thesis):
     for _ in range(3):
         page.keyboard.press("ArrowRight")
     readout = page.locator(".bitlab-readout-rpm input").last      # the number box beside the slider
-    deadline = time.monotonic() + 30
-    while True:                     # the box and then the summary follow the slider once the kernel has redrawn
+    # The box and then the summary follow the slider once the kernel has redrawn; each of the four moves may
+    # redraw, so wait until the box has held one speed for a second and the summary shows it, then read the
+    # speed and the energy from ONE snapshot of the summary (reading them apart can mix two redraws).
+    deadline, last, since = time.monotonic() + 60, None, time.monotonic()
+    while True:
         rpm = float(readout.input_value())
-        if rpm != 150.0 and f", {rpm:g} rpm," in page.locator(".bitlab-row-summary").last.inner_text():
+        if rpm != last:
+            last, since = rpm, time.monotonic()
+        snapshot = page.locator(".bitlab-row-summary").last.inner_html()
+        shown = re.search(r", ([0-9.]+) rpm,", snapshot)
+        if rpm != 150.0 and time.monotonic() - since > 1.0 and shown and float(shown.group(1)) == rpm:
             break
         assert time.monotonic() < deadline, f"the box ({rpm:g} rpm) or the summary did not follow the slider"
         time.sleep(0.2)
-    e, _ = _number(page, "energy")
+    e = float(re.search(r'class="bitlab-energy" data-value="([^"]+)"', snapshot).group(1))
     assert e == bitlab.energy_rms(thesis, "axial", row, rpm)
 
     # a speed typed beyond the slider is refused beside it (a slider's own readout would clamp it to 300)
