@@ -4,10 +4,10 @@ its kernel start and closing it again must not rewrite the file.
 A ``jupyter lab`` server runs as in tests/browser/conftest.py (127.0.0.1, random token, isolated config,
 runtime, settings and workspace folders) over COPIES of every notebook, with the autosave interval cut to
 one second, so that anything Lab changes on opening (a kernelspec or ``language_info`` that differs from
-what the kernel reports, a format it normalises) would be written within the test. Each notebook is opened
-in headless Chromium without running a cell; once its kernel is idle the test waits past the autosave
-interval, checks the tab is not marked dirty, closes it (which shuts its kernel down) and finally compares
-the bytes and modification times of every copy with the originals (an unchanged mtime: Lab did not even
+what the kernel reports, a format it normalises) would be written within the test. The notebooks are opened
+in headless Chromium without running a cell, five tabs at a time; once their kernels are idle the test waits
+past the autosave interval, checks no tab is marked dirty, closes them (which shuts their kernels down) and
+finally compares the bytes and modification times of every copy with the originals (an unchanged mtime: Lab did not even
 write the same bytes back) and checks that no other file appeared. Lab does write one thing on opening: a
 first checkpoint, ``.ipynb_checkpoints/NAME-checkpoint.ipynb``, a copy of the file, which git ignores; the
 test checks that it is a byte copy and that ``.gitignore`` covers it.
@@ -137,21 +137,60 @@ def test_opening_and_closing_the_summary_leaves_it_unchanged(browser, lab):
     _assert_untouched(lab, before, seen)
 
 
+def _open_check_and_close(page, lab, names) -> dict:
+    """Open ``names`` from Lab's file browser, each in its own tab, let all their kernels start, wait past the
+    autosave interval once, read each tab's kernel name and dirty mark, and close them all.
+
+    A batch shares one wait for the kernels and one for the autosave (one notebook at a time spent 2 s of
+    every 4.5 s asleep). Returns {name: what Lab showed} as :func:`_check_and_close` does."""
+    out, seen = lab[3], {}
+    for name in names:
+        page.locator(".jp-DirListing-item .jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(name)}$")
+                     ).first.dblclick()
+        page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab.lm-mod-current", has_text=name).wait_for()
+        page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook .jp-Cell").first.wait_for()
+    deadline = time.monotonic() + 120
+    while True:                        # every tab's kernel started and idle (the REST view of "Idle")
+        ks = _kernels(lab)
+        if len(ks) == len(names) and all(k.get("execution_state") == "idle" for k in ks):
+            break
+        assert time.monotonic() < deadline, f"not {len(names)} idle kernels: {ks}"
+        time.sleep(0.3)
+    time.sleep(2 * AUTOSAVE_S)         # an autosave, if Lab changed anything in any tab, has happened by now
+    for name in names:
+        tab = page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab", has_text=name).first
+        tab.click()
+        page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab.lm-mod-current", has_text=name).wait_for()
+        status = page.locator(".jp-StatusBar-TextItem", has_text=re.compile(r"\|\s*Idle")).first
+        status.wait_for(timeout=90_000)
+        dirty = "jp-mod-dirty" in (tab.get_attribute("class") or "")
+        if dirty:
+            page.screenshot(path=str(out / f"dirty-{Path(name).stem}.png"))
+        seen[name] = {"kernel": status.inner_text().split("|")[0].strip(), "dirty": dirty}
+    for name in names:
+        tab = page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab", has_text=name).first
+        tab.locator(".lm-TabBar-tabCloseIcon").click()
+        tab.wait_for(state="detached", timeout=30_000)
+    deadline = time.monotonic() + 30
+    while _kernels(lab) and time.monotonic() < deadline:     # closing shuts the kernels down
+        time.sleep(0.2)
+    return seen
+
+
+BATCH = 5      # notebooks open at once: five kernels start together on the two cores
+
+
 def test_opening_and_closing_every_notebook_leaves_them_unchanged(browser, lab):
-    """Every other notebook, one after the other, opened from Lab's file browser in one page."""
+    """Every other notebook, opened from Lab's file browser in one page, five at a time."""
     base, token = lab[0], lab[1]
     before = _tree(lab[2])
     page = _new_page(browser)
     seen = {}
+    others = [n for n in NOTEBOOKS if n != SUMMARY]
     try:
         page.goto(f"{base}/lab?token={token}&reset")
-        for name in NOTEBOOKS:
-            if name == SUMMARY:
-                continue
-            page.locator(".jp-DirListing-item .jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(name)}$")
-                         ).first.dblclick()
-            page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab.lm-mod-current", has_text=name).wait_for()
-            seen[name] = _check_and_close(page, lab, name)
+        for i in range(0, len(others), BATCH):
+            seen.update(_open_check_and_close(page, lab, others[i:i + BATCH]))
     finally:
         page.close()
     assert len(seen) == len(NOTEBOOKS) - 1
