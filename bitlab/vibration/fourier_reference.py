@@ -7,12 +7,13 @@ T-periodic force at the bit is the harmonic sum
     q_i(t) = sum_h phi_i F_h e^{j h w0 t} / (omega_i^2 - (h w0)^2 + 2 j zeta_i omega_i h w0),
 
 with P_k the Fourier transform of insert k's unit-impulse pulse (:meth:`bitlab.vibration.pulse_shape.PulseShape.spectrum`).
-``part="vibration"`` drops h = 0 (the static deflection under the mean force). The series is truncated at
-``harmonics`` H, the modal coordinates and velocities are synthesised on M > 4H equally spaced instants
-(inverse real FFT), and mean(E^2) over those instants is exact for the truncated series (E has harmonics up to
-2H). The truncation error falls as the pulse spectrum does (as H^-2 and faster beyond the pulse's corner
-frequency); the tests double H to show it. Point impulses (a flat spectrum) converge too slowly for a
-reference: they are checked against the time-stepped state space instead.
+``part="vibration"`` drops h = 0 (the static deflection under the mean force). The series keeps the
+``harmonics`` H terms h = 0, ..., H - 1; the modal coordinates and velocities are synthesised on M = 4H equally
+spaced instants (inverse real FFT), and mean(E^2) over those instants is exact for the truncated series (E has
+harmonics up to 2H - 2, E^2 up to 4H - 4 < M, so none aliases onto the mean). The truncation error falls
+as the pulse spectrum does (as H^-2 and faster beyond the pulse's corner frequency); the tests double H to
+show it. Point impulses (a flat spectrum) converge too slowly for a reference: they are checked against the
+time-stepped state space instead.
 """
 from __future__ import annotations
 
@@ -46,7 +47,8 @@ def steady_rms_fourier(modal, angles_deg, rpm: float, excitation: Excitation, da
     cone_to_bit_ratio : float, default 2
         Cone revolutions per bit revolution.
     harmonics : int, optional
-        Harmonics kept, H; default max(4096, 200 Omega_max / w0) rounded up to a power of two.
+        Terms kept, H (harmonics h = 0, ..., H - 1), >= 8; default max(4096, 200 Omega_max / w0) rounded up to
+        a power of two.
     """
     a = np.asarray(angles_deg, dtype=float)
     validate_row(a, 0.0)
@@ -58,10 +60,10 @@ def steady_rms_fourier(modal, angles_deg, rpm: float, excitation: Excitation, da
     big = max(om for d in set(s.durations_s) for _, _, om, _ in s.shape.pieces(d))
     H = check_int("harmonics", harmonics, lo=8) if harmonics is not None else \
         int(2 ** np.ceil(np.log2(max(4096.0, 200.0 * big / w0))))
-    h = np.arange(H + 1)
+    h = np.arange(H)
     wh = h * w0
     t = a / 360.0 * T
-    F = np.zeros(H + 1, dtype=complex)
+    F = np.zeros(H, dtype=complex)
     for tk, Ik, dk in zip(t, s.impulses, s.durations_s):
         F += Ik * s.shape.spectrum(wh, dk) * np.exp(-1j * wh * tk)
     F /= T
@@ -71,7 +73,7 @@ def steady_rms_fourier(modal, angles_deg, rpm: float, excitation: Excitation, da
     zeta = as_damping(damping).ratios(w)
     phi = modal.shapes[modal.bit_dof]
     Q = phi[:, None] * F[None, :] / (w[:, None]**2 - wh[None, :]**2 + 2j * zeta[:, None] * w[:, None] * wh[None, :])
-    M = 8 * H
+    M = 4 * H                 # > 4 (H - 1): the mean of E^2 is exact (module docstring)
     q = M * np.fft.irfft(Q, n=M, axis=1)
     qd = M * np.fft.irfft(Q * (1j * wh)[None, :], n=M, axis=1)
     e = 0.5 * (qd**2 + (w**2)[:, None] * q**2).sum(axis=0)
