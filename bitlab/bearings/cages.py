@@ -14,6 +14,8 @@ made of, and the thesis's own back bearing, designed for these cages, leaves 0.1
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..checks import check_choice, check_int, check_nonnegative
@@ -72,6 +74,10 @@ def max_rollers_with_web(bearing, web_m: float) -> int:
         Least clearance between neighbouring rollers, the cage web width (m), >= 0.
     """
     w = check_nonnegative("web_m", web_m)
-    z = np.arange(2, max(bearing.max_rollers, 2) + 1)
-    ok = z[_clearances(bearing, z) >= w]
-    return int(ok.max()) if ok.size else 0
+    r_max, r_min = bearing.r_max_m, bearing.r_min_m
+    d_max, d_min = bearing.d_max_roller_m, bearing.roller_min_diameter_m
+    for z in range(max(bearing.max_rollers, 2), 1, -1):     # from the most that fit down: the first that leaves w
+        s = math.sin(math.pi / z)                           # scalar math: a design search calls this per candidate
+        if min(2 * r_max * s - d_max, 2 * r_min * s - d_min) >= w:
+            return z
+    return 0

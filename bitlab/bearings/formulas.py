@@ -18,8 +18,8 @@ from ..defaults import LIFE_EXPONENT_ROLLER
 from ..checks import check_int, check_nonnegative, check_positive, check_real
 
 __all__ = ["axial_roller_load_n", "B_M_TAPERED", "check_contact_angle_deg", "check_exponent", "dynamic_rating_n",
-           "equivalent_dynamic_load_n", "equivalent_static_load_n", "fc_factor", "fc_table", "ISO76_STRESS_PA",
-           "LIFE_EXPONENT_ROLLER", "life_mrev", "life_ratio", "M_TO_MM", "static_rating_n",
+           "equivalent_dynamic_load_n", "equivalent_static_load_n", "fc_factor", "fc_gamma_range", "fc_table",
+           "ISO76_STRESS_PA", "LIFE_EXPONENT_ROLLER", "life_mrev", "life_ratio", "M_TO_MM", "static_rating_n",
            "stribeck_radial_roller_load_n"]
 
 B_M_TAPERED = 1.1            #: ISO 281 rating factor for tapered roller bearings
@@ -34,6 +34,13 @@ def fc_table():
     return df["gamma"].to_numpy(), df["f_c"].to_numpy()
 
 
+@lru_cache(maxsize=1)
+def fc_gamma_range() -> tuple[float, float]:
+    """The gamma range [lo, hi] of ISO 281's f_c table (:func:`fc_table`), as floats: what :func:`fc_factor` accepts."""
+    g = fc_table()[0]
+    return float(g[0]), float(g[-1])
+
+
 def fc_factor(gamma: float) -> float:
     """ISO 281 Table 9 factor f_c (N, mm) for radial roller bearings, linearly interpolated.
 
@@ -45,7 +52,8 @@ def fc_factor(gamma: float) -> float:
         D_we cos(alpha) / D_pw (eq. 8-7), dimensionless, in [0.01, 0.30].
     """
     g, fc = fc_table()
-    x = check_real("gamma", gamma, lo=float(g[0]), hi=float(g[-1]))
+    lo, hi = fc_gamma_range()
+    x = check_real("gamma", gamma, lo=lo, hi=hi)
     return float(np.interp(x, g, fc))
 
 

@@ -18,6 +18,7 @@ switch each choice (and the thesis's own reading, see notebook 08).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,7 +29,7 @@ from ..plausibility import check_bearing_angle_deg, check_bearing_length_m
 from ..records import Record
 from .contact import LineContact, hertz_line_contact
 from .formulas import (B_M_TAPERED, axial_roller_load_n, check_contact_angle_deg, dynamic_rating_n,
-                       equivalent_dynamic_load_n, equivalent_static_load_n, fc_factor, fc_table, life_mrev,
+                       equivalent_dynamic_load_n, equivalent_static_load_n, fc_factor, fc_gamma_range, life_mrev,
                        static_rating_n, stribeck_radial_roller_load_n)
 
 __all__ = ["ISO", "RatingAssumptions", "TaperedRollerBearing", "THESIS_READING"]
@@ -147,7 +148,7 @@ class TaperedRollerBearing(Record):
             raise ValueError(f"rollers = {self.rollers} do not fit: allowed at most {zmax} "
                              f"(Z = 2 pi R_max / D_max = {2 * np.pi * self.r_max_m / self.d_max_roller_m:.2f}, appendix A)")
         g = self.gamma
-        lo, hi = fc_table()[0][[0, -1]]
+        lo, hi = fc_gamma_range()
         if not lo <= g <= hi:
             raise ValueError(f"gamma = {g:.4f} is outside the ISO 281 table range [{lo:g}, {hi:g}] "
                              "(change the roller diameter or the mean diameter)")
@@ -156,7 +157,7 @@ class TaperedRollerBearing(Record):
     @_computed_once
     def half_sum_rad(self) -> float:
         """(alpha_o + alpha_i) / 2, radians (appendix A)."""
-        return np.deg2rad(0.5 * (self.cup_angle_deg + self.cone_angle_deg))
+        return math.radians(0.5 * (self.cup_angle_deg + self.cone_angle_deg))
 
     @_computed_once
     def roller_angle_deg(self) -> float:
@@ -166,12 +167,12 @@ class TaperedRollerBearing(Record):
     @_computed_once
     def apex_distance_m(self) -> float:
         """w_1 of tan((alpha_o + alpha_i)/2) = 0.5 d_m / w_1: distance from the bearing plane to the common apex."""
-        return 0.5 * self.mean_diameter_m / np.tan(self.half_sum_rad)
+        return 0.5 * self.mean_diameter_m / math.tan(self.half_sum_rad)
 
     @_computed_once
     def d_max_roller_m(self) -> float:
         """D_max = 2 l_t tan(alpha_R / 2) + D_min."""
-        return 2 * self.roller_length_m * np.tan(np.deg2rad(self.roller_angle_deg / 2)) + self.roller_min_diameter_m
+        return 2 * self.roller_length_m * math.tan(math.radians(self.roller_angle_deg / 2)) + self.roller_min_diameter_m
 
     @_computed_once
     def d_mean_roller_m(self) -> float:
@@ -181,14 +182,14 @@ class TaperedRollerBearing(Record):
     @_computed_once
     def r_max_m(self) -> float:
         """R_max = (0.5 d_m + l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
-        return (0.5 * self.mean_diameter_m + self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
-            / np.cos(self.half_sum_rad)
+        return (0.5 * self.mean_diameter_m + self.roller_length_m * math.sin(math.radians(self.roller_angle_deg / 2))) \
+            / math.cos(self.half_sum_rad)
 
     @_computed_once
     def r_min_m(self) -> float:
         """R_min = (0.5 d_m - l_t sin(alpha_R/2)) / cos((alpha_o + alpha_i)/2)."""
-        return (0.5 * self.mean_diameter_m - self.roller_length_m * np.sin(np.deg2rad(self.roller_angle_deg / 2))) \
-            / np.cos(self.half_sum_rad)
+        return (0.5 * self.mean_diameter_m - self.roller_length_m * math.sin(math.radians(self.roller_angle_deg / 2))) \
+            / math.cos(self.half_sum_rad)
 
     @_computed_once
     def outer_r_max_m(self) -> float:
@@ -203,17 +204,17 @@ class TaperedRollerBearing(Record):
     @_computed_once
     def envelope_radius_max_m(self) -> float:
         """d'_max = R'_max cos((alpha_o + alpha_i)/2): the bearing's largest radius, what the cone cavity must hold."""
-        return self.outer_r_max_m * np.cos(self.half_sum_rad)
+        return self.outer_r_max_m * math.cos(self.half_sum_rad)
 
     @_computed_once
     def envelope_radius_min_m(self) -> float:
         """d'_min = R'_min cos((alpha_o + alpha_i)/2)."""
-        return self.outer_r_min_m * np.cos(self.half_sum_rad)
+        return self.outer_r_min_m * math.cos(self.half_sum_rad)
 
     @_computed_once
     def max_rollers(self) -> int:
         """Largest roller count that fits, floor(2 pi R_max / D_max) (appendix A)."""
-        return int(np.floor(2 * np.pi * self.r_max_m / self.d_max_roller_m + 1e-9))
+        return int(math.floor(2 * math.pi * self.r_max_m / self.d_max_roller_m + 1e-9))
 
     # ---- rating inputs under the assumptions
     @_computed_once
@@ -232,7 +233,7 @@ class TaperedRollerBearing(Record):
     @_computed_once
     def gamma(self) -> float:
         """gamma = D cos(alpha) / d_m (eqs. 8-7, 8-11 with the cup angle)."""
-        return self.rating_diameter_m * np.cos(np.deg2rad(self.contact_angle_deg)) / self.mean_diameter_m
+        return self.rating_diameter_m * math.cos(math.radians(self.contact_angle_deg)) / self.mean_diameter_m
 
     def with_rollers(self, rollers: int) -> "TaperedRollerBearing":
         """The same geometry with another roller count Z, 1 <= Z <= :attr:`max_rollers`.
