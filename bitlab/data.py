@@ -101,18 +101,18 @@ def load_table(table: str, **kwargs) -> pd.DataFrame:
     return read_csv(table_path(table), **kwargs)
 
 
-def natural_frequencies(mode: str) -> pd.Series:
+def natural_frequencies(motion: str) -> pd.Series:
     """Published natural frequencies of the 16-element model (Tables 6-1, 6-4, 6-7), Hz by mode number.
 
     Parameters
     ----------
-    mode : {"lateral", "torsional", "axial"}
+    motion : {"lateral", "torsional", "axial"}
         The motion whose published frequencies are returned.
     """
     table = {"lateral": "6-1", "torsional": "6-4", "axial": "6-7"}
-    if mode not in table:
-        raise ValueError(f"mode = {mode!r} is not one of {sorted(table)}")
-    df = load_table(table[mode])
+    if motion not in table:
+        raise ValueError(f"motion = {motion!r} is not one of {sorted(table)}")
+    df = load_table(table[motion])
     return df.set_index("mode")["new_model_hz"]
 
 

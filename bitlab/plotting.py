@@ -216,29 +216,29 @@ def synthetic_mark(ax, text: str = "SYNTHETIC"):
     return ax
 
 
-def draw_drillstring(ax, string, title: str | None = None):
+def draw_drillstring(ax, drillstring, title: str | None = None):
     """Side view of a drillstring: depth down the page, tube width to scale (x10), supports marked.
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
         Where to draw.
-    string : Drillstring
-        The string drawn (depth in m).
+    drillstring : Drillstring
+        The drillstring drawn (depth in m).
     title : str or None
         Axis title.
     """
-    z = string.node_depths_m
+    z = drillstring.node_depths_m
     x0 = 0.0
-    for seg, (top, bot) in zip(string.element_segments(), zip(z[:-1], z[1:])):
+    for seg, (top, bot) in zip(drillstring.element_segments(), zip(z[:-1], z[1:])):
         w = seg.outer_diameter_m * 10 / 2
         wi = seg.inner_diameter_m * 10 / 2
         ax.fill_betweenx([top, bot], x0 - w, x0 + w, color="0.6" if "pipe" in seg.name else "0.35", lw=0)
         ax.fill_betweenx([top, bot], x0 - wi, x0 + wi, color="white", lw=0)
     ax.plot(np.zeros_like(z), z, "k.", ms=3, label="nodes")
     ax.plot([-1.5, 1.5], [0, 0], "k-", lw=4)
-    ax.text(1.6, 0, "clamped top" if string.top == "clamped" else "pinned top", va="center", fontsize=8)
-    for d in string.stabiliser_depths_m:
+    ax.text(1.6, 0, "clamped top" if drillstring.top == "clamped" else "pinned top", va="center", fontsize=8)
+    for d in drillstring.stabiliser_depths_m:
         ax.plot([-1.2, 1.2], [d, d], color="tab:blue", lw=3)
         ax.text(1.6, d, f"stabiliser {d:g} m", va="center", fontsize=8, color="tab:blue")
     ax.annotate("bit (impulses)", (0, z[-1]), (1.6, z[-1]), va="center", fontsize=8,
@@ -247,7 +247,7 @@ def draw_drillstring(ax, string, title: str | None = None):
     ax.set_xlim(-3, 6)
     ax.set_xticks([])
     ax.set_ylabel(r"depth $z$ (m)")
-    ax.set_title(title or string.name, fontsize=9)
+    ax.set_title(title or drillstring.name, fontsize=9)
     return ax
 
 

@@ -84,13 +84,13 @@ def test_resolved_impulse_energies_sample_20_points_per_period(thesis):
 
 
 def test_compare_tables_of_notebook_03(thesis):
-    conv = {m: compare.mesh_convergence(m) for m in ("axial", "torsional")}
+    conv = {m: compare.frequency_convergence(m) for m in ("axial", "torsional")}
     orders = compare.convergence_orders(conv)
     np.testing.assert_allclose(orders["axial"], 2.0, atol=0.01)
     table = compare.impulse_method_table(thesis)
     assert list(table.index) == ["lateral", "torsional", "axial"] and table["agree to 1e-9"].all()
     assert table.loc["axial", "modes kept"] == 16 and table.loc["axial", "E(0+) (J)"] == "3.243448e-03"
-    fig = figures.mesh_convergence({**conv, "lateral": conv["axial"]})
+    fig = figures.frequency_convergence_figure({**conv, "lateral": conv["axial"]})
     h = LENGTH_M / conv["axial"].index.to_numpy()
     np.testing.assert_allclose(fig.axes[0].lines[0].get_xdata(), h)
     plt.close(fig)

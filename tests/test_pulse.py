@@ -273,8 +273,8 @@ def test_bit_body_estimate_and_its_effect(thesis):
 def test_mesh_convergence_under_the_default_pulse(mode):
     """From 256 to 512 elements, with the default pulse: even-row energy within 1 %, the optimum's
     reduction within 1 percentage point; the point impulse's even-row energy drifts by more."""
-    from bitlab.thesis.convergence import mesh_convergence
-    t = mesh_convergence(mode, (256, 512), n_inserts=6, rpm=150.0, tolerance=1e-4)
+    from bitlab.thesis.convergence import energy_mesh_convergence
+    t = energy_mesh_convergence(mode, (256, 512), n_inserts=6, rpm=150.0, tolerance=1e-4)
     change = t["even_pulse_j"].iloc[1] / t["even_pulse_j"].iloc[0] - 1
     assert abs(change) < 0.01
     assert abs(t["reduction_pulse_pct"].iloc[1] - t["reduction_pulse_pct"].iloc[0]) < 1.0

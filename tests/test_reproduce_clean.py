@@ -5,7 +5,7 @@
 * :func:`bitlab.runs.execution.keep_unchanged_images` does the same for a notebook's embedded PNG images;
 * :func:`bitlab.rig.records.write_record` writes the signal at its stated precision and keeps a stored
   record whose samples agree to that precision;
-* :func:`bitlab.vibration.figures.mesh_convergence` draws errors below the round-off floor on the floor.
+* :func:`bitlab.vibration.figures.frequency_convergence_figure` draws errors below the round-off floor on the floor.
 """
 import base64
 import io
@@ -206,7 +206,7 @@ def test_mesh_convergence_figure_draws_round_off_on_the_floor():
                         index=idx)
     lateral = pd.DataFrame({"rel. error f1": [2.4e-5, 1.5e-6, 6.6e-8, -2.5e-8],
                             "rel. error f3": [1.9e-4, 1.2e-5, 7.4e-7, 4.6e-8]}, index=idx)
-    fig = figures.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral})
+    fig = figures.frequency_convergence_figure({"axial": rods, "torsional": rods, "lateral": lateral})
     try:
         floor = figures.MESH_ERROR_FLOOR
         data = [ln for ln in fig.axes[1].get_lines() if ln.get_label().startswith("lateral")]
@@ -217,4 +217,4 @@ def test_mesh_convergence_figure_draws_round_off_on_the_floor():
     finally:
         plt.close(fig)
     with pytest.raises(ValueError, match="floor"):
-        figures.mesh_convergence({"axial": rods, "torsional": rods, "lateral": lateral}, floor=0.0)
+        figures.frequency_convergence_figure({"axial": rods, "torsional": rods, "lateral": lateral}, floor=0.0)

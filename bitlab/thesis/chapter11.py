@@ -22,7 +22,7 @@ from ..vibration.damping import check_damping_ratio
 from ..vibration.excitation import check_rpm, check_rpms, even_row
 from ..vibration.reduction import reduction_pct
 from . import studies as st
-from .convergence import damping_convergence, mesh_convergence
+from .convergence import damping_convergence, energy_mesh_convergence
 
 __all__ = ["FINE_MESHES", "SpeedBandStudy", "TOLERANCE_TEST_DRAWS", "WHOLE_BIT_ROWS", "check_parameters",
            "mesh_study_table",
@@ -255,9 +255,9 @@ def mesh_models_table(motion: str, n_inserts: int, rpm: float, meshes, tolerance
     Returns
     -------
     (pandas.DataFrame, dict)
-        The table indexed by elements; {inserts: :func:`bitlab.thesis.convergence.mesh_convergence` table}.
+        The table indexed by elements; {inserts: :func:`bitlab.thesis.convergence.energy_mesh_convergence` table}.
     """
-    conv = {n: mesh_convergence(motion, meshes, n_inserts=n, rpm=rpm, tolerance=tolerance).set_index("elements")
+    conv = {n: energy_mesh_convergence(motion, meshes, n_inserts=n, rpm=rpm, tolerance=tolerance).set_index("elements")
             for n in (n_inserts, other_inserts)}
     cols = {"2nd mode (Hz)": pd.Series({ne: thesis_drillstring(ne).natural_frequencies(motion)[1]
                                         for ne in meshes}).round(3)}

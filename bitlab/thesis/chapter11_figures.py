@@ -101,7 +101,7 @@ def mesh_models_figure(point_study, conv: dict, motion: str, rpm: float, pulse_s
     point_study : pandas.DataFrame
         :func:`bitlab.thesis.studies.mesh_study` (index elements).
     conv : dict
-        {inserts: :func:`bitlab.thesis.convergence.mesh_convergence` table indexed by elements}; the first
+        {inserts: :func:`bitlab.thesis.convergence.energy_mesh_convergence` table indexed by elements}; the first
         key is ``point_study``'s case.
     motion : str
         Motion (title).

@@ -21,7 +21,7 @@ from ..vibration import excitation as ex
 from ..vibration.contact import DEFAULT_PULSE_S
 from ..vibration.energy import energy_model
 from .chapter6 import SINGLE_SPEEDS
-from .convergence import mesh_convergence, pulse_sensitivity
+from .convergence import energy_mesh_convergence, pulse_sensitivity
 
 __all__ = ["MOTIONS_SHOWN", "PULSE_DURATIONS_S", "ROW_SIZES", "cone_speed_readings", "even_row_build_ups",
            "pulse_mesh_convergence",
@@ -189,7 +189,7 @@ def pulse_mesh_table(conv: dict) -> pd.DataFrame:
     Parameters
     ----------
     conv : dict
-        Motion -> :func:`bitlab.thesis.convergence.mesh_convergence` table.
+        Motion -> :func:`bitlab.thesis.convergence.energy_mesh_convergence` table.
 
     Returns
     -------
@@ -207,7 +207,7 @@ def pulse_mesh_table(conv: dict) -> pd.DataFrame:
 
 def pulse_mesh_convergence(elements=(16, 32, 64, 128, 256, 512), n_inserts: int = 6, rpm: float = 150.0,
                            motions=("lateral", "axial", "torsional"), tolerance: float = 1e-4) -> dict:
-    """:func:`bitlab.thesis.convergence.mesh_convergence` of each motion (notebook 05's refinement study).
+    """:func:`bitlab.thesis.convergence.energy_mesh_convergence` of each motion (notebook 05's refinement study).
 
     Parameters
     ----------
@@ -222,4 +222,4 @@ def pulse_mesh_convergence(elements=(16, 32, 64, 128, 256, 512), n_inserts: int 
     tolerance : float
         Relative RMS error of the reduced model.
     """
-    return {m: mesh_convergence(m, elements, n_inserts=n_inserts, rpm=rpm, tolerance=tolerance) for m in motions}
+    return {m: energy_mesh_convergence(m, elements, n_inserts=n_inserts, rpm=rpm, tolerance=tolerance) for m in motions}

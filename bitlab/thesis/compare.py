@@ -1,7 +1,7 @@
 """Side-by-side tables: the thesis's number, bitlab's number and their difference (notebooks 03-05).
 
 Frequencies against Tables 6-1, 6-4, 6-7 and eqs. 6-1..6-4 (:func:`frequency_table`, :func:`rod_frequency_tables`,
-:func:`rod_checks`, :func:`chevallier_table`), mesh convergence against closed forms (:func:`mesh_convergence`,
+:func:`rod_checks`, :func:`chevallier_table`), mesh convergence against closed forms (:func:`frequency_convergence`,
 :func:`convergence_orders`), and independent methods side by side (:func:`impulse_method_table`,
 :func:`time_domain_table`). The steel constants are read from :data:`bitlab.fe.drillstring.STEEL` (Table 4-1,
 eq. 6-2) and the length from :data:`bitlab.fe.models.LENGTH_M` (section 4.4), never retyped.
@@ -21,7 +21,7 @@ from ..vibration.response import impulse_response_modal, impulse_response_state_
 from ..vibration.time_domain import method_comparison
 
 __all__ = ["ORDER_FIT_FLOOR", "TIME_DOMAIN_CASES", "chevallier_rms_differences", "chevallier_table", "convergence_orders",
-           "frequency_table", "impulse_method_table", "literal_chevallier_error", "mesh_convergence",
+           "frequency_convergence", "frequency_table", "impulse_method_table", "literal_chevallier_error",
            "rod_checks", "rod_frequency_tables", "side_by_side", "small", "time_domain_table",
            "within_printed_precision"]
 
@@ -56,19 +56,19 @@ def side_by_side(index, thesis, bitlab, index_name: str = "mode", unit: str = "H
     return df
 
 
-def frequency_table(mode: str, string=None) -> pd.DataFrame:
+def frequency_table(motion: str, drillstring=None) -> pd.DataFrame:
     """Tables 6-1 (new model), 6-4 and 6-7 against bitlab's FE model.
 
     Parameters
     ----------
-    mode : str
-        Motion: "axial", "torsional" or "lateral" (Tables 6-1, 6-4, 6-7).
-    string : Drillstring, optional
+    motion : str
+        "axial", "torsional" or "lateral" (Tables 6-1, 6-4, 6-7).
+    drillstring : Drillstring, optional
         The FE model; default :func:`bitlab.fe.models.thesis_drillstring`.
     """
-    string = string or thesis_drillstring()
-    ref = thesis_data.natural_frequencies(mode)
-    f = string.natural_frequencies(mode)[: len(ref)]
+    drillstring = drillstring or thesis_drillstring()
+    ref = thesis_data.natural_frequencies(motion)
+    f = drillstring.natural_frequencies(motion)[: len(ref)]
     return side_by_side(ref.index, ref.to_numpy(), f)
 
 
@@ -107,14 +107,14 @@ def rod_checks(length_m: float = LENGTH_M) -> pd.DataFrame:
     return pd.DataFrame(rows).set_index("mode")
 
 
-def mesh_convergence(mode: str, n_elements=(16, 32, 64, 128), n_modes: int = 3) -> pd.DataFrame:
+def frequency_convergence(motion: str, n_elements=(16, 32, 64, 128), n_modes: int = 3) -> pd.DataFrame:
     """FE frequencies of the thesis string for refined meshes, against the exact rod solution
     (axial, torsional) or the finest mesh (lateral, no closed form with stabilisers).
 
     Parameters
     ----------
-    mode : str
-        Motion: "axial", "torsional" (against the exact rod) or "lateral" (against a 4x finer mesh).
+    motion : str
+        "axial", "torsional" (against the exact rod) or "lateral" (against a 4x finer mesh).
     n_elements : sequence of int, default (16, 32, 64, 128)
         Element counts of the thesis string.
     n_modes : int, default 3
@@ -122,14 +122,14 @@ def mesh_convergence(mode: str, n_elements=(16, 32, 64, 128), n_modes: int = 3) 
     """
     rows = []
     for n in n_elements:
-        f = thesis_drillstring(n).natural_frequencies(mode)[:n_modes]
+        f = thesis_drillstring(n).natural_frequencies(motion)[:n_modes]
         rows.append(f)
     rows = np.array(rows)
-    if mode in ("axial", "torsional"):
-        exact = analytic.rod_fixed_free_frequencies_hz(LENGTH_M, _ROD_MODULUS[mode], STEEL.density_kgm3, n_modes)
+    if motion in ("axial", "torsional"):
+        exact = analytic.rod_fixed_free_frequencies_hz(LENGTH_M, _ROD_MODULUS[motion], STEEL.density_kgm3, n_modes)
         ref_name = "exact"
     else:
-        exact = thesis_drillstring(max(n_elements) * 4).natural_frequencies(mode)[:n_modes]
+        exact = thesis_drillstring(max(n_elements) * 4).natural_frequencies(motion)[:n_modes]
         ref_name = f"{max(n_elements) * 4} elements"
     df = pd.DataFrame(rows, index=pd.Index(n_elements, name="elements"),
                       columns=[f"f{k + 1} (Hz)" for k in range(n_modes)])
@@ -237,7 +237,7 @@ def convergence_orders(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 2, 3)
     Parameters
     ----------
     conv : dict
-        Motion -> :func:`mesh_convergence` table.
+        Motion -> :func:`frequency_convergence` table.
     length_m : float
         Length of the string (m), default 38.4 m (section 4.4).
     modes_k : tuple of int

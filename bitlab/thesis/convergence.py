@@ -4,7 +4,7 @@ Under the thesis's point impulse the energy put into the string grows with the s
 squared bit mode shapes, so the even row's energy and the optimum's reduction drift with
 every mesh refinement. Under a finite contact pulse (:mod:`bitlab.vibration.pulse_shape`) the modes far
 above the pulse's corner frequency carry almost nothing and both converge.
-:func:`mesh_convergence` tabulates both for one motion; :func:`plot_mesh_convergence`
+:func:`energy_mesh_convergence` tabulates both for one motion; :func:`energy_mesh_convergence_figure`
 draws the three motions side by side. The refined meshes are evaluated with the reduced
 model of :mod:`bitlab.vibration.reduced` at its checked tolerance.
 """
@@ -19,9 +19,9 @@ from ..vibration.excitation import even_row
 from ..patterns.search import optimise_row
 from ..checks import check_int
 
-__all__ = ["mesh_convergence", "plot_mesh_convergence", "pulse_sensitivity", "damping_convergence"]
+__all__ = ["damping_convergence", "energy_mesh_convergence", "energy_mesh_convergence_figure", "pulse_sensitivity"]
 
-def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
+def energy_mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_PULSE_S, n_inserts: int = 20,
                      rpm: float = 150.0, damping_ratio=0.01, seed: int = 0, tolerance: float = 1e-6,
                      method: str = "polish", budget: str = "quick", point_optimum: bool = False):
     """Even-row energy and optimum reduction on the thesis model refined to each of ``elements``.
@@ -76,14 +76,14 @@ def mesh_convergence(motion: str, elements=(256, 512), pulse_s: float = DEFAULT_
     return pd.DataFrame(rows)
 
 
-def plot_mesh_convergence(tables: dict, pulse_s: float = DEFAULT_PULSE_S):
-    """Figure: per motion (``tables[mode]`` from :func:`mesh_convergence`), the even row's energy relative
+def energy_mesh_convergence_figure(tables: dict, pulse_s: float = DEFAULT_PULSE_S):
+    """Figure: per motion (``tables[motion]`` from :func:`energy_mesh_convergence`), the even row's energy relative
     to its finest-mesh value and the optimum's reduction against the element count, pulse beside point impulse.
 
     Parameters
     ----------
     tables : dict
-        Motion -> table from :func:`mesh_convergence`.
+        Motion -> table from :func:`energy_mesh_convergence`.
     pulse_s : float, default ``DEFAULT_PULSE_S``
         Contact-pulse duration (s), for the legend.
     """

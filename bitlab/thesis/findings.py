@@ -125,7 +125,7 @@ def element_findings() -> str:
     """
     drillstring = thesis_drillstring()
     rb = element_checks.rigid_body_checks(drillstring.segments[0])
-    conv = {m: compare.mesh_convergence(m) for m in ("axial", "torsional", "lateral")}
+    conv = {m: compare.frequency_convergence(m) for m in ("axial", "torsional", "lateral")}
     orders = compare.convergence_orders(conv)
     methods = compare.impulse_method_table(drillstring)
     agree = int(methods["agree to 1e-9"].sum())

@@ -93,27 +93,27 @@ def contact_duration_s(rpm: float = REFERENCE_RPM, penetration_m: float = ASSUME
 DEFAULT_PULSE_S = contact_duration_s()
 
 
-def bit_body(string: Drillstring) -> RigidBody:
-    """The estimated bit body (mass, polar and transverse inertia) as a RigidBody at ``string``'s bit node.
+def bit_body(drillstring: Drillstring) -> RigidBody:
+    """The estimated bit body (mass, polar and transverse inertia) as a RigidBody at ``drillstring``'s bit node.
 
     Parameters
     ----------
-    string : Drillstring
+    drillstring : Drillstring
         The drillstring whose bit is estimated.
     """
     est = bit_body_estimates()
-    return RigidBody(float(string.length_m), est["mass"][0], est["polar_inertia"][0],
+    return RigidBody(float(drillstring.length_m), est["mass"][0], est["polar_inertia"][0],
                      est["transverse_inertia"][0], name="drill bit (estimate)")
 
 
-def with_bit_body(string: Drillstring) -> Drillstring:
-    """``string`` with :func:`bit_body` added at its bit node.
+def with_bit_body(drillstring: Drillstring) -> Drillstring:
+    """``drillstring`` with :func:`bit_body` added at its bit node.
 
     Parameters
     ----------
-    string : Drillstring
+    drillstring : Drillstring
         The drillstring without a bit body.
     """
-    return Drillstring(string.segments, string.stabiliser_depths_m, string.top,
-                       tuple(string.rigid_bodies) + (bit_body(string),), string.mud_density_kgm3,
-                       string.added_mass_coefficient, (string.name + " + bit body").strip())
+    return Drillstring(drillstring.segments, drillstring.stabiliser_depths_m, drillstring.top,
+                       tuple(drillstring.rigid_bodies) + (bit_body(drillstring),), drillstring.mud_density_kgm3,
+                       drillstring.added_mass_coefficient, (drillstring.name + " + bit body").strip())

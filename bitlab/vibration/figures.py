@@ -19,7 +19,7 @@ from ..plotting import describe_figure, fmt_pct, panel_letters, polar_row
 from .excitation import DEFAULT_CONE_TO_BIT_RATIO, cone_period_s, insert_passing_frequency_hz
 
 __all__ = ["build_up_grid", "damping_ratio_figure", "DENSE_POINTS", "energy_vs_time", "energy_vs_time_alt_text",
-           "impulse_energy", "input_shaping_figure", "mesh_convergence", "MESH_ERROR_FLOOR", "MODE_TEX",
+           "frequency_convergence_figure", "impulse_energy", "input_shaping_figure", "MESH_ERROR_FLOOR", "MODE_TEX",
            "plot_build_up", "resolved_time_grid", "resonance_map", "RESONANCE_TOPS_HZ", "row_comparison_figure",
            "ROW_STYLES", "sdof_figure", "thesis_resonance_map", "two_insert_figure"]
 
@@ -227,21 +227,21 @@ def _guide(ax, h, e, order, style, label, floor: float = 0.0):
     ax.loglog(hh, anchor_e * (hh / anchor_h) ** order, style, color="0.3", lw=1, label=label)
 
 
-#: Relative frequency errors at or below this are drawn on it by :func:`mesh_convergence` (Figure 3.1): 40 times
+#: Relative frequency errors at or below this are drawn on it by :func:`frequency_convergence_figure` (Figure 3.1): 40 times
 #: the eigen-solve's kernel-to-kernel scatter :data:`bitlab.fe.analytic.FREQUENCY_ROUNDOFF_SCATTER` (5e-8), so
 #: every error drawn above it is known to 2.5 %; below it the 64- and 128-element lateral errors are round-off
 #: (they change sign from one BLAS kernel to another) and would move the figure from machine to machine.
 MESH_ERROR_FLOOR = 2e-6
 
 
-def mesh_convergence(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3), floor: float = MESH_ERROR_FLOOR):
+def frequency_convergence_figure(conv: dict, length_m: float = LENGTH_M, modes_k=(1, 3), floor: float = MESH_ERROR_FLOOR):
     """Relative frequency error against element length: (a) the rods, (b) the lateral beam.
 
     Parameters
     ----------
     conv : dict
         ``"axial"``, ``"torsional"``, ``"lateral"`` -> DataFrame indexed by element count with columns
-        ``"rel. error f<k>"`` (:func:`bitlab.thesis.compare.mesh_convergence`).
+        ``"rel. error f<k>"`` (:func:`bitlab.thesis.compare.frequency_convergence`).
     length_m : float
         Length of the string (m), for :math:`h = L / n_e`; default the new model's 38.4 m (section 4.4).
     modes_k : tuple of int
