@@ -23,10 +23,13 @@ LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 .PHONY: install reproduce test test-fast test-browser test-portability lab bench kernel clean html check-clean
 
-# the venv's own python3 kernel spec carries the pinned BLAS setting: Lab, papermill and nbval kernels all get it
+# the venv's own python3 kernel spec carries the pinned BLAS setting: Lab, papermill and nbval kernels all get it.
+# The lock pins every package, so pip installs it as it is (--no-deps) and `pip check` then proves it complete;
+# --no-compile leaves byte-compiling to the first import of each module (72 -> 40 s of installation here).
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-compile -r requirements.lock
+	$(BIN)/python -m pip check --quiet --disable-pip-version-check
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3" \
 		--env OPENBLAS_NUM_THREADS 1 --env OMP_NUM_THREADS 1 --env MKL_NUM_THREADS 1 > /dev/null
