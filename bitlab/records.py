@@ -14,7 +14,7 @@ import typing
 
 import numpy as np
 
-__all__ = ["ENERGY_DIGITS", "Record", "STORED_DECIMALS", "at_stored_precision", "plain"]
+__all__ = ["ENERGY_DIGITS", "Record", "STORED_DECIMALS", "at_stored_precision", "plain", "table_at_stored_precision"]
 
 #: Decimals each stored number keeps, by key: a reduction to 1e-4 pp (the reduced evaluation at the physical
 #: model's tolerance moves it by up to about 2e-3 pp; a rerun of the same seed by 3e-4 pp) and so a restart's
@@ -22,7 +22,7 @@ __all__ = ["ENERGY_DIGITS", "Record", "STORED_DECIMALS", "at_stored_precision", 
 #: wall time and a run's duration to 0.01 s, a study's times to 0.1 s. Energies (keys ending in ``energy_j``)
 #: keep 7 significant digits.
 STORED_DECIMALS = {"reduction_pct": 4, "restart_best_pct": 4, "restart_median_pct": 4, "restart_worst_pct": 4,
-                   "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1,
+                   "best_reduction_pct": 4, "final_reduction_pct": 4, "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1,
                    "wall_time_s": 2, "duration_s": 2}
 #: Significant digits a stored energy keeps (J).
 ENERGY_DIGITS = 7
@@ -75,6 +75,37 @@ def at_stored_precision(record: dict) -> dict:
     for key in ("energy_j", "even_energy_j"):
         if out.get(key) is not None:
             out[key] = float(f"{float(out[key]):.{ENERGY_DIGITS}g}")
+    return out
+
+
+def table_at_stored_precision(table):
+    """A stored table at the precision its numbers have: the columns :func:`at_stored_precision` rounds in a row
+    (:data:`STORED_DECIMALS`; energies, columns ending in ``energy_j``, to :data:`ENERGY_DIGITS` significant
+    digits), each value rounded as there (Python's correctly rounded ``round``); other columns and missing
+    values as given.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A study's table, one run or point per row.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A copy, rounded (never ``-0.0``).
+    """
+    out = table.copy()
+
+    def each(column, rule):
+        out[column] = [v if v is None or v != v else rule(float(v)) for v in out[column]]
+
+    for column in out.columns:
+        if getattr(out[column].dtype, "kind", "O") not in "fiu":      # numbers only (not bool, text)
+            continue
+        if column in STORED_DECIMALS:
+            each(column, lambda v, d=STORED_DECIMALS[column]: round(v, d) + 0.0)
+        elif str(column).endswith("energy_j"):
+            each(column, lambda v: float(f"{v:.{ENERGY_DIGITS}g}"))
     return out
 
 

@@ -7,6 +7,7 @@ import pytest
 
 import bitlab
 from bitlab import data
+from bitlab.records import STORED_DECIMALS
 from bitlab.thesis import chapter6 as c6
 from bitlab.thesis.chapter6_checks import time_stepped_reduction
 from bitlab.thesis import chapter6_tables as t6
@@ -42,11 +43,11 @@ def test_stored_best_known_rows_are_the_best_of_every_stored_seed():
     merged = runs.merge(best[se.KEY + ["reduction_pct"]], on=se.KEY, suffixes=("", "_best"))
     assert len(merged) == len(runs)
     assert (merged["reduction_pct_best"] >= merged["reduction_pct"] - 1e-9).all()
-    # the stored value is the row's live evaluation on the thesis model
+    # the stored value is the row's live evaluation on the thesis model, at the precision it is stored with
     rows = se.best_known_rows(best)
     case = c6.cases()[14]
     assert c6.evaluate_pattern(case, rows[case]) == pytest.approx(
-        float(best.loc[14, "reduction_pct"]), abs=1e-9)
+        float(best.loc[14, "reduction_pct"]), abs=0.5 * 10.0 ** -STORED_DECIMALS["reduction_pct"] + 1e-9)
     prov = se.read_provenance("best_known_rows.csv")
     assert "benchmarks/chapter6_search.py best-known" in prov["command"]
 

@@ -13,6 +13,7 @@ import pandas as pd
 from ..fe.models import thesis_drillstring
 from ..patterns.local import polish_from
 from ..patterns.objective import RowObjective, Tracker
+from ..records import STORED_DECIMALS
 from ..vibration.excitation import even_row
 from . import chapter6 as c6
 from .chapter6_checks import time_stepped_reduction
@@ -240,7 +241,8 @@ def best_known_check(rows: dict | None = None, stored: pd.DataFrame | None = Non
     -------
     pandas.DataFrame
         Index case label; stored (%), re-evaluated (%), after polish (%), polish gain (pp), "polished" (gain <=
-        tolerance).
+        tolerance), "re-evaluated = stored" (within half a unit of the stored decimals,
+        :data:`bitlab.records.STORED_DECIMALS`, given in ``attrs["stored_tolerance_pp"]``).
     """
     from .search_evidence import read_result
 
@@ -259,6 +261,9 @@ def best_known_check(rows: dict | None = None, stored: pd.DataFrame | None = Non
                     "after polish (%)": after, "polish gain (pp)": after - now})
     t = pd.DataFrame(out).set_index("case")
     t["polished"] = t["polish gain (pp)"] <= tolerance_pp
+    stored_tol = 0.5 * 10.0 ** -STORED_DECIMALS["reduction_pct"]      # the file keeps 4 decimals
+    t["re-evaluated = stored"] = (t["re-evaluated (%)"] - t["stored (%)"]).abs() <= stored_tol + 1e-9
+    t.attrs["stored_tolerance_pp"] = stored_tol
     return t
 
 

@@ -30,6 +30,7 @@ from ..data import read_csv
 from ..fe.models import thesis_drillstring
 from ..patterns.search import optimise_row
 from ..pool import map_in_processes
+from ..records import table_at_stored_precision
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
@@ -82,7 +83,8 @@ def read_provenance(name_or_path) -> dict:
 
 
 def write_result(table: pd.DataFrame, path, command: str, **extra) -> Path:
-    """Write ``table`` as CSV and ``<path>.provenance.json`` beside it.
+    """Write ``table`` as CSV, its numbers at the precision they have (:func:`bitlab.records.table_at_stored_precision`),
+    and ``<path>.provenance.json`` beside it.
 
     Parameters
     ----------
@@ -101,7 +103,7 @@ def write_result(table: pd.DataFrame, path, command: str, **extra) -> Path:
         ``path``.
     """
     path = Path(path)
-    provenance.write_text_atomic(path, table.to_csv(index=False))
+    provenance.write_text_atomic(path, table_at_stored_precision(table).to_csv(index=False))
     env = {k: os.environ.get(k) for k in ("OPENBLAS_NUM_THREADS", "OPENBLAS_CORETYPE", "OMP_NUM_THREADS")}
     date = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     provenance.write_json_atomic(path.with_suffix(".provenance.json"),
