@@ -10,6 +10,7 @@ from bitlab.patterns import search
 from bitlab.patterns.objective import RowObjective
 from bitlab.runs import cli, single_run
 from bitlab.runs import sweep as sw
+from bitlab.runs.parameters import optimisation_result_name
 from bitlab.vibration import energy
 
 
@@ -62,7 +63,7 @@ def test_check_result_dir(tmp_path):
         single_run.check_result_dir(str(tmp_path / "a_file" / "below"), params)
     with pytest.raises(ValueError, match="result_dir /proc/bitlab-results.*cannot"):   # unwritable, even for root
         single_run.check_result_dir("/proc/bitlab-results", params)
-    (tmp_path / single_run.result_name(params)).mkdir()
+    (tmp_path / optimisation_result_name(params)).mkdir()
     with pytest.raises(ValueError, match="file name .* is a folder there"):
         single_run.check_result_dir(tmp_path, params)
     with pytest.raises(TypeError, match="result_dir = 5 is an int"):

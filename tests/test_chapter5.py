@@ -12,7 +12,7 @@ import pytest  # noqa: E402
 
 from bitlab import data  # noqa: E402
 from bitlab.runs import records, single_run  # noqa: E402
-from bitlab.runs.parameters import optimisation_parameters  # noqa: E402
+from bitlab.runs.parameters import optimisation_parameters, optimisation_result_name  # noqa: E402
 from bitlab.thesis import chapter5, chapter6, compare  # noqa: E402
 from bitlab.vibration import figures  # noqa: E402
 from bitlab.vibration.energy import energy_model, energy_rms  # noqa: E402
@@ -103,13 +103,13 @@ def test_run_steps_of_notebook_05a(thesis, quick_run, tmp_path):
     assert ct.loc[60.0, "thesis, published (%)"] == 43.0
     path = records.write_optimisation_record(tmp_path, p, opt, cross, start=time.time() - 2.0)
     written = json.loads(path.read_text())
-    assert path.name == single_run.result_name(p)
+    assert path.name == optimisation_result_name(p)
     assert written["result"]["energy_j"] == pytest.approx(opt.energy_j, rel=5e-7)     # 7 significant digits
     assert written["thesis_case"] == {"table": case.table, "label": case.label, "claimed_reduction_pct": 84.0}
     assert 2.0 <= written["run"]["duration_s"] < 60.0 and written["run"]["duration_s"] == round(written["run"]["duration_s"], 2)
     assert records.result_fields(path)["evaluations"] == opt.evaluations == written["result"]["evaluations"]
     shown = single_run.run_table(p)
-    assert shown.loc["result file name", "value"] == single_run.result_name(p)
+    assert shown.loc["result file name", "value"] == optimisation_result_name(p)
     # nothing that changes from one machine to another is shown (it is in the record)
     assert written["run"]["python"] not in shown.to_string() and "evaluations" not in table.columns
     with pytest.raises(ValueError, match="out_dir = '' is empty"):

@@ -7,9 +7,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+
 from bitlab import paths, plotting, provenance, tables
 from bitlab.runs import book, execution, links, records, single_run
-from bitlab.runs.parameters import optimisation_parameters
+from bitlab.runs.parameters import optimisation_parameters, optimisation_result_name
 
 
 # ----------------------------------------------------------------------------------------- tables
@@ -180,10 +181,10 @@ def test_book_builds_and_every_internal_link_resolves(tmp_path):
 def test_one_run_names_cases_and_records():
     p = optimisation_parameters(motion="torsional", n_inserts=12, rpm=100)
     assert records.thesis_case(p) is None
-    assert single_run.result_name(p) == "motion=torsional_n_inserts=12_rpm=100_method=best_seed=0.json"
-    assert single_run.result_name(optimisation_parameters(damping_ratio=0.02)).endswith("_damping_ratio=0.02.json")
+    assert optimisation_result_name(p) == "motion=torsional_n_inserts=12_rpm=100_method=best_seed=0.json"
+    assert optimisation_result_name(optimisation_parameters(damping_ratio=0.02)).endswith("_damping_ratio=0.02.json")
     q = optimisation_parameters(motion="torsional", n_inserts=12, rpm=100, seed=3)
-    assert single_run.result_name(q) != single_run.result_name(p)
+    assert optimisation_result_name(q) != optimisation_result_name(p)
     case = records.thesis_case(optimisation_parameters(motion="lateral", n_inserts=6, rpm=[60, 75, 90]))
     assert case is not None and case.table == "6-10"
     assert records.thesis_case(optimisation_parameters(motion="lateral", n_inserts=6, rpm=60,

@@ -2,8 +2,8 @@
 
 * :func:`case_table` is the table the notebook opens with: each parameter, this run's value, the
   default, and for one of the 24 cases the thesis's claim;
-* :func:`result_name` names the result file after every parameter that differs from the default, so
-  two runs never overwrite each other;
+* the result file is named by :func:`bitlab.runs.parameters.optimisation_result_name` after every parameter
+  that differs from the default, so two runs never overwrite each other;
 * :func:`check_result_dir` refuses, in the notebook's first cell, a ``result_dir`` the result could not be
   written to (a file, a folder that cannot be written), before the optimisation;
 * :func:`optimise`, :func:`optimum_text`, :func:`optimum_table`, :func:`cross_speed_change`,
@@ -30,7 +30,7 @@ from .records import thesis_case, write_optimisation_record
 from .store import check_out_dir
 
 __all__ = ["CROSS_SPEEDS", "DEFAULTS", "case_table", "check_result_dir", "cross_speed_change", "cross_speed_table", "optimise",
-           "optimum_table", "optimum_text", "result_name", "run_figure", "run_table", "save_run"]
+           "optimum_table", "optimum_text", "run_figure", "run_table", "save_run"]
 
 #: Speeds (rpm) at which a run's optimum is compared with the even row: the thesis's 60, 75, 90 and
 #: 150 rpm (Tables 6-2..6-11) and 120 rpm between them; a run's own speeds are added.
@@ -63,19 +63,6 @@ def case_table(params: dict) -> pd.DataFrame:
         rows.append({"parameter": "thesis's claimed reduction (%)", "this run": f"{c6.thesis_reduction(case):.1f}",
                      "default": "", "differs from default": ""})
     return pd.DataFrame(rows).set_index("parameter")
-
-
-def result_name(params: dict) -> str:
-    """The run's file name: :func:`bitlab.runs.parameters.optimisation_result_name` (motion, inserts, speeds,
-    method and seed, then every other parameter that differs from its default), the same as notebook 05's
-    and a sweep's, so two runs never share a file.
-
-    Parameters
-    ----------
-    params : dict
-        The run's parameters.
-    """
-    return optimisation_result_name(params)
 
 
 def optimise(drillstring, params: dict, **kwargs):
@@ -223,7 +210,7 @@ def check_result_dir(result_dir, params: dict) -> str:
         Folder of the result (created by :func:`bitlab.runs.records.write_optimisation_record` if missing);
         empty: nothing will be written.
     params : dict
-        The run's checked parameters (the result's file name, :func:`result_name`, comes from them).
+        The run's checked parameters (the result's file name, :func:`bitlab.runs.parameters.optimisation_result_name`, comes from them).
 
     Returns
     -------
@@ -251,7 +238,7 @@ def check_result_dir(result_dir, params: dict) -> str:
     except OSError as exc:
         raise ValueError(f"result_dir {folder}: cannot write in {probe} ({exc.strerror}); give a folder you can "
                          "write, or '' to write nothing") from None
-    target = folder / result_name(params)
+    target = folder / optimisation_result_name(params)
     if target.is_dir():
         raise ValueError(f"result_dir {folder}: the result's file name {target.name} is a folder there; "
                          "move it or give another result_dir")
@@ -297,7 +284,7 @@ def run_table(params: dict) -> pd.DataFrame:
     params : dict
         The run's parameters.
     """
-    return pd.Series({"result file name": result_name(params),
+    return pd.Series({"result file name": optimisation_result_name(params),
                       "also in the record": "the search's evaluations; the run's Python version, BLAS settings, "
                                             "host, start time and duration"},
                      name="value").to_frame()
