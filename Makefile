@@ -24,11 +24,12 @@ LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root,)
 .PHONY: install reproduce test test-fast test-browser test-portability lab bench kernel clean html check-clean
 
 # the venv's own python3 kernel spec carries the pinned BLAS setting: Lab, papermill and nbval kernels all get it.
-# The lock pins every package, so pip installs it as it is (--no-deps) and `pip check` then proves it complete;
-# --no-compile leaves byte-compiling to the first import of each module (72 -> 40 s of installation here).
+# The lock pins every package, so pip installs it as it is (--no-deps, no resolution) and `pip check` then proves
+# it complete. Byte-compiling stays: where PYTHONDONTWRITEBYTECODE is set, no first import would write the .pyc,
+# and every kernel would compile IPython and the rest again (pip --no-compile made the kernel tests 2-3x slower).
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-compile -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps -r requirements.lock
 	$(BIN)/python -m pip check --quiet --disable-pip-version-check
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3" \
