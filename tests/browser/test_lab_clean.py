@@ -28,6 +28,7 @@ import hashlib
 import json
 import re
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 
@@ -61,9 +62,19 @@ def lab(tmp_path_factory, jupyter_lab):
 
 
 def _kernels(lab) -> list:
+    """The server's kernels (REST ``/api/kernels``), asked again on a server error.
+
+    While several kernels start at once the server can answer 500 for a moment (seen in CI, a kernel's model
+    read mid-start); the list is only how the test waits, so up to five tries a second apart, then the error."""
     base, token = lab[0], lab[1]
-    with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
-        return json.loads(r.read())
+    for attempt in range(5):
+        try:
+            with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
+                return json.loads(r.read())
+        except urllib.error.HTTPError as err:
+            if err.code < 500 or attempt == 4:
+                raise
+            time.sleep(1.0)
 
 
 def _wait_idle_kernel(lab, timeout=90):
