@@ -14,16 +14,17 @@ import typing
 
 import numpy as np
 
-__all__ = ["ENERGY_DIGITS", "Record", "STORED_DECIMALS", "at_stored_precision", "plain", "table_at_stored_precision"]
+__all__ = ["ENERGY_DIGITS", "ENERGY_KEYS", "Record", "STORED_DECIMALS", "TABLE_DECIMALS", "at_stored_precision", "plain",
+           "table_at_stored_precision"]
 
 #: Decimals each stored number keeps, by key: a reduction to 1e-4 pp (the reduced evaluation at the physical
 #: model's tolerance moves it by up to about 2e-3 pp; a rerun of the same seed by 3e-4 pp) and so a restart's
 #: reduction and a cross-speed change, a map's reduction to 1e-3 pp (its tolerance allows 0.2 pp), a search's
-#: wall time and a run's duration to 0.01 s, a study's times to 0.1 s. Energies (keys ending in ``energy_j``)
-#: keep 7 significant digits.
+#: wall time and a run's duration to 0.01 s, a study's times to 0.1 s. Energies (:data:`ENERGY_KEYS`) keep 7
+#: significant digits.
 STORED_DECIMALS = {"reduction_pct": 4, "restart_best_pct": 4, "restart_median_pct": 4, "restart_worst_pct": 4,
-                   "best_reduction_pct": 4, "final_reduction_pct": 4, "reduction (%)": 3, "standard error (pp)": 4, "duration (ms)": 4, "seconds": 1,
-                   "wall_time_s": 2, "duration_s": 2}
+                   "best_reduction_pct": 4, "final_reduction_pct": 4, "reduction (%)": 3, "standard error (pp)": 4,
+                   "duration (ms)": 4, "seconds": 1, "wall_time_s": 2, "duration_s": 2}
 #: Significant digits a stored energy keeps (J).
 ENERGY_DIGITS = 7
 
@@ -54,6 +55,20 @@ def plain(value):
     return value
 
 
+#: The energies a stored row or record keeps to :data:`ENERGY_DIGITS` significant digits (J).
+ENERGY_KEYS = ("energy_j", "even_energy_j")
+#: Decimals a stored TABLE also keeps: the contact-pulse duration of each run, s (0.1 microsecond, as
+#: "duration (ms)"). Not for records, whose ``pulse_s`` may be a list, one duration per insert.
+TABLE_DECIMALS = STORED_DECIMALS | {"pulse_s": 7}
+
+
+def _stored_value(key, value, decimals: dict = STORED_DECIMALS) -> float:
+    """``value`` of ``key`` at its stored precision (``key`` in ``decimals`` or :data:`ENERGY_KEYS`)."""
+    if key in decimals:
+        return round(float(value), decimals[key]) + 0.0           # + 0.0: no "-0.0" in the files
+    return float(f"{float(value):.{ENERGY_DIGITS}g}")
+
+
 def at_stored_precision(record: dict) -> dict:
     """A stored row or record at the precision its numbers have: each key of :data:`STORED_DECIMALS` rounded to
     its decimals, ``energy_j`` and ``even_energy_j`` (J) to 7 significant digits; other keys as given.
@@ -69,20 +84,16 @@ def at_stored_precision(record: dict) -> dict:
         A copy, rounded (never ``-0.0``).
     """
     out = dict(record)
-    for key, decimals in STORED_DECIMALS.items():
+    for key in (*STORED_DECIMALS, *ENERGY_KEYS):
         if out.get(key) is not None:
-            out[key] = round(float(out[key]), decimals) + 0.0           # + 0.0: no "-0.0" in the files
-    for key in ("energy_j", "even_energy_j"):
-        if out.get(key) is not None:
-            out[key] = float(f"{float(out[key]):.{ENERGY_DIGITS}g}")
+            out[key] = _stored_value(key, out[key])
     return out
 
 
 def table_at_stored_precision(table):
-    """A stored table at the precision its numbers have: the columns :func:`at_stored_precision` rounds in a row
-    (:data:`STORED_DECIMALS`; energies, columns ending in ``energy_j``, to :data:`ENERGY_DIGITS` significant
-    digits), each value rounded as there (Python's correctly rounded ``round``); other columns and missing
-    values as given.
+    """A stored table at the precision its numbers have: each column :func:`at_stored_precision` rounds in a row,
+    and the pulse duration ``pulse_s`` (:data:`TABLE_DECIMALS`), rounded value by value as there (Python's
+    correctly rounded ``round``); other columns and missing values as given.
 
     Parameters
     ----------
@@ -95,17 +106,10 @@ def table_at_stored_precision(table):
         A copy, rounded (never ``-0.0``).
     """
     out = table.copy()
-
-    def each(column, rule):
-        out[column] = [v if v is None or v != v else rule(float(v)) for v in out[column]]
-
     for column in out.columns:
-        if getattr(out[column].dtype, "kind", "O") not in "fiu":      # numbers only (not bool, text)
-            continue
-        if column in STORED_DECIMALS:
-            each(column, lambda v, d=STORED_DECIMALS[column]: round(v, d) + 0.0)
-        elif str(column).endswith("energy_j"):
-            each(column, lambda v: float(f"{v:.{ENERGY_DIGITS}g}"))
+        numeric = getattr(out[column].dtype, "kind", "O") in "fiu"      # numbers only (not bool, text)
+        if numeric and (column in TABLE_DECIMALS or column in ENERGY_KEYS):
+            out[column] = [v if v != v else _stored_value(column, v, TABLE_DECIMALS) for v in out[column]]
     return out
 
 

@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from bitlab import paths
-from bitlab.records import ENERGY_DIGITS, STORED_DECIMALS, at_stored_precision, table_at_stored_precision
+from bitlab.records import (ENERGY_DIGITS, STORED_DECIMALS, TABLE_DECIMALS, at_stored_precision,
+                            table_at_stored_precision)
 from bitlab.thesis.search_evidence import write_result
 
 
@@ -50,6 +51,6 @@ def test_committed_results_are_at_their_precision(name):
     stored = pd.read_csv(paths.RESULTS / f"{name}.csv")
     again = table_at_stored_precision(stored)
     for column in stored.columns:
-        if column in STORED_DECIMALS or str(column).endswith("energy_j"):
+        if column in STORED_DECIMALS or column in TABLE_DECIMALS or str(column).endswith("energy_j"):
             assert stored[column].equals(again[column]), f"{name}.csv: {column} has more digits than it keeps"
     assert ENERGY_DIGITS == 7
