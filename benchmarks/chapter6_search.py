@@ -10,9 +10,17 @@ Run from the repository root, one BLAS thread, one core per command (the study i
     # the stored table has seeds 0-9 for cases 0-2 and 0-2 for the rest):
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py seeds --method vnd --seeds 0 1 2 \\
         --out results/seed_agreement_vnd.csv
+    # the long search (budget "long" of the default method: vnd's descent with symmetric starts), seeds 0-2,
+    # as two processes (about 45 min each on this machine; the 60-75-90 cases are the slow ones):
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py seeds --method best --budget long \\
+        --seeds 0 1 2 --cases 0 18 --out results/seed_agreement_long_0.csv
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py seeds --method best --budget long \\
+        --seeds 0 1 2 --cases 18 24 --out results/seed_agreement_long_18.csv
+    .venv/bin/python benchmarks/chapter6_search.py merge results/seed_agreement_long_0.csv \\
+        results/seed_agreement_long_18.csv --out results/seed_agreement_long.csv
     # one table of all seed runs:
     .venv/bin/python benchmarks/chapter6_search.py merge results/seed_agreement_best.csv \\
-        results/seed_agreement_vnd.csv --out results/seed_agreement.csv
+        results/seed_agreement_vnd.csv results/seed_agreement_long.csv --out results/seed_agreement.csv
     # best-known rows: the best row per case over all tables given (any method, seed, budget):
     .venv/bin/python benchmarks/chapter6_search.py best-known results/seed_agreement.csv \\
         --out results/best_known_rows.csv

@@ -30,8 +30,9 @@ def test_notebook_05a_budget_comment_names_every_accepted_budget():
         assert name in comment, f"{name} missing from {comment!r}"
     assert optimisation_parameters(budget=30)["budget"] == 30.0            # what the comment promises
     assert optimisation_parameters(method="vnd", budget="long")["budget"] == "long"
-    with pytest.raises(ValueError, match="'long' is for method='vnd'"):
-        optimisation_parameters(method="best", budget="long")
+    assert optimisation_parameters(method="best", budget="long")["budget"] == "long"
+    with pytest.raises(ValueError, match="'long' is for method='best' or 'vnd'"):
+        optimisation_parameters(method="de", budget="long")
     assert '"vnd"' in _parameter_lines()["method"]
 
 

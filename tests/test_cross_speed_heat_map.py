@@ -75,22 +75,22 @@ def test_heat_map_draws_the_data_in_the_thesis_sign_and_says_so(data):
     assert (norm.vmin, norm.vmax) == (-f6.CROSS_SPEED_CLIP_PCT, f6.CROSS_SPEED_CLIP_PCT)
     assert images[0].get_cmap().name.startswith("RdBu_r")      # blue is negative: less energy
     texts = [t.get_text() for t in fig.axes[2].texts]
-    assert "143" in texts and "-89" in texts                   # every cell printed, beyond the clip too
+    assert "587" in texts and "-91" in texts                   # every cell printed, beyond the clip too
     bar = fig.axes[-1].get_ylabel()
     assert "negative: less energy" in bar and "(%)" in bar
     alt = plotting.figure_alt_text(fig)
     assert alt == fig.bitlab_alt and plotting.alt_numbers_not_shown(fig) == []
-    assert "in 17 of 18" in alt and "in 4 of 6" in alt and "from -89 to 167 %" in alt
+    assert "in 17 of 18" in alt and "in 5 of 6" in alt and "from -91 to 587 %" in alt
     assert f6.cross_speed_counts(data) == {"optima": 24, "single-speed": 18, "multi-speed": 6, "speeds": 3,
-                                           "single-speed worse elsewhere": 17, "multi-speed lower everywhere": 4}
+                                           "single-speed worse elsewhere": 17, "multi-speed lower everywhere": 5}
 
 
 def test_the_takeaway_is_counted_from_the_data(data):
     text = p6.cross_speed_markdown(data)
-    assert "17 of the 18 single-speed optima raise the energy" in text and "10 of them by more than 50 %" in text
-    assert "the axial 6-insert optimum for 150 rpm (Table 6-8), +167.3 % at 90 rpm" in text
+    assert "17 of the 18 single-speed optima raise the energy" in text and "9 of them by more than 50 %" in text
+    assert "the lateral 20-insert optimum for 90 rpm (Table 6-3), +587.4 % at 60 rpm" in text
     assert "lower at every speed: the lateral 6-insert optimum for 150 rpm (Table 6-2)" in text
-    assert "Of the 6 multi-speed optima, 4 lower the energy at every speed" in text
+    assert "Of the 6 multi-speed optima, 5 lower the energy at every speed" in text
     with pytest.raises(ValueError, match="bitlab optimum"):
         p6.cross_speed_markdown(data.drop(columns=[t6.CROSS_SPEED_SOURCES[2]]))
 

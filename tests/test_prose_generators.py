@@ -48,14 +48,26 @@ def test_seed_study_numbers_against_the_agreement_table_and_the_runs(stored):
     text = p6.seed_study_markdown(agreement, best)
     counts = t6.agreement_counts(agreement)
     low, high = _num(r"its spread is ([\d.]+)-([\d.]+) points", text)
-    direct = runs[runs["method"] == "best"].groupby(se.KEY)["reduction_pct"].agg(lambda r: r.max() - r.min())
+    default = runs[(runs["method"] == "best") & (runs["budget"] == "normal")]
+    direct = default.groupby(se.KEY)["reduction_pct"].agg(lambda r: r.max() - r.min())
     assert (low, high) == (round(direct.min(), 2), round(direct.max(), 2))          # a second path: the raw runs
     assert high == round(counts.loc["best", "worst spread (pp)"], 2)
     assert _num(r"up to ([\d.]+) points short", text) == [round(counts.loc["best", "worst shortfall (pp)"], 1)]
     assert _num(r"(\d+) of 24 cases meet both", text) == [counts.loc["vnd", "both"]]
     assert _num(r"and (\d+) of the 24 best-known rows are vnd's", text) == [(best["method"] == "vnd").sum()]
     assert _num(r"a median ([\d.]+) s a run here\)", text) == [round(counts.loc["best", "median time per run (s)"], 2)]
-    assert "in none of the 24 cases" in text and text.startswith("Neither search meets")
+    assert "in none of the 24 cases" in text
+    # the long search: its counts against the table and the raw runs
+    long = counts.loc[p6.LONG_SEARCH]
+    seeds, met = _num(r"meets both tests over its (\d+) seeds in (\d+) of the 24 cases",
+                      text.replace(" in none of the 24 cases", " in 0 of the 24 cases"))
+    assert (seeds, met) == (long["seeds (min)"], long["both"])
+    runs_long = runs[runs["budget"] == "long"]
+    assert set(runs_long["seed"]) == set(range(int(seeds))) and len(runs_long) == 24 * seeds
+    assert _num(r"(\d+) of the 24 best-known rows are its", text) == [((best["method"] == "best")
+                                                                       & (best["budget"] == "long")).sum()]
+    opening = "The long search meets the target" if met == 24 else "No search meets the target"
+    assert text.startswith(opening)
 
 
 def test_optimiser_comparison_medians_against_the_final_values(stored):
@@ -69,7 +81,14 @@ def test_optimiser_comparison_medians_against_the_final_values(stored):
             assert median == pytest.approx(final.loc[(case, method), "median (%)"])
             assert re.search(rf"{median:.1f} % for {name}|{name} median {median:.1f} %", text), (case, method)
     assert text.startswith("On both cases vnd ends highest")
-    assert _num(r"by up to ([\d.]+) points on the 24 cases", text) == [round(stored[2].loc["vnd", "spread (pp)"].max(), 2)]
+    long = stored[2].loc[p6.LONG_SEARCH]
+    met = int((long["seeds agree within 0.5 pp"] & long["within 0.5 pp of best known"]).sum())
+    assert _num(r"its seeds meet both tests in (\d+) of the 24 cases", text.replace("in none of", "in 0 of")) == [met]
+    if met < 24:
+        assert _num(r"they still spread by up to ([\d.]+) points", text) == [round(long["spread (pp)"].max(), 1)]
+    # without the long search the paragraph says what the search would take
+    old = p6.optimiser_comparison_markdown(final, stored[2].drop(index=p6.LONG_SEARCH, level="method"))
+    assert _num(r"by up to ([\d.]+) points on the 24 cases", old) == [round(stored[2].loc["vnd", "spread (pp)"].max(), 2)]
 
 
 def test_time_step_text_quotes_the_time_step_table():

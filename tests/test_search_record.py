@@ -112,7 +112,7 @@ def test_restart_seeds_are_fixed():
 
 
 @pytest.mark.parametrize("budget, error", [(0.0, ValueError), (-1.0, ValueError), (math.nan, ValueError),
-                                           (math.inf, ValueError), ("long", ValueError), ("fast", ValueError),
+                                           (math.inf, ValueError), ("longer", ValueError), ("fast", ValueError),
                                            (None, TypeError), (True, TypeError), ([1.0], TypeError)])
 def test_bad_budget_is_refused_by_name_before_any_work(thesis, budget, error):
     t = time.perf_counter()
@@ -125,7 +125,10 @@ def test_bad_budget_is_refused_by_name_before_any_work(thesis, budget, error):
 
 def test_good_budgets():
     assert check_budget(20) == 20.0 and isinstance(check_budget(20), float)
-    assert check_budget("long", "vnd") == "long" and check_budget(np.float64(0.5)) == 0.5
+    assert check_budget("long", "vnd") == "long" == check_budget("long", "best") and check_budget(np.float64(0.5)) == 0.5
+    for method in ("ga", "de", "polish"):
+        with pytest.raises(ValueError, match="'long' is for method='best' or 'vnd'"):
+            check_budget("long", method)
     assert optimisation_parameters(budget=20)["budget"] == 20.0
     with pytest.raises(ValueError, match="workers"):
         bitlab.optimise_row(bitlab.thesis_drillstring(), *CASE, workers=0)

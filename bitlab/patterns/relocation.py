@@ -1,4 +1,5 @@
-"""A screened variable-neighbourhood search for one insert row (issue 10; ``optimise_row(method="vnd")``).
+"""A screened variable-neighbourhood search for one insert row (``optimise_row(method="vnd")``, and
+``budget="long"`` of the default method).
 
 The objective of :mod:`bitlab.patterns.search` (the RMS energy of eqs. 3-20..3-22 under a
 row of impulses, section 5.3, with the 9-degree gap constraint of section 5.4) is
@@ -15,8 +16,12 @@ the exact adjoint gradient:
 
 1. **screen**: ``screen`` points of a scrambled Sobol sequence (``scipy.stats.qmc``,
    scrambled with ``seed``) in the unit cube, mapped to feasible rows by the sorted-uniform
-   map of :class:`bitlab.patterns.objective.RowObjective`, evaluated in batches;
-2. **descend** from each of the ``chains`` best distinct screened rows: polish with
+   map of :class:`bitlab.patterns.objective.RowObjective`, evaluated in batches; with
+   ``symmetric`` (the ``"long"`` budgets) also every rotationally and mirror symmetric family of rows
+   (:func:`bitlab.patterns.symmetric.symmetric_rows`, ``symmetric`` points each), whose few free angles
+   a screen covers densely;
+2. **descend** from each of the ``symmetric_chains`` best distinct symmetric rows and the ``chains``
+   best distinct screened rows of both screens: polish with
    SLSQP; then evaluate every single-insert relocation on a ``step_deg`` grid (one batch,
    ``N * 360 / step_deg`` rows), polish the ``polish_per_sweep`` best distinct ones and
    move to the best polished row if it is lower; stop when a sweep finds nothing lower
@@ -41,6 +46,7 @@ import numpy as np
 from ..checks import check_int, check_positive
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from .local import slsqp_row
+from .symmetric import symmetric_rows
 
 __all__ = ["GlobalBudget", "BUDGETS", "SMALL_ROW", "SearchTracker", "canonical_row", "same_row", "polish_row",
            "relocation_moves", "descend", "global_search"]
@@ -81,6 +87,12 @@ class GlobalBudget:
         Restarts from the best row.
     kick_inserts : int, default 2
         Inserts moved at each restart.
+    symmetric : int, default 0
+        Points of each symmetric family screened beside the Sobol set
+        (:func:`bitlab.patterns.symmetric.symmetric_rows`; 0: none).
+    symmetric_chains : int, default 0
+        Of the descents, how many start from the best distinct symmetric rows (the others from the best
+        distinct rows of both screens).
     """
 
     screen: int = 4096
@@ -93,6 +105,8 @@ class GlobalBudget:
     mirror: bool = True
     kicks: int = 4
     kick_inserts: int = 2
+    symmetric: int = 0
+    symmetric_chains: int = 0
 
 
 #: budgets by name; rows of at most ``SMALL_ROW`` inserts use the ``"<name>-small"`` entry: their
@@ -104,11 +118,11 @@ BUDGETS = {"normal": GlobalBudget(),
            "quick-small": GlobalBudget(screen=4096, chains=4, step_deg=3.0, polish_per_sweep=3, max_sweeps=15,
                                        maxiter=60, kicks=2),
            "long-small": GlobalBudget(screen=65536, chains=32, polish_per_sweep=6, max_sweeps=60, kicks=24,
-                                      maxiter=100),
+                                      maxiter=100, symmetric=4096, symmetric_chains=6),
            "quick": GlobalBudget(screen=1024, chains=2, step_deg=3.0, polish_per_sweep=3, max_sweeps=15, maxiter=100,
                                  kicks=2),
            "long": GlobalBudget(screen=16384, chains=8, step_deg=2.0, polish_per_sweep=6, max_sweeps=60, kicks=16,
-                                maxiter=100)}
+                                maxiter=100, symmetric=4096, symmetric_chains=6)}
 
 
 class SearchTracker:
@@ -349,9 +363,19 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
     u = qmc.Sobol(n - 1, scramble=True, seed=seed).random(m)
     rows = obj.angles_from_unit(u)
     values = track(rows)
-    results = []
+    starts = []
+    if budget.symmetric:
+        sym = symmetric_rows(n, obj.gap, budget.symmetric, seed)
+        sym_values = track(sym) if len(sym) else np.empty(0)
+        starts = [sym[i] for i in _distinct(sym, sym_values, budget.symmetric_chains, 5.0)]
+        rows, values = np.concatenate([rows, sym]), np.concatenate([values, sym_values])
     for i in _distinct(rows, values, budget.chains, 5.0):
-        x, fx, _ = descend(track, rows[i], budget)
+        # a symmetric row may be among the best of both screens: descend from it once
+        if not (budget.symmetric and any(same_row(rows[i], s) for s in starts)):
+            starts.append(rows[i])
+    results = []
+    for start in starts:
+        x, fx, _ = descend(track, start, budget)
         results.append((fx, x))
     if budget.mirror:
         fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))

@@ -29,11 +29,13 @@ from ..pool import map_in_processes, process_pool
 from ..vibration.reduction import reduction_pct
 from .objective import Tracker
 
-__all__ = ["BUDGET_NAMES", "Restart", "anytime", "check_budget", "check_workers", "merge", "restart_seed",
+__all__ = ["BUDGET_NAMES", "LONG_METHODS", "Restart", "anytime", "check_budget", "check_workers", "merge", "restart_seed",
            "run_restart", "run_restarts", "spread_pct"]
 
-#: Named budgets of every method (``method="vnd"`` also takes ``"long"``).
+#: Named budgets of every method (``method="best"`` and ``"vnd"`` also take ``"long"``).
 BUDGET_NAMES = ("normal", "quick")
+#: The methods that also take ``budget="long"`` (the screened descent with symmetric starts).
+LONG_METHODS = ("best", "vnd")
 
 
 def check_budget(budget, method: str = "best"):
@@ -42,7 +44,7 @@ def check_budget(budget, method: str = "best"):
     Parameters
     ----------
     budget : str or float
-        ``"normal"``, ``"quick"`` (``method="vnd"`` also ``"long"``) or seconds of an anytime search.
+        ``"normal"``, ``"quick"`` (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an anytime search.
     method : str
         The search method (decides whether ``"long"`` is allowed).
 
@@ -51,11 +53,11 @@ def check_budget(budget, method: str = "best"):
     str or float
         The name, or the seconds as a float.
     """
-    names = BUDGET_NAMES + (("long",) if method == "vnd" else ())
+    names = BUDGET_NAMES + (("long",) if method in LONG_METHODS else ())
     allowed = f"one of {sorted(names)} or a time in seconds > 0"
     if isinstance(budget, str):
         if budget not in names:
-            extra = " ('long' is for method='vnd')" if budget == "long" else ""
+            extra = " ('long' is for method='best' or 'vnd')" if budget == "long" else ""
             raise ValueError(f"budget = {budget!r} is not a budget{extra}; allowed: {allowed}")
         return budget
     if isinstance(budget, (bool, np.bool_)) or not isinstance(budget, Real):

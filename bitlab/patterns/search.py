@@ -24,15 +24,17 @@ Methods (all seeded and deterministic):
     phasor recursion; checked against central differences in the tests).
 ``"best"`` (default)
     the GA port (the thesis's own search), differential evolution, then SLSQP polish from the best
-    distinct rows found and random feasible rows; returns the best feasible row found.
+    distinct rows found and random feasible rows; returns the best feasible row found. With
+    ``budget="long"``: the search of ``"vnd"`` with that budget (below).
 ``"vnd"``
     the screened variable-neighbourhood descent of :mod:`bitlab.patterns.relocation` (Sobol screening,
     single-insert relocation sweeps with SLSQP polish, mirror and kick restarts, a deterministic
     tie-break in a canonical rotation); budgets "quick", "normal" and "long". Slower (about 25-40 s a
-    case) and better on the cases measured, but not yet seed-independent to 0.5 pp on all 24 chapter-6
-    cases (issue 10), so it is not the default.
+    case) and better on the cases measured, so it is not the default. Its ``"long"`` budget also screens
+    the rotationally and mirror symmetric rows (:mod:`bitlab.patterns.symmetric`) and descends from the best
+    of them.
 
-Budgets: ``"quick"``, ``"normal"`` (``"vnd"`` also ``"long"``), or a time in seconds: an *anytime* search that
+Budgets: ``"quick"``, ``"normal"``, ``"long"`` (``"best"`` and ``"vnd"``), or a time in seconds: an *anytime* search that
 repeats complete ``budget="quick"`` searches, restart ``k`` with the seed
 :func:`bitlab.patterns.restarts.restart_seed` ``(seed, k)`` (restart 0 is the ``budget="quick"`` search of
 ``seed`` itself), while the time spent plus one mean restart fits, at least one, and returns the best row of
@@ -326,7 +328,7 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
         return _search_polish(obj, track, seed, quick, workers)
-    elif method == "vnd":
+    elif method == "vnd" or budget == "long":
         row, value, found = global_search(obj, seed, budget, SearchTracker(obj))
         track.best, track.best_x, track.history = value, row, found.history
         return list(found.finals) or [value]
@@ -374,7 +376,7 @@ def estimated_evaluations(n_inserts: int, method: str, budget: str):
         return ga.population_size * (ga.generations + 1)
     if method == "polish":
         return (1 + (4 if quick else 12)) * 200 * _GRADIENT_ROWS
-    if method == "best":
+    if method == "best" and budget != "long":
         small = n_inserts <= 8
         return (ga.population_size * ((40 if quick else 100) + 1)
                 + de((30 if quick else 100) if small else (8 if quick else 20), (8 if quick else 15) if small else 5)
@@ -453,7 +455,9 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         Cone revolutions per bit revolution (default 2)
     budget : str or float, default "normal"
         ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests);
-        ``method="vnd"`` also takes ``"long"``; or a time in seconds (finite, > 0): an anytime search of
+        ``"long"`` (methods ``"best"`` and ``"vnd"``): the screened descent of :mod:`bitlab.patterns.relocation`
+        with symmetric starts (:mod:`bitlab.patterns.symmetric`), the search that reaches the best rows
+        known; or a time in seconds (finite, > 0): an anytime search of
         ``budget="quick"`` restarts with seeds fixed by ``seed`` until the time is spent (at least one
         restart; it ends within ``budget`` plus one restart), never worse than ``budget="quick"``; seeded
         and deterministic in everything but how many restarts fit in the time

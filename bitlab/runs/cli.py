@@ -403,7 +403,7 @@ def _add_optimise(sub) -> None:
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
     op.add_argument("--budget", default="normal", type=_number_or_text, metavar="NAME|SECONDS",
                     help="search effort: normal (default), quick (a few seconds, for trying things out), long "
-                         "(--method vnd only), or a time in seconds, e.g. 20: quick searches restarted with "
+                         "(the screened descent with symmetric starts; --method best or vnd), or a time in seconds, e.g. 20: quick searches restarted with "
                          "fixed seeds until the time is spent, the best kept (at least one; the same seed gives "
                          "the same row except for how many restarts fit in the time)")
     op.add_argument("--workers", type=int, default=1,

@@ -62,7 +62,7 @@ def optimisation_parameters(motion="axial", n_inserts=20, rpm=150.0, method="bes
     damping_ratio : float
         Modal damping ratio (in [1e-6, 0.999], :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`; section 5.5).
     budget : {"normal", "quick"} or float
-        A named budget (``method="vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
+        A named budget (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
     pulse_s : float or "arc"
         Contact duration of each insert's pulse (s, >= 0; 0 = the thesis's point impulse), at most one
         cone revolution at every speed; or ``"arc"``: the contact arc's duration at each speed

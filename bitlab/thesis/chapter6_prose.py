@@ -12,7 +12,7 @@ import pandas as pd
 
 from .search_evidence import TOLERANCE_PP
 
-__all__ = ["METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
+__all__ = ["LONG_SEARCH", "METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
            "optimiser_comparison_markdown",
            "seed_study_markdown", "time_step_markdown"]
 
@@ -91,15 +91,20 @@ def time_step_markdown(steps: pd.DataFrame) -> str:
             "torsional case; it does not explain the axial ones.")
 
 
+#: The label of the long search in :func:`bitlab.thesis.search_evidence.agreement_summary`.
+LONG_SEARCH = "best (long)"
+
+
 def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> str:
     """The verdict of the stored seed study on the thesis model, as Markdown.
 
     Parameters
     ----------
     agreement : pandas.DataFrame
-        :func:`bitlab.thesis.search_evidence.agreement_summary` of the stored runs (index method, case).
+        :func:`bitlab.thesis.search_evidence.agreement_summary` of the stored runs (index method, case): the
+        default search ``"best"``, ``"vnd"`` and, when stored, the long search ``"best (long)"``.
     best_known : pandas.DataFrame
-        The best-known rows (``results/best_known_rows.csv``; column ``method``).
+        The best-known rows (``results/best_known_rows.csv``; columns ``method`` and ``budget``).
     tolerance_pp : float, default :data:`~bitlab.thesis.search_evidence.TOLERANCE_PP`
         The agreement target, percentage points.
     """
@@ -107,27 +112,61 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
     if not {agree, near} <= set(agreement.columns):
         raise ValueError(f"agreement has no columns {agree!r}, {near!r}: made with another tolerance_pp than "
                          f"{tolerance_pp!r}")
+    labels = list(dict.fromkeys(agreement.index.get_level_values("method")))
     b, v = agreement.loc["best"], agreement.loc["vnd"]
     both = v[v[agree] & v[near]]
-    n, vnd_rows = len(b), int((best_known["method"] == "vnd").sum())
+    n = len(b)
+    budgets = best_known["budget"] if "budget" in best_known else pd.Series("normal", index=best_known.index)
+    vnd_rows = int(((best_known["method"] == "vnd") & (budgets == "normal")).sum())
     worst_b, worst_v = b["spread (pp)"].idxmax(), v["worst shortfall (pp)"].idxmax()
-    met = int((b[agree] & b[near]).sum()) + len(both)
+    meets = {m: int((agreement.loc[m][agree] & agreement.loc[m][near]).sum()) for m in labels}
+    winners = [m for m in labels if meets[m] == len(agreement.loc[m]) == n]
     few = int((v["seeds"] == v["seeds"].min()).sum())
-    return (f"{'Neither search meets' if met == 0 or len(both) < n else 'Both searches meet'} the target. The default "
+    lead = ("Neither search meets the target." if not winners and LONG_SEARCH not in labels else
+            "No search meets the target." if not winners else
+            f"The long search meets the target{'' if len(winners) == 1 else ', and so do ' + ', '.join(winners[:-1])}; "
+            "the default and vnd do not.")
+    text = (f"{lead} The default "
             f"search (`best`) agrees within {tolerance_pp:g} points over its {int(b['seeds'].min())} seeds in "
             f"{_count(int(b[agree].sum()))} of the {n} cases: its spread is {b['spread (pp)'].min():.2f}-"
             f"{b['spread (pp)'].max():.2f} points (worst: {case_label(worst_b)}) and its worst seed falls up to "
             f"{b['worst shortfall (pp)'].max():.1f} points short of the best-known row; it is quick (a median "
             f"{b['median time (s)'].median():.2f} s a run here) but its result is a draw from a wide distribution. "
             f"vnd is better and slower (a median {v['median time (s)'].median():.1f} s a run): {len(both)} of {n} "
-            f"cases meet both tests ({'; '.join(case_label(k) for k in both.index)}), its worst spread is "
+            f"cases meet both tests ({'; '.join(case_label(k) for k in both.index) or 'none'}), its worst spread is "
             f"{v['spread (pp)'].max():.2f} and its worst shortfall {v['worst shortfall (pp)'].max():.2f} points "
             f"({case_label(worst_v)}), and {vnd_rows} of the {n} best-known rows are vnd's. The vnd study has "
             f"only {int(v['seeds'].min())} seeds for {few} cases (what the shared machine could run), so its "
-            "agreement is if anything overstated. Two conclusions follow. bitlab's reductions in the thesis model "
-            f"are lower bounds of the model's optimum, good to a few points, not to {tolerance_pp:g}: quote them to "
-            "the nearest few points and compare rows, not seeds. And a number in this notebook must not come from "
-            "a live search: the stored best-known rows, re-evaluated, give the same output on every machine.")
+            "agreement is if anything overstated.")
+    if LONG_SEARCH not in labels:
+        return text + (" Two conclusions follow. bitlab's reductions in the thesis model "
+                       f"are lower bounds of the model's optimum, good to a few points, not to {tolerance_pp:g}: quote "
+                       "them to the nearest few points and compare rows, not seeds. And a number in this notebook must "
+                       "not come from a live search: the stored best-known rows, re-evaluated, give the same output on "
+                       "every machine.")
+    g = agreement.loc[LONG_SEARCH]
+    ok = g[g[agree] & g[near]]
+    missed = g.drop(ok.index)
+    long_rows = int(((best_known["method"] == "best") & (budgets == "long")).sum())
+    text += (f"\n\nThe long search (`budget=\"long\"`: vnd's descent with a larger screen, more descents, and "
+             "starts at the best rows of every rotationally and mirror symmetric family) meets both tests over its "
+             f"{int(g['seeds'].min())} seeds in {_count(len(ok))} of the {n} cases")
+    if len(missed):
+        text += (f"; in the other {len(missed)} ({'; '.join(case_label(k) for k in missed.index)}) its seeds spread "
+                 f"by up to {missed['spread (pp)'].max():.2f} points and fall up to "
+                 f"{missed['worst shortfall (pp)'].max():.2f} points short")
+    text += (f". It takes a median {g['median time (s)'].median():.0f} s a run here (at most "
+             f"{g['median time (s)'].max():.0f} s, the median of a case's seeds), and {long_rows} of the {n} "
+             "best-known rows are its.")
+    if not len(missed):
+        return text + (" Two conclusions follow. The long search's reductions are the thesis model's optimum as far "
+                       f"as its seeds can tell, good to {tolerance_pp:g} points; the default search's are lower bounds, "
+                       "good to a few points. And a number in this notebook must not come from a live search: the "
+                       "stored best-known rows, re-evaluated, give the same output on every machine.")
+    return text + (" Two conclusions follow. bitlab's reductions in the thesis model are lower bounds of the model's "
+                   f"optimum; they are good to {tolerance_pp:g} points where the long search's seeds agree and to a few "
+                   "points elsewhere. And a number in this notebook must not come from a live search: the stored "
+                   "best-known rows, re-evaluated, give the same output on every machine.")
 
 
 def _method_ranking(final: pd.DataFrame, case: str) -> str:
@@ -168,7 +207,32 @@ def optimiser_comparison_markdown(final: pd.DataFrame, agreement: pd.DataFrame,
             "time. Screening many cheap batched evaluations and moving one insert at a time (vnd's relocation "
             f"neighbourhood) is what lifts the level, at the price of time (median {' s and '.join(f'{s:.0f}' for s in secs)} s "
             f"a run here, against {d.min():.0f}-{d.max():.0f} s for the default).\n\n"
-            f"**What it would take.** No method compared reaches the target (seeds within {tolerance_pp:g} points of "
+            + (_long_search_paragraph(agreement, tolerance_pp) if LONG_SEARCH in agreement.index.get_level_values(
+                "method") else _what_it_would_take(v, secs, agreement, tolerance_pp)))
+
+
+def _long_search_paragraph(agreement: pd.DataFrame, tolerance_pp: float) -> str:
+    agree, near = f"seeds agree within {tolerance_pp:g} pp", f"within {tolerance_pp:g} pp of best known"
+    g = agreement.loc[LONG_SEARCH]
+    met = int((g[agree] & g[near]).sum())
+    text = ("**A search that uses the objective's structure.** The energy does not change when the row turns, so a "
+            "row that repeats every 360/d degrees is mapped onto itself by that turn, its gradient is symmetric too, "
+            "and such rows hold critical points of the energy (the principle of symmetric criticality); they are also "
+            "how a row skips resonant harmonics, since its excitation has harmonics only at multiples of d. Each "
+            "symmetric family has a few free angles, which a screen of a few thousand points covers densely. The long "
+            "search (`budget=\"long\"`) screens every rotational and mirror family beside vnd's larger Sobol screen "
+            f"and descends from the best of both: its seeds meet both tests in {_count(met)} of the {len(g)} cases, "
+            f"at a median {g['median time (s)'].median():.0f} s a run (table above)")
+    if met == len(g):
+        return text + "."
+    return (text + f", and in the others they still spread by up to {g['spread (pp)'].max():.1f} points. Rows "
+            "better than every earlier one keep appearing there, so the thesis model's optimum is not yet known to "
+            f"{tolerance_pp:g} points: bitlab quotes the best-known row of a stored, documented study, re-evaluated "
+            "live, and calls its reductions lower bounds of the model's optimum.")
+
+
+def _what_it_would_take(v: pd.DataFrame, secs: list, agreement: pd.DataFrame, tolerance_pp: float) -> str:
+    return (f"**What it would take.** No method compared reaches the target (seeds within {tolerance_pp:g} points of "
             "each other and of the best-known row, at most 20 s a case): the closest, vnd, spreads by "
             f"{' and '.join(f'{s:.1f}' for s in v['spread (pp)'])} points over its seeds on these cases at "
             f"{min(secs):.0f}-{max(secs):.0f} s a run, and by up to "

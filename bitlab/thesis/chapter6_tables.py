@@ -286,7 +286,7 @@ def agreement_counts(summary: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) 
                          "median time per run (s)": g["median time (s)"].median()})
 
 
-def agreement_table(summary: pd.DataFrame, methods=("best", "vnd")) -> pd.DataFrame:
+def agreement_table(summary: pd.DataFrame, methods=None) -> pd.DataFrame:
     """:func:`bitlab.thesis.search_evidence.agreement_summary` with the methods side by side: per case the
     best-known reduction (%), then per method the seeds, the spread and the worst shortfall (pp, to 0.01) and
     whether both verdicts hold.
@@ -295,9 +295,11 @@ def agreement_table(summary: pd.DataFrame, methods=("best", "vnd")) -> pd.DataFr
     ----------
     summary : pandas.DataFrame
         Of :func:`bitlab.thesis.search_evidence.agreement_summary`.
-    methods : sequence of str
-        The methods shown side by side.
+    methods : sequence of str, optional
+        The methods shown side by side (labels of the summary's ``method`` level; default: all, in order).
     """
+    if methods is None:
+        methods = list(dict.fromkeys(summary.index.get_level_values("method")))
     cols = [c for c in summary.columns if c.startswith("seeds agree") or c.startswith("within")]
     blocks = {}
     for m in methods:

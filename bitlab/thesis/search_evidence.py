@@ -6,7 +6,8 @@ commands, each file's ``.provenance.json`` the command that wrote it, the bitlab
 date and BLAS setting).
 
 * ``seed_agreement.csv``: one row per (case, method, seed) of :func:`bitlab.optimise_row` on the thesis
-  model (:func:`seed_runs`); methods ``"best"`` (the default) and ``"vnd"``;
+  model (:func:`seed_runs`); methods ``"best"`` (the default) and ``"vnd"``, and ``"best"`` with
+  ``budget="long"`` (the screened descent with symmetric starts);
 * ``best_known_rows.csv``: per case the best row found by any method, seed and budget (:func:`best_known`);
 * ``optimiser_comparison.csv``: best reduction against evaluations for several methods and seeds;
 * ``chapter6_converged_optima.csv``: the converged-model optima (:mod:`bitlab.thesis.converged`).
@@ -34,7 +35,7 @@ from ..records import table_at_stored_precision
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
-           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "seed_runs",
+           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "search_labels", "seed_runs",
            "write_result"]
 
 #: issue 10's agreement tolerance, percentage points of reduction
@@ -272,6 +273,26 @@ def best_known_rows(table: pd.DataFrame | None = None) -> dict:
     return {by_key[tuple(r[k] for k in KEY)]: parse_row(r["angles_deg"]) for _, r in table.iterrows()}
 
 
+def search_labels(runs: pd.DataFrame) -> pd.Series:
+    """The search of every run: its method, with the budget in brackets when that is not "normal".
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        Seed runs with a ``method`` column (and optionally ``budget``).
+
+    Returns
+    -------
+    pandas.Series of str
+        E.g. ``"best"``, ``"vnd"``, ``"best (long)"``.
+    """
+    labels = runs["method"].astype(str)
+    if "budget" not in runs:
+        return labels
+    budget = runs["budget"].astype(str)
+    return labels.where(budget == "normal", labels + " (" + budget + ")")
+
+
 def agreement_summary(runs: pd.DataFrame, best: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> pd.DataFrame:
     """Issue 10's seed-agreement test per case and method, computed from stored runs.
 
@@ -287,12 +308,14 @@ def agreement_summary(runs: pd.DataFrame, best: pd.DataFrame, tolerance_pp: floa
     Returns
     -------
     pandas.DataFrame
-        Index (method, KEY); columns seeds, min (%), max (%), spread (pp), best known (%), worst shortfall (pp)
+        Index (method, KEY), the method labelled with its budget when that is not "normal" (e.g.
+        ``"best (long)"``; runs without a budget column are "normal"); columns seeds, min (%), max (%),
+        spread (pp), best known (%), worst shortfall (pp)
         (best known - min), the verdicts "seeds agree within <tol> pp" (spread <= tol) and "within <tol> pp of
         best known" (shortfall <= tol), and median time (s).
     """
     tol = check_real("tolerance_pp", tolerance_pp, lo=0.0)
-    g = runs.groupby(["method"] + KEY, sort=False)
+    g = runs.assign(method=search_labels(runs)).groupby(["method"] + KEY, sort=False)
     s = pd.DataFrame({"seeds": g["seed"].nunique(), "min (%)": g["reduction_pct"].min(),
                       "max (%)": g["reduction_pct"].max(), "median time (s)": g["seconds"].median()})
     s["spread (pp)"] = s["max (%)"] - s["min (%)"]
