@@ -196,7 +196,7 @@ def test_damping_text_quotes_the_damping_tables():
 
 @pytest.mark.parametrize("notebook, call", [
     ("04", "findings.chevallier_reading_markdown()"), ("06", "p6.time_step_markdown(steps)"),
-    ("06", "p6.cross_speed_markdown(cross)"), ("06", "summary.chapter6_findings_markdown(c6.results_table(se.best_known_rows()))"),
+    ("06", "p6.cross_speed_markdown(cross)"), ("06", "summary.chapter6_findings_markdown()"),
     ("06a", "summary.chapter6_verdicts_markdown("), ("06a", "p6.converged_conclusion_markdown("),
     ("06b", "p6.seed_study_markdown(agreement, best_table)"), ("06b", "p6.optimiser_comparison_markdown("), ("11", "p11.tolerance_markdown(tol, tolerance_deg)"),
     ("11", "p11.mesh_markdown(mesh, both_meshes, mesh_case)"), ("11", "p11.damping_markdown(damp, both_d")])

@@ -6,7 +6,7 @@ import pytest
 
 import bitlab
 from bitlab.patterns.relocation import same_row
-from bitlab.patterns.symmetric import canonical_rows, mirror_rows, rotational_rows, symmetric_rows
+from bitlab.patterns.symmetric import rows_from_zero, mirror_rows, rotational_rows, symmetric_rows
 from bitlab.vibration.energy import energy_model
 from bitlab.vibration.excitation import cyclic_gaps_deg
 
@@ -37,7 +37,7 @@ def test_symmetric_rows_gather_every_family_and_are_canonical():
     # divisors 2, 4, 5, 10 (64 points each), the 20-fold family is the even row alone and not listed; two
     # mirror families of 64 points
     assert rows.shape == (4 * 64 + 2 * 64, 20)
-    assert np.allclose(canonical_rows(rows), rows)
+    assert np.allclose(rows_from_zero(rows), rows)
     assert symmetric_rows(2, 9.0, 8).shape == (0, 2)
     # the seed scrambles the sets; the same seed gives the same rows
     assert np.array_equal(symmetric_rows(6, 9.0, 64, seed=5), symmetric_rows(6, 9.0, 64, seed=5))

@@ -27,7 +27,7 @@ import numpy as np
 from ..checks import check_int
 from .objective import GapConstrainedRows
 
-__all__ = ["canonical_rows", "mirror_rows", "rotational_rows", "symmetric_rows"]
+__all__ = ["rows_from_zero", "mirror_rows", "rotational_rows", "symmetric_rows"]
 
 
 def _unit(dim: int, count: int, seed: int) -> np.ndarray:
@@ -38,7 +38,7 @@ def _unit(dim: int, count: int, seed: int) -> np.ndarray:
     return qmc.Sobol(dim, scramble=True, seed=seed).random(count)
 
 
-def canonical_rows(angles_deg) -> np.ndarray:
+def rows_from_zero(angles_deg) -> np.ndarray:
     """Rows turned so that their smallest angle is 0, each sorted ascending, degrees in [0, 360).
 
     Parameters
@@ -49,7 +49,7 @@ def canonical_rows(angles_deg) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (B, N)
-        The same rows in canonical rotation, degrees.
+        The same rows, turned and sorted, degrees.
     """
     a = np.sort(np.mod(np.atleast_2d(np.asarray(angles_deg, dtype=float)), 360.0), axis=1)
     return np.sort(np.mod(a - a[:, :1], 360.0), axis=1)
@@ -107,7 +107,7 @@ def mirror_rows(n_inserts: int, min_gap_deg: float, count: int, seed: int = 0) -
     Returns
     -------
     numpy.ndarray, shape (B, n_inserts)
-        Feasible rows in canonical rotation (:func:`canonical_rows`), degrees.
+        Feasible rows turned to 0 (:func:`rows_from_zero`), degrees.
     """
     n = check_int("n_inserts", n_inserts, lo=3)
     g = float(min_gap_deg)
@@ -125,7 +125,7 @@ def mirror_rows(n_inserts: int, min_gap_deg: float, count: int, seed: int = 0) -
             continue
         phi = first + np.arange(pairs) * g + slack * np.sort(_unit(pairs, count, seed), axis=1)
         axis = np.broadcast_to(np.array(on_axis), (phi.shape[0], len(on_axis)))
-        out.append(canonical_rows(np.concatenate([axis, phi, -phi], axis=1)))
+        out.append(rows_from_zero(np.concatenate([axis, phi, -phi], axis=1)))
     return np.concatenate(out) if out else np.empty((0, n))
 
 

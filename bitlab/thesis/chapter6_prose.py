@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .search_evidence import TOLERANCE_PP
+from .search_evidence import TOLERANCE_PP, search_label
 
 __all__ = ["LONG_SEARCH", "METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
            "optimiser_comparison_markdown",
@@ -92,7 +92,7 @@ def time_step_markdown(steps: pd.DataFrame) -> str:
 
 
 #: The label of the long search in :func:`bitlab.thesis.search_evidence.agreement_summary`.
-LONG_SEARCH = "best (long)"
+LONG_SEARCH = search_label("best", "long")
 
 
 def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> str:
@@ -112,20 +112,19 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
     if not {agree, near} <= set(agreement.columns):
         raise ValueError(f"agreement has no columns {agree!r}, {near!r}: made with another tolerance_pp than "
                          f"{tolerance_pp!r}")
-    labels = list(dict.fromkeys(agreement.index.get_level_values("method")))
+    has_long = LONG_SEARCH in agreement.index.get_level_values("method")
     b, v = agreement.loc["best"], agreement.loc["vnd"]
     both = v[v[agree] & v[near]]
     n = len(b)
     budgets = best_known["budget"] if "budget" in best_known else pd.Series("normal", index=best_known.index)
     vnd_rows = int(((best_known["method"] == "vnd") & (budgets == "normal")).sum())
     worst_b, worst_v = b["spread (pp)"].idxmax(), v["worst shortfall (pp)"].idxmax()
-    meets = {m: int((agreement.loc[m][agree] & agreement.loc[m][near]).sum()) for m in labels}
-    winners = [m for m in labels if meets[m] == len(agreement.loc[m]) == n]
     few = int((v["seeds"] == v["seeds"].min()).sum())
-    lead = ("Neither search meets the target." if not winners and LONG_SEARCH not in labels else
-            "No search meets the target." if not winners else
-            f"The long search meets the target{'' if len(winners) == 1 else ', and so do ' + ', '.join(winners[:-1])}; "
-            "the default and vnd do not.")
+    g = agreement.loc[LONG_SEARCH] if has_long else None
+    ok = g[g[agree] & g[near]] if has_long else None
+    lead = ("Neither search meets the target." if not has_long else
+            "The long search meets the target; the default and vnd do not." if len(ok) == n else
+            "No search meets the target.")
     text = (f"{lead} The default "
             f"search (`best`) agrees within {tolerance_pp:g} points over its {int(b['seeds'].min())} seeds in "
             f"{_count(int(b[agree].sum()))} of the {n} cases: its spread is {b['spread (pp)'].min():.2f}-"
@@ -138,14 +137,12 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
             f"({case_label(worst_v)}), and {vnd_rows} of the {n} best-known rows are vnd's. The vnd study has "
             f"only {int(v['seeds'].min())} seeds for {few} cases (what the shared machine could run), so its "
             "agreement is if anything overstated.")
-    if LONG_SEARCH not in labels:
-        return text + (" Two conclusions follow. bitlab's reductions in the thesis model "
-                       f"are lower bounds of the model's optimum, good to a few points, not to {tolerance_pp:g}: quote "
-                       "them to the nearest few points and compare rows, not seeds. And a number in this notebook must "
-                       "not come from a live search: the stored best-known rows, re-evaluated, give the same output on "
-                       "every machine.")
-    g = agreement.loc[LONG_SEARCH]
-    ok = g[g[agree] & g[near]]
+    last = (" And a number in this notebook must not come from a live search: the stored best-known rows, "
+            "re-evaluated, give the same output on every machine.")
+    if not has_long:
+        return text + (" Two conclusions follow. bitlab's reductions in the thesis model are lower bounds of the "
+                       f"model's optimum, good to a few points, not to {tolerance_pp:g}: quote them to the nearest few "
+                       "points and compare rows, not seeds." + last)
     missed = g.drop(ok.index)
     long_rows = int(((best_known["method"] == "best") & (budgets == "long")).sum())
     text += (f"\n\nThe long search (`budget=\"long\"`: vnd's descent with a larger screen, more descents, and "
@@ -161,12 +158,10 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
     if not len(missed):
         return text + (" Two conclusions follow. The long search's reductions are the thesis model's optimum as far "
                        f"as its seeds can tell, good to {tolerance_pp:g} points; the default search's are lower bounds, "
-                       "good to a few points. And a number in this notebook must not come from a live search: the "
-                       "stored best-known rows, re-evaluated, give the same output on every machine.")
+                       "good to a few points." + last)
     return text + (" Two conclusions follow. bitlab's reductions in the thesis model are lower bounds of the model's "
                    f"optimum; they are good to {tolerance_pp:g} points where the long search's seeds agree and to a few "
-                   "points elsewhere. And a number in this notebook must not come from a live search: the stored "
-                   "best-known rows, re-evaluated, give the same output on every machine.")
+                   "points elsewhere." + last)
 
 
 def _method_ranking(final: pd.DataFrame, case: str) -> str:

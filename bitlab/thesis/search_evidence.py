@@ -35,7 +35,8 @@ from ..records import table_at_stored_precision
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
-           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "search_labels", "seed_runs",
+           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "search_label",
+           "search_labels", "seed_runs",
            "write_result"]
 
 #: issue 10's agreement tolerance, percentage points of reduction
@@ -273,8 +274,24 @@ def best_known_rows(table: pd.DataFrame | None = None) -> dict:
     return {by_key[tuple(r[k] for k in KEY)]: parse_row(r["angles_deg"]) for _, r in table.iterrows()}
 
 
+def search_label(method: str, budget: str = "normal") -> str:
+    """A search's label: its method, with the budget in brackets when that is not "normal".
+
+    Parameters
+    ----------
+    method, budget : str
+        Of :func:`bitlab.optimise_row`.
+
+    Returns
+    -------
+    str
+        E.g. ``"best"``, ``"vnd"``, ``"best (long)"``.
+    """
+    return method if budget == "normal" else f"{method} ({budget})"
+
+
 def search_labels(runs: pd.DataFrame) -> pd.Series:
-    """The search of every run: its method, with the budget in brackets when that is not "normal".
+    """:func:`search_label` of every run.
 
     Parameters
     ----------
@@ -286,11 +303,8 @@ def search_labels(runs: pd.DataFrame) -> pd.Series:
     pandas.Series of str
         E.g. ``"best"``, ``"vnd"``, ``"best (long)"``.
     """
-    labels = runs["method"].astype(str)
-    if "budget" not in runs:
-        return labels
-    budget = runs["budget"].astype(str)
-    return labels.where(budget == "normal", labels + " (" + budget + ")")
+    budgets = runs["budget"].astype(str) if "budget" in runs else ["normal"] * len(runs)
+    return pd.Series([search_label(m, b) for m, b in zip(runs["method"].astype(str), budgets)], index=runs.index)
 
 
 def agreement_summary(runs: pd.DataFrame, best: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> pd.DataFrame:

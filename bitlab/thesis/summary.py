@@ -192,7 +192,9 @@ def chapter6_findings_markdown(table: pd.DataFrame | None = None, best: pd.DataF
     Parameters
     ----------
     table : pandas.DataFrame, optional
-        The 24 cases on the thesis model; default :func:`chapter6_table`.
+        The 24 cases on the thesis model; default: the stored best-known rows re-evaluated
+        (:func:`bitlab.thesis.chapter6.results_table`), not :func:`chapter6_table`, which notebook 06 writes
+        after it opens with these findings.
     best : pandas.DataFrame, optional
         The physical model's best-known rows; default ``results/physical_best_known.csv``.
     agreement : pandas.DataFrame, optional
@@ -205,8 +207,9 @@ def chapter6_findings_markdown(table: pd.DataFrame | None = None, best: pd.DataF
         How close (percentage points) a published row's exact reduction must come to its claim to count as a match.
     """
     from . import physical_study as ps
-    from .search_evidence import read_result
-    table = chapter6_table() if table is None else table
+    from .chapter6 import results_table
+    from .search_evidence import best_known_rows, read_result
+    table = results_table(best_known_rows()) if table is None else table
     best = read_result("physical_best_known.csv") if best is None else best
     agreement = ps.physical_seed_agreement() if agreement is None else agreement
     n = len(table)
