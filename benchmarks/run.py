@@ -3,6 +3,12 @@
     python benchmarks/run.py            # all
     python benchmarks/run.py energy     # one section
 
+Sections: ``energy``, ``pulse``, ``reduced`` (one evaluation); ``grid`` and ``grid512`` (the physical model's
+evaluation on speeds 40-200 rpm x contact durations 3-40 ms x motions, ratio to the thesis model, modes kept,
+error, memory; about 15 and 40 minutes); ``chapter6`` (the 24 optimisations); ``physical`` (the same 24 on the
+physical model against the thesis model, one run); ``converged``; ``sweep``, ``sweep-overhead`` (notebook 05a's
+papermill runs against their own computation); ``explore``.
+
 Timings are wall-clock on this machine; medians over repeats.
 """
 from __future__ import annotations
@@ -73,7 +79,29 @@ def bench_chapter6():
           ", ".join(f"{m} {t:.2f} s" for m, t in cost.items()))
     print(f"thesis-method estimate: {ga_evals} GA evaluations x that cost per speed, summed over the 24 cases = "
           f"{thesis_estimate / 3600:.1f} h; ratio to bitlab: {thesis_estimate / wall:,.0f} x")
-    bench_converged(cases, wall)
+    return wall
+
+
+def bench_physical():
+    """The 24 chapter-6 optimisations on the physical model against the same on the thesis model, one run.
+
+    Both with the default method and budget, seed 0, two worker processes; the physical model is
+    :func:`bitlab.physical_model` (its meshes, the bit body, the arc duration at each speed, the row's mean
+    force, the vibration part, its reduced evaluation at ``PHYSICAL_TOLERANCE``). Target: <= 2 x.
+    """
+    from bitlab.thesis import physical_study as ps
+
+    wall_thesis = bench_chapter6()
+    t0 = time.perf_counter()
+    runs = ps.physical_runs(seeds=(0,), workers=2)
+    wall = time.perf_counter() - t0
+    stored = ps.stored_physical_runs()
+    stored = stored[stored["seed"] == 0].set_index(["motion", "inserts", "speeds"])["reduction_pct"]
+    moved = max(abs(r.reduction_pct - stored[(r.motion, r.inserts, r.speeds)]) for r in runs.itertuples())
+    print(f"== physical model: the same 24 optimisations on bitlab.physical_model(), seed 0, 2 worker processes")
+    print(f"wall time {wall:.1f} s, {runs['evaluations'].sum():,} evaluations; x {wall / wall_thesis:.2f} the thesis "
+          f"model's {wall_thesis:.1f} s in this run (target <= 2 x); slowest case {runs['seconds'].max():.1f} s; "
+          f"reductions within {moved:.1e} pp of the stored seed-0 runs (results/physical_optima.csv)")
 
 
 def bench_converged(cases, wall_thesis: float):
@@ -288,8 +316,128 @@ def bench_reduced():
     print("targets: reduced 512-element lateral <= 1 ms per row batched at <= 1e-6; gradient <= 2 x value")
 
 
-SECTIONS = {"energy": bench_energy, "pulse": bench_pulse, "reduced": bench_reduced, "chapter6": bench_chapter6,
-            "sweep": bench_sweep, "explore": bench_explore}
+def _chapter6_cases():
+    from bitlab.thesis.chapter6 import cases
+    return cases()
+
+
+#: The evaluation grid of the cost target: bit speeds (rpm) and contact durations (s).
+GRID_RPMS = (40.0, 60.0, 90.0, 130.0, 200.0)
+GRID_DURATIONS_S = (0.003, 0.005, 0.010, 0.020, 0.040)
+
+
+def bench_grid(elements=None):
+    """Evaluation cost of the physical model on the grid speeds x durations x motions, against the thesis model.
+
+    Per cell: 20 inserts, 64 rows batched (the even row and 63 random rows), the reduced evaluation at
+    tolerance 1e-6 (the modes it keeps chosen by its own check), CPU ms per row; the ratio to the thesis model
+    (16 elements, point impulses, total energy) at the same speed and motion, measured in this run; the
+    gradient's cost over the value's; the largest relative error against the exact evaluation on every mode
+    (4 of the rows, the even row first: where its vibration energy is far below its static energy the exact
+    evaluation itself sits on the closed form's rounding floor); the peak memory of one exact evaluation. Targets: <= 3 x the thesis model and <= 1 ms a
+    row; the gradient <= 2 x the value.
+
+    Parameters
+    ----------
+    elements : int, optional
+        One mesh for every motion (default: the physical model's, ``PHYSICAL_ELEMENTS``).
+    """
+    import tracemalloc
+
+    from bitlab.vibration.physical import physical_model
+
+    rng = np.random.default_rng(1)
+    batch = np.concatenate([even_row(20)[None, :], np.sort(rng.uniform(0, 360, (63, 20)), axis=1)])
+    batch -= batch[:, :1]
+    thesis = bitlab.thesis_drillstring()
+    print(f"== evaluation grid: physical model{'' if elements is None else f' on {elements} elements'}, 20 inserts, "
+          "64 rows batched, tolerance 1e-6; CPU ms per row; x = ratio to the thesis model (point impulse) in this run")
+    print(f"{'motion':>9} {'elem':>4} {'rpm':>4} {'ms':>4} {'modes':>5} {'kept':>4} {'thesis':>7} {'reduced':>8} "
+          f"{'x':>6} {'grad/val':>8} {'check s':>7} {'rel err':>8} {'MiB':>5}")
+    cells = []
+    for motion in ("lateral", "axial", "torsional"):
+        pm = physical_model(elements=elements, pulse_s=GRID_DURATIONS_S[0])
+        base_model = energy_model(thesis, motion, 0.01)
+        for rpm in GRID_RPMS:
+            t_thesis = _time(lambda: base_model.rms_batch(batch, rpm, validate=False)) / len(batch)
+            for d in GRID_DURATIONS_S:
+                pm = physical_model(elements=elements, pulse_s=d)
+                t0 = time.perf_counter()
+                engine = pm.energy_model(motion, tolerance=1e-6)
+                kept = engine.modes_kept(rpm, 20)
+                t_check = time.perf_counter() - t0
+                red = engine.with_modes(kept)
+                t_red = _time(lambda: red.rms_batch(batch, rpm, validate=False)) / len(batch)
+                t_grad = _time(lambda: red.rms_and_gradient(batch, rpm)) / len(batch)
+                full = engine.with_modes(engine.n)
+                tracemalloc.start()              # the peak of one exact evaluation, its construction included
+                full.rms_batch(batch[1:2], rpm, validate=False)
+                peak = tracemalloc.get_traced_memory()[1]
+                tracemalloc.stop()
+                exact = full.rms_batch(batch[:4], rpm, validate=False)
+                err = float(np.max(np.abs(red.rms_batch(batch[:4], rpm, validate=False) / exact - 1.0)))
+                cells.append((t_red / t_thesis, t_red, t_grad / t_red))
+                print(f"{motion:>9} {pm.mesh(motion):>4} {rpm:>4.0f} {d * 1e3:>4.0f} {engine.n:>5} {kept:>4} "
+                      f"{t_thesis * 1e3:>7.3f} {t_red * 1e3:>8.3f} {t_red / t_thesis:>6.1f} {t_grad / t_red:>8.2f} "
+                      f"{t_check:>7.2f} {err:>8.1e} {peak / 2**20:>5.0f}", flush=True)
+    ratio, ms, grad = (np.array(c) for c in zip(*cells))
+    print(f"cells meeting <= 3 x the thesis model: {np.sum(ratio <= 3.0)} of {len(cells)}; <= 1 ms a row: "
+          f"{np.sum(ms <= 1e-3)} of {len(cells)}; both: {np.sum((ratio <= 3.0) & (ms <= 1e-3))}; gradient <= 2 x the "
+          f"value: {np.sum(grad <= 2.0)} of {len(cells)}")
+    print(f"ratio to the thesis model: median {np.median(ratio):.1f} x, worst {ratio.max():.1f} x; ms a row: median "
+          f"{np.median(ms) * 1e3:.2f}, worst {ms.max() * 1e3:.2f}")
+
+
+def bench_sweep_overhead():
+    """A papermill sweep of notebook 05a (quick differential evolution, 6 speeds, one worker) against the same
+    six runs' own computation in this process: what a run costs beyond its computation, fresh kernels kept."""
+    import tempfile
+    from pathlib import Path
+
+    import matplotlib
+    matplotlib.use("agg")
+    import matplotlib.pyplot as plt
+
+    from bitlab.runs import single_run, sweep
+    from bitlab.runs.parameters import optimisation_parameters
+    from bitlab.tables import show
+
+    rpms = [60, 75, 90, 110, 130, 150]
+    fixed = {"method": "de", "budget": "quick"}
+    string = bitlab.thesis_drillstring()
+
+    def direct(rpm):
+        params = optimisation_parameters(motion="axial", n_inserts=20, rpm=rpm, **fixed)
+        opt = single_run.optimise(string, params)
+        show(single_run.optimum_table(params, opt))
+        cross = single_run.cross_speed_change(string, params, opt)
+        fig = single_run.run_figure(string, params, opt)
+        fig.canvas.draw()
+        plt.close(fig)
+        return cross
+
+    direct(rpms[0])                                    # imports and caches, as a warm kernel has them
+    t0 = time.perf_counter()
+    for rpm in rpms:
+        direct(rpm)
+    own = (time.perf_counter() - t0) / len(rpms)
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        s = sweep.sweep_notebook("05a", {"rpm": rpms}, fixed, workers=1, out=Path(tmp), progress=False)
+        wall = (time.perf_counter() - t0) / len(rpms)
+        assert s.ok == len(rpms), (s.ok, s.failed)
+        from bitlab.runs.warm_kernels import overhead_line
+        line = overhead_line(s.timings)
+    print("== sweep overhead: notebook 05a, method de, budget quick, axial 20 inserts, 6 speeds, 1 worker")
+    print(f"the runs' own computation in this process {own:.2f} s a run; the sweep {wall:.2f} s a run; beyond the "
+          f"computation {wall - own:.2f} s a run (target <= 1 s, fresh kernels kept)")
+    print(f"the sweep's own report: {line}")
+
+
+SECTIONS = {"energy": bench_energy, "pulse": bench_pulse, "reduced": bench_reduced, "grid": bench_grid,
+            "grid512": lambda: bench_grid(512), "physical": bench_physical,
+            "converged": lambda: bench_converged(_chapter6_cases(), bench_chapter6()),
+            "sweep": bench_sweep, "sweep-overhead": bench_sweep_overhead, "explore": bench_explore}
 
 
 def main(argv):

@@ -175,3 +175,16 @@ def test_nominal_map_points_agree_with_the_independent_fourier_series():
     assert len(ref) == 2 and (ref["scatter (%)"] == 0.0).all()
     assert (ref["difference (pp)"].abs() <= 2 * 100 * ps.MAP_TOLERANCE).all()
     assert (ref["live (%)"].abs() < 0.01).all()            # even spacing is optimal there: the reduction is 0 %
+
+
+def test_physical_runs_in_two_processes_are_the_serial_runs():
+    """Two worker processes give the serial runs' rows (everything but the seconds), in the serial order; a
+    worker count below 1 is refused before any work."""
+    six = [c for c in ps.cases() if c.n_inserts == 6 and len(c.rpms) == 1][:2]
+    serial = ps.physical_runs(six, seeds=(0,), budget="quick")
+    parallel = ps.physical_runs(six, seeds=(0,), budget="quick", workers=2)
+    pd.testing.assert_frame_equal(serial.drop(columns="seconds"), parallel.drop(columns="seconds"))
+    assert list(serial["speeds"]) == [c.pattern for c in six]
+    assert (serial["reduction_pct"] > 5.0).all()         # both rows cut the energy, as the stored normal runs do
+    with pytest.raises(ValueError, match=r"workers = 0 .*\[1, inf\]"):
+        ps.physical_runs(six, workers=0)

@@ -18,7 +18,9 @@ import time
 import numpy as np
 import pandas as pd
 
+from ..checks import check_int
 from ..defaults import MOTIONS
+from ..pool import map_in_processes
 from ..records import at_stored_precision
 from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
@@ -75,7 +77,12 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) 
         "evaluations": r.evaluations, "seconds": time.perf_counter() - t0, "angles_deg": format_row(r.angles_deg)})
 
 
-def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None) -> pd.DataFrame:
+def _physical_job(job) -> dict:
+    case, seed, budget = job
+    return physical_run(case, seed, budget)
+
+
+def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None, workers: int = 1) -> pd.DataFrame:
     """Optimise every case on the physical model for every seed; one row per run.
 
     Parameters
@@ -88,13 +95,20 @@ def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint
         Budget of :func:`bitlab.optimise_row`.
     checkpoint : str or Path, optional
         A CSV each finished run is appended to.
+    workers : int, default 1
+        Worker processes (:func:`bitlab.pool.map_in_processes`; the rows are the serial run's, in its order).
     """
+    jobs = [(c, int(s), budget) for s in seeds for c in list(case_list or cases())]
+    check_int("workers", workers, lo=1)
+    if workers == 1:
+        results = map(_physical_job, jobs)
+    else:
+        results = map_in_processes(_physical_job, jobs, workers)
     rows = []
-    for s in seeds:
-        for c in list(case_list or cases()):
-            rows.append(physical_run(c, int(s), budget))
-            if checkpoint is not None:
-                append_row(checkpoint, rows[-1])
+    for row in results:
+        rows.append(row)
+        if checkpoint is not None:
+            append_row(checkpoint, row)
     return pd.DataFrame(rows)
 
 
