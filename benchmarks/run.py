@@ -333,8 +333,8 @@ def bench_grid(elements=None):
     tolerance 1e-6 (the modes it keeps chosen by its own check), CPU ms per row; the ratio to the thesis model
     (16 elements, point impulses, total energy) at the same speed and motion, measured in this run; the
     gradient's cost over the value's; the largest relative error against the exact evaluation on every mode
-    (4 of the rows, the even row first: where its vibration energy is far below its static energy the exact
-    evaluation itself sits on the closed form's rounding floor); the peak memory of one exact evaluation. Targets: <= 3 x the thesis model and <= 1 ms a
+    (4 of the rows, the even row first, whose vibration energy can be far below its static energy); the peak
+    memory of one exact evaluation. Targets: <= 3 x the thesis model and <= 1 ms a
     row; the gradient <= 2 x the value.
 
     Parameters

@@ -78,3 +78,25 @@ def test_progress_follows_the_clock_for_seconds_and_the_count_for_names():
     assert search_mod.progress_fraction(500, 99.0, "quick", 1000) == 0.5
     assert search_mod.progress_fraction(5000, 1.0, "quick", 1000) == 0.99
     assert search_mod.progress_fraction(5000, 1.0, "quick", None) == 0.0   # vnd: no usual count
+
+
+def test_the_long_budget_is_offered_and_refused_by_name_for_the_other_methods(thesis):
+    ex = RowExplorer(thesis, motion="torsional", n_inserts=6, rpm=60.0, row="even")
+    assert dict(search_mod.BUDGET_OPTIONS)["long"] == "long"
+    ex.search.method.value, ex.search.budget.label = "de", "long"
+    assert ex.search.start() is None                       # refused before any work
+    import html
+    assert "budget = 'long' is not a budget ('long' is for method='best' or 'vnd')" in html.unescape(ex.search.status.value)
+
+
+def test_the_long_progress_expectation_covers_the_stored_long_searches():
+    """The bar's expectation for budget="long" is not below any stored long search of the 24 chapter-6 cases
+    (seeds 0-2), and not far above the largest (the bar would crawl)."""
+    from bitlab.thesis.search_evidence import read_result
+    runs = read_result("seed_agreement.csv")
+    runs = runs[runs["budget"] == "long"]
+    assert len(runs) == 72
+    for n, grp in runs.groupby("inserts"):
+        for method in ("best", "vnd"):
+            expected = search_mod.expected_evaluations(method, "long", int(n))
+            assert grp["evaluations"].max() <= expected <= 1.25 * grp["evaluations"].max()

@@ -279,15 +279,57 @@ def test_small_vibration_energy_references_agree(thesis):
     assert engine.mean(EVEN20, 150.0) / engine.static_energy(150.0, 20) < 1e-5
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: the part='vibration' RMS carries a rounding error that grows as the "
-                   "vibration energy shrinks against the static energy (thesis lateral string, even row of 20, half sines "
-                   "of 50 ms, 150 rpm: 6.7859e-7 J against 6.7317e-7 J from the Fourier series and from lsim, +8.0e-3; "
-                   "+7.6e-6 at 20 ms); the mean is right to 1e-8")
 def test_small_vibration_energy_rms(thesis):
+    """The vibration part where it is far below the static energy (thesis lateral string, even row of 20, half
+    sines of 50 ms, 150 rpm): the slow terms' square by quadrature keeps it at the Fourier series' value (the
+    quadratic form alone gave 6.7859e-7 J against 6.7317e-7 J, +8.0e-3)."""
     mod = thesis.modal("lateral")
     exc = Excitation(pulse_s=0.05, part="vibration")
     ref = steady_rms_fourier(mod, EVEN20, 150.0, exc, 0.01, harmonics=4096)
     assert SteadyEnergy(mod, 0.01, exc).rms(EVEN20, 150.0) == pytest.approx(ref, rel=1e-6)
+
+
+def test_physical_model_even_row_far_below_its_static_energy():
+    """The physical model's lateral even row of 20 under 40 ms half sines at 130 rpm, vibration energy 5e-7 of
+    the static: the engine agrees with the Fourier series to 1e-6 (the quadratic form alone gave 1.984e-3 J
+    against 1.5724e-3 J, +26 %, its mean square squaring a cancellation of coefficients of the static's size)."""
+    from bitlab.vibration.excitation import even_row
+    from bitlab.vibration.physical import physical_model
+    pm = physical_model(pulse_s=0.04)
+    mod = pm.drillstring("lateral").modal("lateral")
+    ref = steady_rms_fourier(mod, even_row(20), 130.0, pm.excitation("lateral"), 0.01, harmonics=2048)
+    assert ref == pytest.approx(1.5724392e-3, rel=1e-6)           # the series has converged (4096, 8192: 1e-12)
+    engine = pm.energy_model("lateral", tolerance=None)
+    assert engine.mean(even_row(20), 130.0) == pytest.approx(ref, rel=2e-3)     # RMS >= mean; they differ by 0.1 %
+    assert engine.rms(even_row(20), 130.0) == pytest.approx(ref, rel=1e-6)
+
+
+def test_gradient_where_the_slow_terms_go_to_quadrature(thesis):
+    """Near the even row of 20 under 50 ms pulses (vibration energy about 1e-5 of the static) the segments'
+    coefficients cancel, their slow terms go to quadrature, and the adjoint gradient still matches central
+    differences; the value matches the Fourier series."""
+    from bitlab.vibration.segments import CANCELLATION, SegmentForms
+    mod = thesis.modal("lateral")
+    exc = Excitation(pulse_s=0.05, part="vibration")
+    row = EVEN20 + 1.0 + np.random.default_rng(3).uniform(-0.3, 0.3, 20)
+    engine = SteadyEnergy(mod, 0.01, exc)
+    seen = []
+    real = SegmentForms.cancelling
+
+    def spy(*args):
+        out = real(*args)
+        seen.append(int(out.sum()))
+        return out
+    SegmentForms.cancelling = staticmethod(spy)
+    try:
+        value, grad = engine.rms_and_gradient(row[None, :], 150.0)
+    finally:
+        SegmentForms.cancelling = staticmethod(real)
+    assert sum(seen) > 0 and CANCELLATION == 100.0                   # the split is exercised here
+    ref = steady_rms_fourier(mod, row, 150.0, exc, 0.01, harmonics=4096)
+    assert value[0] == pytest.approx(ref, rel=1e-6)
+    fd = _central_differences(lambda rows: engine.rms_batch(rows, 150.0), row)
+    assert np.max(np.abs(grad[0] - fd)) < 1e-5 * np.max(np.abs(grad))
 
 
 # ---------------------------------------------------------------------- 4. robust energy

@@ -1,7 +1,7 @@
 """The *Optimise* panel of the row explorer: :func:`bitlab.optimise_row` in a background thread.
 
 The search runs with the explorer's current motion, inserts, speed, damping, gap and excitation. The
-budget is a name ("quick", "normal") or a time (:data:`BUDGET_OPTIONS`: "30 s" is ``budget=30.0``, quick
+budget is a name ("quick", "normal", and "long" for the methods best and vnd) or a time (:data:`BUDGET_OPTIONS`: "30 s" is ``budget=30.0``, quick
 searches restarted until the time is spent). A progress bar follows the evaluation count against a rough
 expected count, or the elapsed time against a budget in seconds; it stays below 100 % until the search ends. *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
 :class:`OptimisationCancelled` at the next objective evaluation. A finished result becomes the
@@ -28,12 +28,18 @@ from ..runs.single_run import cross_speed_change
 __all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
            "progress_fraction"]
 
-#: evaluation counts of a search, for the progress bar only: (fixed, per free angle) for (quick, normal),
-#: so that a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm,
-#: lateral 20 @ 90, torsional 6 @ 60): best 2512-2891 / 7615-15456, ga 1820, de 781-822 / 7706-8111 per
-#: free angle, polish 35-36 / 89-92 per free angle; the largest is kept.
-EXPECTED_EVALUATIONS = {"best": ((2900, 0), (15500, 0)), "ga": ((1820, 0), (1820, 0)),
-                        "de": ((0, 822), (0, 8111)), "polish": ((0, 36), (0, 92))}
+#: evaluation counts of a search, for the progress bar only: (fixed, per free angle) per budget name, so that
+#: a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm, lateral 20 @ 90,
+#: torsional 6 @ 60): best 2512-2891 / 7615-15456, ga 1820, de 781-822 / 7706-8111 per free angle, polish
+#: 35-36 / 89-92 per free angle; "long" (best and vnd: the same search) from the stored long searches of the 24
+#: chapter-6 cases, seeds 0-2 (``results/seed_agreement.csv``): at most 260,092 (6 inserts) and 225,611 (20
+#: inserts). The largest is kept; a method and budget not listed here (vnd, quick or normal) has no
+#: expectation, and its bar shows the evaluations only.
+EXPECTED_EVALUATIONS = {"best": {"quick": (2900, 0), "normal": (15500, 0), "long": (260100, 0)},
+                        "ga": {"quick": (1820, 0), "normal": (1820, 0)},
+                        "de": {"quick": (0, 822), "normal": (0, 8111)},
+                        "polish": {"quick": (0, 36), "normal": (0, 92)},
+                        "vnd": {"long": (260100, 0)}}
 
 
 def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
@@ -44,17 +50,19 @@ def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
     method : str
         A key of :data:`EXPECTED_EVALUATIONS`.
     budget : str
-        "quick" or "normal".
+        A budget name listed for ``method`` there ("quick", "normal" or "long").
     n_inserts : int
         Inserts of the row (the search has ``n_inserts - 1`` free angles).
     """
-    fixed, per = EXPECTED_EVALUATIONS[method][budget == "normal"]
+    fixed, per = EXPECTED_EVALUATIONS[method][budget]
     return int(fixed + per * (n_inserts - 1))
 
 
-#: The budget dropdown, (label, value): the named budgets, and seconds of an anytime search (restarted
-#: ``budget="quick"`` searches until the time is spent; :func:`bitlab.optimise_row`'s ``budget`` in s).
-BUDGET_OPTIONS = (("quick", "quick"), ("normal", "normal"), ("10 s", 10.0), ("30 s", 30.0), ("2 min", 120.0))
+#: The budget dropdown, (label, value): the named budgets ("long" for methods best and vnd), and seconds of an
+#: anytime search (restarted ``budget="quick"`` searches until the time is spent; :func:`bitlab.optimise_row`'s
+#: ``budget`` in s).
+BUDGET_OPTIONS = (("quick", "quick"), ("normal", "normal"), ("long", "long"), ("10 s", 10.0), ("30 s", 30.0),
+                  ("2 min", 120.0))
 
 
 def progress_fraction(evaluations: int, elapsed_s: float, budget, expected: int | None) -> float:
@@ -175,7 +183,7 @@ class OptimisePanel:
     def _callback(self, method: str, budget, n_inserts: int):
         """The search's callback: raises at *Cancel*, moves the progress bar at most 10 times a second."""
         expected = (expected_evaluations(method, budget, n_inserts)
-                    if isinstance(budget, str) and method in EXPECTED_EVALUATIONS else None)
+                    if isinstance(budget, str) and budget in EXPECTED_EVALUATIONS.get(method, {}) else None)
         t0, last = time.perf_counter(), [0.0]
 
         def callback(evaluations, best):

@@ -46,8 +46,8 @@ SCATTER_LEVELS = (0.0, 0.05, 0.10)
 #: A spacing "pays off" where it cuts the energy by at least this much (%) against the even row.
 PAYOFF_PCT = 5.0
 #: Relative RMS tolerance of the reduced evaluation in the duration map: the mesh's own 0.1 %, so a reduction
-#: moves by at most about 0.2 points, far inside the threshold (at 1e-5 the even row of 20 lateral inserts under
-#: pulses of 20 ms and more needs every mode, and each scattered draw then costs minutes).
+#: moves by at most about 0.2 points, far inside the threshold, and each of the map's many scattered draws
+#: keeps few modes.
 MAP_TOLERANCE = 1e-3
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
@@ -94,7 +94,7 @@ def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint
     budget : str, default "normal"
         Budget of :func:`bitlab.optimise_row`.
     checkpoint : str or Path, optional
-        A CSV each finished run is appended to.
+        A CSV each finished run is appended to (with ``workers`` > 1: all of them once the last has ended).
     workers : int, default 1
         Worker processes (:func:`bitlab.pool.map_in_processes`; the rows are the serial run's, in its order).
     """

@@ -42,8 +42,7 @@ __all__ = ["PHYSICAL_ELEMENTS", "PhysicalModel", "physical_model", "row_mean_for
 #: Elements of the physical model's mesh per motion (see the module docstring; re-derived by the tests).
 PHYSICAL_ELEMENTS = {"lateral": 128, "axial": 256, "torsional": 256}
 #: Relative RMS tolerance of the reduced evaluation on the physical model: a hundred times below the mesh's own
-#: 0.1 % (at 1e-6 the even row of 20 inserts at 150 rpm, whose vibration energy is small, sits on the rounding
-#: floor of the closed form and the check would keep every mode).
+#: 0.1 % (the stored physical-model results were computed with it; at 1e-6 the check keeps 15-95 % more modes).
 PHYSICAL_TOLERANCE = 1e-5
 
 

@@ -30,8 +30,11 @@ the floor is measured (the same model with its modes summed in reverse order) an
 differences below twice that floor count as converged, as long as the floor stays below
 tolerance / 6; when the doubling stalls (a change not four times smaller than the one before, as truncation
 errors fall) and the change is within twice the measured floor, the model is at its rounding floor: it is
-accepted and the floor recorded in ``engine.noise`` (it can exceed the tolerance: the even row of 20 lateral
-inserts under long pulses, whose vibration energy is 5e-5 of its static energy, has a floor of about 2e-3). It is a check, not a proof: the tests compare the
+accepted and the floor recorded in ``engine.noise``. For the vibration part, where the segments' coefficients
+are of the static energy's size and cancel, the slow terms are integrated by quadrature
+(:mod:`bitlab.vibration.segments`), which lowers that floor from about 2e-3 to about 1e-10 for the even row of
+20 lateral inserts under long pulses (vibration energy 5e-5 of the static); before, the check could keep every
+mode there, or accept a value off by tens of percent. It is a check, not a proof: the tests compare the
 reduced value against the full exact one on random rows of every motion.
 A point impulse (``pulse_s = 0``) has no valid reduction (every mode carries energy); the
 engine then evaluates every mode.

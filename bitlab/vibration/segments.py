@@ -34,12 +34,37 @@ whose sum is zero taken out and integrated directly (Psi_0). Segments of a known
 other piece overlaps) use the form with expm1((nu + nu') L) / (nu + nu'), which has no cancellation.
 Psi is the real quadratic form x^T Q x, x = [Re g, Im g, r] (:func:`real_quadratic_form`); its gradient gives
 the Wirtinger derivatives of the integral with respect to x_i and S_c for the adjoint.
+
+**Slow terms by quadrature** (``slow_by_quadrature``, the vibration part). About the static deflection, the
+motion is the small difference of terms of the static deflection's size: the homogeneous phasors of the low
+modes cancel the constant slot's particular term, and the slots cancel each other where the pulses overlap
+into a nearly constant force. So the coefficients g, r are of the size of the static energy while E is not,
+and the quadratic form squares their cancellation (about 1e-16 (static / vibration)^2 relative: +26 % for the
+even row of 20 lateral inserts under 40 ms pulses at 130 rpm, whose vibration energy is 5e-7 of the static).
+E itself, linear in g and r, stays accurate. On each segment whose coefficients exceed :data:`CANCELLATION`
+times the energy at its ends (:meth:`SegmentForms.cancelling`; elsewhere nothing changes) the terms with |nu| tau <= :data:`SLOW_PHASE`
+(the slow ones, where the cancelling terms are) are split off, E = E_s + E_f:
+int E_s^2 is a :data:`QUADRATURE_NODES`-point Gauss-Legendre sum of E_s evaluated pointwise (exact to
+rounding for exponents of that phase), and 2 int E_s E_f + int E_f^2 the quadratic forms restricted to the
+pairs that are not both slow, written as x_f^T Q (x + x_s) so that no large slow-slow product is formed.
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SegmentForms", "real_quadratic_form"]
+__all__ = ["CANCELLATION", "QUADRATURE_NODES", "SLOW_PHASE", "SegmentForms", "real_quadratic_form"]
+
+#: Coefficients above this many times the energy at a segment's ends: the slow terms go to quadrature there
+#: (1e-16 x CANCELLATION^2 x 1 / (2 sigma tau) stays below 1e-9 for 1 % damping and segments over 1 ms).
+CANCELLATION = 100.0
+#: A term e^{nu s} of E is *slow* on a segment of length tau when |nu| tau <= SLOW_PHASE (rad).
+SLOW_PHASE = 2.0 * np.pi
+#: Gauss-Legendre nodes per segment for the slow terms: exact to rounding for E_s^2, whose exponents reach a
+#: phase of 2 SLOW_PHASE (error about (4 pi)^32 (16!)^4 / (33 (32!)^3) = 5e-20 relative).
+QUADRATURE_NODES = 16
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(QUADRATURE_NODES)
+#: Segments per block of the quadrature (its node arrays stay a few MB).
+_QUADRATURE_BLOCK = 64
 
 
 def real_quadratic_form(Hc: np.ndarray, H4: np.ndarray) -> np.ndarray:
@@ -115,9 +140,14 @@ class SegmentForms:
         G_r (m/N or rad/(N m)) of the modes left out of the basis (static correction).
     lengths : sequence of float, default ()
         Segment lengths (s) integrated without cancellation (the pieces' lengths).
+    slow_by_quadrature : bool, default False
+        Integrate the slow terms' square by quadrature (module docstring; the vibration part, whose
+        coefficients cancel).
     """
 
-    def __init__(self, omega, sigma, omega_d, phi, slot_omegas=(), residual_flexibility: float = 0.0, lengths=()):
+    def __init__(self, omega, sigma, omega_d, phi, slot_omegas=(), residual_flexibility: float = 0.0, lengths=(),
+                 slow_by_quadrature: bool = False):
+        self.slow_by_quadrature = bool(slow_by_quadrature)
         w = np.asarray(omega, dtype=float)
         self.n = w.size
         lam = self.lam = -np.asarray(sigma, dtype=float) + 1j * np.asarray(omega_d, dtype=float)
@@ -139,6 +169,15 @@ class SegmentForms:
         self.nu = np.concatenate([2 * lam, (lam[None, :] + jb[:, None]).ravel(), (lam[None, :] - jb[:, None]).ravel(),
                                   np.array([jb[c] + jb[d] for c, d in self.p4], dtype=complex),
                                   np.array([jb[c] - jb[d] for c, d in self.p5], dtype=complex)])
+        # each exponential e^{nu_m s} as the product of two factors among [e^{lambda s}, e^{j Omega s}, e^{-j Omega s}]
+        n_ = w.size
+        mode_idx, slot_idx = np.arange(n_), np.arange(C)
+        self._left = np.concatenate([mode_idx, np.repeat(mode_idx[None, :], C, 0).ravel(),
+                                     np.repeat(mode_idx[None, :], C, 0).ravel(),
+                                     [n_ + c for c, d in self.p4], [n_ + c for c, d in self.p5]]).astype(int)
+        self._right = np.concatenate([mode_idx, np.repeat(n_ + slot_idx[:, None], n_, 1).ravel(),
+                                      np.repeat(n_ + C + slot_idx[:, None], n_, 1).ravel(),
+                                      [n_ + d for c, d in self.p4], [n_ + C + d for c, d in self.p5]]).astype(int)
         self.rho = np.concatenate([-2.0 * self.sigma, [0.0] if C else []])
         self.Mc, self.Mr = self.nu.size, self.rho.size
         self.lengths = tuple(sorted(set(float(L) for L in lengths)))
@@ -247,6 +286,111 @@ class SegmentForms:
             return val, None, None
         return val, Y[:, :Mc] - 1j * Y[:, Mc:2 * Mc], 2.0 * Y[:, 2 * Mc:]
 
+    @staticmethod
+    def _psi_split(g, r, Q, grad: bool, slow):
+        """Psi over the pairs of terms that are not both slow (``slow``: (K, 2 Mc + Mr) bool per entry of x),
+        evaluated as x_f^T Q (x + x_s) (no slow-slow product formed); with ``grad`` its Wirtinger derivatives
+        (gradient 2 (Q x - P_s Q x_s), P_s the slow entries)."""
+        Mc = g.shape[1]
+        X = np.concatenate([g.real, g.imag, r], axis=1)
+        Xs = np.where(slow, X, 0.0)
+
+        def times_q(A):
+            return Q.right_multiply(A) if isinstance(Q, _FewEntriesForm) else A @ Q
+        Yf = times_q(X - Xs)                       # Q x_f; x_f^T Q (x + x_s) = (x + x_s)^T Q x_f (Q symmetric)
+        val = np.einsum("ij,ij->i", X + Xs, Yf)
+        if not grad:
+            return val, None, None
+        Yg = Yf + np.where(slow, 0.0, times_q(Xs))
+        return val, Yg[:, :Mc] - 1j * Yg[:, Mc:2 * Mc], 2.0 * Yg[:, 2 * Mc:]
+
+    def _split(self, g, r, u, v, tau, free):
+        """(need, slow_c, slow_r, slow) of the segments whose slow terms go to quadrature, or None (none do)."""
+        if not self.slow_by_quadrature or free.all():
+            return None
+        need = ~free & self.cancelling(g, r, u, v)
+        if not need.any():
+            return None
+        slow_c, slow_r = self.slow_terms(tau)
+        slow_c &= need[:, None]
+        slow_r &= need[:, None]
+        return need, slow_c, slow_r, np.concatenate([slow_c, slow_c, slow_r], axis=1)
+
+    @staticmethod
+    def cancelling(g, r, u, v):
+        """Segments whose coefficients are more than :data:`CANCELLATION` times the energy at both their ends
+        (K,) bool: there the quadratic form would square their cancellation (module docstring).
+
+        E >= 0 is accurate pointwise (linear in g and r); the rounding of the form is about 1e-16 times the
+        square of that ratio, times up to 1 / (2 sigma tau) from the difference of its values at the ends.
+
+        Parameters
+        ----------
+        g, r : numpy.ndarray
+            Coefficients (K, Mc) and (K, Mr) (:meth:`coefficients`).
+        u, v : numpy.ndarray
+            Their exponentials over the segments (:meth:`exponentials`).
+        """
+        size = np.abs(g).sum(axis=1) + np.abs(r).sum(axis=1)
+        ends = np.maximum(np.abs(g.real.sum(axis=1) + r.sum(axis=1)), np.abs((g * u).real.sum(axis=1) + (r * v).sum(axis=1)))
+        return size > CANCELLATION * ends
+
+    def slow_terms(self, tau):
+        """Which terms of E are slow on each segment: (K, Mc) for g and (K, Mr) for r (module docstring).
+
+        A term is slow where |nu| tau <= :data:`SLOW_PHASE`; a real term -2 sigma_i goes with its mode's
+        2 lambda_i (it carries |x_i|^2, large only where x_i is), the constant term is always slow.
+
+        Parameters
+        ----------
+        tau : numpy.ndarray, shape (K,)
+            Segment lengths (s).
+        """
+        t = np.asarray(tau, dtype=float)[:, None]
+        slow_c = np.abs(self.nu)[None, :] * t <= SLOW_PHASE
+        slow_r = np.concatenate([slow_c[:, :self.n], np.ones((t.shape[0], self.Mr - self.n), dtype=bool)], axis=1)
+        return slow_c, slow_r
+
+    def _slow_quadrature(self, g, r, tau, slow_c, slow_r, grad: bool):
+        """int_0^tau E_s^2 per segment by Gauss-Legendre, E_s the slow terms evaluated pointwise; with ``grad``
+        its Wirtinger derivatives with respect to g (K, Mc) and r (K, Mr)."""
+        K, n, C = g.shape[0], self.n, self.C
+        val = np.zeros(K)
+        gam = np.zeros((K, self.Mc), dtype=complex) if grad else None
+        R = np.zeros((K, self.Mr)) if grad else None
+        half_x, half_w = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
+        for start in range(0, K, _QUADRATURE_BLOCK):
+            sl = slice(start, min(start + _QUADRATURE_BLOCK, K))
+            cols = np.flatnonzero(slow_c[sl].any(axis=0))              # the block's slow terms
+            modes = np.flatnonzero(slow_r[sl, :n].any(axis=0))
+            factors = np.unique(np.concatenate([self._left[cols], self._right[cols], modes]))
+            t = tau[sl, None, None] * half_x[None, :, None]              # (k, nodes, 1)
+            rate = np.concatenate([self.lam, 1j * self.slot_omegas, -1j * self.slot_omegas])
+            basis = np.zeros((1, 1, n + 2 * C), dtype=complex)
+            basis = np.broadcast_to(basis, t.shape[:2] + (n + 2 * C,)).copy()
+            basis[:, :, factors] = np.exp(t * rate[factors][None, None, :])
+            u = basis[:, :, self._left[cols]] * basis[:, :, self._right[cols]]      # (k, nodes, cols)
+            wm = basis[:, :, modes]
+            v = (wm.real**2 + wm.imag**2)                                          # e^{-2 sigma s}
+            gs = np.where(slow_c[sl][:, cols], g[sl][:, cols], 0.0)
+            rs = np.where(slow_r[sl][:, modes], r[sl][:, modes], 0.0)
+            Es = np.einsum("km,kjm->kj", gs, u).real + np.einsum("kl,kjl->kj", rs, v)
+            if self.Mr > n:                                                       # the constant term
+                Es += np.where(slow_r[sl, n], r[sl, n], 0.0)[:, None]
+            weights = tau[sl, None] * half_w[None, :]
+            val[sl] = np.sum(weights * Es**2, axis=1)
+            if grad:
+                WE = weights * Es
+                blk = gam[sl]
+                blk[:, cols] = np.where(slow_c[sl][:, cols], np.einsum("kj,kjm->km", WE, u), 0.0)
+                gam[sl] = blk
+                blk = R[sl]
+                blk[:, modes] = np.where(slow_r[sl][:, modes], 2.0 * np.einsum("kj,kjl->kl", WE, v), 0.0)
+                if self.Mr > n:
+                    blk[:, n] = np.where(slow_r[sl, n], 2.0 * WE.sum(axis=1), 0.0)
+                R[sl] = blk
+        return val, gam, R
+
     def exponentials(self, tau, w=None):
         """u = exp(nu tau) (K, Mc) and v = exp(rho tau) (K, Mr) for segment lengths ``tau`` (K,).
 
@@ -296,10 +440,16 @@ class SegmentForms:
         free = ~np.any(S != 0.0, axis=1) if self.C else np.ones(K, dtype=bool)
         done = np.zeros(K, dtype=bool)
         qf = self.quadratic
+        split = self._split(g, r, u, v, tau, free)
+
+        def psi(sel, g_, r_, Q, stacked=1):
+            if split is None or Q is qf["Q_free"]:
+                return self._psi(g_, r_, Q, grad)
+            return self._psi_split(g_, r_, Q, grad, np.concatenate([split[3][sel]] * stacked))
         for L, QL in qf["Q_length"].items():
             m = ~free & ~done & (np.abs(tau - L) <= 1e-12 * L)
             if m.any():
-                vals, gm, Rm = self._psi(g[m], r[m], QL, grad)
+                vals, gm, Rm = psi(m, g[m], r[m], QL)
                 val[m] = vals
                 if grad:
                     gam[m], R[m] = gm, Rm
@@ -313,7 +463,7 @@ class SegmentForms:
             gs, rs = g[sel, cc], r[sel, cr]
             us, vs = u[sel, cc], v[sel, cr]
             k = gs.shape[0]
-            vals, gm, Rm = self._psi(np.concatenate([gs * us, gs]), np.concatenate([rs * vs, rs]), Q, grad)
+            vals, gm, Rm = psi(sel, np.concatenate([gs * us, gs]), np.concatenate([rs * vs, rs]), Q, 2)
             val[sel] = vals[:k] - vals[k:]
             if grad:
                 gsub = gm[:k] * us - gm[k:]
@@ -322,12 +472,19 @@ class SegmentForms:
                 R[sel, cr] = Rsub
         rest = ~free & ~done
         if qf["has_zero"] and rest.any():
-            vals, gm, Rm = self._psi(g[rest], r[rest], qf["Q0"], grad)
+            vals, gm, Rm = psi(rest, g[rest], r[rest], qf["Q0"])
             t = tau[rest]
             val[rest] += t * vals
             if grad:
                 gam[rest] += t[:, None] * gm
                 R[rest] += t[:, None] * Rm
+        if split is not None:
+            nf, slow_c, slow_r = split[:3]
+            vals, gm, Rm = self._slow_quadrature(g[nf], r[nf], tau[nf], slow_c[nf], slow_r[nf], grad)
+            val[nf] += vals
+            if grad:
+                gam[nf] += gm
+                R[nf] += Rm
         if not grad:
             return val, None, None, None
         e_end = (g * u).real.sum(axis=1) + (r * v).sum(axis=1)

@@ -14,7 +14,9 @@ and exact up to rounding, without time stepping:
    times, so the response is the motion about the static deflection.
 2. **Periodic steady state** of the phasors: :mod:`bitlab.vibration.phasors` (the recursion and its adjoint).
 3. **Energy between events**: :class:`bitlab.vibration.segments.SegmentForms`, closed-form integrals of E and
-   E^2 over each segment, the force of the active pieces grouped by frequency into slots.
+   E^2 over each segment, the force of the active pieces grouped by frequency into slots. For
+   ``part="vibration"``, on segments whose coefficients cancel (the motion a small difference of terms of the
+   static deflection's size), the slow terms' square is a Gauss-Legendre sum of their pointwise values.
 4. **Gradient** with respect to every insert angle: the adjoint of 2 and the derivatives of 3 (about two
    evaluations' cost whatever the number of inserts).
 

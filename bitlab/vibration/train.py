@@ -71,9 +71,9 @@ class EventTrain:
             self.slot_lengths = [sorted({float(L) for L, b in zip(self.length.ravel(), self.big.ravel()) if b == om})
                                  for om in slots]
             self._sub = {}
-            self.forms = SegmentForms(w, sig, wd, phi, slots, gr, ())      # coefficients and pi of every slot
+            self.forms = SegmentForms(w, sig, wd, phi, slots, gr, (), self.vibration)   # coefficients, pi of every slot
         else:
-            self.forms = SegmentForms(w, sig, wd, phi, slots, gr, lengths)
+            self.forms = SegmentForms(w, sig, wd, phi, slots, gr, lengths, self.vibration)
         self.block = SEGMENTS_PER_BLOCK["point" if self.point else "pulse"]
 
     # ------------------------------------------------------------------ segment integrals by active slots
@@ -81,7 +81,7 @@ class EventTrain:
         if cols not in self._sub:
             w, sig, wd, phi, gr = self._modal
             # no exact-length forms here: with per-insert durations they would cost one matrix per length
-            self._sub[cols] = SegmentForms(w, sig, wd, phi, self.slot_omegas[list(cols)], gr, ())
+            self._sub[cols] = SegmentForms(w, sig, wd, phi, self.slot_omegas[list(cols)], gr, (), self.vibration)
         return self._sub[cols]
 
     def _by_slots(self, S):
