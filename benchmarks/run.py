@@ -356,7 +356,6 @@ def bench_grid(elements=None):
           f"{'x':>6} {'grad/val':>8} {'check s':>7} {'rel err':>8} {'MiB':>5}")
     cells = []
     for motion in ("lateral", "axial", "torsional"):
-        pm = physical_model(elements=elements, pulse_s=GRID_DURATIONS_S[0])
         base_model = energy_model(thesis, motion, 0.01)
         for rpm in GRID_RPMS:
             t_thesis = _time(lambda: base_model.rms_batch(batch, rpm, validate=False)) / len(batch)

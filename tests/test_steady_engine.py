@@ -304,7 +304,7 @@ def test_physical_model_even_row_far_below_its_static_energy():
     assert engine.rms(even_row(20), 130.0) == pytest.approx(ref, rel=1e-6)
 
 
-def test_gradient_where_the_slow_terms_go_to_quadrature(thesis):
+def test_gradient_where_the_slow_terms_go_to_quadrature(thesis, monkeypatch):
     """Near the even row of 20 under 50 ms pulses (vibration energy about 1e-5 of the static) the segments'
     coefficients cancel, their slow terms go to quadrature, and the adjoint gradient still matches central
     differences; the value matches the Fourier series."""
@@ -320,11 +320,9 @@ def test_gradient_where_the_slow_terms_go_to_quadrature(thesis):
         out = real(*args)
         seen.append(int(out.sum()))
         return out
-    SegmentForms.cancelling = staticmethod(spy)
-    try:
-        value, grad = engine.rms_and_gradient(row[None, :], 150.0)
-    finally:
-        SegmentForms.cancelling = staticmethod(real)
+    monkeypatch.setattr(SegmentForms, "cancelling", staticmethod(spy))
+    value, grad = engine.rms_and_gradient(row[None, :], 150.0)
+    monkeypatch.undo()
     assert sum(seen) > 0 and CANCELLATION == 100.0                   # the split is exercised here
     ref = steady_rms_fourier(mod, row, 150.0, exc, 0.01, harmonics=4096)
     assert value[0] == pytest.approx(ref, rel=1e-6)

@@ -170,14 +170,12 @@ class SegmentForms:
                                   np.array([jb[c] + jb[d] for c, d in self.p4], dtype=complex),
                                   np.array([jb[c] - jb[d] for c, d in self.p5], dtype=complex)])
         # each exponential e^{nu_m s} as the product of two factors among [e^{lambda s}, e^{j Omega s}, e^{-j Omega s}]
-        n_ = w.size
-        mode_idx, slot_idx = np.arange(n_), np.arange(C)
-        self._left = np.concatenate([mode_idx, np.repeat(mode_idx[None, :], C, 0).ravel(),
-                                     np.repeat(mode_idx[None, :], C, 0).ravel(),
-                                     [n_ + c for c, d in self.p4], [n_ + c for c, d in self.p5]]).astype(int)
-        self._right = np.concatenate([mode_idx, np.repeat(n_ + slot_idx[:, None], n_, 1).ravel(),
-                                      np.repeat(n_ + C + slot_idx[:, None], n_, 1).ravel(),
+        n_, slot_idx = w.size, np.arange(C)
+        self._left = np.concatenate([np.tile(np.arange(n_), 1 + 2 * C), [n_ + c for c, d in self.p4],
+                                     [n_ + c for c, d in self.p5]]).astype(int)
+        self._right = np.concatenate([np.arange(n_), np.repeat(n_ + slot_idx, n_), np.repeat(n_ + C + slot_idx, n_),
                                       [n_ + d for c, d in self.p4], [n_ + C + d for c, d in self.p5]]).astype(int)
+        self._rates = np.concatenate([lam, 1j * big, -1j * big])       # of [e^{lambda s}, e^{j Omega s}, e^{-j Omega s}]
         self.rho = np.concatenate([-2.0 * self.sigma, [0.0] if C else []])
         self.Mc, self.Mr = self.nu.size, self.rho.size
         self.lengths = tuple(sorted(set(float(L) for L in lengths)))
@@ -365,10 +363,8 @@ class SegmentForms:
             modes = np.flatnonzero(slow_r[sl, :n].any(axis=0))
             factors = np.unique(np.concatenate([self._left[cols], self._right[cols], modes]))
             t = tau[sl, None, None] * half_x[None, :, None]              # (k, nodes, 1)
-            rate = np.concatenate([self.lam, 1j * self.slot_omegas, -1j * self.slot_omegas])
-            basis = np.zeros((1, 1, n + 2 * C), dtype=complex)
-            basis = np.broadcast_to(basis, t.shape[:2] + (n + 2 * C,)).copy()
-            basis[:, :, factors] = np.exp(t * rate[factors][None, None, :])
+            basis = np.zeros(t.shape[:2] + (n + 2 * C,), dtype=complex)
+            basis[:, :, factors] = np.exp(t * self._rates[factors][None, None, :])
             u = basis[:, :, self._left[cols]] * basis[:, :, self._right[cols]]      # (k, nodes, cols)
             wm = basis[:, :, modes]
             v = (wm.real**2 + wm.imag**2)                                          # e^{-2 sigma s}
@@ -381,14 +377,10 @@ class SegmentForms:
             val[sl] = np.sum(weights * Es**2, axis=1)
             if grad:
                 WE = weights * Es
-                blk = gam[sl]
-                blk[:, cols] = np.where(slow_c[sl][:, cols], np.einsum("kj,kjm->km", WE, u), 0.0)
-                gam[sl] = blk
-                blk = R[sl]
-                blk[:, modes] = np.where(slow_r[sl][:, modes], 2.0 * np.einsum("kj,kjl->kl", WE, v), 0.0)
+                gam[sl, cols] = np.where(slow_c[sl][:, cols], np.einsum("kj,kjm->km", WE, u), 0.0)
+                R[sl, modes] = np.where(slow_r[sl][:, modes], 2.0 * np.einsum("kj,kjl->kl", WE, v), 0.0)
                 if self.Mr > n:
-                    blk[:, n] = np.where(slow_r[sl, n], 2.0 * WE.sum(axis=1), 0.0)
-                R[sl] = blk
+                    R[sl, n] = np.where(slow_r[sl, n], 2.0 * WE.sum(axis=1), 0.0)
         return val, gam, R
 
     def exponentials(self, tau, w=None):
