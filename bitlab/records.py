@@ -14,7 +14,7 @@ import typing
 
 import numpy as np
 
-__all__ = ["ANGLE_DECIMALS", "ENERGY_DIGITS", "ENERGY_KEYS", "Record", "STORED_DECIMALS", "TABLE_DECIMALS", "at_stored_precision", "plain",
+__all__ = ["ENERGY_DIGITS", "ENERGY_KEYS", "Record", "STORED_DECIMALS", "TABLE_DECIMALS", "at_stored_precision", "plain",
            "table_at_stored_precision"]
 
 #: Decimals each stored number keeps, by key: a reduction to 1e-4 pp (the reduced evaluation at the physical
@@ -27,8 +27,6 @@ STORED_DECIMALS = {"reduction_pct": 4, "restart_best_pct": 4, "restart_median_pc
                    "duration (ms)": 4, "seconds": 1, "wall_time_s": 2, "duration_s": 2}
 #: Significant digits a stored energy keeps (J).
 ENERGY_DIGITS = 7
-#: Decimals a stored insert angle keeps (degrees; 1e-9 degree, inside the gap check's tolerance).
-ANGLE_DECIMALS = 9
 
 
 def plain(value):
@@ -73,8 +71,7 @@ def _stored_value(key, value, decimals: dict = STORED_DECIMALS) -> float:
 
 def at_stored_precision(record: dict) -> dict:
     """A stored row or record at the precision its numbers have: each key of :data:`STORED_DECIMALS` rounded to
-    its decimals, ``energy_j`` and ``even_energy_j`` (J) to 7 significant digits, the angles of ``angles_deg``
-    (a list) to :data:`ANGLE_DECIMALS`; other keys as given.
+    its decimals, ``energy_j`` and ``even_energy_j`` (J) to 7 significant digits; other keys as given.
 
     Parameters
     ----------
@@ -90,8 +87,6 @@ def at_stored_precision(record: dict) -> dict:
     for key in (*STORED_DECIMALS, *ENERGY_KEYS):
         if out.get(key) is not None:
             out[key] = _stored_value(key, out[key])
-    if isinstance(out.get("angles_deg"), (list, tuple, np.ndarray)):     # a stored row's text is already rounded
-        out["angles_deg"] = [round(float(a), ANGLE_DECIMALS) + 0.0 for a in out["angles_deg"]]
     return out
 
 

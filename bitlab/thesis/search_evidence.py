@@ -31,7 +31,7 @@ from ..data import read_csv
 from ..fe.models import thesis_drillstring
 from ..patterns.search import optimise_row
 from ..pool import map_in_processes
-from ..records import ANGLE_DECIMALS, table_at_stored_precision
+from ..records import table_at_stored_precision
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
@@ -126,14 +126,14 @@ def case_key(case: Case) -> tuple:
 
 
 def format_row(angles) -> str:
-    """A row as stored: space-separated angles, degrees, to :data:`bitlab.records.ANGLE_DECIMALS` (9) decimals.
+    """A row as stored: space-separated angles, degrees, 9 decimals.
 
     Parameters
     ----------
     angles : array_like
         Insert angles, degrees.
     """
-    return " ".join(f"{a:.{ANGLE_DECIMALS}f}" for a in np.asarray(angles, dtype=float))
+    return " ".join(f"{a:.9f}" for a in np.asarray(angles, dtype=float))
 
 
 def parse_row(text: str) -> np.ndarray:
