@@ -7,7 +7,8 @@ Sections: ``energy``, ``pulse``, ``reduced`` (one evaluation); ``grid`` and ``gr
 evaluation on speeds 40-200 rpm x contact durations 3-40 ms x motions, ratio to the thesis model, modes kept,
 error, memory; about 15 and 40 minutes); ``chapter6`` (the 24 optimisations); ``physical`` (the same 24 on the
 physical model against the thesis model, one run); ``converged``; ``sweep``, ``sweep-overhead`` (notebook 05a's
-papermill runs against their own computation); ``explore``.
+papermill runs against their own computation); ``explore``; ``long-workers`` (the long search in one
+process and in two).
 
 Timings are wall-clock on this machine; medians over repeats.
 """
@@ -433,10 +434,34 @@ def bench_sweep_overhead():
     print(f"the sweep's own report: {line}")
 
 
+def bench_long_workers():
+    """Issue 23: the long search (budget "long") in one process and in two (its descents and kicks), on the
+    thesis model: wall time, the ratio, and whether the two give the same row, energy and evaluation count."""
+    from bitlab.thesis.chapter6 import cases as chapter6_cases
+    string = bitlab.thesis_drillstring()
+    named = [("lateral", 6, (75.0,), "lateral 6 @ 75 (issue 23's named case)")]
+    slowest = [c for c in chapter6_cases() if c.motion == "lateral" and c.n_inserts == 20 and len(c.rpms) > 1]
+    named += [(c.motion, c.n_inserts, tuple(c.rpms), f"{c.label} (the slowest stored long search)") for c in slowest]
+    named += [("axial", 20, (90.0,), "axial 20 @ 90")]
+    print("== long search, seed 0, workers 1 against 2 (thesis model)")
+    for motion, n, rpms, label in named:
+        runs = {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            r = bitlab.optimise_row(string, motion, n, list(rpms), budget="long", workers=workers, announce_cost=False)
+            runs[workers] = (r, time.perf_counter() - t0)
+        (a, t1), (b, t2) = runs[1], runs[2]
+        same = bool(np.array_equal(a.angles_deg, b.angles_deg) and a.energy_j == b.energy_j
+                    and a.evaluations == b.evaluations)
+        print(f"{label}: {a.reduction_pct:.3f} %, {t1:.1f} s in one process, {t2:.1f} s in two, "
+              f"{t1 / t2:.2f}x; same row, energy and evaluations: {same}")
+
+
 SECTIONS = {"energy": bench_energy, "pulse": bench_pulse, "reduced": bench_reduced, "grid": bench_grid,
             "grid512": lambda: bench_grid(512), "physical": bench_physical,
             "converged": lambda: bench_converged(_chapter6_cases(), bench_chapter6()),
-            "sweep": bench_sweep, "sweep-overhead": bench_sweep_overhead, "explore": bench_explore}
+            "sweep": bench_sweep, "sweep-overhead": bench_sweep_overhead, "explore": bench_explore,
+            "long-workers": bench_long_workers}
 
 
 def main(argv):

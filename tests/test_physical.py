@@ -7,6 +7,7 @@ import bitlab
 from bitlab import units
 from bitlab.data import bit_specification
 from bitlab.thesis import physical_study as ps
+from bitlab.thesis.search_evidence import append_row
 from bitlab.vibration.contact import contact_duration_s
 from bitlab.vibration.excitation import cone_period_s, even_row
 from bitlab.vibration.physical import PHYSICAL_ELEMENTS, physical_model, row_mean_force
@@ -177,14 +178,32 @@ def test_nominal_map_points_agree_with_the_independent_fourier_series():
     assert (ref["live (%)"].abs() < 0.01).all()            # even spacing is optimal there: the reduction is 0 %
 
 
-def test_physical_runs_in_two_processes_are_the_serial_runs():
-    """Two worker processes give the serial runs' rows (everything but the seconds), in the serial order; a
-    worker count below 1 is refused before any work."""
+def test_physical_runs_in_two_processes_are_the_serial_runs(tmp_path):
+    """Two worker processes give the serial runs' rows (everything but the seconds), in the serial order, and
+    the checkpoint holds the same rows; a worker count below 1 is refused before any work."""
     six = [c for c in ps.cases() if c.n_inserts == 6 and len(c.rpms) == 1][:2]
     serial = ps.physical_runs(six, seeds=(0,), budget="quick")
-    parallel = ps.physical_runs(six, seeds=(0,), budget="quick", workers=2)
+    parallel = ps.physical_runs(six, seeds=(0,), budget="quick", workers=2, checkpoint=tmp_path / "part.csv")
     pd.testing.assert_frame_equal(serial.drop(columns="seconds"), parallel.drop(columns="seconds"))
+    kept = pd.read_csv(tmp_path / "part.csv", dtype={"table": str, "speeds": str})
+    assert kept["angles_deg"].tolist() == parallel["angles_deg"].tolist()
     assert list(serial["speeds"]) == [c.pattern for c in six]
     assert (serial["reduction_pct"] > 5.0).all()         # both rows cut the energy, as the stored normal runs do
     with pytest.raises(ValueError, match=r"workers = 0 .*\[1, inf\]"):
         ps.physical_runs(six, workers=0)
+
+
+def test_reference_runs_keep_the_runs_of_a_stopped_study(tmp_path, monkeypatch, capsys):
+    """A run already in the checkpoint (same case, method and budget) is kept as it is, not run again; the
+    others are run and appended to it, and the table is in the cases' order."""
+    monkeypatch.setitem(ps.REFERENCE_SEARCH, 6, ("best", "quick"))   # a quick stand-in for the long search
+    first, second = [c for c in ps.cases() if c.n_inserts == 6 and len(c.rpms) == 1][:2]
+    checkpoint = tmp_path / "part.csv"
+    done = ps.physical_run(first, 0, "quick") | {"evaluations": 7}  # marked, so a re-run would show
+    append_row(checkpoint, done)
+    table = ps.reference_runs(case_list=[first, second], checkpoint=checkpoint)
+    assert "1 of 2 runs kept" in capsys.readouterr().out
+    assert table["speeds"].tolist() == [first.pattern, second.pattern]
+    assert table["evaluations"].iloc[0] == 7 and table["evaluations"].iloc[1] > 1000
+    assert (table["method"] == "best").all() and (table["budget"] == "quick").all()
+    assert len(pd.read_csv(checkpoint)) == 2

@@ -5,7 +5,7 @@ import pytest
 
 import bitlab
 from bitlab.patterns.objective import RowObjective
-from bitlab.patterns.relocation import canonical_row, global_search, relocation_moves, same_row
+from bitlab.patterns.relocation import GlobalBudget, canonical_row, global_search, relocation_moves, same_row
 from bitlab.vibration.excitation import cyclic_gaps_deg
 
 
@@ -75,3 +75,23 @@ def test_bad_budget_and_seed(thesis):
         global_search(obj, -1)
     with pytest.raises(ValueError, match="budget"):
         bitlab.optimise_row(thesis, "axial", 6, 60.0, method="ga", budget="long")
+
+
+def test_two_processes_give_the_serial_descents_and_kicks_to_the_last_bit(thesis):
+    """global_search(workers=2): the descents and kicks in two processes give the serial search's row, objective,
+    evaluations, history and finals exactly; in this case a kick that starts a round of two finds a lower row,
+    so the kick after it is discarded and run again from that row (the rewound generator's path is taken)."""
+    budget = GlobalBudget(screen=64, chains=2, step_deg=6.0, polish_per_sweep=1, max_sweeps=3, maxiter=30, kicks=6)
+    runs = []
+    for workers in (1, 2):
+        obj = RowObjective(thesis, "torsional", 6, [110.0])
+        row, value, track = global_search(obj, 3, budget, workers=workers)
+        runs.append((row, value, obj.evaluations, track.history, track.finals))
+    (row, value, evaluations, history, finals), parallel = runs
+    assert np.array_equal(row, parallel[0]) and value == parallel[1]
+    assert evaluations == parallel[2] and history == parallel[3] and finals == parallel[4]
+    first_kick = len(finals) - budget.kicks
+    lower = [k - first_kick for k in range(first_kick, len(finals)) if finals[k] < min(finals[:k])]
+    assert any(j % 2 == 0 and j < budget.kicks - 1 for j in lower)
+    with pytest.raises(ValueError, match=r"workers = 0"):
+        global_search(obj, 0, "quick", workers=0)

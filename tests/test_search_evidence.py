@@ -263,3 +263,15 @@ def test_summary_converged_verdicts_follow_the_stored_runs():
         assert v.loc[motion, "median, converged model (%)"] == pytest.approx(stored.median(), abs=0.05)
         assert v.loc[motion, "pays off"] == bool((stored >= 5.0).sum() >= 4)
     assert list(v["pays off"]) == [False, True, True]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_study_stopped_by_a_failed_run_keeps_the_runs_before_it(tmp_path, workers):
+    """run_jobs appends each finished row to the checkpoint in the runs' order, serially and in processes: when
+    the third run fails, its exception reaches the caller and the two rows before it are on disk."""
+    jobs = [[("run", 0)], [("run", 1)], 5, [("run", 3)]]     # dict(5) raises TypeError
+    checkpoint = tmp_path / "part.csv"
+    with pytest.raises(TypeError):
+        se.run_jobs(dict, jobs, workers=workers, checkpoint=checkpoint)
+    assert pd.read_csv(checkpoint)["run"].tolist() == [0, 1]
+    assert se.run_jobs(dict, jobs[:2], workers=workers) == [{"run": 0}, {"run": 1}]

@@ -498,3 +498,16 @@ def test_pulse_shape_area_continuity_and_spectrum(shape):
         slope_out = (shape.force(np.array([tr + h]), d)[0] - peak) / h
         assert abs(slope_in) < 1e-3 * peak / tr and abs(slope_out) < 1e-3 * peak / tf
         assert t[np.argmax(f)] == pytest.approx(tr, abs=2 * support / 400000)          # the peak at t_r
+
+
+def test_a_negative_mean_square_is_reported_not_clipped_in_silence():
+    """sqrt(integral / T) where the integral of E^2 is >= 0; a negative one (rounding) warns and gives 0 J."""
+    import warnings
+    from bitlab.vibration.steady import rms_from_square_integral
+    assert rms_from_square_integral(np.array([8.0, 18.0]), 2.0).tolist() == [2.0, 3.0]
+    with pytest.warns(RuntimeWarning, match=r"negative in 1 of 2 row\(s\), down to -2e-30 J\^2"):
+        rms = rms_from_square_integral(np.array([-4e-30, 18.0]), 2.0)
+    assert rms.tolist() == [0.0, 3.0] and not np.isnan(rms).any()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rms_from_square_integral(np.zeros(3), 1.0)         # zero is E = 0, not rounding: no warning

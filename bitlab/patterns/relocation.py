@@ -35,15 +35,23 @@ the exact adjoint gradient:
    count) cannot pick a different optimum among equivalent ones.
 
 The seed changes the screened points, so seed agreement is a real test of the search;
-everything else is deterministic. 
+everything else is deterministic.
+
+With ``workers`` > 1 the descents of step 2 run in that many processes at once, and so do the kicks, several
+at a time from the same best row: a kick after one that found a lower row is discarded and run again from the
+new row (the kicks' random draws do not depend on the row, so their generator is rewound to where the serial
+search would be). Every descent is merged into the tracker in the serial order (evaluations, history, best
+row), so the result is the serial search's to the last bit, whatever ``workers``.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from contextlib import nullcontext
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..checks import check_int, check_positive
+from ..pool import process_pool
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from .local import slsqp_row
 from .symmetric import symmetric_rows
@@ -328,7 +336,100 @@ def _key(value: float, row, scale: float):
     return (round(value / scale / _REL_TIE), tuple(np.round(cyclic_gaps_deg(c), 6)))
 
 
-def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", track: SearchTracker | None = None):
+@dataclass
+class _Descent:
+    """What one descent on a fresh tracker reached: its row and objective, and what the tracker recorded
+    (evaluations spent, (evaluations since its start, its best so far) pairs, its best row)."""
+
+    x: np.ndarray
+    fx: float
+    evaluations: int
+    history: list = field(default_factory=list)
+    best: float = np.inf
+    best_x: np.ndarray | None = None
+
+
+def _fresh_descent(obj, start, budget: GlobalBudget) -> _Descent:
+    """:func:`descend` from ``start`` on a fresh tracker; ``obj.evaluations`` is left as it was."""
+    before = obj.evaluations
+    sub = SearchTracker(obj)
+    x, fx, _ = descend(sub, start, budget)
+    spent, obj.evaluations = obj.evaluations - before, before
+    return _Descent(x, fx, spent, [(e - before, b) for e, b in sub.history], sub.best, sub.best_x)
+
+
+def _merge(track: SearchTracker, d: _Descent) -> None:
+    """Fold descent ``d`` into ``track`` as if it had run there (evaluations, running best, best row)."""
+    base, best = track.obj.evaluations, track.best
+    track.history.extend((base + e, min(best, b)) for e, b in d.history)
+    track.obj.evaluations = base + d.evaluations
+    if d.best < track.best:
+        track.best, track.best_x = d.best, d.best_x
+
+
+_WORKER = {}
+
+
+def _init_worker(obj, budget) -> None:
+    _WORKER["obj"], _WORKER["budget"] = obj, budget
+
+
+def _descent_in_worker(start) -> _Descent:
+    return _fresh_descent(_WORKER["obj"], start, _WORKER["budget"])
+
+
+def _descents(track: SearchTracker, pool, starts, budget: GlobalBudget) -> list:
+    """(row, objective) of a descent from every start, merged into ``track`` in the order of ``starts``; in
+    ``pool``'s processes when it is not None."""
+    if pool is None:
+        return [descend(track, start, budget)[:2] for start in starts]
+    out = []
+    for f in [pool.schedule(_descent_in_worker, args=(start,)) for start in starts]:
+        d = f.result()
+        _merge(track, d)
+        out.append((d.x, d.fx))
+    return out
+
+
+def _kicks(track: SearchTracker, pool, workers: int, x, fx, winner: int, budget: GlobalBudget, rng) -> tuple:
+    """The ``budget.kicks`` kicked descents from the best row (``winner``: its index in ``track.finals``);
+    returns the best (row, objective, winner). In ``pool``, ``workers`` kicks at a time from the same row; the
+    kicks after one that finds a lower row are discarded and run again from it (module docstring)."""
+    obj, scale, done = track.obj, track.obj.even_value, 0
+    while done < budget.kicks:
+        if pool is None:
+            starts, states = [_kick(x, obj.gap, budget.kick_inserts, rng)], []
+        else:
+            states, starts = [], []
+            for _ in range(min(workers, budget.kicks - done)):
+                states.append(rng.bit_generator.state)
+                starts.append(_kick(x, obj.gap, budget.kick_inserts, rng))
+        for i, (y, fy) in enumerate(_kick_results(track, pool, starts, budget)):
+            track.finals.append(fy)
+            done += 1
+            if _key(fy, y, scale) < _key(fx, x, scale):
+                fx, x, winner = fy, y, len(track.finals) - 1
+                if i + 1 < len(states):             # the later kicks started from the old row: run them again
+                    rng.bit_generator.state = states[i + 1]
+                    break
+    return x, fx, winner
+
+
+def _kick_results(track: SearchTracker, pool, starts, budget: GlobalBudget):
+    """The kicked descents' (row, objective) in order, each merged just before it is yielded (so a consumer
+    that stops early leaves the later ones unmerged, as if never run)."""
+    if pool is None:
+        for start in starts:
+            yield descend(track, start, budget)[:2]
+        return
+    for f in [pool.schedule(_descent_in_worker, args=(start,)) for start in starts]:
+        d = f.result()
+        _merge(track, d)
+        yield d.x, d.fx
+
+
+def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", track: SearchTracker | None = None,
+                  workers: int = 1):
     """Global minimum of ``obj`` (a :class:`bitlab.patterns.objective.RowObjective`) by screened VND.
 
     Parameters
@@ -342,6 +443,9 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
         ``SMALL_ROW`` inserts the ``"-small"`` variant of that name)
     track : SearchTracker, optional
         Optional :class:`SearchTracker` to record the history in
+    workers : int, default 1
+        Processes for the descents and kicks (1: in this process); the result is the serial search's to the
+        last bit (module docstring).
 
     Returns
     -------
@@ -349,6 +453,7 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
         (row, value, track): the best row in canonical rotation (degrees), its objective (J) and the tracker.
     """
     seed = check_int("seed", seed, lo=0)
+    workers = check_int("workers", workers, lo=1, hi=64)
     if isinstance(budget, str):
         if budget not in ("quick", "normal", "long"):
             raise ValueError(f"budget = {budget!r} is not one of ['long', 'normal', 'quick']")
@@ -373,26 +478,20 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
         # a symmetric row may be among the best of both screens: descend from it once
         if not (budget.symmetric and any(same_row(rows[i], s) for s in starts)):
             starts.append(rows[i])
-    results = []
-    for start in starts:
-        x, fx, _ = descend(track, start, budget)
-        results.append((fx, x))
-    if budget.mirror:
-        fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))
-        mirror = np.sort(np.mod(-x, 360.0))
-        mirror = np.mod(mirror - mirror[0], 360.0)
-        y, fy, _ = descend(track, mirror, budget)
-        results.append((fy, y))
-    first = len(track.finals)
-    track.finals.extend(r[0] for r in results)
-    winner = first + min(range(len(results)), key=lambda i: _key(results[i][0], results[i][1], scale))
-    fx, x = results[winner - first]
-    rng = np.random.default_rng(seed)
-    for _ in range(budget.kicks):
-        y, fy, _ = descend(track, _kick(x, obj.gap, budget.kick_inserts, rng), budget)
-        track.finals.append(fy)
-        if _key(fy, y, scale) < _key(fx, x, scale):
-            fx, x, winner = fy, y, len(track.finals) - 1
+    pool_cm = process_pool(workers, _init_worker, (obj, budget)) if workers > 1 else nullcontext()
+    with pool_cm as pool:
+        results = [(fx, x) for x, fx in _descents(track, pool, starts, budget)]
+        if budget.mirror:
+            fx, x = min(results, key=lambda r: _key(r[0], r[1], scale))
+            mirror = np.sort(np.mod(-x, 360.0))
+            mirror = np.mod(mirror - mirror[0], 360.0)
+            y, fy, _ = descend(track, mirror, budget)
+            results.append((fy, y))
+        first = len(track.finals)
+        track.finals.extend(r[0] for r in results)
+        winner = first + min(range(len(results)), key=lambda i: _key(results[i][0], results[i][1], scale))
+        fx, x = results[winner - first]
+        x, fx, winner = _kicks(track, pool, workers, x, fx, winner, budget, np.random.default_rng(seed))
     y, fy = polish_row(track, x, 200, 1e-12)
     if _key(fy, y, scale) < _key(fx, x, scale):
         fx, x = fy, y

@@ -44,8 +44,9 @@ than ``budget="quick"`` with the same seed (the same row when no later restart i
 Every result carries its search record: evaluations, wall time, the budget, the restarts and the spread of
 their final objectives (:attr:`RowOptimum.restarts`; the restarts are the polish starts of ``"best"`` and
 ``"polish"``, the descents of ``"vnd"``, the one run of ``"ga"`` and ``"de"``, or the quick searches of a
-time budget). ``workers=2`` runs the independent restarts (polish starts, quick searches) in two processes,
-with the serial run's result to the last bit (:mod:`bitlab.patterns.restarts`).
+time budget). ``workers=2`` runs the independent restarts (polish starts, descents, quick searches) in two
+processes, with the serial run's result to the last bit (:mod:`bitlab.patterns.restarts`,
+:mod:`bitlab.patterns.relocation`).
 """
 from __future__ import annotations
 
@@ -329,7 +330,8 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
     elif method == "polish":
         return _search_polish(obj, track, seed, quick, workers)
     elif method == "vnd" or budget == "long":
-        row, value, found = global_search(obj, seed, budget, SearchTracker(obj))
+        row, value, found = global_search(obj, seed, budget, SearchTracker(obj),
+                                          workers if track.callback is None else 1)
         track.best, track.best_x, track.history = value, row, found.history
         return list(found.finals) or [value]
     else:
@@ -482,9 +484,9 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
     robust : Scatter, optional
         Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`)
     workers : int, default 1
-        Processes for the independent restarts (the polish starts of "best" and "polish", the quick searches
-        of a time budget); the result is the serial run's to the last bit. With a ``callback`` the search
-        runs in this process.
+        Processes for the independent restarts (the polish starts of "best" and "polish", the descents and
+        kicks of "vnd" and ``budget="long"``, the quick searches of a time budget); the result is the serial
+        run's to the last bit. With a ``callback`` the search runs in this process.
     announce_cost : bool, default True
         Warn before a search estimated above :data:`LONG_SEARCH_S`. bitlab's own studies pass False: their
         cost is stated with them, and a warning that depends on the machine's speed must not reach a

@@ -14,13 +14,12 @@
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..checks import check_int
 from ..defaults import MOTIONS
-from ..pool import map_in_processes
 from ..records import at_stored_precision
 from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
@@ -31,12 +30,13 @@ from ..vibration.physical import physical_model
 from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases
-from .search_evidence import KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row, read_result
+from .search_evidence import (KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row,
+                              read_result, result_path, run_jobs, search_label)
 
-__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "SCATTER_LEVELS",
-           "arc_duration_table", "duration_map", "map_live_check", "map_point_values",
-           "map_recheck", "map_reference_check", "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
-           "physical_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
+__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "PHYSICAL_RUN_TABLES", "REFERENCE_SEARCH",
+           "SCATTER_LEVELS", "arc_duration_table", "duration_map", "map_live_check", "map_point_values",
+           "map_recheck", "map_reference_check", "payoff_verdicts", "physical_best_known", "physical_choices_table",
+           "physical_run", "physical_runs", "reference_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
            "read_duration_map", "seed_agreement_markdown", "stored_physical_runs", "verdict_markdown"]
 
 #: Crater depths of the plausible band (mm): about 7.5-30 ms of contact at the reference speed.
@@ -49,11 +49,19 @@ PAYOFF_PCT = 5.0
 #: moves by at most about 0.2 points, far inside the threshold, and each of the map's many scattered draws
 #: keeps few modes.
 MAP_TOLERANCE = 1e-3
+#: The stronger search behind the physical model's best-known rows, per insert count: (method, budget) of
+#: :func:`bitlab.optimise_row`. The long search for 6 inserts (3-6 min a case here); for 20 inserts, whose long
+#: search takes tens of minutes a case on the physical model, the quick budget of its descent (``"vnd"``).
+REFERENCE_SEARCH = {6: ("best", "long"), 20: ("vnd", "quick")}
+#: The stored physical-model run tables (``results/``): the default search's seeds 0-2, its further seeds where
+#: they differ, and the stronger search of :data:`REFERENCE_SEARCH` (:func:`reference_runs`), which keeps the
+#: best-known rows from being only the default search's.
+PHYSICAL_RUN_TABLES = ("physical_optima.csv", "physical_optima_extra_seeds.csv", "physical_optima_long.csv")
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
 
 
-def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) -> dict:
+def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None, method: str = "best") -> dict:
     """One timed optimisation of ``case`` on the physical model (a row of :func:`physical_runs`).
 
     Parameters
@@ -66,11 +74,13 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) 
         Its budget.
     model : PhysicalModel, optional
         Default :func:`bitlab.physical_model`.
+    method : str, default "best"
+        Its method.
     """
     pm = model or physical_model()
     t0 = time.perf_counter()
     r = optimise_row(motion=case.motion, n_inserts=case.n_inserts, rpm=list(case.rpms), seed=seed, budget=budget,
-                     **pm.optimise_kwargs(case.motion), announce_cost=False)
+                     method=method, **pm.optimise_kwargs(case.motion), announce_cost=False)
     return at_stored_precision(dict(zip(KEY, case_key(case))) | {
         "method": r.method, "budget": budget, "seed": int(seed), "elements": pm.mesh(case.motion),
         "reduction_pct": r.reduction_pct, "energy_j": r.energy_j, "even_energy_j": r.even_energy_j,
@@ -78,11 +88,12 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None) 
 
 
 def _physical_job(job) -> dict:
-    case, seed, budget = job
-    return physical_run(case, seed, budget)
+    case, seed, budget, method = job
+    return physical_run(case, seed, budget, method=method)
 
 
-def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None, workers: int = 1) -> pd.DataFrame:
+def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None, workers: int = 1,
+                  method: str = "best") -> pd.DataFrame:
     """Optimise every case on the physical model for every seed; one row per run.
 
     Parameters
@@ -94,28 +105,53 @@ def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint
     budget : str, default "normal"
         Budget of :func:`bitlab.optimise_row`.
     checkpoint : str or Path, optional
-        A CSV each finished run is appended to (with ``workers`` > 1: all of them once the last has ended).
+        A CSV each finished run is appended to, in the order of the runs, as soon as it and every run before
+        it have finished (:func:`bitlab.thesis.search_evidence.run_jobs`).
     workers : int, default 1
         Worker processes (:func:`bitlab.pool.map_in_processes`; the rows are the serial run's, in its order).
+    method : str, default "best"
+        Method of :func:`bitlab.optimise_row`.
     """
-    jobs = [(c, int(s), budget) for s in seeds for c in list(case_list or cases())]
-    check_int("workers", workers, lo=1)
-    if workers == 1:
-        results = map(_physical_job, jobs)
-    else:
-        results = map_in_processes(_physical_job, jobs, workers)
-    rows = []
-    for row in results:
-        rows.append(row)
-        if checkpoint is not None:
-            append_row(checkpoint, row)
-    return pd.DataFrame(rows)
+    jobs = [(c, int(s), budget, method) for s in seeds for c in list(case_list or cases())]
+    return pd.DataFrame(run_jobs(_physical_job, jobs, workers, checkpoint))
+
+
+def reference_runs(workers: int = 1, checkpoint=None, case_list=None) -> pd.DataFrame:
+    """The stronger search of :data:`REFERENCE_SEARCH` on every case (seed 0), one row per case, so that the
+    best-known rows are not only the default search's.
+
+    Runs already in ``checkpoint`` (same case, method, budget and seed; from a study that was stopped) are kept
+    and not run again; the rest are run and appended to it.
+
+    Parameters
+    ----------
+    workers : int, default 1
+        Worker processes, one run each.
+    checkpoint : str or Path, optional
+        The checkpoint CSV (read first when it exists).
+    case_list : list of Case, optional
+        Default: all 24.
+    """
+    case_list = list(case_list or cases())
+
+    def key(case):
+        return tuple(map(str, case_key(case) + REFERENCE_SEARCH[case.n_inserts]))
+    kept = {}
+    if checkpoint is not None and Path(checkpoint).exists():
+        for row in read_result(checkpoint).to_dict("records"):
+            kept[tuple(str(row[k]) for k in KEY + ["method", "budget"])] = row
+    todo = [c for c in case_list if key(c) not in kept]
+    if len(todo) < len(case_list):
+        print(f"reference_runs: {len(case_list) - len(todo)} of {len(case_list)} runs kept from {checkpoint}")
+    jobs = [(c, 0, REFERENCE_SEARCH[c.n_inserts][1], REFERENCE_SEARCH[c.n_inserts][0]) for c in todo]
+    new = iter(run_jobs(_physical_job, jobs, workers, checkpoint))
+    return pd.DataFrame([kept[key(c)] if key(c) in kept else next(new) for c in case_list])
 
 
 def stored_physical_runs() -> pd.DataFrame:
-    """Every stored physical-model run: seeds 0-2 (``results/physical_optima.csv``) and the further seeds of the
-    cases where they differ (``results/physical_optima_extra_seeds.csv``)."""
-    return pd.concat([read_result("physical_optima.csv"), read_result("physical_optima_extra_seeds.csv")],
+    """Every stored physical-model run (:data:`PHYSICAL_RUN_TABLES`: seeds 0-2 of the default search, its
+    further seeds where they differ, and the long search), one table."""
+    return pd.concat([read_result(name) for name in PHYSICAL_RUN_TABLES if result_path(name).exists()],
                      ignore_index=True)
 
 
@@ -125,7 +161,13 @@ def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
     Parameters
     ----------
     runs : pandas.DataFrame, optional
-        Default: every stored run (``results/physical_optima.csv`` and ``physical_optima_extra_seeds.csv``).
+        Default: every stored run (:func:`stored_physical_runs`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per case: even row and optimum (J), reduction (%), the stored reduction (%), "seeds" (runs of the
+        default search) and "runs" (all runs, the stronger search's included).
     """
     runs = stored_physical_runs() if runs is None else runs
     pm = physical_model()
@@ -140,7 +182,9 @@ def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
         value = np.mean([m.rms(row, r) for r in c.rpms])
         out.append({"table": c.table, "motion": c.motion, "inserts": c.n_inserts, "speeds (rpm)": c.pattern,
                     "even row (J)": even, "optimum (J)": value, "reduction (%)": reduction_pct(value, even),
-                    "stored (%)": float(best["reduction_pct"]), "seeds": len(grp)})
+                    "stored (%)": float(best["reduction_pct"]),
+                    "seeds": int(((grp["method"] == "best") & (grp["budget"].astype(str) == "normal")).sum()),
+                    "runs": len(grp)})
     return pd.DataFrame(out)
 
 
@@ -525,8 +569,12 @@ def physical_summary_markdown(table: pd.DataFrame, threshold_pct: float = PAYOFF
                      f"{_pct(red.median())} %, from {_pct(red.min())} to {_pct(red.max())} %.{tail}")
     lo, hi = int(table["seeds"].min()), int(table["seeds"].max())
     seeds = f"{lo}" if lo == hi else f"{lo} to {hi}"
-    return (f"**On the physical model, per motion** (the best row of {seeds} seeds of the default search in each "
-            "case, so each reduction is a lower bound):\n\n" + "\n".join(lines))
+    stronger = ""
+    if "runs" in table and (table["runs"] > table["seeds"]).all():
+        stronger = " and of one stronger search (" + ", ".join(
+            f"{search_label(m, b)} for {n} inserts" for n, (m, b) in REFERENCE_SEARCH.items()) + ")"
+    return (f"**On the physical model, per motion** (the best row of {seeds} seeds of the default search{stronger} "
+            "in each case, so each reduction is a lower bound):\n\n" + "\n".join(lines))
 
 
 def verdict_markdown(verdicts: pd.DataFrame) -> str:

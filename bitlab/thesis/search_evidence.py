@@ -35,9 +35,8 @@ from ..records import table_at_stored_precision
 from .chapter6 import Case, cases, evaluate_pattern
 
 __all__ = ["KEY", "TOLERANCE_PP", "agreement_summary", "append_row", "best_known", "best_known_rows", "case_key",
-           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "search_label",
-           "search_labels", "seed_runs",
-           "write_result"]
+           "format_row", "one_run", "parse_row", "read_provenance", "read_result", "result_path", "run_jobs",
+           "search_label", "search_labels", "seed_runs", "write_result"]
 
 #: issue 10's agreement tolerance, percentage points of reduction
 TOLERANCE_PP = 0.5
@@ -194,6 +193,38 @@ def append_row(path, row: dict) -> None:
     pd.DataFrame([row]).to_csv(path, mode="a", header=not path.exists(), index=False)
 
 
+def run_jobs(fn, jobs, workers: int = 1, checkpoint=None) -> list:
+    """``[fn(j) for j in jobs]``, serially or in :func:`bitlab.pool.map_in_processes`, each result appended to
+    ``checkpoint`` as soon as it and every job before it have finished (so a stopped study keeps them).
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function of one job, returning a dict (one row).
+    jobs : list
+        The jobs, in the order of the rows.
+    workers : int, default 1
+        Processes (1: in this process).
+    checkpoint : str or Path, optional
+        A CSV the finished rows are appended to (:func:`append_row`).
+
+    Returns
+    -------
+    list of dict
+        The rows, in the order of ``jobs`` (the serial run's, whatever ``workers``).
+    """
+    workers = check_int("workers", workers, lo=1)
+
+    def keep(rows, total=None):
+        for row in rows:
+            if checkpoint is not None:
+                append_row(checkpoint, row)
+            yield row
+    if workers == 1:
+        return list(keep(map(fn, jobs)))
+    return map_in_processes(fn, jobs, workers, bar=keep)
+
+
 def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str = "normal", workers: int = 1,
               elements: int = 16, pulse_s: float = 0.0, checkpoint=None) -> pd.DataFrame:
     """Optimise every case for every seed with :func:`bitlab.optimise_row`; one row per run.
@@ -213,8 +244,8 @@ def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str
     pulse_s : float
         Contact pulse, s (0: the thesis's point impulse).
     checkpoint : str or Path, optional
-        A CSV each finished run is appended to (seed by seed over all cases, so an interrupted study keeps
-        complete seeds); only with ``workers`` = 1.
+        A CSV each finished run is appended to, in the order of the runs (seed by seed over all cases), as
+        soon as it and every run before it have finished (:func:`run_jobs`).
 
     Returns
     -------
@@ -225,15 +256,7 @@ def seed_runs(case_list=None, seeds=range(10), method: str = "best", budget: str
     case_list = list(case_list or cases())
     check_int("elements", elements, lo=16)
     jobs = [(c, method, check_int("seed", s, lo=0), budget, elements, float(pulse_s)) for s in seeds for c in case_list]
-    if check_int("workers", workers, lo=1) == 1:
-        rows = []
-        for j in jobs:
-            rows.append(one_run(*j))
-            if checkpoint is not None:
-                append_row(checkpoint, rows[-1])
-    else:
-        rows = map_in_processes(_run_job, jobs, workers)
-    return pd.DataFrame(rows)
+    return pd.DataFrame(run_jobs(_run_job, jobs, workers, checkpoint))
 
 
 def best_known(*tables) -> pd.DataFrame:

@@ -28,6 +28,7 @@ evaluation (:mod:`bitlab.vibration.fourier_reference`) and a state-space time in
 from __future__ import annotations
 
 import copy
+import warnings
 
 import numpy as np
 
@@ -41,7 +42,42 @@ from .reduced import SMALL_MODEL_MODES, check_tolerance, choose_mode_count
 from .strikes import POINT_IMPULSE, Excitation, Strikes
 from .train import EventTrain
 
-__all__ = ["SteadyEnergy"]
+__all__ = ["SteadyEnergy", "rms_from_square_integral"]
+
+
+def rms_from_square_integral(square_integral, period_s: float) -> np.ndarray:
+    """The RMS energy (J) from the integral of E(t)^2 over one period: sqrt(integral / T).
+
+    E(t)^2 >= 0, so a negative integral can only be the closed form's rounding, where cancellation has eaten
+    its digits (the energy engine integrates such segments by quadrature, so none is known to remain). It is
+    not clipped in silence: a ``RuntimeWarning`` names how many rows and how far below zero, and those rows
+    get 0 J (never a NaN).
+
+    Parameters
+    ----------
+    square_integral : array_like
+        Integral of E^2 over one period per row, J^2 s.
+    period_s : float
+        The period T, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        RMS energy per row, J.
+
+    Examples
+    --------
+    >>> float(rms_from_square_integral(4.0, 1.0)[()])
+    2.0
+    """
+    square = np.asarray(square_integral, dtype=float)
+    below = square < 0.0
+    if below.any():
+        warnings.warn(f"the mean square of the energy came out negative in {int(below.sum())} of {below.size} "
+                      f"row(s), down to {square.min() / period_s:.3g} J^2: the closed form's rounding; their RMS "
+                      "is reported as 0 J", RuntimeWarning, stacklevel=3)
+    return np.sqrt(np.where(below, 0.0, square) / period_s)
+
 
 class SteadyEnergy:
     """Steady-state energy of one drillstring motion under a cone row's excitation (module docstring).
@@ -156,7 +192,7 @@ class SteadyEnergy:
         if reverse:
             tr = EventTrain(_Reversed(self, m), strikes, m)
         imp, dix = self._per_insert(strikes, tr, rows.shape, None)
-        return np.sqrt(np.maximum(tr.energy_integral(rows, imp, dix, strikes.period_s), 0.0) / strikes.period_s)
+        return rms_from_square_integral(tr.energy_integral(rows, imp, dix, strikes.period_s), strikes.period_s)
 
     # ------------------------------------------------------------------ rows and per-insert values
     def _rows(self, patterns_deg, validate: bool):
@@ -219,7 +255,7 @@ class SteadyEnergy:
         """
         p, strikes, tr, imp, dix = self._setup(patterns_deg, rpm, cone_to_bit_ratio, validate)
         out = self._by_blocks(tr.energy_integral, tr, p, imp, dix, strikes.period_s)
-        return np.sqrt(np.maximum(out, 0.0) / strikes.period_s)
+        return rms_from_square_integral(out, strikes.period_s)
 
     def mean_batch(self, patterns_deg, rpm: float, cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO,
                    *, validate: bool = True) -> np.ndarray:
@@ -288,7 +324,7 @@ class SteadyEnergy:
         p, strikes, tr, imp, dix, order = self._setup(patterns_deg, rpm, cone_to_bit_ratio, False, with_order=True)
         T = strikes.period_s
         J, dJ = self._by_blocks(tr.integral_and_gradient, tr, p, imp, dix, T)
-        rms = np.sqrt(np.maximum(J, 0.0) / T)
+        rms = rms_from_square_integral(J, T)
         grad = np.empty_like(dJ)
         np.put_along_axis(grad, order, dJ * (T / 360.0) / (2.0 * T * np.where(rms > 0, rms, 1.0))[:, None], axis=1)
         return rms, grad
@@ -415,7 +451,7 @@ class SteadyEnergy:
         R, M = z.shape[:2]
         val, *_ = tr.square_integrals(z.reshape(-1, tr.m), Sr.reshape(R * M, tr.C), np.tile(tau, R))
         i1 = tr.integrals(z.reshape(-1, tr.m), Sr.reshape(R * M, tr.C), np.tile(tau, R))
-        rms = np.sqrt(np.maximum(val.reshape(R, M).sum(axis=1), 0.0) / T)
+        rms = rms_from_square_integral(val.reshape(R, M).sum(axis=1), T)
         mean = i1.reshape(R, M).sum(axis=1) / T
         steady = float(self.rms_batch(np.asarray(angles_deg, float)[None, :], rpm, cone_to_bit_ratio)[0])
         return BuildUp((np.arange(r_count) + 1) * T, rms, mean, steady, T)
