@@ -46,7 +46,7 @@ row), so the result is the serial search's to the last bit, whatever ``workers``
 from __future__ import annotations
 
 from contextlib import nullcontext
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -54,6 +54,7 @@ from ..checks import check_int, check_positive
 from ..pool import process_pool
 from ..vibration.excitation import cyclic_gaps_deg, even_row
 from .local import slsqp_row
+from .restarts import Restart, merge
 from .symmetric import symmetric_rows
 
 __all__ = ["GlobalBudget", "BUDGETS", "SMALL_ROW", "SearchTracker", "canonical_row", "same_row", "polish_row",
@@ -336,35 +337,15 @@ def _key(value: float, row, scale: float):
     return (round(value / scale / _REL_TIE), tuple(np.round(cyclic_gaps_deg(c), 6)))
 
 
-@dataclass
-class _Descent:
-    """What one descent on a fresh tracker reached: its row and objective, and what the tracker recorded
-    (evaluations spent, (evaluations since its start, its best so far) pairs, its best row)."""
-
-    x: np.ndarray
-    fx: float
-    evaluations: int
-    history: list = field(default_factory=list)
-    best: float = np.inf
-    best_x: np.ndarray | None = None
-
-
-def _fresh_descent(obj, start, budget: GlobalBudget) -> _Descent:
-    """:func:`descend` from ``start`` on a fresh tracker; ``obj.evaluations`` is left as it was."""
+def _fresh_descent(obj, start, budget: GlobalBudget) -> tuple:
+    """:func:`descend` from ``start`` on a fresh tracker: (row, objective, the
+    :class:`bitlab.patterns.restarts.Restart` of what the tracker recorded); ``obj.evaluations`` is left as it
+    was, for :func:`bitlab.patterns.restarts.merge` to advance."""
     before = obj.evaluations
     sub = SearchTracker(obj)
     x, fx, _ = descend(sub, start, budget)
     spent, obj.evaluations = obj.evaluations - before, before
-    return _Descent(x, fx, spent, [(e - before, b) for e, b in sub.history], sub.best, sub.best_x)
-
-
-def _merge(track: SearchTracker, d: _Descent) -> None:
-    """Fold descent ``d`` into ``track`` as if it had run there (evaluations, running best, best row)."""
-    base, best = track.obj.evaluations, track.best
-    track.history.extend((base + e, min(best, b)) for e, b in d.history)
-    track.obj.evaluations = base + d.evaluations
-    if d.best < track.best:
-        track.best, track.best_x = d.best, d.best_x
+    return x, fx, Restart(float(sub.best), sub.best_x, spent, [(e - before, b) for e, b in sub.history])
 
 
 _WORKER = {}
@@ -374,21 +355,22 @@ def _init_worker(obj, budget) -> None:
     _WORKER["obj"], _WORKER["budget"] = obj, budget
 
 
-def _descent_in_worker(start) -> _Descent:
+def _descent_in_worker(start) -> tuple:
     return _fresh_descent(_WORKER["obj"], start, _WORKER["budget"])
 
 
-def _descents(track: SearchTracker, pool, starts, budget: GlobalBudget) -> list:
-    """(row, objective) of a descent from every start, merged into ``track`` in the order of ``starts``; in
-    ``pool``'s processes when it is not None."""
+def _descents(track: SearchTracker, pool, starts, budget: GlobalBudget):
+    """The (row, objective) of a descent from every start, in order, each merged into ``track`` just before it
+    is yielded, so a consumer that stops early leaves the later ones unmerged, as if never run; in ``pool``'s
+    processes when it is not None."""
     if pool is None:
-        return [descend(track, start, budget)[:2] for start in starts]
-    out = []
+        for start in starts:
+            yield descend(track, start, budget)[:2]
+        return
     for f in [pool.schedule(_descent_in_worker, args=(start,)) for start in starts]:
-        d = f.result()
-        _merge(track, d)
-        out.append((d.x, d.fx))
-    return out
+        x, fx, record = f.result()
+        merge(track, record)
+        yield x, fx
 
 
 def _kicks(track: SearchTracker, pool, workers: int, x, fx, winner: int, budget: GlobalBudget, rng) -> tuple:
@@ -397,14 +379,11 @@ def _kicks(track: SearchTracker, pool, workers: int, x, fx, winner: int, budget:
     kicks after one that finds a lower row are discarded and run again from it (module docstring)."""
     obj, scale, done = track.obj, track.obj.even_value, 0
     while done < budget.kicks:
-        if pool is None:
-            starts, states = [_kick(x, obj.gap, budget.kick_inserts, rng)], []
-        else:
-            states, starts = [], []
-            for _ in range(min(workers, budget.kicks - done)):
-                states.append(rng.bit_generator.state)
-                starts.append(_kick(x, obj.gap, budget.kick_inserts, rng))
-        for i, (y, fy) in enumerate(_kick_results(track, pool, starts, budget)):
+        states, starts = [], []
+        for _ in range(1 if pool is None else min(workers, budget.kicks - done)):
+            states.append(rng.bit_generator.state)
+            starts.append(_kick(x, obj.gap, budget.kick_inserts, rng))
+        for i, (y, fy) in enumerate(_descents(track, pool, starts, budget)):
             track.finals.append(fy)
             done += 1
             if _key(fy, y, scale) < _key(fx, x, scale):
@@ -413,19 +392,6 @@ def _kicks(track: SearchTracker, pool, workers: int, x, fx, winner: int, budget:
                     rng.bit_generator.state = states[i + 1]
                     break
     return x, fx, winner
-
-
-def _kick_results(track: SearchTracker, pool, starts, budget: GlobalBudget):
-    """The kicked descents' (row, objective) in order, each merged just before it is yielded (so a consumer
-    that stops early leaves the later ones unmerged, as if never run)."""
-    if pool is None:
-        for start in starts:
-            yield descend(track, start, budget)[:2]
-        return
-    for f in [pool.schedule(_descent_in_worker, args=(start,)) for start in starts]:
-        d = f.result()
-        _merge(track, d)
-        yield d.x, d.fx
 
 
 def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", track: SearchTracker | None = None,

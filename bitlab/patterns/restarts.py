@@ -158,9 +158,10 @@ def merge(track: Tracker, r: Restart) -> None:
     Parameters
     ----------
     track : Tracker
-        The caller's tracker (its objective's ``evaluations`` is advanced).
+        The caller's tracker (its objective's ``evaluations`` is advanced); a
+        :class:`bitlab.patterns.relocation.SearchTracker` too (the descents of ``method="vnd"``).
     r : Restart
-        The restart, from :func:`run_restart`.
+        The restart, from :func:`run_restart` (or a descent's, :mod:`bitlab.patterns.relocation`).
     """
     base, best = track.obj.evaluations, track.best
     track.history.extend((base + e, min(best, b)) for e, b in r.history)
