@@ -14,6 +14,7 @@ Timings are wall-clock on this machine; medians over repeats.
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -421,17 +422,31 @@ def bench_sweep_overhead():
     for rpm in rpms:
         direct(rpm)
     own = (time.perf_counter() - t0) / len(rpms)
-    with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        s = sweep.sweep_notebook("05a", {"rpm": rpms}, fixed, workers=1, out=Path(tmp), progress=False)
-        wall = (time.perf_counter() - t0) / len(rpms)
+    from bitlab.runs.warm_kernels import overhead_line
+
+    def swept(fork: str):
+        """Seconds a run of the sweep, and its report, with warm kernels forked ("1") or started ("0")."""
+        old = os.environ.get("BITLAB_SWEEP_FORK")
+        os.environ["BITLAB_SWEEP_FORK"] = fork
+        try:
+            with tempfile.TemporaryDirectory() as tmp:
+                t0 = time.perf_counter()
+                s = sweep.sweep_notebook("05a", {"rpm": rpms}, fixed, workers=1, out=Path(tmp), progress=False)
+                wall = (time.perf_counter() - t0) / len(rpms)
+        finally:
+            os.environ.pop("BITLAB_SWEEP_FORK") if old is None else os.environ.update(BITLAB_SWEEP_FORK=old)
         assert s.ok == len(rpms), (s.ok, s.failed)
-        from bitlab.runs.warm_kernels import overhead_line
-        line = overhead_line(s.timings)
+        return wall, overhead_line(s.timings)
+
+    started, started_line = swept("0")
+    wall, line = swept("1")
     print("== sweep overhead: notebook 05a, method de, budget quick, axial 20 inserts, 6 speeds, 1 worker")
     print(f"the runs' own computation in this process {own:.2f} s a run; the sweep {wall:.2f} s a run; beyond the "
           f"computation {wall - own:.2f} s a run (target <= 1 s, fresh kernels kept)")
     print(f"the sweep's own report: {line}")
+    print(f"baseline, warm kernels started, not forked (BITLAB_SWEEP_FORK=0): {started:.2f} s a run, beyond the "
+          f"computation {started - own:.2f} s; forked/started {wall / started:.2f}")
+    print(f"its report: {started_line}")
 
 
 def bench_long_workers():

@@ -36,6 +36,13 @@ WRITE = (
     " 'pid': os.getpid()}}))\n")
 
 
+STATE = (                                  # what a kernel is: the same in a cold, a warm and a forked kernel
+    "import sys, matplotlib\n"
+    "print(sys.path, os.getcwd(), os.path.basename(sys.argv[0]), sys.argv[1:2], matplotlib.get_backend())\n"
+    "print(sorted(os.environ), type(get_ipython()).__name__, sorted(k for k in globals() if k[0] != '_'))\n"
+    "print(sorted(m for m in sys.modules if m.split('.')[0] in ('bitlab', 'matplotlib_inline', 'ipywidgets')))\n")
+
+
 def probe_notebook(path, extra=""):
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
@@ -45,6 +52,21 @@ def probe_notebook(path, extra=""):
                 nbformat.v4.new_code_cell(extra + WRITE)]
     nbformat.write(nb, path)
     return path
+
+
+def module_notebook(tmp_path, monkeypatch, name, source, cell):
+    """``tmp_path/probe.ipynb``: a parameter cell and ``cell``, which imports the module ``name`` (``source``,
+    put on the kernels' PYTHONPATH)."""
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    (lib / f"{name}.py").write_text(source)
+    monkeypatch.setenv("PYTHONPATH", str(lib) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    params = nbformat.v4.new_code_cell("x = 1\nresult_dir = ''")
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell(cell)]
+    nbformat.write(nb, tmp_path / "probe.ipynb")
 
 
 @pytest.fixture
@@ -116,7 +138,9 @@ def test_run_timing_and_the_summary_line():
 
 
 def test_warm_sweep_gives_the_cold_sweeps_notebooks_and_reports_its_overhead(tmp_path, own_tmp, capsys):
-    nb = probe_notebook(tmp_path / "probe.ipynb")
+    """Warm kernels, forked from a server that did the imports where the system can fork, give the notebooks
+    and the kernel state (paths, folder, environment, namespace, modules) of cold kernels."""
+    nb = probe_notebook(tmp_path / "probe.ipynb", extra=STATE)
     grid = {"x": [1, 2, 3]}
     cold = sweep.sweep_notebook(nb, grid, out=tmp_path / "cold", progress=False, warm=False)
     assert cold.ok == 3 and [t["kernel"] for t in cold.timings] == ["cold"] * 3
@@ -139,6 +163,7 @@ def test_warm_sweep_gives_the_cold_sweeps_notebooks_and_reports_its_overhead(tmp
         assert t["wall_s"] >= t["cells_s"] > 0 and abs(t["overhead_s"] - (t["wall_s"] - t["cells_s"])) < 1e-3
         assert over == pytest.approx(t["overhead_s"])
     assert all(r["timing"]["kernel_start_s"] > 0 for r in recs[1:])
+    assert [r["timing"].get("forked", False) for r in recs] == [False, True, True]      # POSIX: forked
     line = next(ln for ln in printed.splitlines() if ln.startswith("overhead:"))
     assert "3 runs, 2 with a warm kernel" in line
     print(line)
@@ -152,7 +177,7 @@ def test_a_killed_worker_leaves_no_kernel_and_no_file(tmp_path, own_tmp):
     flag = tmp_path / "worker.json"
     nb = probe_notebook(tmp_path / "probe.ipynb", extra=(
         "if x == 2:\n"
-        f"    pathlib.Path({str(flag)!r}).write_text(json.dumps({{'worker': os.getppid()}}))\n"
+        f"    pathlib.Path({str(flag)!r}).write_text(json.dumps({{'worker': int(os.environ['JPY_PARENT_PID'])}}))\n"
         "    import time; time.sleep(60)\n"))
     seen = {}
 
@@ -175,16 +200,8 @@ def test_a_killed_worker_leaves_no_kernel_and_no_file(tmp_path, own_tmp):
 
 
 def test_imports_that_warn_get_a_cold_kernel_and_the_warning_stays_in_the_notebook(tmp_path, own_tmp, monkeypatch):
-    lib = tmp_path / "lib"
-    lib.mkdir()
-    (lib / "warnme.py").write_text("import warnings\nwarnings.warn('warnme: imported', UserWarning)\n")
-    monkeypatch.setenv("PYTHONPATH", str(lib) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    nb = nbformat.v4.new_notebook()
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    params = nbformat.v4.new_code_cell("x = 1\nresult_dir = ''")
-    params.metadata["tags"] = ["parameters"]
-    nb.cells = [params, nbformat.v4.new_code_cell("import warnme\nprint(x)")]
-    nbformat.write(nb, tmp_path / "probe.ipynb")
+    module_notebook(tmp_path, monkeypatch, "warnme", "import warnings\nwarnings.warn('warnme: imported', UserWarning)\n",
+                    "import warnme\nprint(x)")
     s = sweep.sweep_notebook(tmp_path / "probe.ipynb", {"x": [1, 2]}, out=tmp_path / "o", progress=False)
     assert s.ok == 2
     assert [t["kernel"] for t in s.timings] == ["cold", "cold"]
@@ -210,3 +227,63 @@ def test_reaping_finds_a_kernel_whose_pid_file_was_never_written(own_tmp):
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+def test_imports_that_ask_for_the_shell_get_a_kernel_started_the_usual_way(tmp_path, own_tmp, monkeypatch):
+    """A module that looks for the IPython shell when imported (as ipywidgets and tqdm.auto do) would find none
+    in the fork server: the server says so, and the warm kernels are started, not forked."""
+    module_notebook(tmp_path, monkeypatch, "askshell", "from IPython import get_ipython\n"
+                    "SHELL = type(get_ipython()).__name__\n", "import askshell\nprint(askshell.SHELL)")
+    s = sweep.sweep_notebook(tmp_path / "probe.ipynb", {"x": [1, 2, 3]}, out=tmp_path / "o", progress=False)
+    assert s.ok == 3 and [t["kernel"] for t in s.timings] == ["cold", "warm", "warm"]
+    assert [t.get("forked", False) for t in s.timings] == [False, False, False]
+    for run in ("x=1", "x=2", "x=3"):
+        out = json.loads((tmp_path / "o" / "probe" / run / "probe.ipynb").read_text())["cells"][-1]["outputs"]
+        assert "".join(out[0]["text"]) == "ZMQInteractiveShell\n"
+    assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
+
+
+def test_a_forked_kernel_runs_code_is_interrupted_alone_and_dies_with_its_server(own_tmp):
+    """One kernel forked by hand: a child of the server, in a session of its own (an interrupt stops its cell
+    and nothing else), and gone when the server's pipe is closed."""
+    from bitlab.runs import fork_kernels
+    from bitlab.runs.execution import kernel_manager
+
+    root = own_tmp / "sweep-kernels"
+    (root / "k-1").mkdir(parents=True)
+    server = fork_kernels.fork_server("python3", str(own_tmp), warm_kernels.prewarm_code((("numpy", ()),)),
+                                      str(root))
+    assert server.ready(60.0) and server.report["asked_for_the_shell"] == [] and server.report["failed"] == []
+    km = kernel_manager("python3", ipc_dir=root / "k-1")
+    fork_kernels.forked_manager(km, server)
+    km.start_kernel(cwd=str(own_tmp))
+    kc = km.client()
+    kc.start_channels()
+    try:
+        kc.wait_for_ready(timeout=60)
+        assert km.provisioner.forked and km.is_alive()
+        pid, seen = km.provisioner.pid, []
+        reply = kc.execute_interactive("import os, sys; print(os.getppid(), os.getpid() == os.getpgid(0), "
+                                       "'numpy' in sys.modules, os.getcwd())", timeout=30,
+                                       output_hook=lambda m: seen.append(m))
+        assert reply["content"]["status"] == "ok"
+        text = "".join(m["content"].get("text", "") for m in seen if m["msg_type"] == "stream")
+        assert text.split() == [str(server.pid), "True", "True", str(own_tmp)]
+        msg_id = kc.execute("import time; time.sleep(30)")
+        time.sleep(1.0)
+        km.interrupt_kernel()
+        deadline = time.monotonic() + 20
+        while True:
+            msg = kc.get_shell_msg(timeout=max(deadline - time.monotonic(), 0.1))
+            if msg["parent_header"].get("msg_id") == msg_id:
+                break
+        assert msg["content"]["status"] == "error" and msg["content"]["ename"] == "KeyboardInterrupt"
+        assert server.alive() and km.is_alive()
+    finally:
+        kc.stop_channels()
+    server.close()
+    deadline = time.monotonic() + 10
+    while km.is_alive() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not km.is_alive() and not server.alive() and pid not in kernels_under(root)
+    km.cleanup_resources()

@@ -19,7 +19,8 @@ Faults cost only what they hit:
   second one stops them; the table is written after either.
 
 Every notebook run gets a fresh kernel, started (with the notebook's imports done in it) while the
-worker's run before executes (:mod:`bitlab.runs.warm_kernels`; ``warm=False`` starts each cold); each
+worker's run before executes (:mod:`bitlab.runs.warm_kernels`; forked from a process that did those imports
+once where the system can fork, :mod:`bitlab.runs.fork_kernels`; ``warm=False`` starts each cold); each
 run's ``timing`` (wall time, time in the cells, the rest) is in its record, the table (``overhead_s``,
 ``kernel``) and :attr:`SweepSummary.timings`, and no kernel or connection file outlives the sweep.
 

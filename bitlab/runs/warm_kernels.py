@@ -41,6 +41,7 @@ from pathlib import Path
 
 from papermill.engines import NBClientEngine, papermill_engines
 
+from . import fork_kernels
 from .execution import kernel_manager
 
 __all__ = ["ENGINE_NAME", "LAZY_IMPORTS", "PREWARM_TIMEOUT_S", "SPARES", "SHUTDOWN_WAIT_S", "SweepEngine",
@@ -208,12 +209,15 @@ def _short_dir(folder=None):
     return folder if len(str(folder)) <= _MAX_DIR_CHARS or not os.path.isdir("/tmp") else "/tmp"
 
 
-def _launch(kernel_name: str, cwd: str, root) -> tuple:
-    """Start a kernel in a folder of its own under ``root`` (None: the system's temporary folder)."""
+def _launch(kernel_name: str, cwd: str, root, server=None) -> tuple:
+    """Start a kernel in a folder of its own under ``root`` (None: the system's temporary folder), forked
+    from ``server`` (a ready :class:`~bitlab.runs.fork_kernels.ForkServer`) when given."""
     # without a root, named as execution.kernel_dir names them (owner PID): stale ones are found and removed
     folder = tempfile.mkdtemp(prefix="k-" if root else f"bitlab-kernel-{os.getpid()}-", dir=root or _short_dir())
     km = kernel_manager(kernel_name, ipc_dir=folder)
     km.connection_file = os.path.join(folder, _CONNECTION_FILE)
+    if server is not None:
+        fork_kernels.forked_manager(km, server)
     try:
         km.start_kernel(cwd=cwd)
     except BaseException:
@@ -236,12 +240,22 @@ def _kill(km, folder) -> None:
 
 
 class _Spare:
-    """A kernel started for the next run, its prewarm in flight."""
+    """A kernel started for the next run, its prewarm in flight; with a fork server still importing, started
+    (forked) when the server is ready or the run comes."""
 
-    def __init__(self, key, root):
-        kernel_name, cwd, imports = key
-        self.key, self.t0 = key, time.time()
-        self.km, self.folder = _launch(kernel_name, cwd, root)
+    def __init__(self, key, root, server=None):
+        self.key, self.root, self.server, self.km, self.kc, self.folder = key, root, server, None, None, None
+        self.t0 = time.time()
+        if server is None or server.ready(0.0) or not server.alive():
+            self.start()
+
+    def start(self) -> None:
+        """Start (or fork) the kernel and send it the prewarm."""
+        kernel_name, cwd, imports = self.key
+        server = self.server if self.server is not None and self.server.ready(0.0) else None
+        self.t0 = time.time()
+        self.km, self.folder = _launch(kernel_name, cwd, self.root, server)
+        self.forked = bool(getattr(self.km.provisioner, "forked", False))
         self.kc = self.km.client()
         self.kc.start_channels()
         self.msg_id = self.kc.execute(prewarm_code(imports), silent=True, store_history=False,
@@ -250,6 +264,9 @@ class _Spare:
     def wait(self, timeout: float):
         """The prewarm's report once it finished (dict), or None (timed out, died, failed)."""
         deadline = time.monotonic() + timeout
+        if self.km is None:                       # waiting for the server's imports
+            self.server.ready(timeout)
+            self.start()
         while time.monotonic() < deadline:
             try:
                 msg = self.kc.get_shell_msg(timeout=min(1.0, max(0.01, deadline - time.monotonic())))
@@ -271,7 +288,14 @@ class _Spare:
     def release(self) -> None:
         """Close the prewarm's client (the run's client is papermill's)."""
         with contextlib.suppress(Exception):
-            self.kc.stop_channels()
+            if self.kc is not None:
+                self.kc.stop_channels()
+
+    def kill(self) -> None:
+        """Close the client and kill the kernel, if it was started; never raises."""
+        self.release()
+        if self.km is not None:
+            _kill(self.km, self.folder)
 
 
 # ---------------------------------------------------------------------- the pool of one worker
@@ -294,6 +318,27 @@ class KernelPool:
         if self.depth < 1:
             raise ValueError(f"spares = {spares!r}; allowed: an integer >= 1")
         self.pid = os.getpid()
+        self.server, self.server_key = None, None
+
+    def _server(self, key):
+        """The fork server of ``key`` (started at the first call; None without a sweep folder, where kernels
+        cannot be forked, or after the server failed)."""
+        if self.root is None:
+            return None
+        if self.server_key != key:
+            self._close_server()
+            self.server_key = key
+            kernel_name, cwd, imports = key
+            with contextlib.suppress(Exception):
+                self.server = fork_kernels.fork_server(kernel_name, cwd, prewarm_code(imports), self.root)
+        if self.server is not None and not self.server.alive():
+            self._close_server()
+        return self.server
+
+    def _close_server(self) -> None:
+        if self.server is not None:
+            self.server.close()
+        self.server = None
 
     def take(self, kernel_name: str, cwd: str, imports=()) -> tuple:
         """A kernel manager with a started kernel for one run, and how it was obtained.
@@ -328,11 +373,11 @@ class KernelPool:
             info["kernel_wait_s"] = time.perf_counter() - t0
             if report is not None and not report["warnings"]:
                 info.update(kernel="warm", kernel_start_s=max(float(report["done"]) - spare.t0, 0.0),
-                            prewarm_s=report["seconds"])
+                            prewarm_s=report["seconds"], forked=spare.forked)
                 return spare.km, info | {"_folder": spare.folder}
             info["cold_reason"] = ("another notebook or kernel" if spare.key != key else
                                    "the imports warned" if report else "the warm kernel did not answer")
-            _kill(spare.km, spare.folder)
+            spare.kill()
         km, folder = _launch(kernel_name, str(cwd), self.root)
         return km, info | {"_folder": folder}
 
@@ -347,11 +392,14 @@ class KernelPool:
         key = (kernel_name, str(cwd), tuple(imports))
         for spare in [s for s in self.spares if s.key != key]:      # another notebook now: those are no use
             self.spares.remove(spare)
-            spare.release()
-            _kill(spare.km, spare.folder)
+            spare.kill()
+        server = self._server(key)
+        for spare in self.spares:                 # started when the server was still importing: fork them now
+            if spare.km is None and server is not None and server.ready(0.0):
+                spare.start()
         while len(self.spares) < self.depth:
             try:
-                self.spares.append(_Spare(key, self.root))
+                self.spares.append(_Spare(key, self.root, server))
             except Exception:  # noqa: BLE001 - no spare: the next run starts cold
                 break
 
@@ -389,7 +437,7 @@ class KernelPool:
             for pid in pool.kernel_pids():
                 with contextlib.suppress(OSError):
                     os.kill(pid, signal.SIGKILL)
-            for folder in [s.folder for s in pool.spares] + [f for _, f, _ in pool.retiring]:
+            for folder in [s.folder for s in pool.spares if s.folder] + [f for _, f, _ in pool.retiring]:
                 shutil.rmtree(folder, ignore_errors=True)
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
             os.kill(os.getpid(), signal.SIGTERM)
@@ -411,14 +459,15 @@ class KernelPool:
         """Kill the spare kernels, reap the retiring ones (killing those still alive after 1 s)."""
         spares, self.spares = self.spares, []
         for spare in spares:
-            spare.release()
-            _kill(spare.km, spare.folder)
+            spare.kill()
         self._reap(1.0)
+        self._close_server()
 
     def kernel_pids(self) -> list:
         """PIDs of the kernels this pool holds (the spare's and the retiring ones)."""
-        kms = [s.km for s in self.spares] + [km for km, _, _ in self.retiring]
-        return [p for p in (getattr(km.provisioner, "pid", None) for km in kms if km.has_kernel) if p]
+        kms = [s.km for s in self.spares if s.km is not None] + [km for km, _, _ in self.retiring]
+        pids = [p for p in (getattr(km.provisioner, "pid", None) for km in kms if km.has_kernel) if p]
+        return pids + ([self.server.pid] if self.server is not None else [])
 
 
 _POOL = {}
@@ -456,21 +505,28 @@ def worker_pool(root=None) -> KernelPool:
 
 
 # ---------------------------------------------------------------------- the sweep's kernel folder
+def _forked_marker(root) -> str:
+    """What the command line of a fork server of the kernel folder ``root``, and of its kernels, contains."""
+    return f"{fork_kernels.MARKER}\0{root}\0"
+
+
 def _is_kernel_of(pid: int, folder: Path) -> bool:
-    """Whether process ``pid`` is the kernel whose connection file is in ``folder`` (False if unsure)."""
+    """Whether process ``pid`` is the kernel whose connection file is in ``folder``, or a kernel forked for
+    the kernel folder above it (False if unsure)."""
     try:
         cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
     except OSError:
         return False
-    return str(folder / _CONNECTION_FILE) in cmdline
+    return str(folder / _CONNECTION_FILE) in cmdline or _forked_marker(folder.parent) in cmdline
 
 
 def reap_kernels(root) -> list:
     """Kill every kernel still listed in the kernel folder ``root`` (SIGKILL) and remove the folder.
 
-    A kernel is killed only when its command line names its own connection file in ``root`` (a PID
-    reused by another process is left alone); so is a kernel not listed, whose starter was killed before it
-    wrote the PID file (found by its command line in ``/proc``). Returns the PIDs killed.
+    A kernel is killed only when its command line names its own connection file in ``root``, or, for a
+    forked kernel, the fork server of ``root`` (a PID reused by another process is left alone); so is a
+    kernel not listed, whose starter was killed before it wrote the PID file, and a fork server (found by
+    their command lines in ``/proc``). Returns the PIDs killed.
 
     Parameters
     ----------
@@ -496,8 +552,9 @@ def reap_kernels(root) -> list:
 
 
 def _unlisted_kernels(root: Path, known: set) -> list:
-    """PIDs of live processes (Linux ``/proc``) whose command line names a connection file under ``root``."""
-    proc, found, marker = Path("/proc"), [], f"{root}{os.sep}"
+    """PIDs of live processes (Linux ``/proc``) whose command line names a connection file under ``root``, or
+    that are a fork server of ``root`` or one of its kernels."""
+    proc, found, marker, forked = Path("/proc"), [], f"{root}{os.sep}", _forked_marker(root)
     if not proc.is_dir():
         return found
     for entry in proc.iterdir():
@@ -507,7 +564,7 @@ def _unlisted_kernels(root: Path, known: set) -> list:
             cmdline = (entry / "cmdline").read_bytes().decode(errors="replace")
         except OSError:
             continue
-        if marker in cmdline and _CONNECTION_FILE in cmdline:
+        if (marker in cmdline and _CONNECTION_FILE in cmdline) or forked in cmdline:
             found.append(int(entry.name))
     return found
 
@@ -555,7 +612,7 @@ def run_timing(wall_s: float, nb, info: dict) -> dict:
                     for c in nb.get("cells", []) if c.get("cell_type") == "code")
     out = {"wall_s": round(wall_s, 4), "cells_s": None if cells is None else round(cells, 4),
            "overhead_s": None if cells is None else round(max(wall_s - cells, 0.0), 4)}
-    for k in ("kernel", "kernel_wait_s", "kernel_start_s", "prewarm_s", "cold_reason"):
+    for k in ("kernel", "forked", "kernel_wait_s", "kernel_start_s", "prewarm_s", "cold_reason"):
         if info.get(k) is not None:
             out[k] = round(info[k], 4) if isinstance(info[k], float) else info[k]
     return out
@@ -585,6 +642,8 @@ def overhead_line(timings) -> str | None:
     if warm:
         hidden = sum(float(t["kernel_start_s"]) for t in warm) / len(warm)
         waited = sum(float(t.get("kernel_wait_s") or 0.0) for t in warm) / len(warm)
-        line += (f", {len(warm)} with a warm kernel: its start and imports, {hidden:.2f} s, ran behind the run "
+        forked = sum(bool(t.get("forked")) for t in warm)
+        line += (f", {len(warm)} with a warm kernel{f' ({forked} forked)' if forked else ''}: its start and "
+                 f"imports, {hidden:.2f} s, ran behind the run "
                  f"before, {waited:.2f} s waited for")
     return line + ")"

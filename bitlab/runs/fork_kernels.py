@@ -1,0 +1,391 @@
+"""Kernels forked from a process that has done a notebook's imports: a sweep run's fresh kernel for a few
+tenths of a CPU second instead of about three.
+
+A kernel started the usual way is a new Python process that imports ipykernel and then, in its prewarm
+(:mod:`bitlab.runs.warm_kernels`), the notebook's modules: about 3 CPU seconds for ``bitlab``, matplotlib,
+pandas and scipy. A warm kernel hides that time behind the run before, but only while a core is free for it;
+on two cores, a sweep of one-second runs spends as much CPU starting kernels as running notebooks.
+
+A :class:`ForkServer` is a process started once per worker and notebook. It imports ipykernel and runs the
+same prewarm, then waits. Each kernel is then a ``fork()`` of it (:class:`ForkedProvisioner`, the
+provisioner of a :class:`jupyter_client.manager.KernelManager`):
+
+* a process of its own, started for one run and never used again; it runs ipykernel's
+  ``IPKernelApp`` on the command line, environment and working folder that jupyter_client gives a
+  launched kernel, in a new session (an interrupt reaches it alone); its namespace is a new kernel's,
+  its modules loaded, as in a warm kernel; NumPy's global generator is seeded afresh (Python's ``random``
+  reseeds itself after a fork), but the kernels share the server's string-hash seed;
+* the server reports the prewarm's warnings and which imported modules asked for the IPython shell
+  (``get_ipython``, traced during the imports); a server whose imports warned (the run would not show the
+  warning) or asked for the shell (there is none in the server: ipywidgets, ``tqdm.auto``) is not forked
+  from, and the kernels are started the usual way;
+* it dies with the server (``PR_SET_PDEATHSIG`` on Linux; elsewhere the server kills its kernels when it
+  exits), and the server exits when its worker closes its pipe, which a killed worker does too;
+* the server's and its kernels' command lines name the sweep's kernel folder (:data:`MARKER`), so that
+  :func:`bitlab.runs.warm_kernels.reap_kernels` finds them;
+* POSIX only (``os.fork``), for kernel specs that run ``python -m ipykernel_launcher``; elsewhere, or with
+  ``BITLAB_SWEEP_FORK=0``, :func:`fork_server` returns None and kernels start the usual way.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import select
+import signal
+import subprocess
+import time
+import uuid
+
+from jupyter_client.provisioning.local_provisioner import LocalProvisioner
+
+__all__ = ["MARKER", "READY_TIMEOUT_S", "ForkServer", "ForkedProvisioner", "fork_server", "forked_manager"]
+
+#: The argument naming a fork server (and, as their command line is its, its kernels), before the kernel folder.
+MARKER = "--bitlab-fork-server"
+#: Longest wait for the server's imports, or for one fork, before the kernel is started the usual way (s).
+READY_TIMEOUT_S = 120.0
+
+_SERVER = r'''
+import json, os, signal, sys
+if sys.path and sys.path[0] == "":
+    del sys.path[0]                                   # as ipykernel_launcher does
+signal.signal(signal.SIGINT, signal.SIG_IGN)          # the worker's Ctrl-C is the worker's
+reply = os.fdopen(os.dup(1), "w")
+os.dup2(2, 1)                                         # stray prints go where a kernel's would
+request = json.loads(sys.stdin.readline())
+import ipykernel.kernelapp, ipykernel.ipkernel, ipykernel.zmqshell
+import IPython, IPython.core.getipython as getipython
+shell_of, asked = getipython.get_ipython, []
+
+
+def traced_get_ipython():                             # an import that asks for the shell would differ here
+    asked.append(sys._getframe(1).f_globals.get("__name__", "?"))
+    return shell_of()
+
+
+IPython.get_ipython = getipython.get_ipython = traced_get_ipython
+space = {}
+try:
+    exec(compile(request["prewarm"], "<bitlab prewarm>", "exec"), space)
+    report = space.get("_bitlab_prewarm_result") or {"error": "no report"}
+    report["asked_for_the_shell"] = sorted(set(asked))
+except BaseException as exc:
+    report = {"error": repr(exc)}
+IPython.get_ipython = getipython.get_ipython = shell_of
+space.clear()
+reply.write(json.dumps({"ready": report}) + "\n")
+reply.flush()
+signal.signal(signal.SIGCHLD, signal.SIG_IGN)         # the system reaps the kernels
+kernels = []
+
+
+def kernel(order, synced, server):
+    os.setsid()
+    if sys.platform.startswith("linux"):
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG: die with the server
+    if os.getppid() != server:
+        os._exit(1)                                   # the server died before the line above
+    for sig in (signal.SIGCHLD, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    if "numpy.random" in sys.modules:
+        sys.modules["numpy.random"].seed()            # fresh entropy, as a new process's numpy has
+    os.write(synced, b"1")
+    os.close(synced)
+    null = os.open(os.devnull, os.O_RDONLY)
+    os.dup2(null, 0)
+    os.close(null)
+    reply.close()
+    os.chdir(order["cwd"])
+    os.environ.clear()
+    os.environ.update(order["env"])
+    sys.argv = [os.path.join(os.path.dirname(os.path.dirname(ipykernel.__file__)), "ipykernel_launcher.py")]
+    sys.argv += order["argv"]
+    code = 0
+    try:
+        ipykernel.kernelapp.launch_new_instance(argv=order["argv"])
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else 0
+    except BaseException:
+        import traceback
+        traceback.print_exc()
+        code = 1
+    finally:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except Exception:
+                pass
+        os._exit(code)
+
+
+try:
+    while True:
+        line = sys.stdin.readline()
+        if not line:
+            break                                     # the worker closed the pipe (or died)
+        order = json.loads(line)
+        wait, synced = os.pipe()
+        server = os.getpid()
+        pid = os.fork()
+        if pid == 0:
+            os.close(wait)
+            kernel(order, synced, server)
+        os.close(synced)
+        os.read(wait, 1)                              # the kernel is in its own session
+        os.close(wait)
+        kernels.append(pid)
+        reply.write(json.dumps({"pid": pid}) + "\n")
+        reply.flush()
+finally:
+    for pid in kernels:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+'''
+
+
+class ForkServer:
+    """A process that has done a notebook's imports (``prewarm``) and forks a kernel for each run.
+
+    Parameters
+    ----------
+    python : list of str
+        The kernel spec's command line before ``-m ipykernel_launcher``: the interpreter and its options.
+    env : dict
+        The server's environment: the kernels' own (the worker's, the kernel spec's ``env``), read by
+        modules when they are imported (the BLAS thread count, matplotlib's backend).
+    cwd : str
+        The server's working folder (the kernels get theirs from jupyter_client).
+    prewarm : str
+        The code a warm kernel runs (:func:`bitlab.runs.warm_kernels.prewarm_code`).
+    folder : str
+        The sweep's kernel folder, named on the server's command line after :data:`MARKER`.
+    """
+
+    def __init__(self, python: list, env: dict, cwd: str, prewarm: str, folder: str):
+        self.folder, self.t0, self.report = str(folder), time.time(), None
+        self.skip = len(python) + 2               # a kernel command's arguments start after -m ipykernel_launcher
+        self.process = subprocess.Popen([*python, "-c", _SERVER, MARKER, self.folder], stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, env=env, cwd=cwd, start_new_session=True,
+                                        text=True, bufsize=1)
+        self.process.stdin.write(json.dumps({"prewarm": prewarm}) + "\n")
+        self.process.stdin.flush()
+
+    @property
+    def pid(self) -> int:
+        """The server's PID."""
+        return self.process.pid
+
+    def _reply(self, timeout: float):
+        """The server's next line (dict), or None after ``timeout`` seconds or when it died."""
+        out = self.process.stdout
+        ready, _, _ = select.select([out], [], [], max(timeout, 0.0))
+        line = out.readline() if ready else ""
+        if not line:
+            return None
+        with contextlib.suppress(ValueError):
+            return json.loads(line)
+        return None
+
+    def ready(self, timeout: float = 0.0) -> bool:
+        """Whether the server's imports are done without a warning or an error (waits up to ``timeout`` s).
+
+        Parameters
+        ----------
+        timeout : float
+            Seconds to wait for the server's report, if it has not come yet.
+        """
+        if self.report is None and self.process.poll() is None:
+            reply = self._reply(timeout)
+            if reply is not None:
+                self.report = reply.get("ready") or {"error": "no report"}
+            elif self.process.poll() is not None:
+                self.report = {"error": "the server exited"}
+        report = self.report
+        return (bool(report) and "error" not in report and not report.get("warnings")
+                and not report.get("asked_for_the_shell") and self.alive())
+
+    def alive(self) -> bool:
+        """Whether the server is running."""
+        return self.process.poll() is None
+
+    def fork(self, argv: list, env: dict, cwd: str) -> int:
+        """Fork one kernel and return its PID (``OSError`` when the server cannot).
+
+        Parameters
+        ----------
+        argv : list of str
+            The kernel's arguments after ``python -m ipykernel_launcher`` (``-f`` and its connection file).
+        env : dict
+            The kernel's environment.
+        cwd : str
+            The kernel's working folder.
+        """
+        if not self.ready(READY_TIMEOUT_S):
+            raise OSError(f"the fork server is not ready: {self.report}")
+        try:
+            self.process.stdin.write(json.dumps({"argv": list(argv), "env": dict(env), "cwd": str(cwd)}) + "\n")
+            self.process.stdin.flush()
+        except (OSError, ValueError) as exc:
+            raise OSError(f"the fork server is gone: {exc}") from exc
+        reply = self._reply(READY_TIMEOUT_S)
+        if not reply or "pid" not in reply:
+            raise OSError("the fork server did not fork")
+        return int(reply["pid"])
+
+    def close(self) -> None:
+        """Close the server's pipe (it kills its kernels and exits); kill it after 1 s; never raises."""
+        with contextlib.suppress(Exception):
+            self.process.stdin.close()
+        with contextlib.suppress(Exception):
+            self.process.wait(timeout=1.0)
+        with contextlib.suppress(Exception):
+            if self.process.poll() is None:
+                self.process.kill()
+                self.process.wait(timeout=1.0)
+        with contextlib.suppress(Exception):
+            self.process.stdout.close()
+
+
+def _lives(pid: int) -> bool:
+    """Whether process ``pid`` runs: it exists and (Linux) is not a zombie, which a kernel left to an init that
+    reaps no orphans would stay."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as stat:
+            return stat.read().rsplit(b")", 1)[1].split()[0] not in (b"Z", b"X")
+    except (OSError, IndexError):
+        return True
+
+
+class _ForkedProcess:
+    """What :class:`jupyter_client.provisioning.LocalProvisioner` asks of a ``Popen``, for a forked kernel
+    (a child of the server, not of this process: no exit status, only whether it lives)."""
+
+    stdin = stdout = stderr = None
+
+    def __init__(self, pid: int):
+        self.pid, self.returncode = pid, None
+
+    def poll(self):
+        if self.returncode is None and not _lives(self.pid):
+            self.returncode = 0
+        return self.returncode
+
+    def wait(self, timeout=None):
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.poll() is None:
+            if deadline is not None and time.monotonic() > deadline:
+                raise subprocess.TimeoutExpired(f"kernel {self.pid}", timeout)
+            time.sleep(0.01)
+        return self.returncode
+
+    def send_signal(self, signum: int) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(self.pid, signum)
+
+    def kill(self) -> None:
+        self.send_signal(signal.SIGKILL)
+
+    def terminate(self) -> None:
+        self.send_signal(signal.SIGTERM)
+
+
+class ForkedProvisioner(LocalProvisioner):
+    """jupyter_client's local provisioner, the kernel forked by a :class:`ForkServer` (launched the usual way
+    when the server cannot fork).
+
+    Parameters
+    ----------
+    server : ForkServer
+        The server to fork from.
+    **kwargs
+        :class:`jupyter_client.provisioning.LocalProvisioner`'s (``kernel_id``, ``kernel_spec``, ``parent``).
+    """
+
+    def __init__(self, server: ForkServer, **kwargs):
+        super().__init__(**kwargs)
+        self.server, self.forked = server, False
+
+    async def launch_kernel(self, cmd: list, **kwargs):
+        """Fork the kernel ``cmd`` (``python -m ipykernel_launcher -f <file>``) from the server.
+
+        Parameters
+        ----------
+        cmd : list of str
+            The kernel's command line.
+        **kwargs
+            jupyter_client's launch options; ``env`` and ``cwd`` are the forked kernel's.
+        """
+        try:
+            if list(cmd[self.server.skip - 2:self.server.skip]) != ["-m", "ipykernel_launcher"]:
+                raise OSError(f"not an ipykernel command: {cmd}")
+            env = dict(kwargs.get("env") or os.environ)
+            if not kwargs.get("independent"):
+                env["JPY_PARENT_PID"] = str(os.getpid())       # as jupyter_client's launcher sets it
+            pid = self.server.fork(cmd[self.server.skip:], env, kwargs.get("cwd") or os.getcwd())
+        except OSError:
+            return await super().launch_kernel(cmd, **kwargs)
+        self.process, self.pid, self.pgid, self.forked = _ForkedProcess(pid), pid, pid, True
+        self.cwd = kwargs.get("cwd") or os.getcwd()
+        return self.connection_info
+
+
+def _python_of(spec) -> list | None:
+    """The kernel spec's command line before ``-m ipykernel_launcher``, or None where it cannot be forked."""
+    argv = list(spec.argv)
+    at = next((i for i in range(1, len(argv) - 1) if argv[i:i + 2] == ["-m", "ipykernel_launcher"]), None)
+    if at is None or not hasattr(os, "fork") or os.name != "posix":
+        return None
+    if os.environ.get("BITLAB_SWEEP_FORK", "1").strip() == "0":
+        return None
+    return argv[:at]
+
+
+def fork_server(kernel_name: str, cwd: str, prewarm: str, folder: str) -> ForkServer | None:
+    """A :class:`ForkServer` for the kernel spec ``kernel_name`` (its imports start at once, in the background),
+    or None where kernels cannot be forked (not POSIX, another kind of kernel spec, ``BITLAB_SWEEP_FORK=0``).
+
+    Parameters
+    ----------
+    kernel_name : str
+        The kernel spec.
+    cwd : str
+        The server's working folder.
+    prewarm : str
+        :func:`bitlab.runs.warm_kernels.prewarm_code` of the notebook's imports.
+    folder : str
+        The sweep's kernel folder.
+    """
+    from jupyter_client.kernelspec import KernelSpecManager
+
+    spec = KernelSpecManager().get_kernel_spec(kernel_name)
+    python = _python_of(spec)
+    if python is None:
+        return None
+    env = dict(os.environ, **(spec.env or {}), JPY_PARENT_PID=str(os.getpid()))
+    env.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")    # as ipykernel sets it
+    return ForkServer(python, env, cwd, prewarm, folder)
+
+
+def forked_manager(km, server: ForkServer) -> None:
+    """Give the kernel manager ``km`` (not started) a :class:`ForkedProvisioner` of ``server``.
+
+    Parameters
+    ----------
+    km : jupyter_client.manager.KernelManager
+        The manager, before ``start_kernel``.
+    server : ForkServer
+        The server its kernel is forked from.
+    """
+    km.kernel_id = km.kernel_id or str(uuid.uuid4())
+    km.provisioner = ForkedProvisioner(server, kernel_id=km.kernel_id, kernel_spec=km.kernel_spec, parent=km)
