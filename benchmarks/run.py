@@ -407,21 +407,35 @@ def bench_sweep_overhead():
     fixed = {"method": "de", "budget": "quick"}
     string = bitlab.thesis_drillstring()
 
-    def direct(rpm):
+    from IPython.core.pylabtools import print_figure
+
+    def direct(rpm, outputs: bool, folder):
+        """Notebook 05a's cells at ``rpm``; with ``outputs``, their outputs rendered as the kernel renders them
+        (each table's HTML and text, the figure's PNG as the inline backend draws it, the run's record)."""
         params = optimisation_parameters(motion="axial", n_inserts=20, rpm=rpm, **fixed)
         opt = single_run.optimise(string, params)
-        show(single_run.optimum_table(params, opt))
         cross = single_run.cross_speed_change(string, params, opt)
+        tables = [show(single_run.optimum_table(params, opt)), show(single_run.cross_speed_table(params, cross))]
         fig = single_run.run_figure(string, params, opt)
-        fig.canvas.draw()
+        if outputs:
+            print_figure(fig, "png", bbox_inches="tight")
+            single_run.save_run(str(folder), params, opt, cross, time.time())
+            tables.append(show(single_run.run_table(params), formats={"value": "raw"}))
+            for table in tables:
+                table._repr_html_(), repr(table)
+        else:
+            fig.canvas.draw()
         plt.close(fig)
-        return cross
 
-    direct(rpms[0])                                    # imports and caches, as a warm kernel has them
-    t0 = time.perf_counter()
-    for rpm in rpms:
-        direct(rpm)
-    own = (time.perf_counter() - t0) / len(rpms)
+    def computation(outputs: bool) -> float:
+        with tempfile.TemporaryDirectory() as folder:
+            direct(rpms[0], outputs, folder)           # imports and caches, as a warm kernel has them
+            t0 = time.perf_counter()
+            for rpm in rpms:
+                direct(rpm, outputs, folder)
+            return (time.perf_counter() - t0) / len(rpms)
+
+    bare, own = computation(False), computation(True)
     from bitlab.runs.warm_kernels import overhead_line
 
     def swept(fork: str):
@@ -441,8 +455,9 @@ def bench_sweep_overhead():
     started, started_line = swept("0")
     wall, line = swept("1")
     print("== sweep overhead: notebook 05a, method de, budget quick, axial 20 inserts, 6 speeds, 1 worker")
-    print(f"the runs' own computation in this process {own:.2f} s a run; the sweep {wall:.2f} s a run; beyond the "
-          f"computation {wall - own:.2f} s a run (target <= 1 s, fresh kernels kept)")
+    print(f"the runs' own computation in this process {own:.2f} s a run (the cells with their outputs rendered; "
+          f"{bare:.2f} s without the figure's PNG, the tables' HTML and the record); the sweep {wall:.2f} s a run; "
+          f"beyond the computation {wall - own:.2f} s a run (target <= 1 s, fresh kernels kept)")
     print(f"the sweep's own report: {line}")
     print(f"baseline, warm kernels started, not forked (BITLAB_SWEEP_FORK=0): {started:.2f} s a run, beyond the "
           f"computation {started - own:.2f} s; forked/started {wall / started:.2f}")

@@ -40,7 +40,8 @@ STATE = (                                  # what a kernel is: the same in a col
     "import sys, matplotlib\n"
     "print(sys.path, os.getcwd(), os.path.basename(sys.argv[0]), sys.argv[1:2], matplotlib.get_backend())\n"
     "print(sorted(os.environ), type(get_ipython()).__name__, sorted(k for k in globals() if k[0] != '_'))\n"
-    "print(sorted(m for m in sys.modules if m.split('.')[0] in ('bitlab', 'matplotlib_inline', 'ipywidgets')))\n")
+    "print(sorted(m for m in sys.modules if m.split('.')[0] in ('bitlab', 'matplotlib_inline', 'ipywidgets')))\n"
+    "print({k: pd.get_option(f'display.{k}') for k in ('max_columns', 'width', 'max_rows', 'html.table_schema')})\n")
 
 
 def probe_notebook(path, extra=""):
@@ -245,7 +246,8 @@ def test_imports_that_ask_for_the_shell_get_a_kernel_started_the_usual_way(tmp_p
 
 def test_a_forked_kernel_runs_code_is_interrupted_alone_and_dies_with_its_server(own_tmp):
     """One kernel forked by hand: a child of the server, in a session of its own (an interrupt stops its cell
-    and nothing else), and gone when the server's pipe is closed."""
+    and nothing else), unharmed by a sibling that fails to start, leaving through the interpreter's exit
+    (atexit handlers run), and nothing left once the server's pipe is closed."""
     from bitlab.runs import fork_kernels
     from bitlab.runs.execution import kernel_manager
 
@@ -279,11 +281,21 @@ def test_a_forked_kernel_runs_code_is_interrupted_alone_and_dies_with_its_server
                 break
         assert msg["content"]["status"] == "error" and msg["content"]["ename"] == "KeyboardInterrupt"
         assert server.alive() and km.is_alive()
+        # a kernel that cannot start (its folder does not exist) ends at once and harms no other kernel
+        bad = server.fork(["-f", str(root / "k-2" / "kernel.json")], dict(os.environ), str(own_tmp / "nowhere"))
+        deadline = time.monotonic() + 10
+        while bad in kernels_under(root) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert bad not in kernels_under(root) and server.alive() and km.is_alive()
+        exit_file = own_tmp / "atexit.txt"        # a kernel's shutdown is the interpreter's exit: atexit runs
+        kc.execute_interactive(f"import atexit, pathlib; atexit.register(pathlib.Path({str(exit_file)!r})"
+                               ".write_text, 'ran')", timeout=30)
+        km.shutdown_kernel(now=False)
+        assert exit_file.read_text() == "ran" and not km.is_alive()
     finally:
         kc.stop_channels()
     server.close()
     deadline = time.monotonic() + 10
     while km.is_alive() and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert not km.is_alive() and not server.alive() and pid not in kernels_under(root)
-    km.cleanup_resources()
+    assert not server.alive() and pid not in kernels_under(root)

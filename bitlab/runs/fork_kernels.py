@@ -16,15 +16,20 @@ provisioner of a :class:`jupyter_client.manager.KernelManager`):
   its modules loaded, as in a warm kernel; NumPy's global generator is seeded afresh (Python's ``random``
   reseeds itself after a fork), but the kernels share the server's string-hash seed;
 * the server reports the prewarm's warnings and which imported modules asked for the IPython shell
-  (``get_ipython``, traced during the imports); a server whose imports warned (the run would not show the
-  warning) or asked for the shell (there is none in the server: ipywidgets, ``tqdm.auto``) is not forked
-  from, and the kernels are started the usual way;
-* it dies with the server (``PR_SET_PDEATHSIG`` on Linux; elsewhere the server kills its kernels when it
-  exits), and the server exits when its worker closes its pipe, which a killed worker does too;
+  (``get_ipython``, the builtin too, traced during the imports); a server whose imports warned (the run
+  would not show the warning) or asked for the shell (there is none in the server: ipywidgets,
+  ``tqdm.auto``) is not forked from, and the kernels are started the usual way; the modules of
+  :data:`KERNEL_LIKE`, which only ask whether they run in a kernel, are told they do;
+* it dies with the server (``PR_SET_PDEATHSIG``; the server also kills the kernels it has not collected
+  when it exits), and the server exits when its worker closes its pipe, which a killed worker does too;
+  a kernel that shuts down leaves through the interpreter's own exit (``atexit`` handlers run, files are
+  closed); no signal goes to a kernel that has ended (its PID may be another process's by then: the
+  process's start time is checked);
 * the server's and its kernels' command lines name the sweep's kernel folder (:data:`MARKER`), so that
   :func:`bitlab.runs.warm_kernels.reap_kernels` finds them;
-* POSIX only (``os.fork``), for kernel specs that run ``python -m ipykernel_launcher``; elsewhere, or with
-  ``BITLAB_SWEEP_FORK=0``, :func:`fork_server` returns None and kernels start the usual way.
+* Linux only (``os.fork``, ``/proc``, ``PR_SET_PDEATHSIG``), for kernel specs that run
+  ``python -m ipykernel_launcher``; elsewhere, or with ``BITLAB_SWEEP_FORK=0``, :func:`fork_server` returns
+  None and kernels start the usual way.
 """
 from __future__ import annotations
 
@@ -34,20 +39,25 @@ import os
 import select
 import signal
 import subprocess
+import sys
 import time
 import uuid
 
 from jupyter_client.provisioning.local_provisioner import LocalProvisioner
 
-__all__ = ["MARKER", "READY_TIMEOUT_S", "ForkServer", "ForkedProvisioner", "fork_server", "forked_manager"]
+__all__ = ["MARKER", "READY_TIMEOUT_S", "KERNEL_LIKE", "ForkServer", "ForkedProvisioner", "fork_server", "forked_manager"]
 
 #: The argument naming a fork server (and, as their command line is its, its kernels), before the kernel folder.
 MARKER = "--bitlab-fork-server"
 #: Longest wait for the server's imports, or for one fork, before the kernel is started the usual way (s).
 READY_TIMEOUT_S = 120.0
+#: Modules that ask for the IPython shell when imported only to learn whether they run in a Jupyter kernel
+#: (``hasattr(get_ipython(), "kernel")``); the server answers as a kernel would. pandas sets its
+#: ``display.max_columns`` from the answer (20 in a kernel, 0 in a terminal).
+KERNEL_LIKE = ["pandas.core.config_init"]
 
 _SERVER = r'''
-import json, os, signal, sys
+import builtins, json, os, signal, sys, traceback
 if sys.path and sys.path[0] == "":
     del sys.path[0]                                   # as ipykernel_launcher does
 signal.signal(signal.SIGINT, signal.SIG_IGN)          # the worker's Ctrl-C is the worker's
@@ -59,12 +69,19 @@ import IPython, IPython.core.getipython as getipython
 shell_of, asked = getipython.get_ipython, []
 
 
+class KernelLike:                                     # all these modules learn of a kernel's shell: it has a kernel
+    kernel = None
+
+
 def traced_get_ipython():                             # an import that asks for the shell would differ here
-    asked.append(sys._getframe(1).f_globals.get("__name__", "?"))
+    caller = sys._getframe(1).f_globals.get("__name__", "?")
+    if caller in request["kernel_like"]:
+        return KernelLike()
+    asked.append(caller)
     return shell_of()
 
 
-IPython.get_ipython = getipython.get_ipython = traced_get_ipython
+IPython.get_ipython = getipython.get_ipython = builtins.get_ipython = traced_get_ipython
 space = {}
 try:
     exec(compile(request["prewarm"], "<bitlab prewarm>", "exec"), space)
@@ -73,52 +90,59 @@ try:
 except BaseException as exc:
     report = {"error": repr(exc)}
 IPython.get_ipython = getipython.get_ipython = shell_of
+del builtins.get_ipython
 space.clear()
 reply.write(json.dumps({"ready": report}) + "\n")
 reply.flush()
-signal.signal(signal.SIGCHLD, signal.SIG_IGN)         # the system reaps the kernels
-kernels = []
+server, kernels = os.getpid(), set()
 
 
-def kernel(order, synced, server):
-    os.setsid()
-    if sys.platform.startswith("linux"):
+def reap():
+    # the kernels that ended; until collected here their PIDs stay taken, so a PID in kernels is a kernel
+    for pid in list(kernels):
+        try:
+            ended = os.waitpid(pid, os.WNOHANG)[0] == pid
+        except ChildProcessError:
+            ended = True
+        if ended:
+            kernels.discard(pid)
+
+
+def kernel(order, synced):
+    try:
+        os.setsid()
         import ctypes
         ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG: die with the server
-    if os.getppid() != server:
-        os._exit(1)                                   # the server died before the line above
-    for sig in (signal.SIGCHLD, signal.SIGTERM):
-        signal.signal(sig, signal.SIG_DFL)
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    if "numpy.random" in sys.modules:
-        sys.modules["numpy.random"].seed()            # fresh entropy, as a new process's numpy has
-    os.write(synced, b"1")
-    os.close(synced)
-    null = os.open(os.devnull, os.O_RDONLY)
-    os.dup2(null, 0)
-    os.close(null)
-    reply.close()
-    os.chdir(order["cwd"])
-    os.environ.clear()
-    os.environ.update(order["env"])
-    sys.argv = [os.path.join(os.path.dirname(os.path.dirname(ipykernel.__file__)), "ipykernel_launcher.py")]
-    sys.argv += order["argv"]
+        if os.getppid() != server:
+            os._exit(1)                               # the server died before the line above
+        for sig in (signal.SIGCHLD, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_DFL)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        if "numpy.random" in sys.modules:
+            sys.modules["numpy.random"].seed()        # fresh entropy, as a new process's numpy has
+        os.write(synced, b"1")
+        os.close(synced)
+        null = os.open(os.devnull, os.O_RDONLY)
+        os.dup2(null, 0)
+        os.close(null)
+        reply.close()
+        os.chdir(order["cwd"])
+        os.environ.clear()
+        os.environ.update(order["env"])
+        sys.argv = [os.path.join(os.path.dirname(os.path.dirname(ipykernel.__file__)), "ipykernel_launcher.py")]
+        sys.argv += order["argv"]
+    except BaseException:
+        traceback.print_exc()
+        os._exit(1)                                   # no kernel ran: nothing to clean up
     code = 0
     try:
         ipykernel.kernelapp.launch_new_instance(argv=order["argv"])
     except SystemExit as exc:
-        code = exc.code if isinstance(exc.code, int) else 0
+        code = exc.code
     except BaseException:
-        import traceback
         traceback.print_exc()
         code = 1
-    finally:
-        for stream in (sys.stdout, sys.stderr):
-            try:
-                stream.flush()
-            except Exception:
-                pass
-        os._exit(code)
+    sys.exit(code)             # the interpreter's own exit (atexit, files closed), as a launched kernel's
 
 
 try:
@@ -127,24 +151,26 @@ try:
         if not line:
             break                                     # the worker closed the pipe (or died)
         order = json.loads(line)
+        reap()
         wait, synced = os.pipe()
-        server = os.getpid()
         pid = os.fork()
         if pid == 0:
             os.close(wait)
-            kernel(order, synced, server)
+            kernel(order, synced)
         os.close(synced)
         os.read(wait, 1)                              # the kernel is in its own session
         os.close(wait)
-        kernels.append(pid)
+        kernels.add(pid)
         reply.write(json.dumps({"pid": pid}) + "\n")
         reply.flush()
 finally:
-    for pid in kernels:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except OSError:
-            pass
+    if os.getpid() == server:                         # not in a kernel leaving through sys.exit
+        reap()
+        for pid in kernels:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
 '''
 
 
@@ -172,7 +198,7 @@ class ForkServer:
         self.process = subprocess.Popen([*python, "-c", _SERVER, MARKER, self.folder], stdin=subprocess.PIPE,
                                         stdout=subprocess.PIPE, env=env, cwd=cwd, start_new_session=True,
                                         text=True, bufsize=1)
-        self.process.stdin.write(json.dumps({"prewarm": prewarm}) + "\n")
+        self.process.stdin.write(json.dumps({"prewarm": prewarm, "kernel_like": KERNEL_LIKE}) + "\n")
         self.process.stdin.flush()
 
     @property
@@ -213,6 +239,11 @@ class ForkServer:
         """Whether the server is running."""
         return self.process.poll() is None
 
+    def pending(self) -> bool:
+        """Whether the server is still doing its imports (neither ready nor found unusable)."""
+        self.ready(0.0)
+        return self.report is None and self.alive()
+
     def fork(self, argv: list, env: dict, cwd: str) -> int:
         """Fork one kernel and return its PID (``OSError`` when the server cannot).
 
@@ -234,6 +265,7 @@ class ForkServer:
             raise OSError(f"the fork server is gone: {exc}") from exc
         reply = self._reply(READY_TIMEOUT_S)
         if not reply or "pid" not in reply:
+            self.close()              # its kernels die with it: no second kernel on the same connection file
             raise OSError("the fork server did not fork")
         return int(reply["pid"])
 
@@ -251,35 +283,37 @@ class ForkServer:
             self.process.stdout.close()
 
 
-def _lives(pid: int) -> bool:
-    """Whether process ``pid`` runs: it exists and (Linux) is not a zombie, which a kernel left to an init that
-    reaps no orphans would stay."""
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
+def _stat(pid: int):
+    """``(state, start time)`` of process ``pid`` from ``/proc/<pid>/stat``, or None when it is gone."""
     try:
         with open(f"/proc/{pid}/stat", "rb") as stat:
-            return stat.read().rsplit(b")", 1)[1].split()[0] not in (b"Z", b"X")
-    except (OSError, IndexError):
-        return True
+            fields = stat.read().rsplit(b")", 1)[1].split()
+    except OSError:
+        return None
+    return fields[0], fields[19]
 
 
 class _ForkedProcess:
     """What :class:`jupyter_client.provisioning.LocalProvisioner` asks of a ``Popen``, for a forked kernel
-    (a child of the server, not of this process: no exit status, only whether it lives)."""
+    (a child of the server, not of this process: no exit status, only whether it lives). It lives while its
+    PID is a process started when the kernel was (not a reused PID) and not a zombie (a kernel the server
+    has not collected yet, or one left to an init that collects no orphans)."""
 
     stdin = stdout = stderr = None
 
     def __init__(self, pid: int):
         self.pid, self.returncode = pid, None
+        stat = _stat(pid)
+        self.started = stat[1] if stat else None
 
     def poll(self):
-        if self.returncode is None and not _lives(self.pid):
-            self.returncode = 0
+        if self.returncode is None:
+            stat = _stat(self.pid)
+            if stat is None or stat[0] in (b"Z", b"X") or stat[1] != self.started:
+                self.returncode = 0
         return self.returncode
+
+
 
     def wait(self, timeout=None):
         deadline = None if timeout is None else time.monotonic() + timeout
@@ -290,8 +324,9 @@ class _ForkedProcess:
         return self.returncode
 
     def send_signal(self, signum: int) -> None:
-        with contextlib.suppress(ProcessLookupError):
-            os.kill(self.pid, signum)
+        if self.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pid, signum)
 
     def kill(self) -> None:
         self.send_signal(signal.SIGKILL)
@@ -339,12 +374,24 @@ class ForkedProvisioner(LocalProvisioner):
         self.cwd = kwargs.get("cwd") or os.getcwd()
         return self.connection_info
 
+    async def send_signal(self, signum: int) -> None:
+        """Signal the kernel's process group, unless the kernel has ended (its PID may be another's by then).
+
+        Parameters
+        ----------
+        signum : int
+            The signal.
+        """
+        if self.forked and self.process is not None and self.process.poll() is not None:
+            return
+        await super().send_signal(signum)
+
 
 def _python_of(spec) -> list | None:
     """The kernel spec's command line before ``-m ipykernel_launcher``, or None where it cannot be forked."""
     argv = list(spec.argv)
     at = next((i for i in range(1, len(argv) - 1) if argv[i:i + 2] == ["-m", "ipykernel_launcher"]), None)
-    if at is None or not hasattr(os, "fork") or os.name != "posix":
+    if at is None or not hasattr(os, "fork") or not sys.platform.startswith("linux"):
         return None
     if os.environ.get("BITLAB_SWEEP_FORK", "1").strip() == "0":
         return None
@@ -353,7 +400,7 @@ def _python_of(spec) -> list | None:
 
 def fork_server(kernel_name: str, cwd: str, prewarm: str, folder: str) -> ForkServer | None:
     """A :class:`ForkServer` for the kernel spec ``kernel_name`` (its imports start at once, in the background),
-    or None where kernels cannot be forked (not POSIX, another kind of kernel spec, ``BITLAB_SWEEP_FORK=0``).
+    or None where kernels cannot be forked (not Linux, another kind of kernel spec, ``BITLAB_SWEEP_FORK=0``).
 
     Parameters
     ----------
@@ -373,7 +420,8 @@ def fork_server(kernel_name: str, cwd: str, prewarm: str, folder: str) -> ForkSe
     if python is None:
         return None
     env = dict(os.environ, **(spec.env or {}), JPY_PARENT_PID=str(os.getpid()))
-    env.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")    # as ipykernel sets it
+    if not env.get("MPLBACKEND"):
+        env["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"             # as ipykernel sets it
     return ForkServer(python, env, cwd, prewarm, folder)
 
 

@@ -245,21 +245,26 @@ class _Spare:
 
     def __init__(self, key, root, server=None):
         self.key, self.root, self.server, self.km, self.kc, self.folder = key, root, server, None, None, None
-        self.t0 = time.time()
-        if server is None or server.ready(0.0) or not server.alive():
+        self.t0, self.forked = time.time(), False
+        if server is None or not server.pending():
             self.start()
 
     def start(self) -> None:
-        """Start (or fork) the kernel and send it the prewarm."""
+        """Start (or fork, from a ready server) the kernel and send it the prewarm; on failure, nothing left."""
         kernel_name, cwd, imports = self.key
         server = self.server if self.server is not None and self.server.ready(0.0) else None
         self.t0 = time.time()
         self.km, self.folder = _launch(kernel_name, cwd, self.root, server)
-        self.forked = bool(getattr(self.km.provisioner, "forked", False))
-        self.kc = self.km.client()
-        self.kc.start_channels()
-        self.msg_id = self.kc.execute(prewarm_code(imports), silent=True, store_history=False,
-                                      user_expressions={"r": _TAKE_RESULT}, allow_stdin=False)
+        try:
+            self.forked = bool(getattr(self.km.provisioner, "forked", False))
+            self.kc = self.km.client()
+            self.kc.start_channels()
+            self.msg_id = self.kc.execute(prewarm_code(imports), silent=True, store_history=False,
+                                          user_expressions={"r": _TAKE_RESULT}, allow_stdin=False)
+        except BaseException:
+            self.kill()
+            self.km = None
+            raise
 
     def wait(self, timeout: float):
         """The prewarm's report once it finished (dict), or None (timed out, died, failed)."""
@@ -394,9 +399,12 @@ class KernelPool:
             self.spares.remove(spare)
             spare.kill()
         server = self._server(key)
-        for spare in self.spares:                 # started when the server was still importing: fork them now
-            if spare.km is None and server is not None and server.ready(0.0):
-                spare.start()
+        for spare in list(self.spares):           # put off while the server was importing: start them now
+            if spare.km is None and (server is None or not server.pending()):
+                try:
+                    spare.start()
+                except Exception:  # noqa: BLE001 - no spare: the next run starts cold
+                    self.spares.remove(spare)
         while len(self.spares) < self.depth:
             try:
                 self.spares.append(_Spare(key, self.root, server))
