@@ -66,7 +66,7 @@ os.dup2(2, 1)                                         # stray prints go where a 
 request = json.loads(sys.stdin.readline())
 import ipykernel.kernelapp, ipykernel.ipkernel, ipykernel.zmqshell
 import IPython, IPython.core.getipython as getipython
-shell_of, asked = getipython.get_ipython, []
+shell_of, asked, tracing = getipython.get_ipython, set(), [True]
 
 
 class KernelLike:                                     # all these modules learn of a kernel's shell: it has a kernel
@@ -74,10 +74,12 @@ class KernelLike:                                     # all these modules learn 
 
 
 def traced_get_ipython():                             # an import that asks for the shell would differ here
+    if not tracing[0]:                                # kept by a module that did not call it during the imports
+        return shell_of()
     caller = sys._getframe(1).f_globals.get("__name__", "?")
     if caller in request["kernel_like"]:
         return KernelLike()
-    asked.append(caller)
+    asked.add(caller)
     return shell_of()
 
 
@@ -86,11 +88,12 @@ space = {}
 try:
     exec(compile(request["prewarm"], "<bitlab prewarm>", "exec"), space)
     report = space.get("_bitlab_prewarm_result") or {"error": "no report"}
-    report["asked_for_the_shell"] = sorted(set(asked))
+    report["asked_for_the_shell"] = sorted(asked)
 except BaseException as exc:
     report = {"error": repr(exc)}
 IPython.get_ipython = getipython.get_ipython = shell_of
 del builtins.get_ipython
+tracing[0] = False
 space.clear()
 reply.write(json.dumps({"ready": report}) + "\n")
 reply.flush()
@@ -120,6 +123,9 @@ def kernel(order, synced):
         signal.signal(signal.SIGINT, signal.default_int_handler)
         if "numpy.random" in sys.modules:
             sys.modules["numpy.random"].seed()        # fresh entropy, as a new process's numpy has
+        if "shutil" in sys.modules:                   # folders the server's imports made (matplotlib's config
+            import atexit                             # folder where HOME is not writable) are the server's
+            atexit.unregister(sys.modules["shutil"].rmtree)
         os.write(synced, b"1")
         os.close(synced)
         null = os.open(os.devnull, os.O_RDONLY)
@@ -152,8 +158,17 @@ try:
             break                                     # the worker closed the pipe (or died)
         order = json.loads(line)
         reap()
+        for stream in (sys.stdout, sys.stderr):      # nothing buffered here is printed again by every kernel
+            stream.flush()
         wait, synced = os.pipe()
-        pid = os.fork()
+        try:
+            pid = os.fork()
+        except OSError as exc:                        # no kernel this time; the running ones are left alone
+            os.close(wait)
+            os.close(synced)
+            reply.write(json.dumps({"error": repr(exc)}) + "\n")
+            reply.flush()
+            continue
         if pid == 0:
             os.close(wait)
             kernel(order, synced)
@@ -231,6 +246,9 @@ class ForkServer:
                 self.report = reply.get("ready") or {"error": "no report"}
             elif self.process.poll() is not None:
                 self.report = {"error": "the server exited"}
+            elif timeout >= READY_TIMEOUT_S:      # stuck in its imports: given up, not waited for again
+                self.report = {"error": f"no report in {timeout:g} s"}
+                self.close()
         report = self.report
         return (bool(report) and "error" not in report and not report.get("warnings")
                 and not report.get("asked_for_the_shell") and self.alive())
@@ -245,7 +263,8 @@ class ForkServer:
         return self.report is None and self.alive()
 
     def fork(self, argv: list, env: dict, cwd: str) -> int:
-        """Fork one kernel and return its PID (``OSError`` when the server cannot).
+        """Fork one kernel and return its PID: ``TimeoutError`` when the server did not answer (it may still
+        fork: start no other kernel on the same connection file), another ``OSError`` when it could not.
 
         Parameters
         ----------
@@ -264,9 +283,11 @@ class ForkServer:
         except (OSError, ValueError) as exc:
             raise OSError(f"the fork server is gone: {exc}") from exc
         reply = self._reply(READY_TIMEOUT_S)
-        if not reply or "pid" not in reply:
-            self.close()              # its kernels die with it: no second kernel on the same connection file
-            raise OSError("the fork server did not fork")
+        if reply is None:             # it may still fork: no other kernel on this connection file, no more forks
+            self.report = {"error": "no reply to a fork"}
+            raise TimeoutError(f"the fork server did not answer in {READY_TIMEOUT_S:g} s")
+        if "pid" not in reply:
+            raise OSError(f"the fork server could not fork: {reply.get('error')}")
         return int(reply["pid"])
 
     def close(self) -> None:
@@ -313,6 +334,12 @@ class _ForkedProcess:
                 self.returncode = 0
         return self.returncode
 
+    def same(self) -> bool:
+        """Whether the PID is still the kernel's (alive, or a zombie the server has not collected: its PID and
+        process group are not anyone else's yet)."""
+        stat = _stat(self.pid)
+        return stat is not None and stat[1] == self.started
+
 
 
     def wait(self, timeout=None):
@@ -324,7 +351,7 @@ class _ForkedProcess:
         return self.returncode
 
     def send_signal(self, signum: int) -> None:
-        if self.poll() is None:
+        if self.same():
             with contextlib.suppress(ProcessLookupError):
                 os.kill(self.pid, signum)
 
@@ -368,6 +395,8 @@ class ForkedProvisioner(LocalProvisioner):
             if not kwargs.get("independent"):
                 env["JPY_PARENT_PID"] = str(os.getpid())       # as jupyter_client's launcher sets it
             pid = self.server.fork(cmd[self.server.skip:], env, kwargs.get("cwd") or os.getcwd())
+        except TimeoutError:
+            raise
         except OSError:
             return await super().launch_kernel(cmd, **kwargs)
         self.process, self.pid, self.pgid, self.forked = _ForkedProcess(pid), pid, pid, True
@@ -375,16 +404,22 @@ class ForkedProvisioner(LocalProvisioner):
         return self.connection_info
 
     async def send_signal(self, signum: int) -> None:
-        """Signal the kernel's process group, unless the kernel has ended (its PID may be another's by then).
+        """Signal the kernel's process group, unless the kernel's PID may be another process's by now.
 
         Parameters
         ----------
         signum : int
             The signal.
         """
-        if self.forked and self.process is not None and self.process.poll() is not None:
+        if self.forked and self.process is not None and not self.process.same():
             return
         await super().send_signal(signum)
+
+
+#: What ipykernel's shell puts in a kernel's environment before any import of the notebook's
+#: (``ZMQInteractiveShell.init_environment``): the server's imports see it too.
+_SHELL_ENV = {"TERM": "xterm-color", "CLICOLOR": "1", "FORCE_COLOR": "1", "CLICOLOR_FORCE": "1", "PAGER": "cat",
+              "GIT_PAGER": "cat"}
 
 
 def _python_of(spec) -> list | None:
@@ -422,6 +457,7 @@ def fork_server(kernel_name: str, cwd: str, prewarm: str, folder: str) -> ForkSe
     env = dict(os.environ, **(spec.env or {}), JPY_PARENT_PID=str(os.getpid()))
     if not env.get("MPLBACKEND"):
         env["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"             # as ipykernel sets it
+    env.update(_SHELL_ENV)
     return ForkServer(python, env, cwd, prewarm, folder)
 
 
