@@ -244,25 +244,33 @@ def test_imports_that_ask_for_the_shell_get_a_kernel_started_the_usual_way(tmp_p
     assert kernels_under(own_tmp) == [] and list(own_tmp.iterdir()) == []
 
 
+def forked_kernel(server, folder, cwd):
+    """A kernel manager and client of a kernel forked from ``server``, its connection file in ``folder``."""
+    from bitlab.runs import fork_kernels
+    from bitlab.runs.execution import kernel_manager
+
+    folder.mkdir(parents=True)
+    km = kernel_manager("python3", ipc_dir=folder)
+    fork_kernels.forked_manager(km, server)
+    km.start_kernel(cwd=str(cwd))
+    kc = km.client()
+    kc.start_channels()
+    kc.wait_for_ready(timeout=60)
+    return km, kc
+
+
 def test_a_forked_kernel_runs_code_is_interrupted_alone_and_dies_with_its_server(own_tmp):
     """One kernel forked by hand: a child of the server, in a session of its own (an interrupt stops its cell
     and nothing else), unharmed by a sibling that fails to start, leaving through the interpreter's exit
     (atexit handlers run), and nothing left once the server's pipe is closed."""
     from bitlab.runs import fork_kernels
-    from bitlab.runs.execution import kernel_manager
 
     root = own_tmp / "sweep-kernels"
-    (root / "k-1").mkdir(parents=True)
     server = fork_kernels.fork_server("python3", str(own_tmp), warm_kernels.prewarm_code((("numpy", ()),)),
                                       str(root))
     assert server.ready(60.0) and server.report["asked_for_the_shell"] == [] and server.report["failed"] == []
-    km = kernel_manager("python3", ipc_dir=root / "k-1")
-    fork_kernels.forked_manager(km, server)
-    km.start_kernel(cwd=str(own_tmp))
-    kc = km.client()
-    kc.start_channels()
+    km, kc = forked_kernel(server, root / "k-1", own_tmp)
     try:
-        kc.wait_for_ready(timeout=60)
         assert km.provisioner.forked and km.is_alive()
         pid, seen = km.provisioner.pid, []
         reply = kc.execute_interactive("import os, sys; print(os.getppid(), os.getpid() == os.getpgid(0), "
@@ -299,3 +307,45 @@ def test_a_forked_kernel_runs_code_is_interrupted_alone_and_dies_with_its_server
     while km.is_alive() and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not server.alive() and pid not in kernels_under(root)
+
+
+def test_the_servers_own_folders_outlive_its_kernels(own_tmp, monkeypatch):
+    """A folder the server's imports made and registered for removal at exit (as matplotlib does with its
+    config folder where HOME is not writable) is the server's: a kernel's exit leaves it, the server's removes it."""
+    from bitlab.runs import fork_kernels
+
+    lib = own_tmp / "lib"
+    lib.mkdir()
+    (lib / "tmpmaker.py").write_text("import atexit, shutil, tempfile\nFOLDER = tempfile.mkdtemp(dir=%r)\n"
+                                     "atexit.register(shutil.rmtree, FOLDER)\n" % str(own_tmp))
+    monkeypatch.setenv("PYTHONPATH", str(lib) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    root = own_tmp / "sweep-kernels"
+    server = fork_kernels.fork_server("python3", str(own_tmp), warm_kernels.prewarm_code((("tmpmaker", ()),)),
+                                      str(root))
+    assert server.ready(60.0)
+    km, kc = forked_kernel(server, root / "k-1", own_tmp)
+    seen = []
+    kc.execute_interactive("import tmpmaker; print(tmpmaker.FOLDER)", timeout=30, output_hook=seen.append)
+    folder = Path("".join(m["content"].get("text", "") for m in seen if m["msg_type"] == "stream").strip())
+    kc.stop_channels()
+    km.shutdown_kernel(now=False)
+    assert not km.is_alive() and folder.is_dir()
+    server.close()
+    assert not folder.exists()
+
+
+def test_a_server_stuck_in_its_imports_is_given_up(own_tmp, monkeypatch):
+    """Imports that do not finish within READY_TIMEOUT_S: the server is closed and reported unusable, so no
+    later run waits for it again."""
+    from bitlab.runs import fork_kernels
+
+    lib = own_tmp / "lib"
+    lib.mkdir()
+    (lib / "stuck.py").write_text("import time\ntime.sleep(60)\n")
+    monkeypatch.setenv("PYTHONPATH", str(lib) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    monkeypatch.setattr(fork_kernels, "READY_TIMEOUT_S", 1.0)
+    server = fork_kernels.fork_server("python3", str(own_tmp), warm_kernels.prewarm_code((("stuck", ()),)),
+                                      str(own_tmp / "sweep-kernels"))
+    t0 = time.monotonic()
+    assert not server.ready(1.0) and time.monotonic() - t0 < 10
+    assert server.report == {"error": "no report in 1 s"} and not server.alive() and not server.pending()
