@@ -448,7 +448,10 @@ def bench_sweep_overhead():
                 s = sweep.sweep_notebook("05a", {"rpm": rpms}, fixed, workers=1, out=Path(tmp), progress=False)
                 wall = (time.perf_counter() - t0) / len(rpms)
         finally:
-            os.environ.pop("BITLAB_SWEEP_FORK") if old is None else os.environ.update(BITLAB_SWEEP_FORK=old)
+            if old is None:
+                del os.environ["BITLAB_SWEEP_FORK"]
+            else:
+                os.environ["BITLAB_SWEEP_FORK"] = old
         assert s.ok == len(rpms), (s.ok, s.failed)
         return wall, overhead_line(s.timings)
 

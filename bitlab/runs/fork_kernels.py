@@ -62,7 +62,7 @@ if sys.path and sys.path[0] == "":
     del sys.path[0]                                   # as ipykernel_launcher does
 signal.signal(signal.SIGINT, signal.SIG_IGN)          # the worker's Ctrl-C is the worker's
 reply = os.fdopen(os.dup(1), "w")
-os.dup2(2, 1)                                         # stray prints go where a kernel's would
+os.dup2(2, 1)                                         # stray prints go to stderr, not into the replies
 request = json.loads(sys.stdin.readline())
 import ipykernel.kernelapp, ipykernel.ipkernel, ipykernel.zmqshell
 import IPython, IPython.core.getipython as getipython
@@ -208,9 +208,9 @@ class ForkServer:
     """
 
     def __init__(self, python: list, env: dict, cwd: str, prewarm: str, folder: str):
-        self.folder, self.t0, self.report = str(folder), time.time(), None
+        self.report = None
         self.skip = len(python) + 2               # a kernel command's arguments start after -m ipykernel_launcher
-        self.process = subprocess.Popen([*python, "-c", _SERVER, MARKER, self.folder], stdin=subprocess.PIPE,
+        self.process = subprocess.Popen([*python, "-c", _SERVER, MARKER, str(folder)], stdin=subprocess.PIPE,
                                         stdout=subprocess.PIPE, env=env, cwd=cwd, start_new_session=True,
                                         text=True, bufsize=1)
         self.process.stdin.write(json.dumps({"prewarm": prewarm, "kernel_like": KERNEL_LIKE}) + "\n")
