@@ -1,20 +1,37 @@
-"""One result protocol (floor 0): frozen dataclasses that turn into plain dicts and back.
+"""bitlab's one result type (floor 0): :class:`Record`, a dataclass with a table, a plot and a file.
 
 A result class derives from :class:`Record` and is a ``@dataclass(frozen=True)`` whose field names carry
-their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``). :meth:`Record.to_dict`
-gives JSON-ready values (NumPy arrays and tuples as lists, NumPy scalars as Python numbers, nested records
-as dicts); :meth:`Record.from_dict` rebuilds the record from the field types. Field metadata tunes a field:
-``{"key": "rpm"}`` writes it under another key, ``{"record": False}`` leaves it out (e.g. a long history).
-:func:`at_stored_precision` rounds a stored row or record to the precision its numbers have (:data:`STORED_DECIMALS`).
+their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``). Every record has the same
+method set (the model: ROSS's result objects and python-control's ``TimeResponseData``):
+
+* :meth:`Record.to_dict` / :meth:`Record.from_dict`: JSON-ready values (NumPy arrays and tuples as lists,
+  NumPy scalars as Python numbers, nested records as dicts) and back from the field types. Field metadata
+  tunes a field: ``{"key": "rpm"}`` writes it under another key, ``{"record": False}`` leaves it out (e.g. a
+  long history);
+* :meth:`Record.save` / :meth:`Record.load`: that dict as a JSON file, written atomically, read back with
+  a ``ValueError`` naming the file and the keys when it is not such a record;
+* :meth:`Record.to_pandas`: the record as a table (by default one row of its scalar fields, nested records
+  and dicts flattened as ``outer.inner``; a result with a natural table, such as a curve over time or the
+  inserts of a row, gives that);
+* :meth:`Record.plot`: its figure on a matplotlib axes (a result with nothing to draw says so).
+
+The energy's curves (:mod:`bitlab.vibration.curves`), the optimum of a row search
+(:class:`bitlab.patterns.search.RowOptimum`) and its run record, the bearing design, the rig's test plan and
+its vibration records are records. :func:`at_stored_precision` rounds a stored row or record to the precision
+its numbers have (:data:`STORED_DECIMALS`).
 """
 from __future__ import annotations
 
 import dataclasses
+import json
 import typing
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ENERGY_DIGITS", "ENERGY_KEYS", "Record", "STORED_DECIMALS", "TABLE_DECIMALS", "at_stored_precision", "plain",
+from .provenance import write_json_atomic
+
+__all__ = ["ENERGY_DIGITS", "ENERGY_KEYS", "Record", "flat_fields", "plot_axes", "STORED_DECIMALS", "TABLE_DECIMALS", "at_stored_precision", "plain",
            "table_at_stored_precision"]
 
 #: Decimals each stored number keeps, by key: a reduction to 1e-4 pp (the reduced evaluation at the physical
@@ -129,7 +146,7 @@ def _restore(hint, value):
 
 
 class Record:
-    """Base of bitlab's result records: ``to_dict`` / ``from_dict`` for frozen dataclasses.
+    """The one result type: ``to_dict`` / ``from_dict``, ``save`` / ``load``, ``to_pandas`` and ``plot`` (module docstring).
 
     Examples
     --------
@@ -173,4 +190,129 @@ class Record:
         unknown = sorted(set(data) - set(keys))
         if unknown:
             raise ValueError(f"data has keys {unknown} that are not fields of {cls.__name__}; allowed: {sorted(keys)}")
+        required = dataclasses.MISSING
+        missing = sorted(k for k, f in keys.items() if k not in data and f.default is required
+                         and f.default_factory is required)
+        if missing:
+            raise ValueError(f"data lacks the keys {missing} that {cls.__name__} needs; it has {sorted(data)}")
         return cls(**{f.name: _restore(hints.get(f.name), data[k]) for k, f in keys.items() if k in data})
+
+    def save(self, path) -> Path:
+        """Write the record as JSON (:meth:`to_dict`), atomically: a reader never sees half a file.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file written (its folder is created).
+
+        Returns
+        -------
+        pathlib.Path
+            The file.
+        """
+        return write_json_atomic(_path("path", path), self.to_dict())
+
+    @classmethod
+    def load(cls, path):
+        """Read a record written by :meth:`save` (or any JSON file of :meth:`to_dict`'s keys).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The JSON file.
+
+        Returns
+        -------
+        Record
+            An instance of ``cls``; a ``ValueError`` naming the file when it is not JSON or not such a record.
+        """
+        file = _path("path", path)
+        try:
+            data = json.loads(file.read_text())
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"path = {str(path)!r} is not a readable JSON file (a record of type {cls.__name__}): "
+                             f"{exc}") from exc
+        if not isinstance(data, dict):
+            raise ValueError(f"path = {str(path)!r} holds a JSON {type(data).__name__}, not a record of type "
+                             f"{cls.__name__} (a JSON object)")
+        try:
+            return cls.from_dict(data)
+        except ValueError as exc:
+            raise ValueError(f"path = {str(path)!r} is not a record of type {cls.__name__}: {exc}") from exc
+
+    def to_pandas(self):
+        """The record as a table: one row of its scalar fields (nested records and dicts as ``outer.inner``
+        columns; lists and arrays left out). Results with a natural table override this.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row.
+        """
+        import pandas as pd
+        return pd.DataFrame([flat_fields(self.to_dict())])
+
+    def plot(self, ax=None):
+        """Draw the record on ``ax`` (a new figure when None) and return the axes; results with a figure
+        override this.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw.
+        """
+        raise TypeError(f"a record of type {type(self).__name__} has no plot; its numbers are in to_pandas()")
+
+
+def _path(name: str, path) -> Path:
+    """``path`` as a Path; a ``TypeError`` naming the argument when it is not a path."""
+    if isinstance(path, (bool, int, float)) or not isinstance(path, (str, Path)) and not hasattr(path, "__fspath__"):
+        raise TypeError(f"{name} = {path!r} is not a file path; allowed: a str or pathlib.Path")
+    if not str(path).strip():
+        raise ValueError(f"{name} = {str(path)!r} is empty; allowed: a file path")
+    return Path(path)
+
+
+def flat_fields(data: dict, prefix: str = "") -> dict:
+    """The scalars of a :meth:`Record.to_dict` dict, nested dicts as ``outer.inner`` keys (lists left out).
+
+    Parameters
+    ----------
+    data : dict
+        A record's dict.
+    prefix : str, default ""
+        Put before every key.
+
+    Returns
+    -------
+    dict
+        Flat key -> scalar.
+
+    Examples
+    --------
+    >>> flat_fields({"a": 1.0, "b": {"c": "x"}, "d": [1, 2]})
+    {'a': 1.0, 'b.c': 'x'}
+    """
+    out = {}
+    for key, value in data.items():
+        if isinstance(value, dict):
+            out.update(flat_fields(value, f"{prefix}{key}."))
+        elif not isinstance(value, list):
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def plot_axes(ax=None, projection: str | None = None):
+    """``ax``, or the axes of a new figure (with ``projection``) when None: where a :meth:`Record.plot` draws.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Given axes (returned as they are).
+    projection : str, optional
+        Projection of new axes, e.g. ``"polar"``.
+    """
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+    return plt.figure().add_subplot(projection=projection)

@@ -77,7 +77,7 @@ def test_optimisation_record_written_and_read(tmp_path):
     assert rr.result_fields(path)["reduction_pct"] == 50.0
     (tmp_path / "other.json").write_text(json.dumps({"result": {"product": 2.0}}))
     assert rr.result_fields(tmp_path / "other.json") == {"product": 2.0}
-    with pytest.raises(ValueError, match="not an optimisation record"):
+    with pytest.raises(ValueError, match="not a record of type OptimisationRecord: data lacks the keys"):
         rr.read_optimisation_record(tmp_path / "other.json")
     with pytest.raises(ValueError, match="params lacks"):
         rr.optimisation_record({"motion": "axial"}, _optimum(), {})

@@ -31,7 +31,7 @@ from .rating import ISO, RatingAssumptions, TaperedRollerBearing
 from ..checks import check_nonnegative, check_positive, check_seed
 from ..data import bearing_load_equations, bit_specification, load_table
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
-from ..records import Record
+from ..records import Record, flat_fields, plot_axes
 from ..units import ftlbf_to_nm, inch_to_m, lbf_to_n
 
 __all__ = ["BOUNDS_BACK", "BOUNDS_FRONT", "DEFAULT_CAGE", "DesignResult", "REQUIRED_HOURS", "THESIS_BIT_RPM",
@@ -122,7 +122,8 @@ def _with_max_rollers(b: TaperedRollerBearing, web_m: float) -> TaperedRollerBea
 class DesignResult(Record):
     """Result of :func:`design_search`: both bearings, their lives (h at Table 8-5's speed) and S0.
 
-    A :class:`bitlab.records.Record`: ``to_dict`` / ``from_dict`` (the bearings as nested dicts, SI).
+    A :class:`bitlab.records.Record` (the bearings as nested dicts, SI): one table row per bearing, a plot of
+    their lives and safety factors, a JSON file.
 
     Parameters
     ----------
@@ -155,6 +156,44 @@ class DesignResult(Record):
     min_safety: float
     cage_web_m: float = 0.0
     seed: int = 0
+
+    def to_pandas(self):
+        """One row per bearing (``front``, ``back``): ``life_h``, ``s0`` and the bearing's fields (SI).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by bearing.
+        """
+        import pandas as pd
+        rows = {name: {"life_h": life, "s0": s0, **flat_fields(b.to_dict())}
+                for name, b, life, s0 in (("front", self.front, self.front_life_h, self.front_s0),
+                                          ("back", self.back, self.back_life_h, self.back_s0))}
+        return pd.DataFrame.from_dict(rows, orient="index").rename_axis("bearing")
+
+    def plot(self, ax=None):
+        """Both bearings' lives (h, log scale) against the required life, their S0 written on the bars.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        ax = plot_axes(ax)
+        lives = [self.front_life_h, self.back_life_h]
+        bars = ax.bar(["front", "back"], lives, color=["C0", "C1"])
+        for bar, s0 in zip(bars, (self.front_s0, self.back_s0)):
+            ax.annotate(f"S0 = {s0:.2f}", (bar.get_x() + bar.get_width() / 2, bar.get_height()), ha="center",
+                        va="bottom", fontsize=8)
+        ax.axhline(REQUIRED_LIFE_H, ls="--", color="k", lw=0.8, label=f"required life {REQUIRED_LIFE_H:g} h")
+        ax.set(yscale="log", ylabel="L10 life (h)", title=f"design for S0 >= {self.min_safety:g}")
+        ax.legend(loc="upper right")
+        return ax
 
 
 # bounds in inch and degrees: mean diameter, cone angle, roller angle, roller length, small roller diameter

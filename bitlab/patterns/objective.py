@@ -24,7 +24,51 @@ from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, 
 from ..vibration.excitation import check_rpms as check_speeds
 from ..vibration.reduced import DEFAULT_TOLERANCE, check_tolerance
 
-__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms"]
+__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "row_table", "plot_row_result"]
+
+
+def row_table(angles_deg, summary: dict):
+    """The inserts of a row as a table: ``insert`` (1-based), ``angle_deg`` and ``gap_deg`` (to the next insert,
+    the last one's across 360 degrees); ``summary`` (the result's scalars) in ``DataFrame.attrs``.
+
+    Parameters
+    ----------
+    angles_deg : array_like, shape (N,)
+        Insert angles, degrees, ascending.
+    summary : dict
+        Scalars of the result (e.g. ``reduction_pct``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per insert.
+    """
+    import pandas as pd
+    a = np.asarray(angles_deg, dtype=float)
+    frame = pd.DataFrame({"insert": np.arange(1, a.size + 1), "angle_deg": a,
+                          "gap_deg": np.diff(np.r_[a, a[0] + 360.0])})
+    frame.attrs.update({k: v for k, v in summary.items() if not isinstance(v, (list, dict))})
+    return frame
+
+
+def plot_row_result(ax, angles_deg, title: str):
+    """The inserts of a result's row on polar axes (new ones when ``ax`` is None), titled; returns the axes.
+
+    Parameters
+    ----------
+    ax : matplotlib.projections.polar.PolarAxes or None
+        Where to draw.
+    angles_deg : array_like, shape (N,)
+        Insert angles, degrees.
+    title : str
+        What the row is.
+    """
+    from ..plotting import polar_row
+    from ..records import plot_axes
+    ax = plot_axes(ax, "polar")
+    polar_row(ax, angles_deg)
+    ax.set_title(title)
+    return ax
 
 
 def check_rpms(rpm):

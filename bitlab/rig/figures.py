@@ -11,7 +11,7 @@ import numpy as np
 from ..defaults import REQUIRED_LIFE_H
 from ..plotting import panel_letters, synthetic_mark
 from .plan import TestPlan, success_run_hours, test_plan
-from .records import Record
+from .records import RigRecord
 from .spectra import order_spectrum, welch_psd
 
 __all__ = ["duration_curves", "rig_spectra", "test_duration_figure", "virtual_rig_figure"]
@@ -85,14 +85,14 @@ def test_duration_figure(plan: TestPlan, wob_per_cone_lbf: float, torque_ftlbf: 
     return fig
 
 
-def virtual_rig_figure(even: Record, optimised: Record, modes_hz, n_inserts: int, max_order: int = 160,
+def virtual_rig_figure(even: RigRecord, optimised: RigRecord, modes_hz, n_inserts: int, max_order: int = 160,
                        segment_s: float = 1.0, window_s: float = 0.1):
     """Figure 10.2 from two SYNTHETIC records: traces, Welch PSDs (``segment_s`` segments) and order spectra (up to
     ``max_order``) of the even and the optimised row (:func:`rig_spectra`; watermarked).
 
     Parameters
     ----------
-    even, optimised : Record
+    even, optimised : RigRecord
         The two records (acceleration, m/s^2).
     modes_hz : array_like
         The rig's natural frequencies, Hz (those below the Nyquist frequency fs/2 are marked).

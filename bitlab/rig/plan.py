@@ -48,7 +48,7 @@ from ..defaults import BEARING_BIT_RPM, DEFAULT_CONE_TO_BIT_RATIO, LIFE_EXPONENT
 from ..fe.drillstring import Drillstring, RigidBody, Segment, STEEL
 from ..units import INCH_M, lbf_to_n, n_to_lbf, pa_to_psi, psi_to_pa
 from ..checks import check_int, check_positive, check_real
-from ..records import Record
+from ..records import Record, plot_axes
 
 __all__ = ["WEIBULL_SLOPE_BEARINGS", "LIFE_EXPONENT", "WOB_PER_CONE_RANGE_LBF", "TORQUE_RANGE_FTLBF", "success_run_hours", "demonstrated_confidence",
            "PressEquivalence", "press_equivalence", "TestPlan", "test_plan", "rig_structure"]
@@ -248,6 +248,30 @@ class TestPlan(Record):
     def cone_revolutions(self) -> float:
         """Cone revolutions of each cone during its test."""
         return self.hours_per_cone * 60.0 * self.cone_rpm
+
+    def plot(self, ax=None):
+        """Test hours per cone against the number of cones tested for the same demonstration (a zero-failure
+        test: hours scale as cones^(-1 / Weibull slope), :func:`success_run_hours`), this plan marked.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        ax = plot_axes(ax)
+        cones = np.arange(1, max(2 * self.n_cones, 8) + 1)
+        ax.plot(cones, self.hours_per_cone * (self.n_cones / cones) ** (1.0 / self.weibull_slope), "o-", ms=3,
+                label=f"confidence {self.confidence:g}, Weibull slope {self.weibull_slope:g}")
+        ax.plot([self.n_cones], [self.hours_per_cone], "s", color="C3", label=f"this plan: {self.n_cones} cones")
+        ax.set(xlabel="cones tested without a failure", ylabel="test hours per cone (h)",
+               title=f"press force {self.press_force_n / 1e3:.1f} kN at {self.cone_rpm:g} rpm")
+        ax.legend(loc="upper right")
+        return ax
 
 
 def test_plan(n_cones: int = 4, confidence: float = 0.9, weibull_slope: float = WEIBULL_SLOPE_BEARINGS,

@@ -28,8 +28,9 @@ from ..vibration.damping import as_damping
 from ..vibration.excitation import cone_period_s, validate_row
 from ..provenance import write_if_changed
 from ..checks import BadTypeError, check_positive, check_real, check_seed
+from ..records import Record, plot_axes
 
-__all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "MIN_SAMPLES", "Record",
+__all__ = ["ACCELERATION_UNITS", "MAX_ACCELERATION_MS2", "MAX_SAMPLE_MAGNITUDE", "MIN_SAMPLES", "RigRecord",
            "RECORD_SIGNAL_DIGITS", "UNIFORM_REL_TOL", "acceleration_factor", "broken_copies",
            "read_record", "refusals", "rms", "signal_resolution", "virtual_record", "write_record"]
 
@@ -50,8 +51,11 @@ _STAMP = re.compile(r"^\s*[+-]?(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?\s*$")
 
 
 @dataclass
-class Record:
-    """A checked record: time (s), signal (SI unit in ``unit``), metadata dict.
+class RigRecord(Record):
+    """A checked vibration record of the rig: time (s), signal (SI unit in ``unit``), metadata dict.
+
+    A :class:`bitlab.records.Record` whose file is the rig's CSV (:func:`write_record`, :func:`read_record`):
+    ``save`` / ``load`` write and check it, ``to_pandas()`` gives the samples, ``plot()`` draws them.
 
     Acceleration recorded in another unit (``g``, ``mm/s^2``, ...) is converted to m/s^2 on
     reading; ``meta["unit_as_recorded"]`` keeps the file's unit.
@@ -85,6 +89,69 @@ class Record:
     def synthetic(self) -> bool:
         """True if the metadata ``source`` says SYNTHETIC (a virtual record, not a measurement)."""
         return str(self.meta.get("source", "")).upper().startswith("SYNTHETIC")
+
+    def save(self, path) -> Path:
+        """Write the record as the rig's CSV (:func:`write_record`, in its SI unit; ``units`` written from it).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The CSV file.
+
+        Returns
+        -------
+        pathlib.Path
+            The file.
+        """
+        meta = {k: v for k, v in self.meta.items() if k not in ("units", "unit_as_recorded")}   # written from unit
+        return write_record(path, self.t, self.x, self.name, self.unit, meta)
+
+    @classmethod
+    def load(cls, path) -> "RigRecord":
+        """Read and check a rig CSV (:func:`read_record`).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The CSV file.
+
+        Returns
+        -------
+        RigRecord
+            The checked record; a ``ValueError`` naming the file and the row or field otherwise.
+        """
+        return read_record(path)
+
+    def to_pandas(self):
+        """The samples: ``t_s`` (s) and the signal, its column named with its unit; the metadata in ``attrs``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per sample.
+        """
+        frame = pd.DataFrame({"t_s": np.asarray(self.t, float), f"{self.name} ({self.unit})": np.asarray(self.x, float)})
+        frame.attrs.update(self.meta)
+        return frame
+
+    def plot(self, ax=None):
+        """The signal against time, marked SYNTHETIC when the record is not a measurement.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        ax = plot_axes(ax)
+        ax.plot(self.t, self.x, lw=0.5)
+        ax.set(xlabel="time (s)", ylabel=f"{self.name} ({self.unit})",
+               title=("SYNTHETIC record" if self.synthetic else "record") + f", {self.fs:g} Hz")
+        return ax
 
 
 def _stamp_resolution(stamps) -> float:
@@ -240,7 +307,7 @@ def _check_uniform(fname, t, stamps):
                          f"plus the stamps' resolution {resolution:.3g} s)")
 
 
-def read_record(path) -> Record:
+def read_record(path) -> RigRecord:
     """Read and check a rig record (module docstring).
 
     Accepted: a UTF-8 byte-order mark, spaces around header names, metadata keys and units,
@@ -290,7 +357,7 @@ def read_record(path) -> Record:
             meta["unit_as_recorded"] = unit
             x = x * factor
         unit = "m/s^2"
-    return Record(t, x, name, unit, meta)
+    return RigRecord(t, x, name, unit, meta)
 
 
 #: Significant digits of a written record's signal, counted on its largest |sample|: every sample is written at
@@ -469,12 +536,12 @@ def refusals(path, folder=None) -> dict:
     return out
 
 
-def rms(record: Record) -> float:
+def rms(record: RigRecord) -> float:
     """RMS of the signal about its mean.
 
     Parameters
     ----------
-    record : Record
+    record : RigRecord
         A rig record.
     """
     return float(np.sqrt(np.mean((record.x - record.x.mean()) ** 2)))

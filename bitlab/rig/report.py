@@ -13,7 +13,7 @@ from ..checks import check_int, check_real
 from ..defaults import BEARING_BIT_RPM, REQUIRED_LIFE_H
 from ..units import n_to_lbf
 from .plan import TORQUE_RANGE_FTLBF, WOB_PER_CONE_RANGE_LBF, PressEquivalence, TestPlan, demonstrated_confidence
-from .records import Record
+from .records import RigRecord
 from .spectra import order_spectrum
 
 __all__ = ["check_parameters", "field_conditions", "parts_table", "subsystems_table", "press_summary", "press_table", "plan_table",
@@ -146,7 +146,7 @@ def plan_table(plan: TestPlan, eq: PressEquivalence, target_l10_h: float = REQUI
     return pd.Series(values, name="value", dtype=object).to_frame()
 
 
-def order_amplitudes(even: Record, optimised: Record, n_inserts: int, harmonics: int = 7,
+def order_amplitudes(even: RigRecord, optimised: RigRecord, n_inserts: int, harmonics: int = 7,
                      max_order: int = 160) -> pd.DataFrame:
     """Order-spectrum amplitudes (the records' unit, m/s^2) of two records at the insert order N and its
     harmonics 2N ... ``harmonics`` N, each read at the spectrum bin nearest the order
@@ -154,7 +154,7 @@ def order_amplitudes(even: Record, optimised: Record, n_inserts: int, harmonics:
 
     Parameters
     ----------
-    even, optimised : Record
+    even, optimised : RigRecord
         The even row's and the optimised row's records (SYNTHETIC records of the virtual rig in notebook 10).
     n_inserts : int
         Inserts of the row, N.

@@ -1,6 +1,6 @@
 """Spectra of a rig record: the Welch PSD and the order spectrum that compare rows (thesis chapter 10).
 
-Both take a :class:`bitlab.rig.records.Record` (time in s, the signal in its SI unit; not imported here, since
+Both take a :class:`bitlab.rig.records.RigRecord` (time in s, the signal in its SI unit; not imported here, since
 :mod:`bitlab.rig.records` imports this module); they are re-exported by
 :mod:`bitlab.rig.records`.
 """
@@ -19,7 +19,7 @@ def welch_psd(record, segment_s: float = 1.0):
 
     Parameters
     ----------
-    record : Record
+    record : RigRecord
         The record.
     segment_s : float, default 1
         Hann segment length (s), > 0 (at most the record).
@@ -39,7 +39,7 @@ def order_spectrum(record, cone_rpm: float | None = None, max_order: int = 60):
 
     Parameters
     ----------
-    record : Record
+    record : RigRecord
         The record (t in s).
     cone_rpm : float, optional
         Cone speed (rpm = rev/min), > 0; default the record's ``cone_rpm`` metadata.

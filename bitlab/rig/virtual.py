@@ -15,7 +15,7 @@ import numpy as np
 from .. import paths
 from ..checks import check_int, check_positive, check_real
 from ..fe.drillstring import Drillstring
-from .records import ACCELERATION_UNITS, Record, read_record, refusals, rms, virtual_record, write_record
+from .records import ACCELERATION_UNITS, RigRecord, read_record, refusals, rms, virtual_record, write_record
 
 __all__ = ["RIG_DAMPING_RATIO", "rig_summary", "write_rig_records", "records_summary", "refusals_summary", "logger_copy",
            "logger_summary", "rms_summary"]
@@ -93,7 +93,7 @@ def records_summary(files: dict, records: dict) -> str:
     files : dict
         {label: path} from :func:`write_rig_records`.
     records : dict
-        {label: Record} read back from those paths.
+        {label: RigRecord} read back from those paths.
     """
     return "\n".join(f"{Path(files[k]).name}: {len(r.t)} samples at {r.fs:g} Hz, synthetic = {r.synthetic}"
                      for k, r in records.items())
@@ -111,14 +111,14 @@ def refusals_summary(path) -> str:
     return "\n".join(f"{name:18s}: {message}" for name, message in refusals(path).items())
 
 
-def logger_copy(record: Record, folder=None) -> Record:
+def logger_copy(record: RigRecord, folder=None) -> RigRecord:
     """``record`` written as a data logger would (UTF-8 BOM, spaces around the header names, 6-decimal time
     stamps, acceleration in g = 9.80665 m/s^2 printed to 6 decimals) and read back by
     :func:`bitlab.rig.records.read_record`, which converts it to m/s^2.
 
     Parameters
     ----------
-    record : Record
+    record : RigRecord
         An acceleration record in m/s^2.
     folder : str or Path, optional
         Where the copy ``logger.csv`` is written; default a temporary folder, removed afterwards.
@@ -135,26 +135,26 @@ def logger_copy(record: Record, folder=None) -> Record:
     return read_record(p)
 
 
-def logger_summary(logged: Record, original: Record) -> str:
+def logger_summary(logged: RigRecord, original: RigRecord) -> str:
     """The logger copy's samples, rate (Hz), unit (and the unit as recorded) and RMS beside the original's.
 
     Parameters
     ----------
-    logged : Record
+    logged : RigRecord
         From :func:`logger_copy`.
-    original : Record
+    original : RigRecord
         The record it copies.
     """
     return (f"logger copy: {len(logged.t)} samples at {logged.fs:.2f} Hz, unit {logged.unit} (recorded in "
             f"{logged.meta['unit_as_recorded']}); RMS {rms(logged):.3f} against {rms(original):.3f} {original.unit}")
 
 
-def rms_summary(even: Record, optimised: Record, noise_rms: float) -> str:
+def rms_summary(even: RigRecord, optimised: RigRecord, noise_rms: float) -> str:
     """The two records' RMS (about the mean) and the optimised row's reduction 100 (1 - RMS_opt / RMS_even) %.
 
     Parameters
     ----------
-    even, optimised : Record
+    even, optimised : RigRecord
         The even and the optimised row's records.
     noise_rms : float
         The sensor noise they carry, in their unit (RMS).

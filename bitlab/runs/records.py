@@ -84,6 +84,36 @@ class OptimisationRecord(Record):
         (:func:`bitlab.runs.parameters.optimisation_result_name`), so two runs never share a file."""
         return optimisation_result_name(self.parameters)
 
+    def to_pandas(self):
+        """The change of the optimum's RMS energy against the even row at each speed: ``rpm`` and
+        ``change_pct`` (%); the result's scalars in ``attrs``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per speed.
+        """
+        import pandas as pd
+        frame = pd.DataFrame({"rpm": [float(k) for k in self.cross_speed_change_pct],
+                              "change_pct": [float(v) for v in self.cross_speed_change_pct.values()]})
+        frame.attrs.update(self.result.to_pandas().attrs)
+        return frame
+
+    def plot(self, ax=None):
+        """The optimum row (:meth:`bitlab.patterns.search.RowOptimum.plot`).
+
+        Parameters
+        ----------
+        ax : matplotlib.projections.polar.PolarAxes, optional
+            Where to draw (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        return self.result.plot(ax)
+
     def to_dict(self) -> dict:
         """JSON-ready dict, numbers at the precision they have (:func:`bitlab.records.at_stored_precision`)."""
         out = super().to_dict()
@@ -148,7 +178,7 @@ def write_optimisation_record(out_dir, params: dict, optimum: RowOptimum, cross:
     if not str(out_dir).strip():        # Path("") is ".", which would put the file where the kernel runs
         raise ValueError("out_dir = '' is empty; allowed: a folder path for the result file")
     record = optimisation_record(params, optimum, cross, start)
-    return provenance.write_json_atomic(Path(out_dir) / record.file_name, record.to_dict())
+    return record.save(Path(out_dir) / record.file_name)
 
 
 def read_optimisation_record(path) -> OptimisationRecord:
@@ -164,10 +194,7 @@ def read_optimisation_record(path) -> OptimisationRecord:
     OptimisationRecord
         ``ValueError`` naming the file if it is not such a record.
     """
-    raw = json.loads(Path(path).read_text())
-    if not isinstance(raw, dict) or "result" not in raw or "parameters" not in raw:
-        raise ValueError(f"path = {str(path)!r} is not an optimisation record (needs 'parameters' and 'result')")
-    return OptimisationRecord.from_dict(raw)
+    return OptimisationRecord.load(path)
 
 
 def result_fields(path) -> dict:
