@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from ..plotting import fmt_pct
 from .search_evidence import TOLERANCE_PP, search_label
 
 __all__ = ["LONG_SEARCH", "METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
@@ -294,7 +295,7 @@ def converged_conclusion_markdown(five: pd.DataFrame, verdicts: pd.DataFrame, sp
     per = ", ".join(f"{m} {ratio.loc[m, 'ratio (-)']:.1f}" for m in ratio.index if m != "all")
     top = five["claim (%)"].idxmax()
     headline = (f"The thesis's headline case ({case_label(top)}, claimed {five.loc[top, 'claim (%)']:.0f} %) gains "
-                f"{five.loc[top, opt]:.1f} % on the converged model.")
+                f"{fmt_pct(five.loc[top, opt], 1)} % on the converged model.")
     return (f"**Conclusion, per motion** (from the verdict table: a motion \"pays off\" when at least half of its "
             f"cases gain {thr:g} % or more on the converged model):\n\n" + "\n".join(f"* {b}" for b in bullets)
             + f"\n\n{headline} So uneven spacing still pays off physically, but not as the thesis's tables say: where the even "

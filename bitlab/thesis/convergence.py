@@ -163,7 +163,8 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
     """The damping study on both models: for each modal damping ratio, the reduction of ``angles_16`` (the
     16-element point-impulse optimum at 1 %) on the 16-element and on a ``point_elements`` point-impulse model,
     and, on the ``elements``-element model under the pulse, the even row's energy and a re-optimised row's
-    reduction (``method="polish"``, quick budget, seeded). Returns a DataFrame indexed by the ratio.
+    reduction (``method="polish"``, quick budget, seeded), rounded to the precision the tolerance gives it
+    (200 ``tolerance`` pp: 0.1 pp at 1e-4). Returns a DataFrame indexed by the ratio.
 
     Parameters
     ----------
@@ -193,6 +194,8 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
     coarse, fine = thesis_drillstring(16), thesis_drillstring(int(point_elements))
     conv = thesis_drillstring(int(elements))
     a = np.asarray(angles_16, dtype=float)
+    # two RMS values within ``tolerance`` each: the reduction 100 (1 - E / E0) within 200 tolerance pp
+    decimals = max(0, int(np.floor(-np.log10(200.0 * tolerance))))
     rows = []
     for z in ratios:
         z = float(z)
@@ -202,8 +205,9 @@ def damping_convergence(motion: str, n_inserts: int, rpm: float, ratios, angles_
             rec[f"{label}: 1 % optimum (%)"] = 100 * (1 - energy_rms(s, motion, a, rpm, z) / e0)
         rec[f"{elements} el., pulse: even (J)"] = energy_rms(conv, motion, even_row(n_inserts), rpm, z, pulse_s=pulse_s,
                                                           tolerance=tolerance)
-        rec[f"{elements} el., pulse: re-optimised (%)"] = optimise_row(
+        reduction = optimise_row(
             conv, motion, n_inserts, rpm, method="polish", seed=seed, budget="quick", damping_ratio=z, pulse_s=pulse_s,
             tolerance=tolerance, announce_cost=False).reduction_pct
+        rec[f"{elements} el., pulse: re-optimised (%)"] = round(reduction, decimals) + 0.0     # its precision
         rows.append(rec)
     return pd.DataFrame(rows).set_index("damping ratio")

@@ -35,6 +35,15 @@ other piece overlaps) use the form with expm1((nu + nu') L) / (nu + nu'), which 
 Psi is the real quadratic form x^T Q x, x = [Re g, Im g, r] (:func:`real_quadratic_form`); its gradient gives
 the Wirtinger derivatives of the integral with respect to x_i and S_c for the adjoint.
 
+**What a segment pays for.** Terms of equal exponent are one term: a constant slot (Omega = 0, the mean force of
+``part="vibration"``) makes lambda_i + j0 and lambda_i - j0 one exponent, and j Omega_c + j0 and j Omega_c - j0
+another, so the form has 4m + 3 exponents instead of 5m + 4 for one pulse frequency and the constant. A segment
+whose slots are not all active (a gap between pulses, where only the constant force acts) has zero coefficients on
+every term of an inactive slot, so its integral is the form restricted to the other terms
+(:meth:`SegmentForms.active_columns`): about (5m)^2 products instead of (9m)^2. Without the gradient, and under
+pulses, Psi(g u, r v) - Psi(g, r) is evaluated as (x1 - x0)^T Q (x1 + x0), one product with Q instead of two
+(point impulses keep the two, so the thesis model's values are unchanged to the last bit).
+
 **Slow terms by quadrature** (``slow_by_quadrature``, the vibration part). About the static deflection, the
 motion is the small difference of terms of the static deflection's size: the homogeneous phasors of the low
 modes cancel the constant slot's particular term, and the slots cancel each other where the pulses overlap
@@ -52,7 +61,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CANCELLATION", "QUADRATURE_NODES", "SLOW_PHASE", "SegmentForms", "real_quadratic_form"]
+__all__ = ["CANCELLATION", "QUADRATURE_NODES", "SLOW_PHASE", "SegmentForms", "quadrature_nodes", "real_quadratic_form"]
 
 #: Coefficients above this many times the energy at a segment's ends: the slow terms go to quadrature there
 #: (1e-16 x CANCELLATION^2 x 1 / (2 sigma tau) stays below 1e-9 for 1 % damping and segments over 1 ms).
@@ -65,6 +74,23 @@ QUADRATURE_NODES = 16
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(QUADRATURE_NODES)
 #: Segments per block of the quadrature (its node arrays stay a few MB).
 _QUADRATURE_BLOCK = 64
+
+
+def quadrature_nodes(beta: float) -> int:
+    """Gauss-Legendre nodes that integrate exp(j beta x) over [-1, 1] to about 1e-15: beta / 2 + 2 sqrt(beta) + 12
+    (measured: 13, 25, 45, 75, 130 and 238 nodes reach 1e-14 at beta = 5, 20, 50, 100, 200 and 400).
+
+    Parameters
+    ----------
+    beta : float
+        The largest phase, rad (>= 0).
+
+    Examples
+    --------
+    >>> quadrature_nodes(100.0)
+    82
+    """
+    return int(np.ceil(0.5 * beta + 2.0 * np.sqrt(beta) + 12.0))
 
 
 def real_quadratic_form(Hc: np.ndarray, H4: np.ndarray) -> np.ndarray:
@@ -177,14 +203,61 @@ class SegmentForms:
                                       [n_ + d for c, d in self.p4], [n_ + C + d for c, d in self.p5]]).astype(int)
         self._rates = np.concatenate([lam, 1j * big, -1j * big])       # of [e^{lambda s}, e^{j Omega s}, e^{-j Omega s}]
         self.rho = np.concatenate([-2.0 * self.sigma, [0.0] if C else []])
+        # the slots each term needs (bit c: slot c active), for the forms restricted to a segment's active slots
+        bits = 1 << np.arange(C)
+        need = np.concatenate([np.zeros(n_, dtype=int), np.repeat(bits, n_), np.repeat(bits, n_),
+                               [bits[c] | bits[d] for c, d in self.p4], [bits[c] | bits[d] for c, d in self.p5]]).astype(int)
+        self._merge(need)
+        self._need_r = np.concatenate([np.zeros(n_, dtype=int), [-1] if C else []]).astype(int)   # -1: any slot
         self.Mc, self.Mr = self.nu.size, self.rho.size
         self.lengths = tuple(sorted(set(float(L) for L in lengths)))
         self._forms = None           # the quadratic forms, built on first use (their size grows as C^2 n^2)
         self.inv_nu = np.where(self.nu != 0, 1.0 / np.where(self.nu != 0, self.nu, 1.0), 0.0)
 
+    def _merge(self, need) -> None:
+        """Terms of E with the same exponent summed into one (a constant slot's lambda_i + j0 and lambda_i - j0, its
+        j Omega_c + j0 and j Omega_c - j0): ``nu``, ``_left`` and ``_right`` per distinct exponent, and what
+        :meth:`coefficients` and :meth:`chain` need to map between the terms and the exponents. The exponents
+        2 lambda_i stay first and apart (one per mode: the slow terms' test pairs them with -2 sigma_i)."""
+        raw = self.nu
+        index, first, inverse = {}, [], np.empty(raw.size, dtype=int)
+        for k, value in enumerate(raw):
+            key = ("mode", k) if k < self.n else (float(value.real), float(value.imag))
+            if key not in index:
+                index[key] = len(first)
+                first.append(k)
+            inverse[k] = index[key]
+        first = np.asarray(first, dtype=int)
+        extra = [(k, int(inverse[k])) for k in range(raw.size) if first[inverse[k]] != k]
+        self._sum_levels = []          # (term columns, exponent columns), each exponent at most once a level
+        while extra:
+            taken, level, rest = set(), [], []
+            for k, t in extra:
+                (rest if t in taken else level).append((k, t))
+                taken.add(t)
+            self._sum_levels.append(tuple(np.array(c, dtype=int) for c in zip(*level)))
+            extra = rest
+        self._first, self._inverse = first, inverse
+        self.nu, self._left, self._right = raw[first], self._left[first], self._right[first]
+        # a merged exponent is kept wherever one of its terms can be nonzero: the slots all of them need
+        self._need_c = np.bitwise_and.reduceat(need[np.argsort(inverse, kind="stable")],
+                                               np.searchsorted(np.sort(inverse), np.arange(first.size)))
+
+    def active_columns(self, pattern: int) -> np.ndarray:
+        """Indices into x = [Re g, Im g, r] of the terms a segment with the active slots ``pattern`` (bit c: slot
+        c) can have; the others are zero there, so the form restricted to these is the same integral.
+
+        Parameters
+        ----------
+        pattern : int
+            Bit mask of the active slots.
+        """
+        on_c = np.flatnonzero((self._need_c & ~pattern) == 0)
+        on_r = np.flatnonzero(np.where(self._need_r < 0, pattern != 0, (self._need_r & ~pattern) == 0))
+        return np.concatenate([on_c, self.Mc + on_c, 2 * self.Mc + on_r])
+
     def _build_forms(self) -> None:
-        """The quadratic forms Q, Q0 (zero-sum pairs), Q_free (homogeneous block) and one per known length."""
-        n = self.n
+        """The quadratic forms Q, Q0 (zero-sum pairs) and one per known length (restrictions made on first use)."""
         scale = max(float(np.max(np.abs(self.nu))), 1.0)
         zero = lambda s: np.abs(s) <= 1e-13 * scale                                     # noqa: E731
 
@@ -193,7 +266,6 @@ class SegmentForms:
                 return np.where(zero(s), 0.0, 1.0 / np.where(zero(s), 1.0, s))
         Q = _forms(self.nu, self.rho, inverse)
         Q0 = _FewEntriesForm(_forms(self.nu, self.rho, lambda s: np.where(zero(s), 1.0, 0.0).astype(complex)))
-        keep = np.concatenate([np.arange(n), self.Mc + np.arange(n), 2 * self.Mc + np.arange(n)])
 
         def exact(L):
             def k(s):
@@ -201,12 +273,13 @@ class SegmentForms:
                     out = np.expm1(s * L) / s
                 return np.where(zero(s), L, out)
             return _forms(self.nu, self.rho, k)
-        self._forms = {"Q": Q, "Q0": Q0, "has_zero": Q0.nnz > 0, "Q_free": Q[np.ix_(keep, keep)],
-                       "Q_length": {L: exact(L) for L in self.lengths}}
+        self._forms = {"Q": Q, "Q0": Q0, "has_zero": Q0.nnz > 0, "Q_length": {L: exact(L) for L in self.lengths},
+                       "restricted": {}, "nodes": {}}
 
     @property
     def quadratic(self) -> dict:
-        """The quadratic forms: ``Q``, ``Q0``, ``has_zero``, ``Q_free`` and ``Q_length`` (built on first use)."""
+        """The quadratic forms: ``Q``, ``Q0``, ``has_zero``, ``Q_length`` and their ``restricted`` copies (built on
+        first use)."""
         if self._forms is None:
             self._build_forms()
         return self._forms
@@ -232,7 +305,13 @@ class SegmentForms:
             if self.p5:
                 parts.append(np.stack([2.0 * self.Dm[c, d] * S[:, c] * np.conj(S[:, d]) for c, d in self.p5], axis=1))
             rs.append(((S.real**2 + S.imag**2) @ np.diag(self.Dm).real)[:, None])
-        return np.concatenate(parts, axis=1), np.concatenate(rs, axis=1)
+        terms = np.concatenate(parts, axis=1)
+        if not self._sum_levels:                    # every exponent distinct (no constant slot): the terms as they are
+            return terms, np.concatenate(rs, axis=1)
+        g = terms[:, self._first]
+        for cols, exps in self._sum_levels:
+            g[:, exps] += terms[:, cols]
+        return g, np.concatenate(rs, axis=1)
 
     def chain(self, x, S, gam, R):
         """dF/dx (K, n) and dF/dS (K, C) (Wirtinger, dF = 2 Re(.. dx + .. dS)) from dF/dg and dF/dr.
@@ -247,6 +326,8 @@ class SegmentForms:
             dF/dr.
         """
         n, C, K = self.n, self.C, x.shape[0]
+        if self._sum_levels:
+            gam = gam[:, self._inverse]                 # per term: the derivative of its exponent's coefficient
         gx = 2.0 * self.a * x * gam[:, :n] + R[:, :n] * self.b * np.conj(x)
         gS = np.zeros((K, C), dtype=complex)
         if C:
@@ -301,6 +382,22 @@ class SegmentForms:
             return val, None, None
         Yg = Yf + np.where(slow, 0.0, times_q(Xs))
         return val, Yg[:, :Mc] - 1j * Yg[:, Mc:2 * Mc], 2.0 * Yg[:, 2 * Mc:]
+
+    def _psi_any(self, g, r, Q, grad: bool, slow):
+        """:meth:`_psi`, or :meth:`_psi_split` where some entries are slow (``slow``: bool per entry of x)."""
+        if slow is None or not slow.any():
+            return self._psi(g, r, Q, grad)
+        return self._psi_split(g, r, Q, grad, slow)
+
+    def _restricted(self, length_index: int, pattern: int, keep: np.ndarray):
+        """The form (``Q``, or the one of known length ``length_index``) restricted to the entries ``keep`` of
+        the active slots ``pattern`` (cached)."""
+        cache = self.quadratic["restricted"]
+        key = (length_index, pattern)
+        if key not in cache:
+            full = self.quadratic["Q"] if length_index < 0 else list(self.quadratic["Q_length"].values())[length_index]
+            cache[key] = full if keep.size == full.shape[0] else np.ascontiguousarray(full[np.ix_(keep, keep)])
+        return cache[key]
 
     def _split(self, g, r, u, v, tau, free):
         """(need, slow_c, slow_r, slow) of the segments whose slow terms go to quadrature, or None (none do)."""
@@ -405,7 +502,67 @@ class SegmentForms:
             if self.p5:
                 parts.append(np.stack([p[:, c] * np.conj(p[:, d]) for c, d in self.p5], axis=1))
             rs.append(np.ones((K, 1)))
-        return np.concatenate(parts, axis=1), np.concatenate(rs, axis=1)
+        u = np.concatenate(parts, axis=1)
+        return (u[:, self._first] if self._sum_levels else u), np.concatenate(rs, axis=1)
+
+    def _known_length_by_quadrature(self, rows, pattern: int, length_index: int, g, r, grad: bool):
+        """int E^2 over segments of one known length by Gauss-Legendre on E evaluated pointwise, where that is
+        cheaper than the form (module docstring); None where it is not.
+
+        Returns the restricted g and r columns, the values and (with ``grad``) dF/dg, dF/dr on those columns.
+        """
+        keep = self.active_columns(pattern)
+        kc, kr = keep[keep < self.Mc], keep[keep >= 2 * self.Mc] - 2 * self.Mc
+        cache = self.quadratic["nodes"]
+        key = (length_index, pattern)
+        if key not in cache:
+            L = list(self.quadratic["Q_length"])[length_index]
+            beta = L * float(np.max(np.abs(self.nu[kc].imag), initial=0.0))   # E^2's phase over half the segment
+            n = quadrature_nodes(beta)
+            cache[key] = None
+            if n < keep.size:                                  # n (2 Mc + Mr) products against (2 Mc + Mr)^2
+                x, w = np.polynomial.legendre.leggauss(n)
+                s = 0.5 * L * (x + 1.0)
+                cache[key] = (np.exp(self.nu[kc][:, None] * s[None, :]), np.exp(self.rho[kr][:, None] * s[None, :]),
+                              0.5 * L * w)
+        if cache[key] is None:
+            return None
+        U, V, weights = cache[key]
+        gs, rs = g[np.ix_(rows, kc)], r[np.ix_(rows, kr)]
+        E = gs.real @ U.real - gs.imag @ U.imag + rs @ V                 # E at the nodes, (k, n)
+        value = (E * E) @ weights
+        if not grad:
+            return kc, kr, value, None, None
+        WE = E * weights
+        return kc, kr, value, WE @ U.real.T + 1j * (WE @ U.imag.T), 2.0 * (WE @ V.T)
+
+    def _group_integral(self, rows, pattern: int, length_index: int, g, r, u, v, grad: bool, split):
+        """int E^2 (and its derivatives) over the segments ``rows``, which share their active slots ``pattern`` and
+        known length (``length_index``, -1: none), on the form restricted to the terms they can have.
+
+        Returns the restricted g and r columns, the values and (with ``grad``) dPsi/dg, dPsi/dr on those columns.
+        """
+        keep = self.active_columns(pattern)
+        Q = self._restricted(length_index, pattern, keep)
+        kc, kr = keep[keep < self.Mc], keep[keep >= 2 * self.Mc] - 2 * self.Mc
+        gs, rs = g[np.ix_(rows, kc)], r[np.ix_(rows, kr)]
+        slow = None if split is None else split[3][np.ix_(rows, keep)]
+        if length_index >= 0:                                      # a piece's own length: one form, no difference
+            return (kc, kr) + self._psi_any(gs, rs, Q, grad, slow)
+        us, vs = u[np.ix_(rows, kc)], v[np.ix_(rows, kr)]
+        gu, rv = gs * us, rs * vs
+        if not grad and self.C and (slow is None or not slow.any()):
+            # Psi(x1) - Psi(x0) = (x1 - x0)^T Q (x1 + x0) for the symmetric Q: one product, not two (under pulses;
+            # the point impulses keep the two, so the thesis model's values stay bit for bit)
+            d = np.concatenate([gu.real - gs.real, gu.imag - gs.imag, rv - rs], axis=1)
+            total = np.concatenate([gu.real + gs.real, gu.imag + gs.imag, rv + rs], axis=1)
+            return kc, kr, np.einsum("ij,ij->i", d, total @ Q), None, None
+        k = rows.size
+        both, gm, Rm = self._psi_any(np.concatenate([gu, gs]), np.concatenate([rv, rs]), Q, grad,
+                                     None if slow is None else np.concatenate([slow, slow]))
+        if not grad:
+            return kc, kr, both[:k] - both[k:], None, None
+        return kc, kr, both[:k] - both[k:], gm[:k] * us - gm[k:], Rm[:k] * vs - Rm[k:]
 
     def square_integrals(self, x, S, tau, grad: bool = False, w=None):
         """int_0^tau E^2 per segment (K,); with ``grad`` also dF/dx (K, n), dF/dS (K, C) and E(tau)^2 (K,).
@@ -423,48 +580,44 @@ class SegmentForms:
         w : numpy.ndarray, complex, shape (K, n), optional
             exp(lambda tau), when the caller has it.
         """
-        n, K = self.n, x.shape[0]
+        K = x.shape[0]
         g, r = self.coefficients(x, S)
         u, v = self.exponentials(tau, w)
         val = np.zeros(K)
         gam = np.zeros((K, self.Mc), dtype=complex) if grad else None
         R = np.zeros((K, self.Mr)) if grad else None
-        free = ~np.any(S != 0.0, axis=1) if self.C else np.ones(K, dtype=bool)
-        done = np.zeros(K, dtype=bool)
+        active = (S != 0.0) if self.C else np.zeros((K, 0), dtype=bool)
+        free = ~active.any(axis=1)
+        pattern = active.astype(int) @ (1 << np.arange(self.C))
         qf = self.quadratic
-        split = self._split(g, r, u, v, tau, free)
-
-        def psi(sel, g_, r_, Q, stacked=1):
-            if split is None or Q is qf["Q_free"]:
-                return self._psi(g_, r_, Q, grad)
-            return self._psi_split(g_, r_, Q, grad, np.concatenate([split[3][sel]] * stacked))
-        for L, QL in qf["Q_length"].items():
-            m = ~free & ~done & (np.abs(tau - L) <= 1e-12 * L)
-            if m.any():
-                vals, gm, Rm = psi(m, g[m], r[m], QL)
-                val[m] = vals
+        known = np.full(K, -1)                                  # index of the segment's known length, if any
+        for i, L in enumerate(qf["Q_length"]):
+            known[~free & (known < 0) & (np.abs(tau - L) <= 1e-12 * L)] = i
+        done = known >= 0
+        groups = pattern * (len(qf["Q_length"]) + 1) + known + 1      # segments alike in active slots and length
+        by_nodes = np.zeros(K, dtype=bool)
+        for key in np.unique(groups[done]):
+            rows = np.flatnonzero(groups == key)
+            pat, li = divmod(int(key), len(qf["Q_length"]) + 1)
+            out = self._known_length_by_quadrature(rows, pat, li - 1, g, r, grad)
+            if out is not None:
+                kc, kr, val[rows], gm, Rm = out
+                by_nodes[rows] = True
                 if grad:
-                    gam[m], R[m] = gm, Rm
-                done |= m
-        for mask, Q, cc, cr in ((free, qf["Q_free"], slice(0, n), slice(0, n)),
-                                (~free & ~done, qf["Q"], slice(None), slice(None))):
-            if not mask.any():
-                continue
-            allrows = bool(mask.all())
-            sel = slice(None) if allrows else mask
-            gs, rs = g[sel, cc], r[sel, cr]
-            us, vs = u[sel, cc], v[sel, cr]
-            k = gs.shape[0]
-            vals, gm, Rm = psi(sel, np.concatenate([gs * us, gs]), np.concatenate([rs * vs, rs]), Q, 2)
-            val[sel] = vals[:k] - vals[k:]
+                    gam[np.ix_(rows, kc)] = gm
+                    R[np.ix_(rows, kr)] = Rm
+        split = self._split(g, r, u, v, tau, free | by_nodes)
+        for key in np.unique(groups[~by_nodes]):
+            rows = np.flatnonzero(groups == key)
+            pat, li = divmod(int(key), len(qf["Q_length"]) + 1)
+            kc, kr, vals, gm, Rm = self._group_integral(rows, pat, li - 1, g, r, u, v, grad, split)
+            val[rows] = vals
             if grad:
-                gsub = gm[:k] * us - gm[k:]
-                Rsub = Rm[:k] * vs - Rm[k:]
-                gam[sel, cc] = gsub
-                R[sel, cr] = Rsub
+                gam[np.ix_(rows, kc)] = gm
+                R[np.ix_(rows, kr)] = Rm
         rest = ~free & ~done
         if qf["has_zero"] and rest.any():
-            vals, gm, Rm = psi(rest, g[rest], r[rest], qf["Q0"])
+            vals, gm, Rm = self._psi_any(g[rest], r[rest], qf["Q0"], grad, None if split is None else split[3][rest])
             t = tau[rest]
             val[rest] += t * vals
             if grad:
