@@ -1,7 +1,7 @@
 """bitlab's one result type (floor 0): :class:`Record`, a dataclass with a table, a plot and a file.
 
-A result class derives from :class:`Record` and is a ``@dataclass(frozen=True)`` whose field names carry
-their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``). Every record has the same
+A result class derives from :class:`Record` and is a dataclass (frozen for a computed result) whose field names
+carry their units (``angles_deg``, ``energy_j``, ``press_force_n``, ``front_life_h``). Every record has the same
 method set (the model: ROSS's result objects and python-control's ``TimeResponseData``):
 
 * :meth:`Record.to_dict` / :meth:`Record.from_dict`: JSON-ready values (NumPy arrays and tuples as lists,
@@ -9,7 +9,8 @@ method set (the model: ROSS's result objects and python-control's ``TimeResponse
   tunes a field: ``{"key": "rpm"}`` writes it under another key, ``{"record": False}`` leaves it out (e.g. a
   long history);
 * :meth:`Record.save` / :meth:`Record.load`: that dict as a JSON file, written atomically, read back with
-  a ``ValueError`` naming the file and the keys when it is not such a record;
+  a ``ValueError`` naming the file and the keys when it is not such a record (a result with a file format of
+  its own, such as the rig's CSV records, saves and loads that);
 * :meth:`Record.to_pandas`: the record as a table (by default one row of its scalar fields, nested records
   and dicts flattened as ``outer.inner``; a result with a natural table, such as a curve over time or the
   inserts of a row, gives that);
@@ -237,7 +238,7 @@ class Record:
                              f"{cls.__name__} (a JSON object)")
         try:
             return cls.from_dict(data)
-        except ValueError as exc:
+        except (ValueError, TypeError) as exc:          # a key it lacks or does not know, a value of the wrong kind
             raise ValueError(f"path = {str(path)!r} is not a record of type {cls.__name__}: {exc}") from exc
 
     def to_pandas(self):

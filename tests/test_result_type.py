@@ -1,8 +1,9 @@
 """bitlab's one result type (bitlab.records.Record): every result has to_pandas(), plot() and save / load.
 
 Each table and figure is checked against a number computed another way: a sampled curve against the closed-form
-mean and RMS, a build-up against its steady state, a row's gaps against its constraint, a test plan's curve
-against the success-run formula, a saved file against the record it came from.
+mean and RMS, a build-up against its steady state, a row's gaps against its constraint and its reduction against
+the energy, a run record's cross-speed table against the energy at each speed, a test plan's curve against the
+success-run formula, a loaded bearing design's lives against the saved bearings'.
 """
 import json
 
@@ -94,20 +95,38 @@ def test_row_optimum_table_holds_the_constraint_and_its_plot_the_row(optimum, tm
     assert back.to_dict() == optimum.to_dict()
 
 
-def test_the_run_record_is_one_writer_and_one_reader(optimum, tmp_path):
+def test_the_run_record_table_is_the_cross_speed_change(optimum, tmp_path):
     params = {"motion": "axial", "n_inserts": 6, "rpm": [90.0], "method": "de", "seed": 0, "min_gap_deg": 9.0,
               "cone_to_bit_ratio": 2.0, "damping_ratio": 0.01, "budget": "quick"}
-    path = run_records.write_optimisation_record(tmp_path, params, optimum, {90.0: -optimum.reduction_pct, 60.0: 3.25})
+    cross = optimum.cross_speed(bitlab.thesis_drillstring(), [60.0, 90.0])        # computed from the row again
+    path = run_records.write_optimisation_record(tmp_path, params, optimum, cross)
     record = run_records.OptimisationRecord.load(path)
-    assert record.to_dict() == run_records.read_optimisation_record(path).to_dict() == json.loads(path.read_text())
-    table = record.to_pandas()
-    assert table.to_dict("list") == {"rpm": [90.0, 60.0], "change_pct": [round(-optimum.reduction_pct, 4), 3.25]}
+    assert record.to_dict() == json.loads(path.read_text())
+    table = record.to_pandas().set_index("rpm")["change_pct"]
+    # at the speed it was optimised for, the change against the even row is minus the reduction (stored to 1e-4 pp)
+    assert table[90.0] == pytest.approx(-optimum.reduction_pct, abs=1e-4)
+    model = bitlab.energy_model(bitlab.thesis_drillstring(), "axial", 0.01)
+    assert table[60.0] == pytest.approx(100 * (model.rms(optimum.angles_deg, 60.0) / model.rms(even_row(6), 60.0) - 1),
+                                        abs=1e-4)
     assert record.plot().name == "polar"
 
 
-def test_bearing_design_table_and_plot():
+def test_a_damping_model_survives_save_and_load_twice(tmp_path):
+    from bitlab.vibration.damping import ConstantDamping
+    opt = bitlab.optimise_row(bitlab.thesis_drillstring(), "axial", 6, 90.0, method="de", seed=0, budget="quick",
+                              damping_ratio=ConstantDamping(0.02))
+    once = type(opt).load(opt.save(tmp_path / "a.json"))
+    twice = type(opt).load(once.save(tmp_path / "b.json"))
+    assert once.to_dict() == twice.to_dict() and twice.damping_ratio == repr(ConstantDamping(0.02))
+
+
+def test_bearing_design_table_plot_and_file(tmp_path):
     bs = thesis_bearings()
     design = DesignResult(bs["back"], bs["front"], 2051.0, 181.0, 2.8, 1.23, 1.0)
+    back = DesignResult.load(design.save(tmp_path / "design.json"))
+    # the nested bearings come back whole: their ISO 281 life from the geometry is the same
+    assert back.front.life_mrev(38_470.0, 22_020.0) == bs["front"].life_mrev(38_470.0, 22_020.0)
+    assert back.back.static_safety_factor(38_470.0, 22_020.0) == bs["back"].static_safety_factor(38_470.0, 22_020.0)
     table = design.to_pandas()
     assert table.index.tolist() == ["front", "back"] and table.loc["front", "life_h"] == 2051.0
     assert table.loc["back", "s0"] == 1.23
@@ -163,5 +182,11 @@ def test_bad_files_and_paths_are_named(tmp_path):
         curve.save(3)
     with pytest.raises(ValueError, match="path = '' is empty"):
         curve.save("")
+    press = rig_plan.press_equivalence()
     with pytest.raises(TypeError, match="a record of type PressEquivalence has no plot"):
-        rig_plan.press_equivalence().plot()
+        press.plot()
+    again = rig_plan.PressEquivalence.load(press.save(tmp_path / "press.json"))     # nested loads come back as loads
+    assert again.matching_factors == press.matching_factors
+    bad.write_text(json.dumps({**json.loads((tmp_path / "press.json").read_text()), "press": 3}))
+    with pytest.raises(ValueError, match="bad.json' is not a record of type PressEquivalence"):
+        rig_plan.PressEquivalence.load(bad)                                          # a value of the wrong kind

@@ -60,3 +60,32 @@ def test_segment_integral_matches_quadrature_of_the_modal_energy(active, known_l
             dx = np.zeros(m, dtype=complex)
             dx[k] = step
             assert (quad(x + dx) - quad(x - dx)) / (2 * h) == pytest.approx(part, rel=1e-6, abs=1e-9 * abs(gx).max())
+
+
+@pytest.mark.parametrize("zeta", [0.01, 0.95, 0.999])
+def test_known_length_on_nodes_holds_for_heavy_damping_and_its_slot_derivative(zeta):
+    """The node count follows |exponent| (decay included), so a heavily damped mode is integrated as accurately;
+    dF/dS against central differences of the direct quadrature."""
+    engine = bitlab.SteadyEnergy(bitlab.thesis_drillstring().modal("axial"), zeta)
+    m = 16
+    omega, sigma, omega_d, phi = engine.omega[:m], engine.sigma[:m], engine.omega_d[:m], engine.phi[:m]
+    slots = np.array([2.0 * np.pi / 0.01, 0.0])
+    tau = 0.0123
+    forms = SegmentForms(omega, sigma, omega_d, phi, slots, lengths=(tau,))
+    rng = np.random.default_rng(11)
+    x = (rng.normal(size=m) + 1j * rng.normal(size=m)) * 1e-4
+    S = np.array([300.0 - 200.0j, -250.0])
+    value, gx, gS, _ = forms.square_integrals(x[None, :], S[None, :], np.array([tau]), grad=True)
+    assert any(plan is not None for plan in forms.quadratic["nodes"].values())       # the nodes path was taken
+    nodes, weights = np.polynomial.legendre.leggauss(600)
+    s = 0.5 * tau * (nodes + 1.0)
+
+    def quad(SS):
+        return 0.5 * tau * np.sum(weights * _modal_energy(omega, sigma, omega_d, phi, slots, x, SS, s)**2)
+    assert value[0] == pytest.approx(quad(S), rel=1e-11)
+    h = 1e-2          # F is a quartic in S (|S| ~ 300): central differences exact to (h / |S|)^2, round-off 1e-16 F / h
+    for c in range(2):
+        for step, part in ((h, 2.0 * gS[0, c].real), (1j * h, -2.0 * gS[0, c].imag)):
+            dS = np.zeros(2, dtype=complex)
+            dS[c] = step
+            assert (quad(S + dS) - quad(S - dS)) / (2 * h) == pytest.approx(part, rel=1e-7, abs=1e-12 * value[0] / h)

@@ -26,6 +26,7 @@ import scipy.optimize
 
 from ..checks import check_int, check_positive, check_real
 from ..data import bit_specification
+from ..records import Record
 from ..units import inch_to_m
 
 __all__ = ["BearingLoads", "combine", "fit_torque_geometry", "torque_split", "TorqueGeometry", "TorqueSplit",
@@ -206,8 +207,8 @@ def fit_torque_geometry(bit_torque_nm: float, front_n: float, back_n: float, gau
 
 
 @dataclass(frozen=True)
-class BearingLoads:
-    """Radial and axial load on one bearing, eqs. (9-8)..(9-11) (:func:`combine`).
+class BearingLoads(Record):
+    """Radial and axial load on one bearing, eqs. (9-8)..(9-11) (:func:`combine`; a :class:`bitlab.records.Record`).
 
     Parameters
     ----------

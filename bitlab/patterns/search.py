@@ -191,7 +191,7 @@ class RowOptimum(Record):
         """JSON-ready dict (:meth:`bitlab.records.Record.to_dict`); a damping model is written as its repr, and
         ``pulse_s`` / ``tolerance`` only for a contact pulse (point-impulse records keep their schema)."""
         out = super().to_dict()
-        if not isinstance(self.damping_ratio, float):
+        if not isinstance(self.damping_ratio, (float, str)):      # a damping model: its repr (a loaded one is that)
             out["damping_ratio"] = repr(self.damping_ratio)
         if self.pulse_s == 0.0:
             out.pop("pulse_s", None)

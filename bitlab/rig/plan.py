@@ -136,6 +136,28 @@ class PressEquivalence(Record):
     press_p_n: dict
     field_p_n: dict
 
+    @classmethod
+    def from_dict(cls, data: dict) -> "PressEquivalence":
+        """Rebuild from :meth:`to_dict`'s dict, the loads as :class:`bitlab.bearings.cone_loads.BearingLoads`.
+
+        Parameters
+        ----------
+        data : dict
+            Keys as :meth:`to_dict` writes them.
+
+        Returns
+        -------
+        PressEquivalence
+        """
+        out = super().from_dict(data)
+        for name in ("press", "field"):
+            if not isinstance(getattr(out, name), dict):
+                raise ValueError(f"data['{name}'] = {getattr(out, name)!r} is not a dict; allowed: {{bearing: loads}}")
+            loads = {k: v if isinstance(v, cone_loads.BearingLoads) else cone_loads.BearingLoads.from_dict(v)
+                     for k, v in getattr(out, name).items()}
+            object.__setattr__(out, name, loads)
+        return out
+
     @property
     def matching_factors(self) -> dict:
         """Press force multiplier that gives each bearing its field P (P is linear in the press force)."""

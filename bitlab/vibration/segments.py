@@ -77,8 +77,9 @@ _QUADRATURE_BLOCK = 64
 
 
 def quadrature_nodes(beta: float) -> int:
-    """Gauss-Legendre nodes that integrate exp(j beta x) over [-1, 1] to about 1e-15: beta / 2 + 2 sqrt(beta) + 12
-    (measured: 13, 25, 45, 75, 130 and 238 nodes reach 1e-14 at beta = 5, 20, 50, 100, 200 and 400).
+    """Gauss-Legendre nodes that integrate exp(z x) over [-1, 1], |z| <= beta, to about 1e-14: beta / 2 + 2 sqrt(beta)
+    + 12 (measured for z = j beta: 13, 25, 45, 75, 130 and 238 nodes reach 1e-14 at beta = 5, 20, 50, 100, 200 and
+    400; a real z, a decay, needs fewer).
 
     Parameters
     ----------
@@ -278,8 +279,8 @@ class SegmentForms:
 
     @property
     def quadratic(self) -> dict:
-        """The quadratic forms: ``Q``, ``Q0``, ``has_zero``, ``Q_length`` and their ``restricted`` copies (built on
-        first use)."""
+        """The quadratic forms: ``Q``, ``Q0``, ``has_zero``, ``Q_length``, their ``restricted`` copies and the
+        ``nodes`` of the known lengths integrated by quadrature (built on first use)."""
         if self._forms is None:
             self._build_forms()
         return self._forms
@@ -517,7 +518,8 @@ class SegmentForms:
         key = (length_index, pattern)
         if key not in cache:
             L = list(self.quadratic["Q_length"])[length_index]
-            beta = L * float(np.max(np.abs(self.nu[kc].imag), initial=0.0))   # E^2's phase over half the segment
+            # |exponent| of E^2 over half the segment: its phase and, for heavily damped modes, its decay
+            beta = L * max(float(np.max(np.abs(self.nu[kc]), initial=0.0)), float(np.max(np.abs(self.rho[kr]), initial=0.0)))
             n = quadrature_nodes(beta)
             cache[key] = None
             if n < keep.size:                                  # n (2 Mc + Mr) products against (2 Mc + Mr)^2
