@@ -20,7 +20,7 @@ from ..vibration.energy import energy_model
 from ..vibration.reduction import reduction_pct
 from ..vibration.excitation import even_row
 from .local import polish_from
-from .objective import GapConstrainedRows, Tracker, plot_row_result, row_table
+from .objective import GapConstrainedRows, RowResult, Tracker
 
 __all__ = ["CompositeObjective", "CompositeOptimum", "Term", "optimise_composite"]
 
@@ -121,7 +121,7 @@ class CompositeObjective(GapConstrainedRows):
 
 
 @dataclass(frozen=True)
-class CompositeOptimum(Record):
+class CompositeOptimum(RowResult, Record):
     """Result of :func:`optimise_composite` (a :class:`bitlab.records.Record`: a table, a figure and a file).
 
     ``objective`` and ``even_objective`` are dimensionless (the even row scores sum of weights without
@@ -166,31 +166,9 @@ class CompositeOptimum(Record):
     evaluations: int
     history: list = field(default_factory=list, repr=False, compare=False, metadata={"record": False})
 
-    def to_pandas(self):
-        """The row's inserts (``insert``, ``angle_deg``, ``gap_deg``), the scalars of :meth:`to_dict` in ``attrs``.
-
-        Returns
-        -------
-        pandas.DataFrame
-            One row per insert.
-        """
-        return row_table(self.angles_deg, self.to_dict())
-
-    def plot(self, ax=None):
-        """The optimum row on polar axes, titled with its reduction of the composite objective.
-
-        Parameters
-        ----------
-        ax : matplotlib.projections.polar.PolarAxes, optional
-            Where to draw (default: a new figure).
-
-        Returns
-        -------
-        matplotlib.axes.Axes
-            The axes drawn on.
-        """
-        return plot_row_result(ax, self.angles_deg, f"{self.n_inserts} inserts, {len(self.terms)} terms: "
-                                                    f"{self.reduction_pct:.1f} % below the even row")
+    def row_title(self) -> str:
+        """The row's inserts, terms and reduction of the composite objective (the plot's title)."""
+        return f"{self.n_inserts} inserts, {len(self.terms)} terms: {self.reduction_pct:.1f} % below the even row"
 
     @classmethod
     def from_dict(cls, data: dict) -> "CompositeOptimum":

@@ -24,51 +24,53 @@ from ..vibration.excitation import (check_cone_to_bit_ratio, check_drillstring, 
 from ..vibration.excitation import check_rpms as check_speeds
 from ..vibration.reduced import DEFAULT_TOLERANCE, check_tolerance
 
-__all__ = ["GapConstrainedRows", "RowObjective", "Tracker", "check_rpms", "row_table", "plot_row_result"]
+__all__ = ["GapConstrainedRows", "RowObjective", "RowResult", "Tracker", "check_rpms"]
 
 
-def row_table(angles_deg, summary: dict):
-    """The inserts of a row as a table: ``insert`` (1-based), ``angle_deg`` and ``gap_deg`` (to the next insert,
-    the last one's across 360 degrees); ``summary`` (the result's scalars) in ``DataFrame.attrs``.
+class RowResult:
+    """The table and figure of a result whose answer is a row of inserts (``angles_deg``, degrees): mixed into
+    :class:`bitlab.patterns.search.RowOptimum` and :class:`bitlab.patterns.composite.CompositeOptimum`, which
+    give :meth:`row_title`."""
 
-    Parameters
-    ----------
-    angles_deg : array_like, shape (N,)
-        Insert angles, degrees, ascending.
-    summary : dict
-        Scalars of the result (e.g. ``reduction_pct``).
+    def row_title(self) -> str:
+        """What the row is (the figure's title)."""
+        raise NotImplementedError
 
-    Returns
-    -------
-    pandas.DataFrame
-        One row per insert.
-    """
-    import pandas as pd
-    a = np.asarray(angles_deg, dtype=float)
-    frame = pd.DataFrame({"insert": np.arange(1, a.size + 1), "angle_deg": a,
-                          "gap_deg": np.diff(np.r_[a, a[0] + 360.0])})
-    frame.attrs.update({k: v for k, v in summary.items() if not isinstance(v, (list, dict))})
-    return frame
+    def to_pandas(self):
+        """The row's inserts: ``insert`` (1-based), ``angle_deg`` and ``gap_deg`` (to the next insert, the last
+        one's across 360 degrees); the scalars of ``to_dict`` in ``DataFrame.attrs``.
 
+        Returns
+        -------
+        pandas.DataFrame
+            One row per insert.
+        """
+        import pandas as pd
+        a = np.asarray(self.angles_deg, dtype=float)
+        frame = pd.DataFrame({"insert": np.arange(1, a.size + 1), "angle_deg": a,
+                              "gap_deg": np.diff(np.r_[a, a[0] + 360.0])})
+        frame.attrs.update({k: v for k, v in self.to_dict().items() if not isinstance(v, (list, dict))})
+        return frame
 
-def plot_row_result(ax, angles_deg, title: str):
-    """The inserts of a result's row on polar axes (new ones when ``ax`` is None), titled; returns the axes.
+    def plot(self, ax=None):
+        """The row on polar axes, titled with :meth:`row_title`.
 
-    Parameters
-    ----------
-    ax : matplotlib.projections.polar.PolarAxes or None
-        Where to draw.
-    angles_deg : array_like, shape (N,)
-        Insert angles, degrees.
-    title : str
-        What the row is.
-    """
-    from ..plotting import polar_row
-    from ..records import plot_axes
-    ax = plot_axes(ax, "polar")
-    polar_row(ax, angles_deg)
-    ax.set_title(title)
-    return ax
+        Parameters
+        ----------
+        ax : matplotlib.projections.polar.PolarAxes, optional
+            Where to draw (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        from ..plotting import polar_row
+        from ..records import plot_axes
+        ax = plot_axes(ax, "polar")
+        polar_row(ax, self.angles_deg)
+        ax.set_title(self.row_title())
+        return ax
 
 
 def check_rpms(rpm):

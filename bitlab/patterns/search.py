@@ -69,7 +69,7 @@ from ..vibration.excitation import even_row, validate_row
 from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
 from ..vibration.reduced import DEFAULT_TOLERANCE
-from .objective import RowObjective, Tracker, check_rpms, plot_row_result, row_table
+from .objective import RowObjective, RowResult, Tracker, check_rpms
 from .relocation import SearchTracker, global_search
 from .restarts import anytime, check_budget, check_workers, run_restarts, spread_pct
 
@@ -83,7 +83,7 @@ _GRADIENT_ROWS = 3          # cost of one value-and-gradient evaluation, in row 
 
 
 @dataclass(frozen=True)
-class RowOptimum(Record):
+class RowOptimum(RowResult, Record):
     """Result of :func:`optimise_row` (a :class:`bitlab.records.Record`: a table, a figure and a file).
 
     Attributes
@@ -207,32 +207,10 @@ class RowOptimum(Record):
                 out.pop(key, None)
         return out
 
-    def to_pandas(self):
-        """The row's inserts (``insert``, ``angle_deg``, ``gap_deg``), the scalars of :meth:`to_dict` in ``attrs``.
-
-        Returns
-        -------
-        pandas.DataFrame
-            One row per insert.
-        """
-        return row_table(self.angles_deg, self.to_dict())
-
-    def plot(self, ax=None):
-        """The optimum row on polar axes, titled with its case and reduction against the even row.
-
-        Parameters
-        ----------
-        ax : matplotlib.projections.polar.PolarAxes, optional
-            Where to draw (default: a new figure).
-
-        Returns
-        -------
-        matplotlib.axes.Axes
-            The axes drawn on.
-        """
+    def row_title(self) -> str:
+        """The case and the reduction against the even row (the plot's title)."""
         speeds = "-".join(f"{r:g}" for r in self.rpms)
-        return plot_row_result(ax, self.angles_deg, f"{self.motion}, {self.n_inserts} inserts at {speeds} rpm: "
-                                                    f"{self.reduction_pct:.1f} % below the even row")
+        return f"{self.motion}, {self.n_inserts} inserts at {speeds} rpm: {self.reduction_pct:.1f} % below the even row"
 
     def search_lines(self) -> list:
         """The search record in words (what ``bitlab optimise`` prints after the result).
