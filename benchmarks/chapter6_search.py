@@ -18,13 +18,18 @@ Run from the repository root, one BLAS thread, one core per command (the study i
         --seeds 0 1 2 --cases 18 24 --out results/seed_agreement_long_18.csv
     .venv/bin/python benchmarks/chapter6_search.py merge results/seed_agreement_long_0.csv \\
         results/seed_agreement_long_18.csv --out results/seed_agreement_long.csv
+    # the default search of rows of at most 8 inserts (budget "auto": vnd's descent with the symmetric screen),
+    # seeds 0-2 on the 12 six-insert cases (about 5 min):
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py seeds --method best --budget auto \\
+        --inserts 6 --seeds 0 1 2 --out results/seed_agreement_auto.csv
     # one table of all seed runs:
     .venv/bin/python benchmarks/chapter6_search.py merge results/seed_agreement_best.csv \\
-        results/seed_agreement_vnd.csv results/seed_agreement_long.csv --out results/seed_agreement.csv
+        results/seed_agreement_vnd.csv results/seed_agreement_long.csv results/seed_agreement_auto.csv \\
+        --out results/seed_agreement.csv
     # best-known rows: the best row per case over all tables given (any method, seed, budget):
     .venv/bin/python benchmarks/chapter6_search.py best-known results/seed_agreement.csv \\
         --out results/best_known_rows.csv
-    # the converged model: seeds 0-2 of the default search on the 256-element model under the default
+    # the converged model: seeds 0-2 of the normal budget of the default method on the 256-element model under the default
     # contact pulse, each run beside the same seed on the thesis model (16 elements, point impulse), timed:
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py converged --seeds 0 1 2 \\
         --out results/chapter6_converged_optima.csv
@@ -32,7 +37,8 @@ Run from the repository root, one BLAS thread, one core per command (the study i
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py compare --cases 0 10 \\
         --seeds 0 1 2 --out results/optimiser_comparison.csv
 
-``--cases FIRST LAST`` (0-based, chapter-6 order) limits ``seeds`` and ``converged`` to a slice (the stored
+``--inserts N`` keeps only the cases of N-insert rows (after ``--cases``); ``--cases FIRST LAST`` (0-based,
+chapter-6 order) limits ``seeds`` and ``converged`` to a slice (the stored
 converged table was run as two slices, 0-12 and 12-24, in two processes, then merged); ``--checkpoint FILE``
 appends every finished run to FILE, seed by seed over the cases, so an interrupted study keeps complete seeds.
 """
@@ -61,6 +67,7 @@ def _parser():
         s.add_argument("--budget", default="normal")
         s.add_argument("--out", required=True)
         s.add_argument("--checkpoint", default=None, help="CSV each finished run is appended to")
+        s.add_argument("--inserts", type=int, default=None, help="only the cases of rows of this many inserts")
     sub.choices["converged"].add_argument("--elements", type=int, default=cv.CONVERGED_ELEMENTS)
     m = sub.add_parser("merge")
     m.add_argument("parts", nargs="+")
@@ -81,6 +88,10 @@ def main(argv=None) -> int:
     command = "python benchmarks/chapter6_search.py " + " ".join(shlex.quote(a) for a in argv)
     a = _parser().parse_args(argv)
     cases = c6.cases()
+    if getattr(a, "inserts", None) is not None:
+        # the slice first (chapter-6 order), then the insert count: --cases 0 24 --inserts 6 is the 12 six-insert cases
+        cases = [c for c in cases[a.cases[0]:a.cases[1]] if c.n_inserts == a.inserts]
+        a.cases = [0, len(cases)]
     if a.cmd == "seeds":
         t = se.seed_runs(cases[a.cases[0]:a.cases[1]], a.seeds, a.method, a.budget, checkpoint=a.checkpoint)
     elif a.cmd == "converged":

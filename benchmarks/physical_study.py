@@ -1,6 +1,6 @@
 """Store the physical model's chapter-6 optimisations and its duration map (results/, with provenance).
 
-    python benchmarks/physical_study.py optima [--seeds 0 1 2] [--budget normal]
+    python benchmarks/physical_study.py optima [--seeds 0 1 2] [--budget auto] [--inserts 6] [--out NAME.csv]
     python benchmarks/physical_study.py extra-seeds --seeds 3 4 5 [--cases-apart 0.5]
     python benchmarks/physical_study.py reference [--workers 2]
     python benchmarks/physical_study.py best-known
@@ -32,13 +32,18 @@ def main(argv=None):
     ap.add_argument("--samples", type=int, default=32)
     ap.add_argument("--workers", type=int, default=1, help="processes, one run each")
     ap.add_argument("--motions", nargs="+", default=None, help="map only these motions (default all three)")
+    ap.add_argument("--inserts", type=int, default=None, help="optima: only the cases of rows of this many inserts")
+    ap.add_argument("--out", default="physical_optima.csv", help="optima: the result table's name in results/")
     a = ap.parse_args(argv)
     build = pathlib.Path("build")
     build.mkdir(exist_ok=True)
     cmd = "python benchmarks/physical_study.py " + " ".join(argv if argv is not None else sys.argv[1:])
     if a.what == "optima":
-        runs = ps.physical_runs(seeds=a.seeds, budget=a.budget or "normal", checkpoint=build / "physical_optima.part.csv")
-        write_result(runs, result_path("physical_optima.csv"), cmd, note="the 24 chapter-6 cases on bitlab.physical_model()")
+        chosen = [c for c in cases() if a.inserts is None or c.n_inserts == a.inserts]
+        runs = ps.physical_runs(chosen, seeds=a.seeds, budget=a.budget or "auto",
+                                checkpoint=build / (pathlib.Path(a.out).stem + ".part.csv"))
+        which = "the 24 chapter-6 cases" if a.inserts is None else f"the {len(chosen)} chapter-6 cases of {a.inserts} inserts"
+        write_result(runs, result_path(a.out), cmd, note=f"{which} on bitlab.physical_model()")
     elif a.what == "extra-seeds":
         stored = ps.physical_seed_agreement(best=ps.physical_best_known())
         apart = {tuple(map(str, key)) for key in stored.index[stored["spread (pp)"] > a.cases_apart]}

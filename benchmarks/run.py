@@ -58,14 +58,15 @@ def bench_energy():
           f"{t_lsim / t_core:,.0f} x (core)   (target >= 10,000 x)")
 
 
-def bench_chapter6():
-    """Issue 4: all 24 chapter-6 optimisations with the default method, against the thesis-method estimate."""
+def bench_chapter6(budget: str = "auto"):
+    """Issue 4: all 24 chapter-6 optimisations with the default method and budget, against the thesis-method
+    estimate."""
     from bitlab.thesis import chapter6 as c6
     from bitlab.patterns.ga import GaOptions
 
     cases = c6.cases()
     t0 = time.perf_counter()
-    optima = c6.optimise_cases(cases, method="best", seed=0, workers=2)
+    optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, budget=budget)
     wall = time.perf_counter() - t0
     evals = sum(r.evaluations for r in optima.values())
     string = bitlab.thesis_drillstring()
@@ -75,7 +76,7 @@ def bench_chapter6():
     for mode in ("lateral", "torsional", "axial"):
         cost[mode] = lsim_steady_state_cost(string, mode, even_row(20), 90.0)[0]
     thesis_estimate = sum(ga_evals * cost[c.motion] * len(c.rpms) for c in cases)
-    print("== chapter 6 (issue 4): 24 optimisations, method='best', seed 0, 2 worker processes")
+    print(f"== chapter 6 (issue 4): 24 optimisations, method='best', budget={budget!r}, seed 0, 2 worker processes")
     print(f"wall time {wall:.1f} s (target <= 120 s); {evals:,} objective evaluations in all")
     print("one time-stepped (lsim) evaluation to 0.1 % at 90 rpm, 20 inserts: " +
           ", ".join(f"{m} {t:.2f} s" for m, t in cost.items()))
@@ -97,13 +98,13 @@ def bench_physical():
     t0 = time.perf_counter()
     runs = ps.physical_runs(seeds=(0,), workers=2)
     wall = time.perf_counter() - t0
-    stored = ps.stored_physical_runs()
+    stored = ps.default_search_runs()
     stored = stored[stored["seed"] == 0].set_index(["motion", "inserts", "speeds"])["reduction_pct"]
     moved = max(abs(r.reduction_pct - stored[(r.motion, r.inserts, r.speeds)]) for r in runs.itertuples())
     print(f"== physical model: the same 24 optimisations on bitlab.physical_model(), seed 0, 2 worker processes")
     print(f"wall time {wall:.1f} s, {runs['evaluations'].sum():,} evaluations; x {wall / wall_thesis:.2f} the thesis "
           f"model's {wall_thesis:.1f} s in this run (target <= 2 x); slowest case {runs['seconds'].max():.1f} s; "
-          f"reductions within {moved:.1e} pp of the stored seed-0 runs (results/physical_optima.csv)")
+          f"reductions within {moved:.1e} pp of the stored seed-0 runs of the default search")
 
 
 def bench_converged(cases, wall_thesis: float):

@@ -69,7 +69,8 @@ SLOW_TESTS = {"tests/test_relocation.py::test_seeds_agree_on_a_representative_ca
               "tests/test_search_evidence.py::test_summary_converged_verdicts_follow_the_stored_runs",
               "tests/test_search_evidence.py::test_two_processes_give_the_serial_chapter6_runs_to_the_last_bit",
               "tests/test_cli_excitation.py::test_papermill_05a_vibration_part_with_arc_pulses",
-              "tests/test_energy.py::test_lsim_reference_converges_to_closed_form"}
+              "tests/test_energy.py::test_lsim_reference_converges_to_closed_form",
+              "tests/test_budget_auto.py::test_auto_reaches_the_best_known_row_where_the_normal_budget_does_not"}
 
 
 def _add_markers(items):

@@ -85,8 +85,9 @@ def test_agreement_verdicts_are_computed_and_flip_when_a_value_moves():
 def test_stored_seed_agreement_counts():
     s = se.agreement_summary(se.read_result("seed_agreement.csv"), se.read_result("best_known_rows.csv"))
     counts = t6.agreement_counts(s)
-    assert list(counts["cases"]) == [24, 24, 24] and list(counts.index) == ["best", "vnd", "best (long)"]
-    for m in ("best", "vnd", "best (long)"):
+    assert list(counts["cases"]) == [24, 24, 24, 12]
+    assert list(counts.index) == ["best", "vnd", "best (long)", "best (auto)"]    # auto: the 12 six-insert cases
+    for m in ("best", "vnd", "best (long)", "best (auto)"):
         sub = s.xs(m, level="method")
         assert counts.loc[m, "both"] == int((sub["spread (pp)"] <= 0.5).mul(sub["worst shortfall (pp)"] <= 0.5).sum())
         assert counts.loc[m, "worst spread (pp)"] == pytest.approx(sub["spread (pp)"].max())

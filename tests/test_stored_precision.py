@@ -46,7 +46,8 @@ def test_write_result_writes_the_rounded_table(tmp_path):
 @pytest.mark.parametrize("name", ["best_known_rows", "chapter6_converged_optima", "optimiser_comparison",
                                   "physical_optima", "physical_optima_extra_seeds", "seed_agreement",
                                   "seed_agreement_best", "seed_agreement_vnd", "physical_duration_map",
-                                  "physical_best_known", "physical_optima_long"])
+                                  "physical_best_known", "physical_optima_long", "physical_optima_auto",
+                                  "seed_agreement_auto"])
 def test_committed_results_are_at_their_precision(name):
     stored = pd.read_csv(paths.RESULTS / f"{name}.csv")
     again = table_at_stored_precision(stored)

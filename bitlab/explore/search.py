@@ -58,10 +58,12 @@ def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
     return int(fixed + per * (n_inserts - 1))
 
 
-#: The budget dropdown, (label, value): the named budgets ("long" for methods best and vnd), and seconds of an
+#: The budget dropdown, (label, value): the named budgets ("auto" is optimise_row's default; "long" for methods
+#: best and vnd), and seconds of an
 #: anytime search (restarted ``budget="quick"`` searches until the time is spent; :func:`bitlab.optimise_row`'s
 #: ``budget`` in s).
-BUDGET_OPTIONS = (("quick", "quick"), ("normal", "normal"), ("long", "long"), ("10 s", 10.0), ("30 s", 30.0),
+BUDGET_OPTIONS = (("quick", "quick"), ("auto", "auto"), ("normal", "normal"), ("long", "long"), ("10 s", 10.0),
+                  ("30 s", 30.0),
                   ("2 min", 120.0))
 
 

@@ -126,6 +126,10 @@ BUDGETS = {"normal": GlobalBudget(),
            "normal-small": GlobalBudget(screen=16384, chains=12, kicks=8),
            "quick-small": GlobalBudget(screen=4096, chains=4, step_deg=3.0, polish_per_sweep=3, max_sweeps=15,
                                        maxiter=60, kicks=2),
+           # budget="auto" of a small row (the default search there): normal-small with the symmetric screen of
+           # the long budget, which finds the rows a Sobol screen misses (torsional 6 inserts at 110 rpm on the
+           # thesis model: 54.6 % for seeds 0-2, against 48.7-54.0 % without it)
+           "auto-small": GlobalBudget(screen=16384, chains=12, kicks=8, symmetric=4096, symmetric_chains=4),
            "long-small": GlobalBudget(screen=65536, chains=32, polish_per_sweep=6, max_sweeps=60, kicks=24,
                                       maxiter=100, symmetric=4096, symmetric_chains=6),
            "quick": GlobalBudget(screen=1024, chains=2, step_deg=3.0, polish_per_sweep=3, max_sweeps=15, maxiter=100,
@@ -145,14 +149,18 @@ class SearchTracker:
     ----------
     obj : RowObjective
         The objective, evaluated in batches.
+    callback : callable, optional
+        ``callback(evaluations, best)`` after every recorded batch, as for
+        :class:`bitlab.patterns.objective.Tracker`; an exception it raises stops the search.
     """
 
-    def __init__(self, obj):
+    def __init__(self, obj, callback=None):
         self.obj = obj
         self.best = np.inf
         self.best_x = None
         self.history = []
         self.finals = []
+        self.callback = callback
 
     def note(self, rows, values):
         """Record the batch ``rows`` with their objective ``values`` (keeps the best).
@@ -169,6 +177,8 @@ class SearchTracker:
             self.best = float(values[k])
             self.best_x = np.atleast_2d(rows)[k].copy()
         self.history.append((self.obj.evaluations, self.best))
+        if self.callback is not None:
+            self.callback(self.obj.evaluations, self.best)
 
     def __call__(self, rows) -> np.ndarray:
         """The objective of ``rows`` (B, N), degrees, evaluated in batches and recorded."""
@@ -405,8 +415,8 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
     seed : int, default 0
         Scrambles the Sobol screening set (integer >= 0)
     budget : GlobalBudget or str, default "normal"
-        A :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"`` (for rows of at most
-        ``SMALL_ROW`` inserts the ``"-small"`` variant of that name)
+        A :class:`GlobalBudget` or one of ``"quick"``, ``"normal"``, ``"long"``, ``"auto"`` (for rows of at most
+        ``SMALL_ROW`` inserts the ``"-small"`` variant of that name; ``"auto"`` is ``"normal"`` for larger rows)
     track : SearchTracker, optional
         Optional :class:`SearchTracker` to record the history in
     workers : int, default 1
@@ -421,9 +431,12 @@ def global_search(obj, seed: int = 0, budget: GlobalBudget | str = "normal", tra
     seed = check_int("seed", seed, lo=0)
     workers = check_int("workers", workers, lo=1, hi=64)
     if isinstance(budget, str):
-        if budget not in ("quick", "normal", "long"):
-            raise ValueError(f"budget = {budget!r} is not one of ['long', 'normal', 'quick']")
-        budget = BUDGETS[budget + "-small"] if obj.n <= SMALL_ROW else BUDGETS[budget]
+        if budget not in ("auto", "quick", "normal", "long"):
+            raise ValueError(f"budget = {budget!r} is not one of ['auto', 'long', 'normal', 'quick']")
+        if obj.n <= SMALL_ROW:
+            budget = BUDGETS[budget + "-small"]
+        else:
+            budget = BUDGETS["normal" if budget == "auto" else budget]
     track = track or SearchTracker(obj)
     n, scale = obj.n, obj.even_value
     if obj.slack <= 1e-12:

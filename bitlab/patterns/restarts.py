@@ -32,8 +32,10 @@ from .objective import Tracker
 __all__ = ["BUDGET_NAMES", "LONG_METHODS", "Restart", "anytime", "check_budget", "check_workers", "merge", "restart_seed",
            "run_restart", "run_restarts", "spread_pct"]
 
-#: Named budgets of every method (``method="best"`` and ``"vnd"`` also take ``"long"``).
-BUDGET_NAMES = ("normal", "quick")
+#: Named budgets of every method (``method="best"`` and ``"vnd"`` also take ``"long"``). ``"auto"`` (the default of
+#: :func:`bitlab.optimise_row`) is ``"normal"``, except for rows of at most
+#: :data:`bitlab.patterns.relocation.SMALL_ROW` inserts: there the screened descent with symmetric starts.
+BUDGET_NAMES = ("auto", "normal", "quick")
 #: The methods that also take ``budget="long"`` (the screened descent with symmetric starts).
 LONG_METHODS = ("best", "vnd")
 
@@ -44,7 +46,8 @@ def check_budget(budget, method: str = "best"):
     Parameters
     ----------
     budget : str or float
-        ``"normal"``, ``"quick"`` (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an anytime search.
+        ``"auto"``, ``"normal"``, ``"quick"`` (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an
+        anytime search.
     method : str
         The search method (decides whether ``"long"`` is allowed).
 

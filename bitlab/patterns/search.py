@@ -25,16 +25,24 @@ Methods (all seeded and deterministic):
 ``"best"`` (default)
     the GA port (the thesis's own search), differential evolution, then SLSQP polish from the best
     distinct rows found and random feasible rows; returns the best feasible row found. With
-    ``budget="long"``: the search of ``"vnd"`` with that budget (below).
+    ``budget="long"``, and with the default ``budget="auto"`` on rows of at most 8 inserts: the search of
+    ``"vnd"`` with that budget (below).
 ``"vnd"``
     the screened variable-neighbourhood descent of :mod:`bitlab.patterns.relocation` (Sobol screening,
     single-insert relocation sweeps with SLSQP polish, mirror and kick restarts, a deterministic
-    tie-break in a canonical rotation); budgets "quick", "normal" and "long". Slower (about 25-40 s a
-    case) and better on the cases measured, so it is not the default. Its ``"long"`` budget also screens
+    tie-break in a canonical rotation); budgets "quick", "normal", "long" and "auto". Slower (about 25-40 s a
+    case of 20 inserts) and better on the cases measured, so it is the default only on rows of at most 8
+    inserts (``budget="auto"``). Its ``"long"`` and ``"auto"`` budgets also screen
     the rotationally and mirror symmetric rows (:mod:`bitlab.patterns.symmetric`) and descends from the best
     of them.
 
-Budgets: ``"quick"``, ``"normal"``, ``"long"`` (``"best"`` and ``"vnd"``), or a time in seconds: an *anytime* search that
+Budgets: ``"auto"`` (the default), ``"quick"``, ``"normal"``, ``"long"`` (``"best"`` and ``"vnd"``), or a time in
+seconds. ``"auto"`` is ``"normal"``, except for rows of at most 8 inserts
+(:data:`bitlab.patterns.relocation.SMALL_ROW`), where ``"best"`` and ``"vnd"`` run the screened descent with
+symmetric starts (``"auto-small"``): there the descent costs a few seconds and reaches rows that the GA, DE and
+polish of ``"normal"`` miss (on the 12 six-insert cases of chapter 6 on the thesis model the worst of its seeds
+0-2 lies 2.7-9.2 points above the worst of the normal budget's seeds 0-9, ``results/seed_agreement_auto.csv``,
+at a median 5.7 s a run). A time in seconds is an *anytime* search that
 repeats complete ``budget="quick"`` searches, restart ``k`` with the seed
 :func:`bitlab.patterns.restarts.restart_seed` ``(seed, k)`` (restart 0 is the ``budget="quick"`` search of
 ``seed`` itself), while the time spent plus one mean restart fits, at least one, and returns the best row of
@@ -70,15 +78,18 @@ from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
 from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, RowResult, Tracker, check_rpms
-from .relocation import SearchTracker, global_search
-from .restarts import anytime, check_budget, check_workers, run_restarts, spread_pct
+from .relocation import SMALL_ROW, SearchTracker, global_search
+from .restarts import LONG_METHODS, anytime, check_budget, check_workers, run_restarts, spread_pct
 
-__all__ = ["METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds", "estimated_evaluations",
+__all__ = ["AUTO_SMALL_EVALUATIONS", "METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds", "estimated_evaluations",
            "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
 #: A search :func:`estimate_seconds` puts above this many seconds warns before it starts (s).
 LONG_SEARCH_S = 120.0
+#: Row evaluations of ``budget="auto"`` on a row of at most 8 inserts (the descent of ``"auto-small"``): at most
+#: 94,317 on the 12 six-insert cases of chapter 6, seeds 0-2 (``results/seed_agreement_auto.csv``), rounded up.
+AUTO_SMALL_EVALUATIONS = 120_000
 _GRADIENT_ROWS = 3          # cost of one value-and-gradient evaluation, in row evaluations (adjoint; measured ~2-3)
 
 
@@ -326,6 +337,8 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
     """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row);
     returns the final objectives (J) of its restarts."""
     quick = budget == "quick"
+    if budget == "auto" and (obj.n > SMALL_ROW or method not in LONG_METHODS):
+        budget = "normal"
     if obj.slack <= 1e-12:
         track(even_row(obj.n)[None, :])
     elif method == "ga":
@@ -334,8 +347,8 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
         return _search_polish(obj, track, seed, quick, workers)
-    elif method == "vnd" or budget == "long":
-        row, value, found = global_search(obj, seed, budget, SearchTracker(obj),
+    elif method == "vnd" or budget == "long" or (budget == "auto" and obj.n <= SMALL_ROW):
+        row, value, found = global_search(obj, seed, budget, SearchTracker(obj, track.callback),
                                           workers if track.callback is None else 1)
         track.best, track.best_x, track.history = value, row, found.history
         return list(found.finals) or [value]
@@ -357,7 +370,8 @@ def _search(obj: RowObjective, track: Tracker, method: str, seed: int, budget, p
 
 
 def estimated_evaluations(n_inserts: int, method: str, budget: str):
-    """The most row evaluations ``method`` spends on ``n_inserts`` inserts under ``budget`` (None for "vnd").
+    """The most row evaluations ``method`` spends on ``n_inserts`` inserts under ``budget`` (None for "vnd" and
+    "long"; for ``"auto"`` on a small row :data:`AUTO_SMALL_EVALUATIONS`).
 
     Differential evolution: (generations + 1) x its population (population per dimension x (N - 1), rounded
     up to a power of 2 by the Sobol start); the GA: its population x (generations + 1); SLSQP polish:
@@ -371,6 +385,10 @@ def estimated_evaluations(n_inserts: int, method: str, budget: str):
     method, budget : str
         As for :func:`optimise_row`.
     """
+    if budget == "auto":
+        if n_inserts <= SMALL_ROW and method in LONG_METHODS:
+            return AUTO_SMALL_EVALUATIONS
+        budget = "normal"
     quick, dim = budget == "quick", n_inserts - 1
     ga = GaOptions()
 
@@ -433,7 +451,7 @@ def _warn_if_long(obj: RowObjective, method: str, budget) -> None:
 # ---------------------------------------------------------------------- public call
 def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "best", seed: int = 0,
                  min_gap_deg: float = DEFAULT_MIN_GAP_DEG, damping_ratio=DEFAULT_DAMPING_RATIO,
-                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget="normal",
+                 cone_to_bit_ratio: float = DEFAULT_CONE_TO_BIT_RATIO, budget="auto",
                  callback=None, progress: bool = False, *, pulse_s=0.0,
                  tolerance=DEFAULT_TOLERANCE, excitation=None, impulse=1.0, pulse_shape="half-sine",
                  part="total", robust=None, workers: int = 1, announce_cost: bool = True) -> RowOptimum:
@@ -460,7 +478,11 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         Modal damping ratio in [1e-6, 0.999] or a damping model
     cone_to_bit_ratio : float, default 2
         Cone revolutions per bit revolution (default 2)
-    budget : str or float, default "normal"
+    budget : str or float, default "auto"
+        ``"auto"``: ``"normal"``, except that for rows of at most :data:`bitlab.patterns.relocation.SMALL_ROW` (8)
+        inserts methods ``"best"`` and ``"vnd"`` run the screened descent with symmetric starts (``"auto-small"``
+        of :data:`bitlab.patterns.relocation.BUDGETS`, a few seconds on the thesis model), which reaches rows
+        the GA, DE and polish of ``"normal"`` miss in so few dimensions;
         ``"normal"`` or ``"quick"`` (smaller populations and fewer iterations, for sweeps and tests);
         ``"long"`` (methods ``"best"`` and ``"vnd"``): the screened descent of :mod:`bitlab.patterns.relocation`
         with symmetric starts (:mod:`bitlab.patterns.symmetric`), the search that reaches the best rows

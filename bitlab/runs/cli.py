@@ -401,8 +401,10 @@ def _add_optimise(sub) -> None:
     op.add_argument("--elements", type=int, default=None,
                     help="finite elements of the thesis string (a multiple of its 16, up to 1024; default 16); "
                          "a converged model needs a contact pulse (--pulse-s) and 256 or more")
-    op.add_argument("--budget", default="normal", type=_number_or_text, metavar="NAME|SECONDS",
-                    help="search effort: normal (default), quick (a few seconds, for trying things out), long "
+    op.add_argument("--budget", default="auto", type=_number_or_text, metavar="NAME|SECONDS",
+                    help="search effort: auto (default: normal, but on rows of at most 8 inserts the screened "
+                         "descent with symmetric starts, a few seconds on the thesis model), normal, quick (a few "
+                         "seconds, for trying things out), long "
                          "(the screened descent with symmetric starts; --method best or vnd), or a time in seconds, e.g. 20: quick searches restarted with "
                          "fixed seeds until the time is spent, the best kept (at least one; the same seed gives "
                          "the same row except for how many restarts fit in the time)")

@@ -40,7 +40,7 @@ MAX_NAME = 150
 
 def optimisation_parameters(motion="axial", n_inserts=20, rpm=150.0, method="best", seed=0,
                             min_gap_deg=DEFAULT_MIN_GAP_DEG, cone_to_bit_ratio=DEFAULT_CONE_TO_BIT_RATIO,
-                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="normal", pulse_s=0.0, part="total",
+                            damping_ratio=DEFAULT_DAMPING_RATIO, budget="auto", pulse_s=0.0, part="total",
                             pulse_shape="half-sine") -> dict:
     """Check the parameters of an optimisation run and return them normalised (rpm as a list).
 
@@ -61,8 +61,8 @@ def optimisation_parameters(motion="axial", n_inserts=20, rpm=150.0, method="bes
         Cone revolutions per bit revolution (in (0, 10]).
     damping_ratio : float
         Modal damping ratio (in [1e-6, 0.999], :data:`bitlab.vibration.damping.DAMPING_RATIO_RANGE`; section 5.5).
-    budget : {"normal", "quick"} or float
-        A named budget (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
+    budget : {"auto", "normal", "quick"} or float
+        A named budget (``"auto"``: :func:`bitlab.optimise_row`'s default) (``method="best"`` and ``"vnd"`` also ``"long"``) or seconds of an anytime search (finite, > 0).
     pulse_s : float or "arc"
         Contact duration of each insert's pulse (s, >= 0; 0 = the thesis's point impulse), at most one
         cone revolution at every speed; or ``"arc"``: the contact arc's duration at each speed

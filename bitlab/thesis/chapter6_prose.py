@@ -13,7 +13,7 @@ import pandas as pd
 from ..plotting import fmt_pct
 from .search_evidence import TOLERANCE_PP, search_label
 
-__all__ = ["LONG_SEARCH", "METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
+__all__ = ["AUTO_SEARCH", "LONG_SEARCH", "METHOD_NAMES", "case_label", "converged_conclusion_markdown", "cross_speed_markdown",
            "optimiser_comparison_markdown",
            "seed_study_markdown", "time_step_markdown"]
 
@@ -94,6 +94,33 @@ def time_step_markdown(steps: pd.DataFrame) -> str:
 
 #: The label of the long search in :func:`bitlab.thesis.search_evidence.agreement_summary`.
 LONG_SEARCH = search_label("best", "long")
+#: The label of the default search of rows of at most 8 inserts (``budget="auto"``) there.
+AUTO_SEARCH = search_label("best", "auto")
+
+
+def _auto_paragraph(agreement: pd.DataFrame, normal: pd.DataFrame, agree: str, near: str) -> str:
+    """The paragraph on the default search of small rows (``budget="auto"``), when its runs are stored."""
+    if AUTO_SEARCH not in agreement.index.get_level_values("method"):
+        return ""
+    a = agreement.loc[AUTO_SEARCH]
+    ok = a[a[agree] & a[near]]
+    missed = a.drop(ok.index)
+    gain = a["min (%)"] - normal.loc[a.index, "min (%)"]
+    text = (f"\n\nOn rows of at most 8 inserts the default search is `budget=\"auto\"`: vnd's descent with the "
+            "symmetric screen of the long search (above 8 inserts `\"auto\"` is the normal budget above). Over its "
+            f"{int(a['seeds'].min())} seeds it meets both tests in {_count(len(ok))} of the {len(a)} cases of "
+            f"{_inserts(a)} inserts")
+    if len(missed):
+        text += (f"; in the other {len(missed)} ({'; '.join(case_label(k) for k in missed.index)}) its seeds spread "
+                 f"by up to {missed['spread (pp)'].max():.2f} points and fall up to "
+                 f"{missed['worst shortfall (pp)'].max():.2f} points short")
+    return text + (f". Its worst seed lies {gain.min():.1f} to {gain.max():.1f} points above the normal budget's "
+                   f"worst seed, at a median {a['median time (s)'].median():.1f} s a run.")
+
+
+def _inserts(table: pd.DataFrame) -> str:
+    counts = sorted({int(k[2]) for k in table.index})
+    return " and ".join(str(c) for c in counts)
 
 
 def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, tolerance_pp: float = TOLERANCE_PP) -> str:
@@ -127,7 +154,7 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
             "The long search meets the target; the default and vnd do not." if len(ok) == n else
             "No search meets the target.")
     text = (f"{lead} The default "
-            f"search (`best`) agrees within {tolerance_pp:g} points over its {int(b['seeds'].min())} seeds in "
+            f"method's normal budget (`best`, the default search on rows of more than 8 inserts) agrees within {tolerance_pp:g} points over its {int(b['seeds'].min())} seeds in "
             f"{_count(int(b[agree].sum()))} of the {n} cases: its spread is {b['spread (pp)'].min():.2f}-"
             f"{b['spread (pp)'].max():.2f} points (worst: {case_label(worst_b)}) and its worst seed falls up to "
             f"{b['worst shortfall (pp)'].max():.1f} points short of the best-known row; it is quick (a median "
@@ -138,6 +165,7 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
             f"({case_label(worst_v)}), and {vnd_rows} of the {n} best-known rows are vnd's. The vnd study has "
             f"only {int(v['seeds'].min())} seeds for {few} cases (what the shared machine could run), so its "
             "agreement is if anything overstated.")
+    text += _auto_paragraph(agreement, b, agree, near)
     last = (" And a number in this notebook must not come from a live search: the stored best-known rows, "
             "re-evaluated, give the same output on every machine.")
     if not has_long:
@@ -304,7 +332,7 @@ def converged_conclusion_markdown(five: pd.DataFrame, verdicts: pd.DataFrame, sp
             "row is harmful. The thesis's published rows, optimised on a model that is not converged, are worse than "
             f"the even row in the converged model in {worse} of the {len(five)} cases (last column of the verdict "
             "table), so none of them should be built on this evidence.\n\n"
-            f"**Seed agreement and cost on the converged model** (stored runs, seeds of the default search). The "
+            f"**Seed agreement and cost on the converged model** (stored runs, seeds of the default method's normal budget). The "
             f"{int(spread['seeds'].min())} seeds agree within {tolerance_pp:g} points in "
             f"{int((spread['spread (pp)'] <= tolerance_pp).sum())} of {len(spread)} cases, most of them trivially "
             f"(where the even row is the optimum every seed finds it); they spread by {spreads}, so the converged "

@@ -21,6 +21,7 @@ import pandas as pd
 
 from ..defaults import MOTIONS
 from ..records import at_stored_precision
+from ..patterns.relocation import SMALL_ROW
 from ..patterns.search import optimise_row
 from ..vibration.contact import REFERENCE_RPM, contact_duration_s
 from ..vibration.reduction import reduction_pct
@@ -31,13 +32,15 @@ from ..vibration.robust import RobustEnergy, Scatter
 from ..vibration.steady import SteadyEnergy
 from .chapter6 import Case, cases
 from .search_evidence import (KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row,
-                              read_result, result_path, run_jobs, search_label)
+                              read_result, result_path, run_jobs, search_label, search_labels)
 
-__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "PHYSICAL_RUN_TABLES", "REFERENCE_SEARCH",
-           "SCATTER_LEVELS", "arc_duration_table", "duration_map", "map_live_check", "map_point_values",
-           "map_recheck", "map_reference_check", "payoff_verdicts", "physical_best_known", "physical_choices_table",
-           "physical_run", "physical_runs", "reference_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
-           "read_duration_map", "seed_agreement_markdown", "stored_physical_runs", "verdict_markdown"]
+__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "PHYSICAL_RUN_TABLES",
+           "REFERENCE_SEARCH", "SCATTER_LEVELS", "arc_duration_table", "default_search_runs", "duration_map",
+           "is_default_search", "map_live_check", "map_point_values", "map_recheck", "map_reference_check",
+           "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
+           "physical_runs", "physical_seed_agreement", "physical_summary_markdown", "physical_table",
+           "read_duration_map", "reference_runs", "seed_agreement_markdown", "stored_physical_runs",
+           "verdict_markdown"]
 
 #: Crater depths of the plausible band (mm): about 7.5-30 ms of contact at the reference speed.
 DEPTHS_MM = (0.25, 0.5, 1.0, 2.0, 4.0)
@@ -53,15 +56,48 @@ MAP_TOLERANCE = 1e-3
 #: :func:`bitlab.optimise_row`. The long search for 6 inserts (3-6 min a case here); for 20 inserts, whose long
 #: search takes tens of minutes a case on the physical model, the quick budget of its descent (``"vnd"``).
 REFERENCE_SEARCH = {6: ("best", "long"), 20: ("vnd", "quick")}
-#: The stored physical-model run tables (``results/``): the default search's seeds 0-2, its further seeds where
-#: they differ, and the stronger search of :data:`REFERENCE_SEARCH` (:func:`reference_runs`), which keeps the
-#: best-known rows from being only the default search's.
-PHYSICAL_RUN_TABLES = ("physical_optima.csv", "physical_optima_extra_seeds.csv", "physical_optima_long.csv")
+#: The stored physical-model run tables (``results/``): seeds 0-2 of ``budget="normal"`` on the 24 cases, seeds 0-2
+#: of the default ``budget="auto"`` on the 12 cases of 6 inserts (where it is the screened descent; on 20 inserts
+#: it is ``"normal"``), further seeds where they differ, and the stronger search of :data:`REFERENCE_SEARCH`
+#: (:func:`reference_runs`), which keeps the best-known rows from being only the default search's.
+PHYSICAL_RUN_TABLES = ("physical_optima.csv", "physical_optima_auto.csv", "physical_optima_extra_seeds.csv",
+                       "physical_optima_long.csv")
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
 
 
-def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None, method: str = "best") -> dict:
+def is_default_search(runs: pd.DataFrame) -> pd.Series:
+    """Which runs of a run table are :func:`bitlab.optimise_row`'s default search (``method="best"``,
+    ``budget="auto"``): the auto runs, and the ``"normal"`` runs of rows above
+    :data:`bitlab.patterns.relocation.SMALL_ROW` inserts, where ``"auto"`` is ``"normal"`` bit for bit.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        A run table (columns method, budget, inserts).
+    """
+    budget = runs["budget"].astype(str)
+    return (runs["method"] == "best") & ((budget == "auto") | ((budget == "normal") & (runs["inserts"] > SMALL_ROW)))
+
+
+def default_search_runs(runs: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The default search's runs (:func:`is_default_search`) among ``runs``, in the thesis's case order.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame, optional
+        Run tables; default ``results/physical_optima.csv`` and ``results/physical_optima_auto.csv``.
+    """
+    if runs is None:
+        runs = pd.concat([read_result(n) for n in PHYSICAL_RUN_TABLES[:2] if result_path(n).exists()],
+                         ignore_index=True)
+    runs = runs[is_default_search(runs)]
+    order = {tuple(map(str, case_key(c))): k for k, c in enumerate(cases())}
+    rank = [order[tuple(map(str, r))] for r in runs[KEY].itertuples(index=False)]
+    return runs.iloc[np.argsort(rank, kind="stable")].reset_index(drop=True)
+
+
+def physical_run(case: Case, seed: int = 0, budget: str = "auto", model=None, method: str = "best") -> dict:
     """One timed optimisation of ``case`` on the physical model (a row of :func:`physical_runs`).
 
     Parameters
@@ -70,7 +106,7 @@ def physical_run(case: Case, seed: int = 0, budget: str = "normal", model=None, 
         The chapter-6 case.
     seed : int, default 0
         Seed of :func:`bitlab.optimise_row`.
-    budget : str, default "normal"
+    budget : str, default "auto"
         Its budget.
     model : PhysicalModel, optional
         Default :func:`bitlab.physical_model`.
@@ -92,7 +128,7 @@ def _physical_job(job) -> dict:
     return physical_run(case, seed, budget, method=method)
 
 
-def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint=None, workers: int = 1,
+def physical_runs(case_list=None, seeds=(0,), budget: str = "auto", checkpoint=None, workers: int = 1,
                   method: str = "best") -> pd.DataFrame:
     """Optimise every case on the physical model for every seed; one row per run.
 
@@ -102,7 +138,7 @@ def physical_runs(case_list=None, seeds=(0,), budget: str = "normal", checkpoint
         Default: all 24.
     seeds : sequence of int, default (0,)
         Seeds.
-    budget : str, default "normal"
+    budget : str, default "auto"
         Budget of :func:`bitlab.optimise_row`.
     checkpoint : str or Path, optional
         A CSV each finished run is appended to, in the order of the runs, as soon as it and every run before
@@ -183,7 +219,7 @@ def physical_table(runs: pd.DataFrame | None = None) -> pd.DataFrame:
         out.append({"table": c.table, "motion": c.motion, "inserts": c.n_inserts, "speeds (rpm)": c.pattern,
                     "even row (J)": even, "optimum (J)": value, "reduction (%)": reduction_pct(value, even),
                     "stored (%)": float(best["reduction_pct"]),
-                    "seeds": int(((grp["method"] == "best") & (grp["budget"].astype(str) == "normal")).sum()),
+                    "seeds": int(is_default_search(grp).sum()),
                     "runs": len(grp)})
     return pd.DataFrame(out)
 
@@ -215,7 +251,7 @@ def physical_seed_agreement(runs: pd.DataFrame | None = None, best: pd.DataFrame
     Parameters
     ----------
     runs : pandas.DataFrame, optional
-        Default ``results/physical_optima.csv`` (seeds 0-2 of the default search).
+        Default :func:`default_search_runs` (seeds 0-2 of the default search).
     best : pandas.DataFrame, optional
         Best-known rows; default ``results/physical_best_known.csv``.
     tolerance_pp : float, default 0.5
@@ -229,10 +265,11 @@ def physical_seed_agreement(runs: pd.DataFrame | None = None, best: pd.DataFrame
         The columns of :func:`bitlab.thesis.search_evidence.agreement_summary`, and "same verdict for every
         seed" (every seed on the same side of ``threshold_pct``).
     """
-    runs = read_result("physical_optima.csv") if runs is None else runs
+    runs = default_search_runs() if runs is None else runs
     best = read_result("physical_best_known.csv") if best is None else best
     table = agreement_summary(runs, best, tolerance_pp)
-    above = runs.assign(pays=runs["reduction_pct"] >= threshold_pct).groupby(["method"] + KEY, sort=False)["pays"]
+    above = runs.assign(method=search_labels(runs), pays=runs["reduction_pct"] >= threshold_pct).groupby(
+        ["method"] + KEY, sort=False)["pays"]
     table["same verdict for every seed"] = (above.all() | ~above.any()).reindex(table.index).to_numpy()
     return table.droplevel("method")
 
