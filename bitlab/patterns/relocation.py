@@ -128,7 +128,7 @@ BUDGETS = {"normal": GlobalBudget(),
                                        maxiter=60, kicks=2),
            # budget="auto" of a small row (the default search there): normal-small with the symmetric screen of
            # the long budget, which finds the rows a Sobol screen misses (torsional 6 inserts at 110 rpm on the
-           # thesis model: 54.6 % for seeds 0-2, against 48.7-54.0 % without it)
+           # thesis model: 54.6 % for seeds 0-2, against 54.0, 48.7 and 54.6 % without it)
            "auto-small": GlobalBudget(screen=16384, chains=12, kicks=8, symmetric=4096, symmetric_chains=4),
            "long-small": GlobalBudget(screen=65536, chains=32, polish_per_sweep=6, max_sweeps=60, kicks=24,
                                       maxiter=100, symmetric=4096, symmetric_chains=6),

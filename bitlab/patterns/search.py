@@ -81,8 +81,8 @@ from .objective import RowObjective, RowResult, Tracker, check_rpms
 from .relocation import SMALL_ROW, SearchTracker, global_search
 from .restarts import LONG_METHODS, anytime, check_budget, check_workers, run_restarts, spread_pct
 
-__all__ = ["AUTO_SMALL_EVALUATIONS", "METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds", "estimated_evaluations",
-           "optimise_row", "run_de", "vars_of"]
+__all__ = ["AUTO_SMALL_EVALUATIONS", "METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds",
+           "estimated_evaluations", "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
 #: A search :func:`estimate_seconds` puts above this many seconds warns before it starts (s).
