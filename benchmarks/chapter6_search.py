@@ -3,7 +3,8 @@
 
 Run from the repository root, one BLAS thread, one core per command (the study is minutes to an hour):
 
-    # seeds 0-9 of the default search (method "best") on the thesis model, all 24 cases (~10 min):
+    # seeds 0-9 of the default method's normal budget (method "best", budget "normal") on the thesis model,
+    # all 24 cases (~10 min):
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/chapter6_search.py seeds --method best \\
         --seeds 0 1 2 3 4 5 6 7 8 9 --out results/seed_agreement_best.csv
     # the same for the screened variable-neighbourhood descent (25-40 s a run: ~2.5 h for seeds 0-9;
@@ -88,6 +89,7 @@ def main(argv=None) -> int:
     command = "python benchmarks/chapter6_search.py " + " ".join(shlex.quote(a) for a in argv)
     a = _parser().parse_args(argv)
     cases = c6.cases()
+    extra = {}
     if getattr(a, "inserts", None) is not None:
         # the slice first (chapter-6 order), then the insert count: --cases 0 24 --inserts 6 is the 12 six-insert cases
         cases = [c for c in cases[a.cases[0]:a.cases[1]] if c.n_inserts == a.inserts]
@@ -100,10 +102,14 @@ def main(argv=None) -> int:
     elif a.cmd == "merge":
         t = pd.concat([se.read_result(x) for x in a.parts], ignore_index=True)
     elif a.cmd == "best-known":
-        t = se.best_known(*[se.read_result(x) for x in a.tables])
+        runs = [se.read_result(x) for x in a.tables]
+        t = se.best_known(*runs)
+        searches = sorted(set(se.search_labels(pd.concat(runs, ignore_index=True))))
+        extra["note"] = (f"Per case the best row of every stored run ({', '.join(searches)}; all seeds), re-evaluated "
+                         "on the thesis model (16 elements, point impulses); ties to 1e-9 pp go to the first row.")
     else:
         t = mc.comparison_runs([cases[i] for i in a.cases], a.methods, a.seeds)
-    se.write_result(t, a.out, command, inputs=getattr(a, "parts", None) or getattr(a, "tables", None))
+    se.write_result(t, a.out, command, inputs=getattr(a, "parts", None) or getattr(a, "tables", None), **extra)
     print(t.drop(columns=[k for k in ("angles_deg",) if k in t]).to_string(max_rows=60))
     return 0
 

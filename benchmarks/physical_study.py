@@ -48,7 +48,7 @@ def main(argv=None):
         stored = ps.physical_seed_agreement(best=ps.physical_best_known())
         apart = {tuple(map(str, key)) for key in stored.index[stored["spread (pp)"] > a.cases_apart]}
         apart_cases = [c for c in cases() if tuple(map(str, case_key(c))) in apart]
-        runs = ps.physical_runs(apart_cases, seeds=a.seeds, budget=a.budget or "normal",
+        runs = ps.physical_runs(apart_cases, seeds=a.seeds, budget=a.budget or "auto",
                                 checkpoint=build / "physical_extra.part.csv")
         write_result(runs, result_path("physical_optima_extra_seeds.csv"), cmd,
                      note=f"further seeds on the cases whose stored seeds differ by more than {a.cases_apart:g} pp")

@@ -119,7 +119,8 @@ def bench_converged(cases, wall_thesis: float):
                            CONVERGED_ELEMENTS, 1e-6), (f"{CONVERGED_ELEMENTS} elements, tolerance 1e-4",
                            CONVERGED_ELEMENTS, 1e-4)):
         t0 = time.perf_counter()
-        optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, elements=ne, pulse_s=d, tolerance=tol)
+        optima = c6.optimise_cases(cases, method="best", seed=0, workers=2, elements=ne, pulse_s=d, tolerance=tol,
+                                   budget="auto")
         runs[label] = (time.perf_counter() - t0, optima)
     print(f"== converged model (issue 15): the same 24 optimisations under the {d * 1e3:.1f} ms pulse, seed 0, "
           f"2 workers (thesis model, point impulse: {wall_thesis:.1f} s)")

@@ -30,7 +30,6 @@ def test_auto_is_the_default_everywhere_a_search_starts():
 
 def test_auto_spends_the_normal_budget_above_eight_inserts(thesis):
     assert estimated_evaluations(9, "best", "auto") == estimated_evaluations(9, "best", "normal")
-    assert estimated_evaluations(8, "best", "auto") == AUTO_SMALL_EVALUATIONS   # the descent: its measured bound
     assert estimated_evaluations(8, "de", "auto") == estimated_evaluations(8, "de", "normal")
     auto = bitlab.optimise_row(thesis, "axial", 9, 150.0, seed=1, announce_cost=False)
     normal = bitlab.optimise_row(thesis, "axial", 9, 150.0, seed=1, budget="normal", announce_cost=False)
@@ -47,6 +46,8 @@ def test_auto_on_a_small_row_is_the_descent_with_symmetric_starts(thesis):
     row, value, _ = relocation.global_search(obj, 2, small)
     np.testing.assert_array_equal(auto.angles_deg, row)
     assert auto.energy_j == value
+    # the cost estimate before a search bounds what the descent spent
+    assert 0 < auto.evaluations <= estimated_evaluations(4, "best", "auto") == AUTO_SMALL_EVALUATIONS
 
 
 def test_auto_reaches_the_best_known_row_where_the_normal_budget_does_not(thesis):
@@ -94,11 +95,24 @@ def test_a_callback_sees_the_descent_and_can_stop_it(thesis):
 
     def callback(evaluations, best):
         seen.append((evaluations, best))
-        if evaluations > 5000:
+        if evaluations > 40000:
             raise Stop
 
     with pytest.raises(Stop):
         bitlab.optimise_row(thesis, "axial", 6, 150.0, callback=callback, announce_cost=False)
     counts, bests = zip(*seen)
-    assert counts[0] >= 4096 and list(counts) == sorted(counts)       # the Sobol screen is the first batch
-    assert all(b1 <= b0 for b0, b1 in zip(bests, bests[1:]))           # the best so far never rises
+    assert counts[0] == relocation.BUDGETS["auto-small"].screen                # the Sobol screen: the first batch
+    assert len(seen) > 10 and list(counts) == sorted(counts)                 # then the symmetric screen, the descents
+    assert all(b1 <= b0 for b0, b1 in zip(bests, bests[1:]))                 # the best so far never rises
+    assert counts[-1] > 40000
+
+
+def test_the_explorer_expects_the_budget_that_runs():
+    from bitlab.explore import search as panel
+    assert panel.effective_budget("best", "auto", 20) == "normal"
+    assert panel.effective_budget("best", "auto", 6) == panel.effective_budget("vnd", "auto", 8) == "auto-small"
+    assert panel.effective_budget("de", "auto", 6) == "normal" and panel.effective_budget("best", 30.0, 6) == 30.0
+    assert panel.expected_evaluations("best", "auto", 20) == panel.expected_evaluations("best", "normal", 20)
+    # the descent's expectation covers what it spent on the 12 six-insert cases (results/seed_agreement_auto.csv)
+    stored = pd.read_csv(bitlab.paths.RESULTS / "seed_agreement_auto.csv")
+    assert stored["evaluations"].max() <= panel.expected_evaluations("best", "auto", 6) <= AUTO_SMALL_EVALUATIONS

@@ -1,7 +1,7 @@
 """The *Optimise* panel of the row explorer: :func:`bitlab.optimise_row` in a background thread.
 
 The search runs with the explorer's current motion, inserts, speed, damping, gap and excitation. The
-budget is a name ("quick", "normal", and "long" for the methods best and vnd) or a time (:data:`BUDGET_OPTIONS`: "30 s" is ``budget=30.0``, quick
+budget is a name ("quick", "auto", "normal", and "long" for the methods best and vnd) or a time (:data:`BUDGET_OPTIONS`: "30 s" is ``budget=30.0``, quick
 searches restarted until the time is spent). A progress bar follows the evaluation count against a rough
 expected count, or the elapsed time against a budget in seconds; it stays below 100 % until the search ends. *Cancel* is cooperative: ``optimise_row``'s ``callback`` raises
 :class:`OptimisationCancelled` at the next objective evaluation. A finished result becomes the
@@ -19,27 +19,31 @@ import ipywidgets as w
 
 from .. import paths
 from ..checks import check_choice, check_int
-from ..patterns.restarts import check_budget
+from ..patterns.relocation import SMALL_ROW
+from ..patterns.restarts import LONG_METHODS, check_budget
 from ..patterns.search import METHODS, optimise_row
 from ..runs.parameters import optimisation_parameters
 from ..runs.records import OptimisationRecord, optimisation_record, write_optimisation_record
 from ..runs.single_run import cross_speed_change
 
-__all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
-           "progress_fraction"]
+__all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "effective_budget",
+           "expected_evaluations", "progress_fraction"]
 
 #: evaluation counts of a search, for the progress bar only: (fixed, per free angle) per budget name, so that
 #: a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm, lateral 20 @ 90,
 #: torsional 6 @ 60): best 2512-2891 / 7615-15456, ga 1820, de 781-822 / 7706-8111 per free angle, polish
 #: 35-36 / 89-92 per free angle; "long" (best and vnd: the same search) from the stored long searches of the 24
 #: chapter-6 cases, seeds 0-2 (``results/seed_agreement.csv``): at most 260,092 (6 inserts) and 225,611 (20
-#: inserts). The largest is kept; a method and budget not listed here (vnd, quick or normal) has no
-#: expectation, and its bar shows the evaluations only.
-EXPECTED_EVALUATIONS = {"best": {"quick": (2900, 0), "normal": (15500, 0), "long": (260100, 0)},
+#: inserts); "auto-small" (``budget="auto"`` on rows of at most 8 inserts: the descent; :func:`effective_budget`)
+#: about 96,000 on 8 inserts and at most 94,317 on the 12 six-insert cases (seeds 0-2,
+#: ``results/seed_agreement_auto.csv``). The largest is kept; a method and budget not listed here (vnd, quick or
+#: normal) has no expectation, and its bar shows the evaluations only.
+EXPECTED_EVALUATIONS = {"best": {"quick": (2900, 0), "normal": (15500, 0), "long": (260100, 0),
+                                 "auto-small": (96100, 0)},
                         "ga": {"quick": (1820, 0), "normal": (1820, 0)},
                         "de": {"quick": (0, 822), "normal": (0, 8111)},
                         "polish": {"quick": (0, 36), "normal": (0, 92)},
-                        "vnd": {"long": (260100, 0)}}
+                        "vnd": {"long": (260100, 0), "auto-small": (96100, 0)}}
 
 
 def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
@@ -54,8 +58,27 @@ def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
     n_inserts : int
         Inserts of the row (the search has ``n_inserts - 1`` free angles).
     """
-    fixed, per = EXPECTED_EVALUATIONS[method][budget]
+    fixed, per = EXPECTED_EVALUATIONS[method][effective_budget(method, budget, n_inserts)]
     return int(fixed + per * (n_inserts - 1))
+
+
+def effective_budget(method: str, budget, n_inserts: int):
+    """The budget :func:`bitlab.optimise_row` runs: ``"auto"`` is ``"auto-small"`` (the descent) for methods
+    best and vnd on rows of at most :data:`bitlab.patterns.relocation.SMALL_ROW` inserts, else ``"normal"``;
+    any other budget is itself.
+
+    Parameters
+    ----------
+    method : str
+        The search method.
+    budget : str or float
+        The budget given.
+    n_inserts : int
+        Inserts of the row.
+    """
+    if budget != "auto":
+        return budget
+    return "auto-small" if n_inserts <= SMALL_ROW and method in LONG_METHODS else "normal"
 
 
 #: The budget dropdown, (label, value): the named budgets ("auto" is optimise_row's default; "long" for methods
@@ -184,8 +207,9 @@ class OptimisePanel:
 
     def _callback(self, method: str, budget, n_inserts: int):
         """The search's callback: raises at *Cancel*, moves the progress bar at most 10 times a second."""
-        expected = (expected_evaluations(method, budget, n_inserts)
-                    if isinstance(budget, str) and budget in EXPECTED_EVALUATIONS.get(method, {}) else None)
+        known = isinstance(budget, str) and effective_budget(method, budget, n_inserts) in EXPECTED_EVALUATIONS.get(
+            method, {})
+        expected = expected_evaluations(method, budget, n_inserts) if known else None
         t0, last = time.perf_counter(), [0.0]
 
         def callback(evaluations, best):

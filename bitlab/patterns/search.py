@@ -32,7 +32,7 @@ Methods (all seeded and deterministic):
     single-insert relocation sweeps with SLSQP polish, mirror and kick restarts, a deterministic
     tie-break in a canonical rotation); budgets "quick", "normal", "long" and "auto". Slower (about 25-40 s a
     case of 20 inserts) and better on the cases measured, so it is the default only on rows of at most 8
-    inserts (``budget="auto"``). Its ``"long"`` and ``"auto"`` budgets also screen
+    inserts (``budget="auto"``). Its ``"long"`` budget, and ``"auto"`` on rows of at most 8 inserts, also screen
     the rotationally and mirror symmetric rows (:mod:`bitlab.patterns.symmetric`) and descends from the best
     of them.
 
@@ -51,8 +51,8 @@ than ``budget="quick"`` with the same seed (the same row when no later restart i
 
 Every result carries its search record: evaluations, wall time, the budget, the restarts and the spread of
 their final objectives (:attr:`RowOptimum.restarts`; the restarts are the polish starts of ``"best"`` and
-``"polish"``, the descents of ``"vnd"``, the one run of ``"ga"`` and ``"de"``, or the quick searches of a
-time budget). ``workers=2`` runs the independent restarts (polish starts, descents, quick searches) in two
+``"polish"``, the descents of ``"vnd"``, of ``budget="long"`` and of ``budget="auto"`` on rows of at most 8
+inserts, the one run of ``"ga"`` and ``"de"``, or the quick searches of a time budget). ``workers=2`` runs the independent restarts (polish starts, descents, quick searches) in two
 processes, with the serial run's result to the last bit (:mod:`bitlab.patterns.restarts`,
 :mod:`bitlab.patterns.relocation`).
 """
@@ -512,7 +512,8 @@ def optimise_row(drillstring, motion: str, n_inserts: int, rpm, method: str = "b
         Minimise the expected RMS energy under this insert-to-insert scatter (:mod:`bitlab.vibration.robust`)
     workers : int, default 1
         Processes for the independent restarts (the polish starts of "best" and "polish", the descents and
-        kicks of "vnd" and ``budget="long"``, the quick searches of a time budget); the result is the serial
+        kicks of "vnd", of ``budget="long"`` and of ``budget="auto"`` on rows of at most 8 inserts, the quick
+        searches of a time budget); the result is the serial
         run's to the last bit. With a ``callback`` the search runs in this process.
     announce_cost : bool, default True
         Warn before a search estimated above :data:`LONG_SEARCH_S`. bitlab's own studies pass False: their

@@ -410,7 +410,8 @@ def _add_optimise(sub) -> None:
                          "the same row except for how many restarts fit in the time)")
     op.add_argument("--workers", type=int, default=1,
                     help="processes for the search's independent restarts (the polish starts; the descents and "
-                         "kicks of vnd and long; the quick searches of a budget in seconds), an integer in [1, 64] "
+                         "kicks of vnd, long and auto on at most 8 inserts; the quick searches of a budget in "
+                         "seconds), an integer in [1, 64] "
                          "(default 1); the row is the same as with 1")
     op.add_argument("--pulse-s", type=_number_or_text, default=0.0, dest="pulse_s", metavar="SECONDS|arc",
                     help="contact duration of each insert's pulse (s, >= 0, at most one cone revolution at every "

@@ -130,7 +130,8 @@ def seed_study_markdown(agreement: pd.DataFrame, best_known: pd.DataFrame, toler
     ----------
     agreement : pandas.DataFrame
         :func:`bitlab.thesis.search_evidence.agreement_summary` of the stored runs (index method, case): the
-        default search ``"best"``, ``"vnd"`` and, when stored, the long search ``"best (long)"``.
+        default method's normal budget ``"best"``, ``"vnd"`` and, when stored, the long search ``"best (long)"``
+        and the default search of small rows ``"best (auto)"``.
     best_known : pandas.DataFrame
         The best-known rows (``results/best_known_rows.csv``; columns ``method`` and ``budget``).
     tolerance_pp : float, default :data:`~bitlab.thesis.search_evidence.TOLERANCE_PP`

@@ -34,7 +34,7 @@ from .chapter6 import Case, cases
 from .search_evidence import (KEY, TOLERANCE_PP, agreement_summary, append_row, case_key, format_row, parse_row,
                               read_result, result_path, run_jobs, search_label, search_labels)
 
-__all__ = ["DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "PHYSICAL_RUN_TABLES",
+__all__ = ["DEFAULT_SEARCH_TABLES", "DEPTHS_MM", "MAP_SAMPLES", "MAP_TOLERANCE", "PAYOFF_PCT", "PHYSICAL_RUN_TABLES",
            "REFERENCE_SEARCH", "SCATTER_LEVELS", "arc_duration_table", "default_search_runs", "duration_map",
            "is_default_search", "map_live_check", "map_point_values", "map_recheck", "map_reference_check",
            "payoff_verdicts", "physical_best_known", "physical_choices_table", "physical_run",
@@ -56,12 +56,15 @@ MAP_TOLERANCE = 1e-3
 #: :func:`bitlab.optimise_row`. The long search for 6 inserts (3-6 min a case here); for 20 inserts, whose long
 #: search takes tens of minutes a case on the physical model, the quick budget of its descent (``"vnd"``).
 REFERENCE_SEARCH = {6: ("best", "long"), 20: ("vnd", "quick")}
-#: The stored physical-model run tables (``results/``): seeds 0-2 of ``budget="normal"`` on the 24 cases, seeds 0-2
-#: of the default ``budget="auto"`` on the 12 cases of 6 inserts (where it is the screened descent; on 20 inserts
-#: it is ``"normal"``), further seeds where they differ, and the stronger search of :data:`REFERENCE_SEARCH`
-#: (:func:`reference_runs`), which keeps the best-known rows from being only the default search's.
-PHYSICAL_RUN_TABLES = ("physical_optima.csv", "physical_optima_auto.csv", "physical_optima_extra_seeds.csv",
-                       "physical_optima_long.csv")
+#: The stored physical-model run tables (``results/``), oldest first (a tie for the best row goes to the run that
+#: found it first): seeds 0-2 of ``budget="normal"`` on the 24 cases, further seeds where they differ, the
+#: stronger search of :data:`REFERENCE_SEARCH` (:func:`reference_runs`), which keeps the best-known rows from
+#: being only the default search's, and seeds 0-2 of the default ``budget="auto"`` on the 12 cases of 6 inserts
+#: (where it is the screened descent; on 20 inserts it is ``"normal"``).
+PHYSICAL_RUN_TABLES = ("physical_optima.csv", "physical_optima_extra_seeds.csv", "physical_optima_long.csv",
+                       "physical_optima_auto.csv")
+#: The tables of the default search's seeds 0-2 (:func:`default_search_runs`).
+DEFAULT_SEARCH_TABLES = ("physical_optima.csv", "physical_optima_auto.csv")
 #: Seeded draws per scatter level in the duration map (the same draws for the optimum and the even row).
 MAP_SAMPLES = 16
 
@@ -86,10 +89,10 @@ def default_search_runs(runs: pd.DataFrame | None = None) -> pd.DataFrame:
     Parameters
     ----------
     runs : pandas.DataFrame, optional
-        Run tables; default ``results/physical_optima.csv`` and ``results/physical_optima_auto.csv``.
+        Run tables; default those of :data:`DEFAULT_SEARCH_TABLES`.
     """
     if runs is None:
-        runs = pd.concat([read_result(n) for n in PHYSICAL_RUN_TABLES[:2] if result_path(n).exists()],
+        runs = pd.concat([read_result(n) for n in DEFAULT_SEARCH_TABLES if result_path(n).exists()],
                          ignore_index=True)
     runs = runs[is_default_search(runs)]
     order = {tuple(map(str, case_key(c))): k for k, c in enumerate(cases())}
@@ -185,8 +188,9 @@ def reference_runs(workers: int = 1, checkpoint=None, case_list=None) -> pd.Data
 
 
 def stored_physical_runs() -> pd.DataFrame:
-    """Every stored physical-model run (:data:`PHYSICAL_RUN_TABLES`: seeds 0-2 of the default search, its
-    further seeds where they differ, and the long search), one table."""
+    """Every stored physical-model run (:data:`PHYSICAL_RUN_TABLES`: seeds 0-2 of the normal budget and of the
+    default ``budget="auto"`` on 6 inserts, further seeds where they differ, and the stronger search), one
+    table."""
     return pd.concat([read_result(name) for name in PHYSICAL_RUN_TABLES if result_path(name).exists()],
                      ignore_index=True)
 
@@ -606,12 +610,15 @@ def physical_summary_markdown(table: pd.DataFrame, threshold_pct: float = PAYOFF
                      f"{_pct(red.median())} %, from {_pct(red.min())} to {_pct(red.max())} %.{tail}")
     lo, hi = int(table["seeds"].min()), int(table["seeds"].max())
     seeds = f"{lo}" if lo == hi else f"{lo} to {hi}"
-    stronger = ""
+    source = f"the best row of {seeds} seeds of the default search"
     if "runs" in table and (table["runs"] > table["seeds"]).all():
-        stronger = " and of one stronger search (" + ", ".join(
-            f"{search_label(m, b)} for {n} inserts" for n, (m, b) in REFERENCE_SEARCH.items()) + ")"
-    return (f"**On the physical model, per motion** (the best row of {seeds} seeds of the default search{stronger} "
-            "in each case, so each reduction is a lower bound):\n\n" + "\n".join(lines))
+        r_lo, r_hi = int(table["runs"].min()), int(table["runs"].max())
+        runs = f"{r_lo}" if r_lo == r_hi else f"{r_lo} to {r_hi}"
+        source = (f"the best of {runs} stored runs: {seeds} seeds of the default search, and the normal budget's "
+                  "seeds where that is not the default, further seeds where they differed and one stronger search ("
+                  + ", ".join(f"{search_label(m, b)} for {n} inserts" for n, (m, b) in REFERENCE_SEARCH.items()) + ")")
+    return (f"**On the physical model, per motion** ({source} in each case, so each reduction is a lower bound):"
+            "\n\n" + "\n".join(lines))
 
 
 def verdict_markdown(verdicts: pd.DataFrame) -> str:
