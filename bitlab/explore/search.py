@@ -19,22 +19,22 @@ import ipywidgets as w
 
 from .. import paths
 from ..checks import check_choice, check_int
-from ..patterns.relocation import SMALL_ROW
-from ..patterns.restarts import LONG_METHODS, check_budget
-from ..patterns.search import METHODS, optimise_row
+from ..patterns.restarts import check_budget
+from ..patterns.search import METHODS, effective_budget, optimise_row
 from ..runs.parameters import optimisation_parameters
 from ..runs.records import OptimisationRecord, optimisation_record, write_optimisation_record
 from ..runs.single_run import cross_speed_change
 
-__all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "effective_budget",
-           "expected_evaluations", "progress_fraction"]
+__all__ = ["BUDGET_OPTIONS", "EXPECTED_EVALUATIONS", "OptimisationCancelled", "OptimisePanel", "expected_evaluations",
+           "progress_fraction"]
 
 #: evaluation counts of a search, for the progress bar only: (fixed, per free angle) per budget name, so that
 #: a row of N inserts expects fixed + per (N - 1). Measured with seed 0 (axial 20 @ 150 rpm, lateral 20 @ 90,
 #: torsional 6 @ 60): best 2512-2891 / 7615-15456, ga 1820, de 781-822 / 7706-8111 per free angle, polish
 #: 35-36 / 89-92 per free angle; "long" (best and vnd: the same search) from the stored long searches of the 24
 #: chapter-6 cases, seeds 0-2 (``results/seed_agreement.csv``): at most 260,092 (6 inserts) and 225,611 (20
-#: inserts); "auto-small" (``budget="auto"`` on rows of at most 8 inserts: the descent; :func:`effective_budget`)
+#: inserts); "auto-small" (``budget="auto"`` on rows of at most 8 inserts: the descent;
+#: :func:`bitlab.patterns.search.effective_budget`)
 #: about 96,000 on 8 inserts and at most 94,317 on the 12 six-insert cases (seeds 0-2,
 #: ``results/seed_agreement_auto.csv``). The largest is kept; a method and budget not listed here (vnd, quick or
 #: normal) has no expectation, and its bar shows the evaluations only.
@@ -60,25 +60,6 @@ def expected_evaluations(method: str, budget: str, n_inserts: int) -> int:
     """
     fixed, per = EXPECTED_EVALUATIONS[method][effective_budget(method, budget, n_inserts)]
     return int(fixed + per * (n_inserts - 1))
-
-
-def effective_budget(method: str, budget, n_inserts: int):
-    """The budget :func:`bitlab.optimise_row` runs: ``"auto"`` is ``"auto-small"`` (the descent) for methods
-    best and vnd on rows of at most :data:`bitlab.patterns.relocation.SMALL_ROW` inserts, else ``"normal"``;
-    any other budget is itself.
-
-    Parameters
-    ----------
-    method : str
-        The search method.
-    budget : str or float
-        The budget given.
-    n_inserts : int
-        Inserts of the row.
-    """
-    if budget != "auto":
-        return budget
-    return "auto-small" if n_inserts <= SMALL_ROW and method in LONG_METHODS else "normal"
 
 
 #: The budget dropdown, (label, value): the named budgets ("auto" is optimise_row's default; "long" for methods

@@ -78,11 +78,11 @@ from .ga import GaOptions, run_ga
 from .local import distinct_best, polish_from
 from ..vibration.reduced import DEFAULT_TOLERANCE
 from .objective import RowObjective, RowResult, Tracker, check_rpms
-from .relocation import SMALL_ROW, SearchTracker, global_search
+from .relocation import BUDGETS, SMALL_ROW, SearchTracker, global_search
 from .restarts import LONG_METHODS, anytime, check_budget, check_workers, run_restarts, spread_pct
 
-__all__ = ["AUTO_SMALL_EVALUATIONS", "METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "estimate_seconds",
-           "estimated_evaluations", "optimise_row", "run_de", "vars_of"]
+__all__ = ["AUTO_SMALL_EVALUATIONS", "METHODS", "LONG_SEARCH_S", "RowOptimum", "SEARCH_RECORD", "effective_budget",
+           "estimate_seconds", "estimated_evaluations", "optimise_row", "run_de", "vars_of"]
 
 METHODS = ("best", "de", "ga", "polish", "vnd")
 #: A search :func:`estimate_seconds` puts above this many seconds warns before it starts (s).
@@ -336,9 +336,8 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
                 workers: int = 1) -> list:
     """Run ``method`` on ``track``'s objective (a row with no slack has one feasible point, the even row);
     returns the final objectives (J) of its restarts."""
+    budget = effective_budget(method, budget, obj.n)
     quick = budget == "quick"
-    if budget == "auto" and (obj.n > SMALL_ROW or method not in LONG_METHODS):
-        budget = "normal"
     if obj.slack <= 1e-12:
         track(even_row(obj.n)[None, :])
     elif method == "ga":
@@ -347,8 +346,9 @@ def _run_method(obj: RowObjective, track: Tracker, method: str, seed: int, budge
         run_de(track, seed, maxiter=60 if quick else 300, popsize=8 if quick else 15)
     elif method == "polish":
         return _search_polish(obj, track, seed, quick, workers)
-    elif method == "vnd" or budget == "long" or (budget == "auto" and obj.n <= SMALL_ROW):
-        row, value, found = global_search(obj, seed, budget, SearchTracker(obj, track.callback),
+    elif method == "vnd" or budget in ("long", "auto-small"):
+        named = BUDGETS["auto-small"] if budget == "auto-small" else budget    # other names: sized by global_search
+        row, value, found = global_search(obj, seed, named, SearchTracker(obj, track.callback),
                                           workers if track.callback is None else 1)
         track.best, track.best_x, track.history = value, row, found.history
         return list(found.finals) or [value]
@@ -369,6 +369,25 @@ def _search(obj: RowObjective, track: Tracker, method: str, seed: int, budget, p
     return [r.best for r in anytime(track, partial(_quick_restart, method=method), seed, budget, workers)]
 
 
+def effective_budget(method: str, budget, n_inserts: int):
+    """The budget :func:`optimise_row` runs: ``"auto"`` is ``"auto-small"`` (the descent of
+    :data:`bitlab.patterns.relocation.BUDGETS`) for methods best and vnd on rows of at most
+    :data:`bitlab.patterns.relocation.SMALL_ROW` inserts, else ``"normal"``; any other budget is itself.
+
+    Parameters
+    ----------
+    method : str
+        The search method.
+    budget : str or float
+        The budget given (a name or seconds).
+    n_inserts : int
+        Inserts of the row.
+    """
+    if budget != "auto":
+        return budget
+    return "auto-small" if n_inserts <= SMALL_ROW and method in LONG_METHODS else "normal"
+
+
 def estimated_evaluations(n_inserts: int, method: str, budget: str):
     """The most row evaluations ``method`` spends on ``n_inserts`` inserts under ``budget`` (None for "vnd" and
     "long"; for ``"auto"`` on a small row :data:`AUTO_SMALL_EVALUATIONS`).
@@ -385,10 +404,9 @@ def estimated_evaluations(n_inserts: int, method: str, budget: str):
     method, budget : str
         As for :func:`optimise_row`.
     """
-    if budget == "auto":
-        if n_inserts <= SMALL_ROW and method in LONG_METHODS:
-            return AUTO_SMALL_EVALUATIONS
-        budget = "normal"
+    budget = effective_budget(method, budget, n_inserts)
+    if budget == "auto-small":
+        return AUTO_SMALL_EVALUATIONS
     quick, dim = budget == "quick", n_inserts - 1
     ga = GaOptions()
 
